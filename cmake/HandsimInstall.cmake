@@ -1,0 +1,22 @@
+# install(EXPORT): a user project can find_package(handsim) and link handsim::framework.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+install(TARGETS handsim_framework handsim_blocks handsim_warnings EXPORT handsimTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim)
+foreach(dir framework blocks)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
+          FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE)
+endforeach()
+install(EXPORT handsimTargets NAMESPACE handsim:: FILE handsimTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/handsimConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/handsimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/handsimConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/handsimConfig.cmake
+              ${PROJECT_BINARY_DIR}/handsimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)

@@ -1,0 +1,26 @@
+add_library(handsim_framework
+  arkode_integrator.cc
+  context.cc
+  cvode_integrator.cc
+  diagram.cc
+  diagram_builder.cc
+  graphviz.cc
+  integrator.cc
+  leaf_system.cc
+  plan.cc
+  simulator.cc
+  solver_hooks.cc
+  system.cc
+)
+add_library(handsim::framework ALIAS handsim_framework)
+set_target_properties(handsim_framework PROPERTIES EXPORT_NAME framework
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(handsim_framework PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handsim>)
+target_link_libraries(handsim_framework
+  PUBLIC Eigen3::Eigen
+  PRIVATE handsim_warnings Boost::graph
+          SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)

@@ -1,0 +1,140 @@
+// ARKODE's explicit Runge-Kutta stepper behind the Integrator interface: "arkode-erk" is the
+// adaptive Dormand-Prince 5(4) pair; "rk4" and "euler" are the classical fixed-step methods,
+// given to ARKODE as Butcher tables so that they share its stop times and root finding.
+#include <arkode/arkode_erkstep.h>
+
+#include <cstdlib>
+
+#include "framework/integrator.h"
+
+namespace handsim {
+
+namespace {
+
+int ArkRhs(double t, N_Vector y, N_Vector ydot, void* data) {
+  return static_cast<SolverHooks*>(data)->Rhs(t, y, ydot);
+}
+int ArkRoots(double t, N_Vector y, double* g, void* data) {
+  return static_cast<SolverHooks*>(data)->Roots(t, y, g);
+}
+void ArkError(int, const char* module, const char* function, char* msg, void* data) {
+  *static_cast<std::string*>(data) = std::string(module) + "/" + function + ": " + msg;
+}
+
+std::string FlagName(int flag) {
+  char* name = ERKStepGetReturnFlagName(flag);
+  std::string s = name;
+  std::free(name);
+  return s;
+}
+
+ARKodeButcherTable FixedStepTable(const std::string& name) {
+  if (name == "euler") {
+    double c[] = {0}, A[] = {0}, b[] = {1};
+    return ARKodeButcherTable_Create(1, 1, 0, c, A, b, nullptr);
+  }
+  // Classical fourth-order Runge-Kutta, written with a fifth, first-same-as-last stage
+  // f(t + h, y_new) of weight 0. ARKODE 6.4 reuses the last stage of a table with c_s = 1 as
+  // the first stage of the next step; for the plain 4-stage table that gives a wrong (third
+  // order) method, for this form it is exactly right. Same 4 RHS evaluations per step.
+  double c[] = {0, 0.5, 0.5, 1, 1};
+  double A[] = {0,       0,       0,       0,       0,  //
+                0.5,     0,       0,       0,       0,  //
+                0,       0.5,     0,       0,       0,  //
+                0,       0,       1,       0,       0,  //
+                1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6, 0};
+  double b[] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6, 0};
+  return ARKodeButcherTable_Create(5, 4, 0, c, A, b, nullptr);
+}
+
+class ArkodeIntegrator final : public Integrator {
+ public:
+  ArkodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
+                   double t0, const std::vector<int>& root_directions)
+      : y_(y) {
+    mem_ = ERKStepCreate(ArkRhs, t0, y, ctx);
+    if (mem_ == nullptr) throw SimulationError("ERKStepCreate failed");
+    Check(ERKStepSetErrHandlerFn(mem_, ArkError, &last_error_), "ERKStepSetErrHandlerFn");
+    Check(ERKStepSetUserData(mem_, hooks), "ERKStepSetUserData");
+    Check(ERKStepSetMaxNumSteps(mem_, 1000000), "ERKStepSetMaxNumSteps");
+    if (config.integrator == "arkode-erk") {
+      Check(ERKStepSetTableNum(mem_, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+      Check(ERKStepSStolerances(mem_, config.rtol, config.atol), "ERKStepSStolerances");
+      if (config.max_step > 0) Check(ERKStepSetMaxStep(mem_, config.max_step), "ERKStepSetMaxStep");
+    } else {
+      if (!(config.fixed_step > 0))
+        throw DiagramError("integrator '" + config.integrator +
+                           "' needs a fixed step > 0 (SimulatorConfig::fixed_step)");
+      table_ = FixedStepTable(config.integrator);
+      Check(ERKStepSetTable(mem_, table_), "ERKStepSetTable");
+      Check(ERKStepSetFixedStep(mem_, config.fixed_step), "ERKStepSetFixedStep");
+    }
+    if (!root_directions.empty()) {
+      directions_ = root_directions;
+      Check(ERKStepRootInit(mem_, static_cast<int>(directions_.size()), ArkRoots),
+            "ERKStepRootInit");
+      Check(ERKStepSetRootDirection(mem_, directions_.data()), "ERKStepSetRootDirection");
+      Check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
+    }
+  }
+
+  ~ArkodeIntegrator() override {
+    ERKStepFree(&mem_);
+    if (table_ != nullptr) ARKodeButcherTable_Free(table_);
+  }
+
+  void Restart(double t) override { Check(ERKStepReset(mem_, t, y_), "ERKStepReset"); }
+
+  Outcome Step(double t_stop, double* t) override {
+    int flag = ERKStepSetStopTime(mem_, t_stop);
+    if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem_, t_stop, y_, t, ARK_ONE_STEP);
+    switch (flag) {
+      case ARK_SUCCESS: return kStep;
+      case ARK_TSTOP_RETURN: return kStopTime;
+      case ARK_ROOT_RETURN: return kRoot;
+      default:
+        last_error_ = FlagName(flag) + (last_error_.empty() ? "" : " (" + last_error_ + ")");
+        return kFailed;
+    }
+  }
+
+  void Interpolate(double t, N_Vector out) override {
+    Check(ERKStepGetDky(mem_, t, 0, out), "ERKStepGetDky");
+  }
+
+  void RootsFound(int* roots) override {
+    Check(ERKStepGetRootInfo(mem_, roots), "ERKStepGetRootInfo");
+  }
+
+  void AddStatistics(SimulatorStatistics* s) const override {
+    long steps = 0, nfe = 0, ng = 0;
+    ERKStepGetNumSteps(mem_, &steps);
+    ERKStepGetNumRhsEvals(mem_, &nfe);
+    if (!directions_.empty()) ERKStepGetNumGEvals(mem_, &ng);
+    s->steps += steps;
+    s->rhs_evaluations += nfe;
+    s->root_evaluations += ng;
+  }
+
+ private:
+  void Check(int flag, const char* what) {
+    if (flag < 0)
+      throw SimulationError(std::string(what) + " failed: " + FlagName(flag) +
+                            (last_error_.empty() ? "" : " (" + last_error_ + ")"));
+  }
+
+  void* mem_ = nullptr;
+  N_Vector y_;
+  ARKodeButcherTable table_ = nullptr;
+  std::vector<int> directions_;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> MakeArkodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+                                                 N_Vector y, SUNContext ctx, double t0,
+                                                 const std::vector<int>& root_directions) {
+  return std::make_unique<ArkodeIntegrator>(config, hooks, y, ctx, t0, root_directions);
+}
+
+}  // namespace handsim

@@ -1,0 +1,343 @@
+#include "framework/context.h"
+
+#include <sstream>
+
+#include "framework/plan.h"
+#include "framework/system.h"
+
+namespace handsim {
+
+namespace {
+std::string Where(const Context& c) {
+  const std::string p = c.system().path();
+  return "system '" + (p.empty() ? std::string("<root>") : p) + "'";
+}
+}  // namespace
+
+int DiscreteValues::num_groups() const { return static_cast<int>(groups_->size()); }
+
+VectorView DiscreteValues::get_mutable_vector(int group) {
+  const Range& r = groups_->at(group);
+  return VectorView(base_ + r.offset, r.size);
+}
+
+ConstVectorView DiscreteValues::get_vector(int group) const {
+  const Range& r = groups_->at(group);
+  return ConstVectorView(base_ + r.offset, r.size);
+}
+
+std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan) {
+  auto storage = std::make_unique<ContextStorage>();
+  ContextStorage& s = *storage;
+  s.plan = plan;
+  s.xc = Vector::Zero(plan->num_xc);
+  s.xd = Vector::Zero(plan->num_xd);
+  s.parameters = Vector::Zero(plan->num_parameters);
+  s.outputs = Vector::Zero(plan->num_output_doubles);
+  s.fixed = Vector::Zero(plan->num_fixed_doubles);
+  s.fixed_set.assign(plan->root->num_input_ports(), 0);
+  for (const AbstractValue* m : plan->abstract_output_models) s.abstract_outputs.push_back(m->Clone());
+  for (const AbstractValue* m : plan->abstract_state_models) s.abstract_states.push_back(m->Clone());
+  for (const AbstractValue* m : plan->record_models) s.records.push_back(m->Clone());
+  s.fixed_abstract.resize(plan->num_fixed_abstract);
+  for (size_t i = 0; i < plan->entries.size(); ++i) {
+    const SubsystemEntry& e = plan->entries[i];
+    if (e.leaf != nullptr) {
+      s.xc.segment(e.xc.offset, e.xc.size) = e.leaf->initial_continuous_state();
+      for (int g = 0; g < e.leaf->num_discrete_groups(); ++g)
+        s.xd.segment(e.xd_groups[g].offset, e.xd_groups[g].size) =
+            e.leaf->initial_discrete_state(g);
+      for (int p = 0; p < e.leaf->num_parameters(); ++p) {
+        const Matrix& v = e.leaf->get_parameter_spec(p).default_value;
+        s.parameters.segment(e.parameter_offset[p], v.size()) =
+            Eigen::Map<const Vector>(v.data(), v.size());
+      }
+    }
+    if (i > 0) {
+      s.subsystem_views.push_back(std::make_unique<Context>(&s, static_cast<int>(i)));
+      s.views.push_back(s.subsystem_views.back().get());
+    } else {
+      s.views.push_back(nullptr);  // the root view, made below, owns the storage
+    }
+  }
+  s.xd_next = s.xd;
+  s.xc_active = s.xc.data();
+  auto root = std::make_unique<Context>(&s, 0);
+  s.views[0] = root.get();
+  root->owned_ = std::move(storage);
+  return root;
+}
+
+Context::~Context() = default;
+
+const SubsystemEntry& Context::entry() const { return storage_->plan->entries[entry_]; }
+const System& Context::system() const { return *entry().system; }
+
+void Context::SetTime(double t) {
+  storage_->time = t;
+  storage_->Changed();
+}
+
+int Context::num_continuous_states() const { return entry().xc.size; }
+
+ConstVectorView Context::get_continuous_state() const {
+  const Range& r = entry().xc;
+  return ConstVectorView(storage_->xc_active + r.offset, r.size);
+}
+
+VectorView Context::get_mutable_continuous_state() {
+  storage_->Changed();
+  const Range& r = entry().xc;
+  return VectorView(storage_->xc_active + r.offset, r.size);
+}
+
+void Context::SetContinuousState(const Vector& x) {
+  if (x.size() != num_continuous_states())
+    throw DiagramError(Where(*this) + " has " + std::to_string(num_continuous_states()) +
+                       " continuous states, not " + std::to_string(x.size()));
+  get_mutable_continuous_state() = x;
+}
+
+int Context::num_discrete_groups() const {
+  const SubsystemEntry& e = entry();
+  return e.leaf != nullptr ? static_cast<int>(e.xd_groups.size()) : (e.xd.size > 0 ? 1 : 0);
+}
+
+ConstVectorView Context::get_discrete_state(int group) const {
+  const SubsystemEntry& e = entry();
+  if (e.leaf == nullptr) {
+    if (group != 0) throw DiagramError(Where(*this) + ": a diagram has one discrete group, 0");
+    return ConstVectorView(storage_->xd.data() + e.xd.offset, e.xd.size);
+  }
+  if (group < 0 || group >= static_cast<int>(e.xd_groups.size()))
+    throw DiagramError(Where(*this) + " has no discrete state group " + std::to_string(group));
+  return ConstVectorView(storage_->xd.data() + e.xd_groups[group].offset,
+                         e.xd_groups[group].size);
+}
+
+VectorView Context::get_mutable_discrete_state(int group) {
+  ConstVectorView v = get_discrete_state(group);
+  storage_->Changed();
+  return VectorView(const_cast<double*>(v.data()), v.size());
+}
+
+AbstractValue& Context::abstract_state(int index) const {
+  const SubsystemEntry& e = entry();
+  if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_abstract_states())
+    throw DiagramError(Where(*this) + " has no abstract state " + std::to_string(index));
+  return *storage_->abstract_states[e.abstract_state_begin + index];
+}
+
+AbstractValue& Context::record(int index) const {
+  const SubsystemEntry& e = entry();
+  if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_records())
+    throw DiagramError(Where(*this) + " has no record " + std::to_string(index));
+  return *storage_->records[e.record_begin + index];
+}
+
+ConstVectorView Context::get_numeric_parameter(int index) const {
+  const SubsystemEntry& e = entry();
+  if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_parameters())
+    throw DiagramError(Where(*this) + " has no parameter " + std::to_string(index));
+  return ConstVectorView(storage_->parameters.data() + e.parameter_offset[index],
+                         e.leaf->get_parameter_spec(index).size());
+}
+
+ConstMatrixView Context::get_numeric_parameter_matrix(int index) const {
+  ConstVectorView v = get_numeric_parameter(index);
+  const ParameterSpec& spec = entry().leaf->get_parameter_spec(index);
+  return ConstMatrixView(v.data(), spec.rows(), spec.cols());
+}
+
+void Context::SetNumericParameter(int index, const Matrix& value) {
+  ConstVectorView v = get_numeric_parameter(index);
+  const ParameterSpec& spec = entry().leaf->get_parameter_spec(index);
+  const std::string name = system().path() + "." + spec.name;
+  const std::string unit = " [" + spec.unit + "]";
+  if (value.rows() != spec.rows() || value.cols() != spec.cols())
+    throw DiagramError("parameter '" + name + "'" + unit + " is " + std::to_string(spec.rows()) +
+                       "x" + std::to_string(spec.cols()) + ", not " +
+                       std::to_string(value.rows()) + "x" + std::to_string(value.cols()));
+  for (Eigen::Index i = 0; i < value.size(); ++i) {
+    const double x = value.data()[i];
+    if (!(x >= spec.min && x <= spec.max)) {
+      std::ostringstream msg;
+      msg << "parameter '" << name << "'" << unit << ": " << x << " is outside its valid range "
+          << spec.RangeText();
+      throw DiagramError(msg.str());
+    }
+  }
+  Eigen::Map<Vector>(const_cast<double*>(v.data()), v.size()) =
+      Eigen::Map<const Vector>(value.data(), value.size());
+  storage_->Changed();
+}
+
+const PortSource& Context::InputSource(int index) const {
+  const SubsystemEntry& e = entry();
+  if (index < 0 || index >= static_cast<int>(e.inputs.size()))
+    throw DiagramError(Where(*this) + " has no input port " + std::to_string(index));
+  const PortSource& src = e.inputs[index];
+  if (src.kind == PortSource::kFixed && !storage_->fixed_set[src.fixed_slot])
+    throw DiagramError("input port '" + system().get_input_port(index).FullName() +
+                       "' has no value: it is an input of the root system '" +
+                       storage_->plan->root->name() + "' (port '" +
+                       storage_->plan->root->get_input_port(src.fixed_slot).name() +
+                       "'); fix it with FixInputPort");
+  return src;
+}
+
+void Context::EnsureOutputs() const {
+  if (storage_->outputs_version != storage_->version) ComputeOutputs(*storage_);
+}
+
+ConstVectorView Context::EvalVectorInput(int index) const {
+  const PortSource& src = InputSource(index);
+  if (!src.vector)
+    throw DiagramError("input port '" + system().get_input_port(index).FullName() +
+                       "' is abstract; use EvalAbstractInput");
+  if (src.kind == PortSource::kFixed)
+    return ConstVectorView(storage_->fixed.data() + src.offset, src.size);
+  EnsureOutputs();
+  return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+}
+
+const AbstractValue& Context::EvalAbstractInput(int index) const {
+  const PortSource& src = InputSource(index);
+  if (src.vector)
+    throw DiagramError("input port '" + system().get_input_port(index).FullName() +
+                       "' is a vector port; use EvalVectorInput");
+  if (src.kind == PortSource::kFixed) return *storage_->fixed_abstract[src.abstract];
+  EnsureOutputs();
+  return *storage_->abstract_outputs[src.abstract];
+}
+
+ConstVectorView Context::EvalVectorOutput(int index) const {
+  const SubsystemEntry& e = entry();
+  if (index < 0 || index >= static_cast<int>(e.outputs.size()))
+    throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
+  const PortSource& src = e.outputs[index];
+  if (!src.vector)
+    throw DiagramError("output port '" + system().get_output_port(index).FullName() +
+                       "' is abstract");
+  EnsureOutputs();
+  return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+}
+
+const AbstractValue& Context::EvalAbstractOutput(int index) const {
+  const SubsystemEntry& e = entry();
+  if (index < 0 || index >= static_cast<int>(e.outputs.size()))
+    throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
+  const PortSource& src = e.outputs[index];
+  if (src.vector)
+    throw DiagramError("output port '" + system().get_output_port(index).FullName() +
+                       "' is a vector port");
+  EnsureOutputs();
+  return *storage_->abstract_outputs[src.abstract];
+}
+
+void Context::FixInputPort(int index, const Vector& value) {
+  if (!is_root())
+    throw DiagramError(Where(*this) + ": only inputs of the root system can be fixed");
+  const InputPort& port = system().get_input_port(index);
+  const PortSource& src = entry().inputs[index];
+  if (!src.vector)
+    throw DiagramError("input port '" + port.FullName() + "' is " + port.Describe() +
+                       "; give it an abstract value");
+  if (value.size() != src.size)
+    throw DiagramError("input port '" + port.FullName() + "' is " + port.Describe() +
+                       ", the value has " + std::to_string(value.size()) + " elements");
+  storage_->fixed.segment(src.offset, src.size) = value;
+  storage_->fixed_set[index] = 1;
+  storage_->Changed();
+}
+
+void Context::FixInputPort(int index, const AbstractValue& value) {
+  if (!is_root())
+    throw DiagramError(Where(*this) + ": only inputs of the root system can be fixed");
+  const InputPort& port = system().get_input_port(index);
+  const PortSource& src = entry().inputs[index];
+  if (src.vector || value.type() != port.abstract_type())
+    throw DiagramError("input port '" + port.FullName() + "' is " + port.Describe() +
+                       ", the value is abstract<" + value.type_name() + ">");
+  storage_->fixed_abstract[src.abstract] = value.Clone();
+  storage_->fixed_set[index] = 1;
+  storage_->Changed();
+}
+
+const Context& Context::GetSubsystemContext(const System& subsystem) const {
+  const Plan& plan = *storage_->plan;
+  for (size_t i = 0; i < plan.entries.size(); ++i)
+    if (plan.entries[i].system == &subsystem) return *storage_->views[i];
+  throw DiagramError("system '" + subsystem.path() + "' is not part of the context of '" +
+                     plan.root->name() + "'");
+}
+
+Context& Context::GetMutableSubsystemContext(const System& subsystem) {
+  return const_cast<Context&>(GetSubsystemContext(subsystem));
+}
+
+std::unique_ptr<Context> Context::Clone() const {
+  std::unique_ptr<Context> copy = MakeContext(storage_->plan);
+  copy->SetFrom(root());
+  return copy;
+}
+
+void Context::SetFrom(const Context& other) {
+  ContextStorage& d = *storage_;
+  const ContextStorage& s = other.storage();
+  if (d.plan != s.plan)
+    throw DiagramError("SetFrom: the contexts belong to different systems");
+  d.time = s.time;
+  d.xc = ConstVectorView(s.xc_active, s.xc.size());
+  d.xc_active = d.xc.data();
+  d.xd = s.xd;
+  d.xd_next = s.xd_next;
+  d.parameters = s.parameters;
+  d.fixed = s.fixed;
+  d.fixed_set = s.fixed_set;
+  for (size_t i = 0; i < s.abstract_states.size(); ++i)
+    d.abstract_states[i]->SetFrom(*s.abstract_states[i]);
+  for (size_t i = 0; i < s.records.size(); ++i) d.records[i]->SetFrom(*s.records[i]);
+  for (size_t i = 0; i < s.fixed_abstract.size(); ++i)
+    d.fixed_abstract[i] = s.fixed_abstract[i] ? s.fixed_abstract[i]->Clone() : nullptr;
+  d.Changed();
+}
+
+// ---- ports: evaluation and fixing, resolved to the port's own system ----
+
+namespace {
+const Context& ContextFor(const PortBase& port, const Context& context) {
+  if (&context.system() == &port.system()) return context;
+  return context.GetSubsystemContext(port.system());
+}
+}  // namespace
+
+ConstVectorView InputPort::Eval(const Context& context) const {
+  return ContextFor(*this, context).EvalVectorInput(index());
+}
+
+void InputPort::FixValue(Context* context, const Vector& value) const {
+  if (&context->system() != &system())
+    throw DiagramError("input port '" + FullName() + "' can only be fixed on its own root context");
+  context->FixInputPort(index(), value);
+}
+
+void InputPort::FixAbstractValue(Context* context, const AbstractValue& value) const {
+  if (&context->system() != &system())
+    throw DiagramError("input port '" + FullName() + "' can only be fixed on its own root context");
+  context->FixInputPort(index(), value);
+}
+
+ConstVectorView OutputPort::Eval(const Context& context) const {
+  return ContextFor(*this, context).EvalVectorOutput(index());
+}
+
+const AbstractValue& InputPort::EvalAbstract(const Context& context) const {
+  return ContextFor(*this, context).EvalAbstractInput(index());
+}
+
+const AbstractValue& OutputPort::EvalAbstract(const Context& context) const {
+  return ContextFor(*this, context).EvalAbstractOutput(index());
+}
+
+}  // namespace handsim

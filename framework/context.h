@@ -1,0 +1,181 @@
+// Context: everything about one simulation of a System that can change -- time, continuous and
+// discrete state, abstract state, parameters, fixed input values and the output cache -- in flat
+// preallocated arrays (one allocation when created, none while simulating). A Context object is a
+// view of one system of the tree onto that shared storage; the root view owns it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "framework/abstract_value.h"
+#include "framework/port.h"
+#include "framework/types.h"
+
+namespace handsim {
+
+class System;
+class Context;
+struct Plan;
+struct SubsystemEntry;
+struct Range;
+struct PortSource;
+
+/// The flat storage shared by every view of one Context tree. Engine-internal.
+struct ContextStorage {
+  std::shared_ptr<const Plan> plan;
+  double time = 0;
+  Vector xc;
+  double* xc_active = nullptr;     ///< normally xc.data(); the integrator's vector inside a RHS
+  double* xcdot_active = nullptr;  ///< where derivatives are written
+  Vector xd, xd_next;
+  Vector parameters;
+  Vector outputs;
+  Vector fixed;
+  std::vector<char> fixed_set;
+  std::vector<std::unique_ptr<AbstractValue>> abstract_outputs;
+  std::vector<std::unique_ptr<AbstractValue>> abstract_states;
+  std::vector<std::unique_ptr<AbstractValue>> records;
+  std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
+  std::uint64_t version = 1;         ///< bumped by every change of time, state or parameters
+  std::uint64_t outputs_version = 0; ///< the version the output cache was computed for
+  /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
+  /// setters (not by the integrator): tells the Simulator to restart its integrator.
+  std::uint64_t external_changes = 0;
+  std::vector<Context*> views;  ///< one per subsystem entry, root first
+  std::vector<std::unique_ptr<Context>> subsystem_views;  ///< owns views[1..]
+
+  void Invalidate() { ++version; }
+  void Changed() {
+    ++version;
+    ++external_changes;
+  }
+};
+
+/// The next discrete state of one leaf, written by its discrete-update handlers.
+class DiscreteValues {
+ public:
+  DiscreteValues(double* base, const std::vector<Range>* groups) : base_(base), groups_(groups) {}
+  int num_groups() const;
+  VectorView get_mutable_vector(int group = 0);
+  ConstVectorView get_vector(int group = 0) const;
+
+ private:
+  double* base_;
+  const std::vector<Range>* groups_;
+};
+
+class Context {
+ public:
+  Context(ContextStorage* storage, int entry) : storage_(storage), entry_(entry) {}
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  ~Context();
+
+  const System& system() const;
+  bool is_root() const { return entry_ == 0; }
+
+  // ---- Time ----
+  double get_time() const { return storage_->time; }
+  void SetTime(double t);
+
+  // ---- Continuous state (of this system's whole subtree) ----
+  int num_continuous_states() const;
+  ConstVectorView get_continuous_state() const;
+  VectorView get_mutable_continuous_state();
+  void SetContinuousState(const Vector& x);
+
+  // ---- Discrete state: a leaf's declared groups; for a diagram, group 0 is the whole subtree ----
+  int num_discrete_groups() const;
+  ConstVectorView get_discrete_state(int group = 0) const;
+  VectorView get_mutable_discrete_state(int group = 0);
+
+  // ---- Abstract state and records (leaf only) ----
+  template <class T>
+  const T& get_abstract_state(int index) const {
+    return abstract_state(index).get<T>();
+  }
+  template <class T>
+  T& get_mutable_abstract_state(int index) {
+    storage_->Changed();
+    return abstract_state(index).get_mutable<T>();
+  }
+  /// Records (logs) may be written from publish events through a const Context: they are not
+  /// part of the state and no dynamics may depend on them.
+  template <class T>
+  T& get_mutable_record(int index) const {
+    return record(index).get_mutable<T>();
+  }
+
+  // ---- Numeric parameters (leaf only) ----
+  ConstVectorView get_numeric_parameter(int index) const;
+  double get_numeric_parameter_scalar(int index) const { return get_numeric_parameter(index)[0]; }
+  ConstMatrixView get_numeric_parameter_matrix(int index) const;
+  /// Sets a parameter, checking its shape and range; throws DiagramError naming the parameter,
+  /// its unit and its valid range.
+  void SetNumericParameter(int index, const Matrix& value);
+  void SetNumericParameter(int index, double value) {
+    SetNumericParameter(index, Matrix::Constant(1, 1, value));
+  }
+
+  // ---- Ports ----
+  ConstVectorView EvalVectorInput(int index) const;
+  const AbstractValue& EvalAbstractInput(int index) const;
+  ConstVectorView EvalVectorOutput(int index) const;
+  const AbstractValue& EvalAbstractOutput(int index) const;
+  /// Gives a value to an input of the root system (which nothing else drives).
+  void FixInputPort(int index, const Vector& value);
+  void FixInputPort(int index, const AbstractValue& value);
+
+  // ---- The tree ----
+  const Context& GetSubsystemContext(const System& subsystem) const;
+  Context& GetMutableSubsystemContext(const System& subsystem);
+  Context& root() { return *storage_->views[0]; }
+  const Context& root() const { return *storage_->views[0]; }
+
+  /// A deep copy of the whole tree (call on any view; returns the root of the copy).
+  std::unique_ptr<Context> Clone() const;
+  /// Copies time, state, parameters and fixed inputs from `other`, a context of the same system.
+  void SetFrom(const Context& other);
+
+  // ---- Engine access ----
+  ContextStorage& storage() const { return *storage_; }
+  const SubsystemEntry& entry() const;
+  int entry_index() const { return entry_; }
+
+ private:
+  friend class State;
+  AbstractValue& abstract_state(int index) const;
+  AbstractValue& record(int index) const;
+  const PortSource& InputSource(int index) const;
+  void EnsureOutputs() const;
+
+  ContextStorage* storage_;
+  int entry_;
+  std::unique_ptr<ContextStorage> owned_;  // root only
+
+  friend std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan);
+};
+
+/// The mutable state of one leaf, given to unrestricted-update and witness handlers. Writes take
+/// effect at once.
+class State {
+ public:
+  explicit State(Context* context) : context_(context) {}
+  VectorView get_mutable_continuous_state() { return context_->get_mutable_continuous_state(); }
+  VectorView get_mutable_discrete_state(int group = 0) {
+    return context_->get_mutable_discrete_state(group);
+  }
+  template <class T>
+  T& get_mutable_abstract_state(int index) {
+    return context_->get_mutable_abstract_state<T>(index);
+  }
+
+ private:
+  Context* context_;
+};
+
+/// Allocates the storage and views of a context for `plan` with every value at its default.
+std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan);
+
+}  // namespace handsim

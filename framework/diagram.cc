@@ -1,0 +1,29 @@
+#include "framework/diagram.h"
+
+#include "framework/plan.h"
+
+namespace handsim {
+
+Diagram::~Diagram() = default;
+
+const System& Diagram::GetSubsystemByName(std::string_view name) const {
+  std::string names;
+  for (const auto& s : subsystems_) {
+    if (s->name() == name) return *s;
+    names += (names.empty() ? "" : ", ") + s->name();
+  }
+  throw DiagramError("diagram '" + this->name() + "' has no subsystem '" + std::string(name) +
+                     "'; its subsystems are: " + names);
+}
+
+const System& Diagram::GetSubsystemByPath(std::string_view path) const {
+  const size_t dot = path.find('.');
+  const System& first = GetSubsystemByName(path.substr(0, dot));
+  if (dot == std::string_view::npos) return first;
+  if (!first.is_diagram())
+    throw DiagramError("'" + first.path() + "' is a leaf system; it has no subsystem '" +
+                       std::string(path.substr(dot + 1)) + "'");
+  return static_cast<const Diagram&>(first).GetSubsystemByPath(path.substr(dot + 1));
+}
+
+}  // namespace handsim

@@ -1,0 +1,56 @@
+// Diagram: a System made of subsystems and the connections between their ports. A Diagram is a
+// System, so diagrams nest without limit; its exported ports are ordinary ports. Built by a
+// DiagramBuilder, which checks every connection, then immutable.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "framework/system.h"
+
+namespace handsim {
+
+struct Connection {
+  const OutputPort* source;
+  const InputPort* destination;
+};
+
+class Diagram : public System {
+ public:
+  ~Diagram() override;
+  bool is_diagram() const final { return true; }
+  std::shared_ptr<const Plan> GetPlan() const override { return plan_; }
+
+  int num_subsystems() const { return static_cast<int>(subsystems_.size()); }
+  const System& get_subsystem(int index) const { return *subsystems_.at(index); }
+  /// The direct child called `name`; throws listing the children.
+  const System& GetSubsystemByName(std::string_view name) const;
+  /// A descendant by dotted path relative to this diagram, e.g. "finger1.motor".
+  const System& GetSubsystemByPath(std::string_view path) const;
+  template <class T>
+  const T& GetSubsystem(std::string_view path) const {
+    const auto* s = dynamic_cast<const T*>(&GetSubsystemByPath(path));
+    if (s == nullptr) throw DiagramError("subsystem '" + std::string(path) + "' has another type");
+    return *s;
+  }
+  const std::vector<Connection>& connections() const { return connections_; }
+  /// For exported input i: the inner input ports it drives.
+  const std::vector<const InputPort*>& exported_input(int i) const { return input_map_.at(i); }
+  const OutputPort& exported_output(int i) const { return *output_map_.at(i); }
+
+ protected:
+  Diagram() = default;
+
+ private:
+  friend class DiagramBuilder;
+
+  std::vector<std::unique_ptr<System>> subsystems_;
+  std::vector<Connection> connections_;
+  std::vector<std::vector<const InputPort*>> input_map_;
+  std::vector<const OutputPort*> output_map_;
+  std::shared_ptr<const Plan> plan_;
+};
+
+}  // namespace handsim

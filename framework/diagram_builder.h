@@ -1,0 +1,68 @@
+// DiagramBuilder: the few verbs that make a Diagram -- AddSystem, Connect, ExportInput,
+// ExportOutput, Build. Connect() checks sizes, types and double connections at once; Build()
+// checks for unconnected inputs and algebraic loops and computes the evaluation order.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "framework/diagram.h"
+
+namespace handsim {
+
+class DiagramBuilder {
+ public:
+  DiagramBuilder() = default;
+  DiagramBuilder(const DiagramBuilder&) = delete;
+  DiagramBuilder& operator=(const DiagramBuilder&) = delete;
+  ~DiagramBuilder();
+
+  /// Takes ownership of `system`. Systems without a name get "<type>_<n>".
+  template <class T>
+  T* AddSystem(std::unique_ptr<T> system) {
+    T* raw = system.get();
+    AddSystemImpl(std::unique_ptr<System>(std::move(system)));
+    return raw;
+  }
+  template <class T, class... Args>
+  T* AddSystem(Args&&... args) {
+    return AddSystem(std::make_unique<T>(std::forward<Args>(args)...));
+  }
+  template <class T, class... Args>
+  T* AddNamedSystem(std::string name, Args&&... args) {
+    auto system = std::make_unique<T>(std::forward<Args>(args)...);
+    system->set_name(std::move(name));
+    return AddSystem(std::move(system));
+  }
+
+  void Connect(const OutputPort& source, const InputPort& destination);
+  void Connect(const System& source, std::string_view output, const System& destination,
+               std::string_view input);
+  /// Connects the only output of `source` to the only input of `destination`.
+  void Connect(const System& source, const System& destination);
+
+  /// Makes `input` an input of the diagram. Exporting several inner inputs under one name makes
+  /// them share that diagram input. Returns the diagram input index.
+  int ExportInput(const InputPort& input, std::string name = "");
+  int ExportOutput(const OutputPort& output, std::string name = "");
+
+  [[nodiscard]] std::unique_ptr<Diagram> Build(std::string name = "");
+  /// Builds into an existing Diagram subclass (for diagrams with accessors of their own).
+  void BuildInto(Diagram* diagram, std::string name = "");
+
+ private:
+  void AddSystemImpl(std::unique_ptr<System> system);
+  void CheckOwned(const System& system, const char* role) const;
+  bool IsConnected(const InputPort& input) const;
+
+  std::vector<std::unique_ptr<System>> systems_;
+  std::vector<Connection> connections_;
+  std::vector<std::pair<std::string, std::vector<const InputPort*>>> inputs_;
+  std::vector<std::pair<std::string, const OutputPort*>> outputs_;
+  bool built_ = false;
+};
+
+}  // namespace handsim

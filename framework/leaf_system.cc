@@ -1,0 +1,103 @@
+#include "framework/leaf_system.h"
+
+#include <cmath>
+
+#include "framework/plan.h"
+
+namespace handsim {
+
+LeafSystem::~LeafSystem() = default;
+
+std::shared_ptr<const Plan> LeafSystem::GetPlan() const {
+  std::call_once(plan_once_, [this] { plan_ = Plan::Compile(*this); });
+  return plan_;
+}
+
+void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorView derivatives) const {
+  if (derivatives.size() != 0)
+    throw DiagramError("system '" + path() + "' declares " + std::to_string(derivatives.size()) +
+                       " continuous states but does not override DoCalcTimeDerivatives");
+}
+
+const InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size) {
+  if (size < 0) throw DiagramError("system '" + path() + "': input '" + name + "' has size < 0");
+  return AddInputPort(std::move(name), PortKind::kVector, size, typeid(Vector));
+}
+
+const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size,
+                                                      VectorOutputCalc calc,
+                                                      DependsOn depends_on) {
+  if (size < 0) throw DiagramError("system '" + path() + "': output '" + name + "' has size < 0");
+  if (!calc) throw DiagramError("system '" + path() + "': output '" + name + "' has no callback");
+  const OutputPort& port = AddOutputPort(std::move(name), PortKind::kVector, size, typeid(Vector),
+                                         std::move(depends_on));
+  output_calcs_.push_back({std::move(calc), nullptr, nullptr});
+  return port;
+}
+
+const OutputPort& LeafSystem::DeclareAbstractOutputPortImpl(std::string name,
+                                                            std::unique_ptr<AbstractValue> model,
+                                                            AbstractOutputCalc calc,
+                                                            DependsOn depends_on) {
+  const OutputPort& port = AddOutputPort(std::move(name), PortKind::kAbstract, 0, model->type(),
+                                         std::move(depends_on));
+  output_calcs_.push_back({nullptr, std::move(calc), std::move(model)});
+  return port;
+}
+
+void LeafSystem::DeclareContinuousState(int size) { DeclareContinuousState(Vector::Zero(size)); }
+
+void LeafSystem::DeclareContinuousState(const Vector& initial) {
+  if (initial_continuous_.size() != 0)
+    throw DiagramError("system '" + path() + "' declares its continuous state twice");
+  initial_continuous_ = initial;
+}
+
+int LeafSystem::DeclareDiscreteState(int size) { return DeclareDiscreteState(Vector::Zero(size)); }
+
+int LeafSystem::DeclareDiscreteState(const Vector& initial) {
+  initial_discrete_.push_back(initial);
+  return num_discrete_groups() - 1;
+}
+
+int LeafSystem::DeclareNumericParameter(ParameterSpec spec) { return AddParameter(std::move(spec)); }
+
+int LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
+                                        double min, double max, std::string description) {
+  return AddParameter(ParameterSpec{std::move(name), Matrix::Constant(1, 1, value),
+                                    std::move(unit), min, max, std::move(description)});
+}
+
+void LeafSystem::CheckPeriod(double period, double offset) const {
+  if (!(period > 0) || !std::isfinite(period))
+    throw DiagramError("system '" + path() + "': an event period must be > 0 and finite, not " +
+                       std::to_string(period));
+  if (!(offset >= 0) || !std::isfinite(offset))
+    throw DiagramError("system '" + path() + "': an event offset must be >= 0, not " +
+                       std::to_string(offset));
+}
+
+void LeafSystem::AddEvent(EventTrigger trigger, double period, double offset,
+                          DiscreteUpdateHandler h) {
+  if (trigger == EventTrigger::kPeriodic) CheckPeriod(period, offset);
+  discrete_handlers_.push_back(std::move(h));
+  events_.push_back({trigger, EventKind::kDiscreteUpdate, period, offset,
+                     static_cast<int>(discrete_handlers_.size()) - 1});
+}
+
+void LeafSystem::AddEvent(EventTrigger trigger, double period, double offset,
+                          UnrestrictedUpdateHandler h) {
+  if (trigger == EventTrigger::kPeriodic) CheckPeriod(period, offset);
+  unrestricted_handlers_.push_back(std::move(h));
+  events_.push_back({trigger, EventKind::kUnrestrictedUpdate, period, offset,
+                     static_cast<int>(unrestricted_handlers_.size()) - 1});
+}
+
+void LeafSystem::AddEvent(EventTrigger trigger, double period, double offset, PublishHandler h) {
+  if (trigger == EventTrigger::kPeriodic) CheckPeriod(period, offset);
+  publish_handlers_.push_back(std::move(h));
+  events_.push_back({trigger, EventKind::kPublish, period, offset,
+                     static_cast<int>(publish_handlers_.size()) - 1});
+}
+
+}  // namespace handsim

@@ -1,0 +1,263 @@
+// LeafSystem: the base of every block. A leaf declares its whole interface in its constructor --
+// ports, continuous and discrete state, parameters, events, witness functions -- and overrides
+// small const callbacks that read the Context. Example:
+//
+//   class Motor : public LeafSystem {
+//    public:
+//     Motor() {
+//       DeclareVectorInputPort("voltage", 1);
+//       DeclareContinuousState(2);
+//       DeclareVectorOutputPort("angle", 1, &Motor::CalcAngle, DependsOn::NoInputs());
+//     }
+//     void DoCalcTimeDerivatives(const Context& c, VectorView xdot) const override { ... }
+//    private:
+//     void CalcAngle(const Context& c, VectorView y) const { y[0] = c.get_continuous_state()[0]; }
+//   };
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "framework/context.h"
+#include "framework/system.h"
+
+namespace handsim {
+
+enum class WitnessDirection {
+  kRising,    ///< the guard goes from negative to positive
+  kFalling,   ///< the guard goes from positive to negative
+  kCrossing,  ///< either way
+};
+
+enum class EventKind { kDiscreteUpdate, kUnrestrictedUpdate, kPublish };
+enum class EventTrigger { kPeriodic, kPerStep, kInitialization };
+
+using VectorOutputCalc = std::function<void(const Context&, VectorView)>;
+using AbstractOutputCalc = std::function<void(const Context&, AbstractValue*)>;
+using DiscreteUpdateHandler = std::function<void(const Context&, DiscreteValues*)>;
+using UnrestrictedUpdateHandler = std::function<void(const Context&, State*)>;
+using PublishHandler = std::function<void(const Context&)>;
+using WitnessGuard = std::function<double(const Context&)>;
+using JacobianCalc = std::function<void(const Context&, Eigen::Ref<Matrix>)>;
+
+struct EventSpec {
+  EventTrigger trigger;
+  EventKind kind;
+  double period = 0;
+  double offset = 0;
+  int handler = -1;  ///< index into the handler list of `kind`
+};
+
+struct WitnessSpec {
+  std::string name;
+  WitnessDirection direction;
+  WitnessGuard guard;
+  int handler = -1;  ///< unrestricted-update handler run at the crossing (-1: none)
+};
+
+class LeafSystem : public System {
+ public:
+  ~LeafSystem() override;
+  bool is_diagram() const final { return false; }
+  std::shared_ptr<const Plan> GetPlan() const override;
+
+  // ---- What the framework calls (public so the engine and tests can reach them) ----
+  /// d/dt of the continuous state. The default is for systems without continuous state.
+  virtual void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const;
+
+  int num_continuous_states() const { return static_cast<int>(initial_continuous_.size()); }
+  const Vector& initial_continuous_state() const { return initial_continuous_; }
+  int num_discrete_groups() const { return static_cast<int>(initial_discrete_.size()); }
+  const Vector& initial_discrete_state(int group) const { return initial_discrete_.at(group); }
+  int num_abstract_states() const { return static_cast<int>(initial_abstract_.size()); }
+  const AbstractValue& initial_abstract_state(int i) const { return *initial_abstract_.at(i); }
+  int num_records() const { return static_cast<int>(initial_records_.size()); }
+  const AbstractValue& initial_record(int i) const { return *initial_records_.at(i); }
+
+  const VectorOutputCalc& vector_output_calc(int port) const { return output_calcs_[port].vector; }
+  const AbstractOutputCalc& abstract_output_calc(int port) const {
+    return output_calcs_[port].abstract;
+  }
+  const AbstractValue* abstract_output_model(int port) const {
+    return output_calcs_[port].model.get();
+  }
+  /// For an abstract input port: a model of the value type, to allocate fixed values.
+  const std::vector<EventSpec>& events() const { return events_; }
+  const std::vector<WitnessSpec>& witnesses() const { return witnesses_; }
+  const DiscreteUpdateHandler& discrete_handler(int i) const { return discrete_handlers_[i]; }
+  const UnrestrictedUpdateHandler& unrestricted_handler(int i) const {
+    return unrestricted_handlers_[i];
+  }
+  const PublishHandler& publish_handler(int i) const { return publish_handlers_[i]; }
+  const JacobianCalc& jacobian_calc() const { return jacobian_; }
+
+ protected:
+  LeafSystem() = default;
+
+  // ---- Ports ----
+  const InputPort& DeclareVectorInputPort(std::string name, int size);
+  template <class T>
+  const InputPort& DeclareAbstractInputPort(std::string name) {
+    return AddInputPort(std::move(name), PortKind::kAbstract, 0, typeid(T));
+  }
+  const OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorOutputCalc calc,
+                                            DependsOn depends_on = DependsOn::AllInputs());
+  template <class S>
+  const OutputPort& DeclareVectorOutputPort(std::string name, int size,
+                                            void (S::*calc)(const Context&, VectorView) const,
+                                            DependsOn depends_on = DependsOn::AllInputs()) {
+    const S* self = static_cast<const S*>(this);
+    return DeclareVectorOutputPort(
+        std::move(name), size,
+        [self, calc](const Context& c, VectorView y) { (self->*calc)(c, y); },
+        std::move(depends_on));
+  }
+  template <class S, class T>
+  const OutputPort& DeclareAbstractOutputPort(std::string name, T model,
+                                              void (S::*calc)(const Context&, T*) const,
+                                              DependsOn depends_on = DependsOn::AllInputs()) {
+    const S* self = static_cast<const S*>(this);
+    return DeclareAbstractOutputPortImpl(
+        std::move(name), AbstractValue::Make<T>(std::move(model)),
+        [self, calc](const Context& c, AbstractValue* v) {
+          (self->*calc)(c, &v->get_mutable<T>());
+        },
+        std::move(depends_on));
+  }
+
+  // ---- State ----
+  void DeclareContinuousState(int size);
+  void DeclareContinuousState(const Vector& initial);
+  /// Returns the group index of the new discrete state vector.
+  int DeclareDiscreteState(int size);
+  int DeclareDiscreteState(const Vector& initial);
+  template <class T>
+  int DeclareAbstractState(T initial) {
+    initial_abstract_.push_back(AbstractValue::Make<T>(std::move(initial)));
+    return num_abstract_states() - 1;
+  }
+  /// A record is per-Context storage that publish events may write (a log): it is not state,
+  /// and nothing the dynamics depend on may read it.
+  template <class T>
+  int DeclareRecord(T initial) {
+    initial_records_.push_back(AbstractValue::Make<T>(std::move(initial)));
+    return num_records() - 1;
+  }
+
+  // ---- Parameters ----
+  /// Declares a numeric parameter; returns its index for Context::get_numeric_parameter.
+  int DeclareNumericParameter(ParameterSpec spec);
+  int DeclareNumericParameter(std::string name, double value, std::string unit, double min,
+                              double max, std::string description);
+
+  // ---- Events ----
+  template <class S>
+  void DeclarePeriodicDiscreteUpdateEvent(double period, double offset,
+                                          void (S::*handler)(const Context&, DiscreteValues*)
+                                              const) {
+    AddEvent(EventTrigger::kPeriodic, period, offset, WrapDiscrete(handler));
+  }
+  template <class S>
+  void DeclareInitializationDiscreteUpdateEvent(
+      void (S::*handler)(const Context&, DiscreteValues*) const) {
+    AddEvent(EventTrigger::kInitialization, 0, 0, WrapDiscrete(handler));
+  }
+  template <class S>
+  void DeclarePeriodicUnrestrictedUpdateEvent(double period, double offset,
+                                              void (S::*handler)(const Context&, State*) const) {
+    AddEvent(EventTrigger::kPeriodic, period, offset, WrapUnrestricted(handler));
+  }
+  template <class S>
+  void DeclareInitializationUnrestrictedUpdateEvent(
+      void (S::*handler)(const Context&, State*) const) {
+    AddEvent(EventTrigger::kInitialization, 0, 0, WrapUnrestricted(handler));
+  }
+  template <class S>
+  void DeclarePeriodicPublishEvent(double period, double offset,
+                                   void (S::*handler)(const Context&) const) {
+    AddEvent(EventTrigger::kPeriodic, period, offset, WrapPublish(handler));
+  }
+  /// Runs after Initialize() and after every integrator step (and every event time).
+  template <class S>
+  void DeclarePerStepPublishEvent(void (S::*handler)(const Context&) const) {
+    AddEvent(EventTrigger::kPerStep, 0, 0, WrapPublish(handler));
+  }
+  /// A witness: `guard` is a scalar function of the Context whose zero crossing in `direction`
+  /// is located by the integrator's root finder; then `reset` may change any state.
+  template <class S>
+  void DeclareWitnessFunction(std::string name, WitnessDirection direction,
+                              double (S::*guard)(const Context&) const,
+                              void (S::*reset)(const Context&, State*) const = nullptr) {
+    const S* self = static_cast<const S*>(this);
+    WitnessSpec w{std::move(name), direction,
+                  [self, guard](const Context& c) { return (self->*guard)(c); }, -1};
+    if (reset != nullptr) {
+      unrestricted_handlers_.push_back(WrapUnrestricted(reset));
+      w.handler = static_cast<int>(unrestricted_handlers_.size()) - 1;
+    }
+    witnesses_.push_back(std::move(w));
+  }
+  /// An analytic Jacobian d(xdot)/dx, used by cvode-bdf when this leaf is simulated on its own.
+  template <class S>
+  void DeclareTimeDerivativesJacobian(void (S::*calc)(const Context&, Eigen::Ref<Matrix>) const) {
+    const S* self = static_cast<const S*>(this);
+    jacobian_ = [self, calc](const Context& c, Eigen::Ref<Matrix> J) { (self->*calc)(c, J); };
+  }
+
+  // ---- Inside callbacks ----
+  ConstVectorView EvalVectorInput(const Context& context, int index) const {
+    return context.EvalVectorInput(index);
+  }
+  template <class T>
+  const T& EvalAbstractInput(const Context& context, int index) const {
+    return context.EvalAbstractInput(index).get<T>();
+  }
+
+ private:
+  struct OutputCalcEntry {
+    VectorOutputCalc vector;
+    AbstractOutputCalc abstract;
+    std::unique_ptr<AbstractValue> model;
+  };
+  const OutputPort& DeclareAbstractOutputPortImpl(std::string name,
+                                                  std::unique_ptr<AbstractValue> model,
+                                                  AbstractOutputCalc calc, DependsOn depends_on);
+  void AddEvent(EventTrigger trigger, double period, double offset, DiscreteUpdateHandler h);
+  void AddEvent(EventTrigger trigger, double period, double offset, UnrestrictedUpdateHandler h);
+  void AddEvent(EventTrigger trigger, double period, double offset, PublishHandler h);
+  void CheckPeriod(double period, double offset) const;
+  template <class S>
+  DiscreteUpdateHandler WrapDiscrete(void (S::*h)(const Context&, DiscreteValues*) const) {
+    const S* self = static_cast<const S*>(this);
+    return [self, h](const Context& c, DiscreteValues* d) { (self->*h)(c, d); };
+  }
+  template <class S>
+  UnrestrictedUpdateHandler WrapUnrestricted(void (S::*h)(const Context&, State*) const) {
+    const S* self = static_cast<const S*>(this);
+    return [self, h](const Context& c, State* s) { (self->*h)(c, s); };
+  }
+  template <class S>
+  PublishHandler WrapPublish(void (S::*h)(const Context&) const) {
+    const S* self = static_cast<const S*>(this);
+    return [self, h](const Context& c) { (self->*h)(c); };
+  }
+
+  Vector initial_continuous_;
+  std::vector<Vector> initial_discrete_;
+  std::vector<std::unique_ptr<AbstractValue>> initial_abstract_;
+  std::vector<std::unique_ptr<AbstractValue>> initial_records_;
+  std::vector<OutputCalcEntry> output_calcs_;
+  std::vector<EventSpec> events_;
+  std::vector<WitnessSpec> witnesses_;
+  std::vector<DiscreteUpdateHandler> discrete_handlers_;
+  std::vector<UnrestrictedUpdateHandler> unrestricted_handlers_;
+  std::vector<PublishHandler> publish_handlers_;
+  JacobianCalc jacobian_;
+  mutable std::once_flag plan_once_;
+  mutable std::shared_ptr<const Plan> plan_;
+};
+
+}  // namespace handsim

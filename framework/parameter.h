@@ -1,0 +1,26 @@
+// A numeric parameter of a block: a named scalar, vector or matrix with a unit, a valid range and
+// a description. Its value lives in the Context, so it can change between runs of one diagram.
+#pragma once
+
+#include <string>
+
+#include "framework/types.h"
+
+namespace handsim {
+
+struct ParameterSpec {
+  std::string name;         ///< short name inside its block, e.g. "Kt"
+  Matrix default_value;     ///< a scalar is 1x1, a vector n x 1
+  std::string unit;         ///< SI unit, e.g. "N*m/A"; "1" if dimensionless
+  double min = -kInfinity;  ///< every element must lie in [min, max]
+  double max = kInfinity;
+  std::string description;
+
+  int rows() const { return static_cast<int>(default_value.rows()); }
+  int cols() const { return static_cast<int>(default_value.cols()); }
+  int size() const { return static_cast<int>(default_value.size()); }
+  /// "[0, inf)": the valid range as written in messages.
+  std::string RangeText() const;
+};
+
+}  // namespace handsim

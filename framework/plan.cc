@@ -1,0 +1,423 @@
+#include "framework/plan.h"
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/breadth_first_search.hpp>
+#include <boost/graph/filtered_graph.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <boost/graph/topological_sort.hpp>
+#include <functional>
+#include <sstream>
+#include <unordered_map>
+
+#include "framework/context.h"
+#include "framework/diagram.h"
+
+namespace handsim {
+
+namespace {
+
+// An edge of the output graph: output `from` feeds input `input` of the leaf owning output `to`,
+// and `to` depends directly on that input.
+struct EdgeInfo {
+  int input_port;
+};
+using OutputGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS,
+                                          boost::no_property, EdgeInfo>;
+
+struct NodeInfo {
+  int entry;
+  int port;
+};
+
+class Compiler {
+ public:
+  explicit Compiler(const System& root) : plan_(std::make_shared<Plan>()) { plan_->root = &root; }
+
+  std::shared_ptr<const Plan> Run() {
+    AddEntry(*plan_->root, -1);
+    ResolveDiagramOutputs();
+    ResolveInputs();
+    SortOutputs();
+    FindDynamicsState();
+    CollectEvents();
+    return plan_;
+  }
+
+ private:
+  // Depth-first: assigns every leaf its slices of the flat arrays.
+  void AddEntry(const System& system, int parent) {
+    const int index = static_cast<int>(plan_->entries.size());
+    plan_->entries.emplace_back();
+    entry_of_[&system] = index;
+    {
+      SubsystemEntry& e = plan_->entries.back();
+      e.system = &system;
+      e.parent = parent;
+      e.xc.offset = plan_->num_xc;
+      e.xd.offset = plan_->num_xd;
+      e.inputs.resize(system.num_input_ports());
+      e.outputs.resize(system.num_output_ports());
+    }
+    if (system.is_diagram()) {
+      const auto& d = static_cast<const Diagram&>(system);
+      for (int i = 0; i < d.num_subsystems(); ++i) AddEntry(d.get_subsystem(i), index);
+    } else {
+      const auto& leaf = static_cast<const LeafSystem&>(system);
+      SubsystemEntry& e = plan_->entries[index];
+      e.leaf = &leaf;
+      plan_->num_xc += leaf.num_continuous_states();
+      for (int g = 0; g < leaf.num_discrete_groups(); ++g) {
+        const int n = static_cast<int>(leaf.initial_discrete_state(g).size());
+        e.xd_groups.push_back({plan_->num_xd, n});
+        plan_->num_xd += n;
+      }
+      for (int p = 0; p < leaf.num_parameters(); ++p) {
+        e.parameter_offset.push_back(plan_->num_parameters);
+        plan_->num_parameters += leaf.get_parameter_spec(p).size();
+      }
+      e.abstract_state_begin = plan_->num_abstract_states;
+      for (int i = 0; i < leaf.num_abstract_states(); ++i)
+        plan_->abstract_state_models.push_back(&leaf.initial_abstract_state(i));
+      plan_->num_abstract_states += leaf.num_abstract_states();
+      e.record_begin = plan_->num_records;
+      for (int i = 0; i < leaf.num_records(); ++i)
+        plan_->record_models.push_back(&leaf.initial_record(i));
+      plan_->num_records += leaf.num_records();
+      for (int p = 0; p < leaf.num_output_ports(); ++p) {
+        const OutputPort& port = leaf.get_output_port(p);
+        PortSource& src = e.outputs[p];
+        src.kind = PortSource::kOutput;
+        src.node = static_cast<int>(nodes_.size());
+        nodes_.push_back({index, p});
+        if (port.is_vector()) {
+          src.vector = true;
+          src.offset = plan_->num_output_doubles;
+          src.size = port.size();
+          plan_->num_output_doubles += port.size();
+        } else {
+          src.vector = false;
+          src.abstract = plan_->num_abstract_outputs++;
+          plan_->abstract_output_models.push_back(leaf.abstract_output_model(p));
+        }
+      }
+      if (leaf.num_continuous_states() > 0) plan_->derivative_entries.push_back(index);
+    }
+    SubsystemEntry& e = plan_->entries[index];
+    e.xc.size = plan_->num_xc - e.xc.offset;
+    e.xd.size = plan_->num_xd - e.xd.offset;
+  }
+
+  int EntryOf(const System& s) const { return entry_of_.at(&s); }
+
+  void ResolveDiagramOutputs() {
+    // Children follow their parent in depth-first order: walk backwards so inner diagrams first.
+    for (int i = static_cast<int>(plan_->entries.size()) - 1; i >= 0; --i) {
+      SubsystemEntry& e = plan_->entries[i];
+      if (e.leaf != nullptr) continue;
+      const auto& d = static_cast<const Diagram&>(*e.system);
+      for (int p = 0; p < d.num_output_ports(); ++p) {
+        const OutputPort& inner = d.exported_output(p);
+        e.outputs[p] = plan_->entries[EntryOf(inner.system())].outputs[inner.index()];
+      }
+    }
+  }
+
+  void ResolveInputs() {
+    // The root's inputs are fixed by the user on the Context.
+    SubsystemEntry& root = plan_->entries[0];
+    for (int k = 0; k < plan_->root->num_input_ports(); ++k) {
+      const InputPort& port = plan_->root->get_input_port(k);
+      PortSource& src = root.inputs[k];
+      src.kind = PortSource::kFixed;
+      src.fixed_slot = k;
+      if (port.is_vector()) {
+        src.vector = true;
+        src.offset = plan_->num_fixed_doubles;
+        src.size = port.size();
+        plan_->num_fixed_doubles += port.size();
+      } else {
+        src.vector = false;
+        src.abstract = plan_->num_fixed_abstract++;
+        plan_->root_abstract_inputs.push_back(&port);
+      }
+    }
+    // Parents before children: every child input is connected inside its parent or exported.
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      if (plan_->entries[i].leaf != nullptr) continue;
+      const auto& d = static_cast<const Diagram&>(*plan_->entries[i].system);
+      std::unordered_map<const InputPort*, PortSource> driven;
+      for (const Connection& c : d.connections())
+        driven[c.destination] = plan_->entries[EntryOf(c.source->system())]
+                                    .outputs[c.source->index()];
+      for (int k = 0; k < d.num_input_ports(); ++k)
+        for (const InputPort* inner : d.exported_input(k))
+          driven[inner] = plan_->entries[i].inputs[k];
+      for (int c = 0; c < d.num_subsystems(); ++c) {
+        const System& child = d.get_subsystem(c);
+        SubsystemEntry& ce = plan_->entries[EntryOf(child)];
+        for (int j = 0; j < child.num_input_ports(); ++j) {
+          auto it = driven.find(&child.get_input_port(j));
+          if (it == driven.end())
+            throw DiagramError("input port '" + child.get_input_port(j).FullName() +
+                               "' is not connected: connect an output to it or export it");
+          ce.inputs[j] = it->second;
+        }
+      }
+    }
+  }
+
+  std::string NodeName(int node) const {
+    const NodeInfo& n = nodes_[node];
+    return plan_->entries[n.entry].system->get_output_port(n.port).FullName();
+  }
+
+  void SortOutputs() {
+    OutputGraph graph(nodes_.size());
+    feedthrough_.assign(nodes_.size(), {});
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      const SubsystemEntry& e = plan_->entries[i];
+      if (e.leaf == nullptr) continue;
+      const LeafSystem& leaf = *e.leaf;
+      for (int p = 0; p < leaf.num_output_ports(); ++p) {
+        const DependsOn& deps = leaf.get_output_port(p).depends_on();
+        std::vector<int> inputs;
+        if (deps.all()) {
+          for (int j = 0; j < leaf.num_input_ports(); ++j) inputs.push_back(j);
+        } else {
+          for (const std::string& name : deps.names()) {
+            if (!leaf.has_input_port(name))
+              throw DiagramError("output '" + leaf.get_output_port(p).FullName() +
+                                 "' is declared to depend on input '" + name +
+                                 "', which the system does not have");
+            inputs.push_back(leaf.get_input_port(name).index());
+          }
+        }
+        for (int j : inputs) {
+          const PortSource& src = e.inputs[j];
+          if (src.kind != PortSource::kOutput) continue;
+          boost::add_edge(src.node, e.outputs[p].node, EdgeInfo{j}, graph);
+        }
+        feedthrough_[e.outputs[p].node] = std::move(inputs);
+      }
+    }
+    std::vector<OutputGraph::vertex_descriptor> reversed;
+    try {
+      boost::topological_sort(graph, std::back_inserter(reversed));
+    } catch (const boost::not_a_dag&) {
+      throw DiagramError(DescribeLoop(graph));
+    }
+    for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
+      const NodeInfo& n = nodes_[*it];
+      const PortSource& src = plan_->entries[n.entry].outputs[n.port];
+      plan_->eval_order.push_back(
+          {n.entry, n.port, src.vector ? src.offset : src.abstract, src.size, src.vector});
+    }
+  }
+
+  // Marks every leaf whose discrete state the derivatives or witness guards can see: the leaf
+  // itself, and every leaf upstream of its inputs through direct-feedthrough outputs.
+  void FindDynamicsState() {
+    std::vector<char> seen_node(nodes_.size(), 0), influencing(plan_->entries.size(), 0);
+    std::vector<int> stack;
+    auto visit_inputs = [&](int entry, const std::vector<int>& inputs) {
+      for (int j : inputs) {
+        const PortSource& src = plan_->entries[entry].inputs[j];
+        if (src.kind == PortSource::kOutput && !seen_node[src.node]) {
+          seen_node[src.node] = 1;
+          stack.push_back(src.node);
+        }
+      }
+    };
+    auto start = [&](int entry) {
+      influencing[entry] = 1;
+      std::vector<int> all(plan_->entries[entry].inputs.size());
+      for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
+      visit_inputs(entry, all);
+    };
+    for (int e : plan_->derivative_entries) start(e);
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      const LeafSystem* leaf = plan_->entries[i].leaf;
+      if (leaf != nullptr && !leaf->witnesses().empty()) start(static_cast<int>(i));
+    }
+    while (!stack.empty()) {
+      const int node = stack.back();
+      stack.pop_back();
+      influencing[nodes_[node].entry] = 1;
+      visit_inputs(nodes_[node].entry, feedthrough_[node]);
+    }
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      const SubsystemEntry& e = plan_->entries[i];
+      if (e.leaf == nullptr || !influencing[i] || e.xd.size == 0) continue;
+      if (!plan_->dynamics_xd.empty() &&
+          plan_->dynamics_xd.back().offset + plan_->dynamics_xd.back().size == e.xd.offset)
+        plan_->dynamics_xd.back().size += e.xd.size;
+      else
+        plan_->dynamics_xd.push_back(e.xd);
+    }
+  }
+
+  // Names every port on one algebraic loop, in order around the loop.
+  std::string DescribeLoop(const OutputGraph& graph) const {
+    std::vector<int> component(boost::num_vertices(graph));
+    boost::strong_components(graph, component.data());
+    // The loop lives in a component with a cycle: more than one node, or a self-edge.
+    std::vector<int> count(component.size() + 1, 0);
+    for (int c : component) ++count[c];
+    int start = -1;
+    for (size_t v = 0; v < component.size() && start < 0; ++v) {
+      if (count[component[v]] > 1) start = static_cast<int>(v);
+      for (auto [ei, ee] = boost::out_edges(v, graph); ei != ee && start < 0; ++ei)
+        if (boost::target(*ei, graph) == v) start = static_cast<int>(v);
+    }
+    const int comp = component[start];
+    auto in_component = [&](OutputGraph::vertex_descriptor v) { return component[v] == comp; };
+    boost::filtered_graph<OutputGraph, boost::keep_all, std::function<bool(size_t)>> sub(
+        graph, boost::keep_all(), in_component);
+    std::vector<OutputGraph::vertex_descriptor> pred(boost::num_vertices(graph));
+    for (size_t v = 0; v < pred.size(); ++v) pred[v] = v;
+    boost::breadth_first_search(
+        sub, start,
+        boost::visitor(boost::make_bfs_visitor(
+            boost::record_predecessors(pred.data(), boost::on_tree_edge()))));
+    // Find an edge u -> start closing the loop; walk predecessors back from u.
+    int last = -1, closing_input = -1;
+    for (size_t u = 0; u < pred.size() && last < 0; ++u) {
+      if (!in_component(u)) continue;
+      for (auto [ei, ee] = boost::out_edges(u, graph); ei != ee; ++ei)
+        if (static_cast<int>(boost::target(*ei, graph)) == start) {
+          last = static_cast<int>(u);
+          closing_input = graph[*ei].input_port;
+          break;
+        }
+    }
+    std::vector<int> path;
+    for (int v = last; v != start; v = static_cast<int>(pred[v])) path.push_back(v);
+    path.push_back(start);
+    std::reverse(path.begin(), path.end());
+    auto input_name = [&](int to_node, int input) {
+      const NodeInfo& n = nodes_[to_node];
+      return plan_->entries[n.entry].system->get_input_port(input).FullName();
+    };
+    std::ostringstream msg;
+    msg << "algebraic loop: ";
+    for (size_t i = 0; i < path.size(); ++i) {
+      msg << NodeName(path[i]) << " -> ";
+      const int next = (i + 1 < path.size()) ? path[i + 1] : start;
+      int input = closing_input;
+      if (i + 1 < path.size())
+        for (auto [ei, ee] = boost::out_edges(path[i], graph); ei != ee; ++ei)
+          if (static_cast<int>(boost::target(*ei, graph)) == next) input = graph[*ei].input_port;
+      msg << input_name(next, input) << " -> ";
+    }
+    msg << NodeName(start)
+        << ". Every output on it depends directly on its input; break the loop with a block "
+           "whose output does not (an Integrator, a ZeroOrderHold, a state-space block with D=0)";
+    return msg.str();
+  }
+
+  void CollectEvents() {
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      const LeafSystem* leaf = plan_->entries[i].leaf;
+      if (leaf == nullptr) continue;
+      for (const EventSpec& ev : leaf->events()) {
+        EventEntry entry{static_cast<int>(i), ev};
+        switch (ev.trigger) {
+          case EventTrigger::kPeriodic: plan_->periodic_events.push_back(entry); break;
+          case EventTrigger::kPerStep: plan_->per_step_events.push_back(entry); break;
+          case EventTrigger::kInitialization:
+            plan_->initialization_events.push_back(entry);
+            break;
+        }
+      }
+      for (size_t w = 0; w < leaf->witnesses().size(); ++w)
+        plan_->witnesses.push_back({static_cast<int>(i), static_cast<int>(w)});
+    }
+  }
+
+  std::shared_ptr<Plan> plan_;
+  std::unordered_map<const System*, int> entry_of_;
+  std::vector<NodeInfo> nodes_;
+  std::vector<std::vector<int>> feedthrough_;  ///< per output node: the inputs it reads
+};
+
+std::string FirstNonFinite(const ConstVectorView& v, int* index) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) {
+      *index = static_cast<int>(i);
+      std::ostringstream s;
+      s << v[i];
+      return s.str();
+    }
+  *index = -1;
+  return "";
+}
+
+}  // namespace
+
+std::shared_ptr<const Plan> Plan::Compile(const System& root) { return Compiler(root).Run(); }
+
+void ComputeOutputs(ContextStorage& s) {
+  const Plan& plan = *s.plan;
+  s.outputs_version = s.version;  // inputs read during the pass are the values just computed
+  try {
+    for (const EvalStep& step : plan.eval_order) {
+      const Context& view = *s.views[step.entry];
+      const LeafSystem& leaf = *plan.entries[step.entry].leaf;
+      if (step.vector) {
+        leaf.vector_output_calc(step.port)(view, VectorView(s.outputs.data() + step.offset,
+                                                            step.size));
+      } else {
+        leaf.abstract_output_calc(step.port)(view, s.abstract_outputs[step.offset].get());
+      }
+    }
+  } catch (...) {
+    s.outputs_version = 0;
+    throw;
+  }
+  if (!s.outputs.allFinite()) {
+    s.outputs_version = 0;
+    for (const EvalStep& step : plan.eval_order) {
+      if (!step.vector) continue;
+      int i = -1;
+      std::string value =
+          FirstNonFinite(ConstVectorView(s.outputs.data() + step.offset, step.size), &i);
+      if (i >= 0) {
+        std::ostringstream msg;
+        msg << "output port '"
+            << plan.entries[step.entry].system->get_output_port(step.port).FullName() << "' ["
+            << i << "] is " << value << " at t = " << s.time;
+        throw SimulationError(msg.str());
+      }
+    }
+  }
+}
+
+void ComputeTimeDerivatives(ContextStorage& s) {
+  if (s.outputs_version != s.version) ComputeOutputs(s);
+  const Plan& plan = *s.plan;
+  for (int e : plan.derivative_entries) {
+    const SubsystemEntry& entry = plan.entries[e];
+    entry.leaf->DoCalcTimeDerivatives(*s.views[e],
+                                      VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
+  }
+  ConstVectorView all(s.xcdot_active, plan.num_xc);
+  if (!all.allFinite()) {
+    for (int e : plan.derivative_entries) {
+      const SubsystemEntry& entry = plan.entries[e];
+      int i = -1;
+      std::string value =
+          FirstNonFinite(ConstVectorView(s.xcdot_active + entry.xc.offset, entry.xc.size), &i);
+      if (i >= 0) {
+        std::ostringstream msg;
+        msg << "time derivative [" << i << "] of system '" << entry.system->path() << "' is "
+            << value << " at t = " << s.time << " (state:";
+        for (int k = 0; k < entry.xc.size; ++k) msg << ' ' << s.xc_active[entry.xc.offset + k];
+        msg << ")";
+        throw SimulationError(msg.str());
+      }
+    }
+  }
+}
+
+}  // namespace handsim

@@ -1,0 +1,95 @@
+// The compiled form of a root System: where every leaf's state, parameters and outputs live in the
+// Context's flat arrays, where every input reads from, the order in which outputs are computed,
+// and the list of events and witnesses. Computed once (Diagram::Build, or a leaf's first Context)
+// and shared, immutable, by every Context of that system.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "framework/leaf_system.h"
+
+namespace handsim {
+
+struct Range {
+  int offset = 0;
+  int size = 0;
+};
+
+/// Where a port's value is stored in the Context.
+struct PortSource {
+  enum Kind : std::uint8_t { kOutput, kFixed };
+  Kind kind = kOutput;
+  bool vector = true;
+  int offset = 0;      ///< vector: first double in the outputs (or fixed-inputs) buffer
+  int size = 0;        ///< vector: number of doubles
+  int abstract = -1;   ///< abstract: index into the abstract outputs (or fixed abstract inputs)
+  int fixed_slot = -1; ///< kFixed: which root input this is
+  int node = -1;       ///< kOutput: the output's index in Plan::eval_order's graph
+};
+
+/// One system of the tree (the root first, then depth first).
+struct SubsystemEntry {
+  const System* system = nullptr;
+  const LeafSystem* leaf = nullptr;  ///< null for a diagram
+  int parent = -1;
+  Range xc;                          ///< continuous state of the whole subtree
+  Range xd;                          ///< discrete state of the whole subtree
+  std::vector<Range> xd_groups;      ///< leaf: each declared discrete vector
+  std::vector<int> parameter_offset; ///< leaf: first double of each declared parameter
+  int abstract_state_begin = 0;
+  int record_begin = 0;
+  std::vector<PortSource> inputs;
+  std::vector<PortSource> outputs;
+};
+
+struct EventEntry {
+  int entry;  ///< subsystem entry of the leaf that declared it
+  EventSpec spec;
+};
+
+struct WitnessEntry {
+  int entry;
+  int witness;  ///< index into the leaf's witnesses()
+};
+
+struct EvalStep {
+  int entry;
+  int port;
+  int offset;  ///< vector output: first double; abstract: index of the value
+  int size;
+  bool vector;
+};
+
+struct Plan {
+  const System* root = nullptr;
+  std::vector<SubsystemEntry> entries;
+  std::vector<EvalStep> eval_order;          ///< every leaf output, inputs before their readers
+  std::vector<int> derivative_entries;       ///< leaves with continuous state
+  /// Discrete state that the derivatives or witness guards can read (their own leaf's, or
+  /// through outputs). Only a change there restarts the integrator.
+  std::vector<Range> dynamics_xd;
+  std::vector<EventEntry> periodic_events;
+  std::vector<EventEntry> per_step_events;
+  std::vector<EventEntry> initialization_events;
+  std::vector<WitnessEntry> witnesses;
+  int num_xc = 0, num_xd = 0, num_parameters = 0, num_output_doubles = 0;
+  int num_abstract_outputs = 0, num_abstract_states = 0, num_records = 0;
+  int num_fixed_doubles = 0, num_fixed_abstract = 0;
+  std::vector<const AbstractValue*> abstract_output_models;  ///< owned by the leaves
+  std::vector<const AbstractValue*> abstract_state_models;
+  std::vector<const AbstractValue*> record_models;
+  std::vector<const InputPort*> root_abstract_inputs;  ///< fixed abstract slot -> the port
+
+  /// Flattens `root`, resolves every connection and sorts the outputs. Throws DiagramError for
+  /// an unconnected input or an algebraic loop (listing every port on it).
+  static std::shared_ptr<const Plan> Compile(const System& root);
+};
+
+/// Computes every output of the root in evaluation order and marks the cache valid.
+void ComputeOutputs(ContextStorage& storage);
+/// Computes the derivatives of every leaf into storage.xcdot_active.
+void ComputeTimeDerivatives(ContextStorage& storage);
+
+}  // namespace handsim

@@ -1,0 +1,346 @@
+#include "framework/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "framework/integrator.h"
+#include "framework/plan.h"
+
+namespace handsim {
+
+namespace {
+
+// Two event times are the same when they differ by rounding only (k*T computed for two periods).
+bool SameTime(double a, double b) {
+  return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
+}
+
+class WallClock {
+ public:
+  explicit WallClock(double* total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~WallClock() {
+    *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double* total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+class Simulator::Impl {
+ public:
+  Impl(Context& context, const SimulatorConfig& config)
+      : s_(context.storage()), plan_(*s_.plan), config_(config) {
+    hooks_.storage = &s_;
+    next_k_.assign(plan_.periodic_events.size(), 0);
+    next_time_.assign(plan_.periodic_events.size(), kInfinity);
+    roots_.assign(plan_.witnesses.size(), 0);
+  }
+
+  ~Impl() {
+    integrator_.reset();
+    if (scratch_ != nullptr) N_VDestroy(scratch_);
+    if (y_ != nullptr) N_VDestroy(y_);
+    if (sunctx_ != nullptr) SUNContext_Free(&sunctx_);
+  }
+
+  void Initialize() {
+    const double t = s_.time;
+    for (size_t i = 0; i < plan_.periodic_events.size(); ++i) {
+      const EventSpec& ev = plan_.periodic_events[i].spec;
+      long long k = 0;
+      if (t > ev.offset) {
+        k = static_cast<long long>(std::ceil((t - ev.offset) / ev.period));
+        if (k > 0 && SameTime(ev.offset + static_cast<double>(k - 1) * ev.period, t)) --k;
+      }
+      SetNext(i, k);
+    }
+    // Initialization events: unrestricted, then discrete, as at any event time.
+    for (const EventEntry& e : plan_.initialization_events)
+      if (e.spec.kind == EventKind::kUnrestrictedUpdate) RunUnrestricted(e);
+    bool any_discrete = false;
+    s_.xd_next = s_.xd;
+    for (const EventEntry& e : plan_.initialization_events)
+      if (e.spec.kind == EventKind::kDiscreteUpdate) {
+        RunDiscrete(e);
+        any_discrete = true;
+      }
+    if (any_discrete) CommitDiscrete();
+    for (const EventEntry& e : plan_.initialization_events)
+      if (e.spec.kind == EventKind::kPublish) RunPublish(e);
+    if (plan_.num_xc > 0) CreateIntegrator();
+    seen_changes_ = s_.external_changes;
+    PublishPerStep();
+    initialized_ = true;
+  }
+
+  void AdvanceTo(double t_final) {
+    if (!initialized_) Initialize();
+    if (std::isnan(t_final) || t_final < s_.time)
+      throw DiagramError("AdvanceTo(" + std::to_string(t_final) +
+                         "): the simulation is already at t = " + std::to_string(s_.time));
+    for (;;) {
+      // Updates due at t_final itself wait for the next call, so that AdvanceTo(t1) then
+      // AdvanceTo(t2) is the same as AdvanceTo(t2).
+      if (s_.time >= t_final || SameTime(s_.time, t_final)) break;
+      HandleUpdatesDueNow();
+      const double t_next = std::min(t_final, NextTime(/*publish=*/false));
+      if (integrator_) {
+        Integrate(t_next);
+      } else {
+        const double t = std::min(t_next, NextTime(/*publish=*/true));
+        s_.time = t;
+        s_.Invalidate();
+        PublishDueAt(t);
+        PublishPerStep();
+      }
+    }
+  }
+
+  bool has_integrator() const { return integrator_ != nullptr; }
+
+  SimulatorStatistics Statistics() const {
+    SimulatorStatistics s = stats_;
+    if (integrator_) integrator_->AddStatistics(&s);
+    return s;
+  }
+  SimulatorStatistics stats_;
+
+ private:
+  void SetNext(size_t i, long long k) {
+    const EventSpec& ev = plan_.periodic_events[i].spec;
+    next_k_[i] = k;
+    // offset + k * period, never accumulated: no drift over any number of periods.
+    next_time_[i] = ev.offset + static_cast<double>(k) * ev.period;
+  }
+
+  // The earliest pending periodic event: updates only, or publishes only.
+  double NextTime(bool publish) const {
+    double t = kInfinity;
+    for (size_t i = 0; i < next_time_.size(); ++i)
+      if ((plan_.periodic_events[i].spec.kind == EventKind::kPublish) == publish)
+        t = std::min(t, next_time_[i]);
+    return t;
+  }
+
+  void CreateIntegrator() {
+    if (SUNContext_Create(nullptr, &sunctx_) != 0) throw SimulationError("SUNContext_Create failed");
+    y_ = N_VMake_Serial(plan_.num_xc, s_.xc.data(), sunctx_);
+    scratch_ = N_VNew_Serial(plan_.num_xc, sunctx_);
+    std::vector<int> directions;
+    for (const WitnessEntry& w : plan_.witnesses) {
+      switch (plan_.entries[w.entry].leaf->witnesses()[w.witness].direction) {
+        case WitnessDirection::kRising: directions.push_back(1); break;
+        case WitnessDirection::kFalling: directions.push_back(-1); break;
+        case WitnessDirection::kCrossing: directions.push_back(0); break;
+      }
+    }
+    const bool jacobian = plan_.entries[0].leaf != nullptr &&
+                          static_cast<bool>(plan_.entries[0].leaf->jacobian_calc());
+    integrator_ = MakeIntegrator(config_, &hooks_, y_, sunctx_, s_.time, directions, jacobian);
+  }
+
+  void Integrate(double t_next) {
+    while (s_.time < t_next && !SameTime(s_.time, t_next)) {
+      if (s_.external_changes != seen_changes_ || needs_restart_) {
+        integrator_->Restart(s_.time);
+        ++stats_.integrator_restarts;
+        needs_restart_ = false;
+        seen_changes_ = s_.external_changes;
+      }
+      const double t_prev = s_.time;
+      double t = t_prev;
+      const Integrator::Outcome outcome = integrator_->Step(t_next, &t);
+      if (hooks_.error) {
+        std::exception_ptr e = hooks_.error;
+        hooks_.error = nullptr;
+        std::rethrow_exception(e);
+      }
+      if (outcome == Integrator::kFailed) Fail(integrator_->last_error());
+      s_.time = (outcome == Integrator::kStopTime) ? t_next : t;
+      s_.Invalidate();
+      PublishInside(t_prev, s_.time);
+      PublishDueAt(s_.time);
+      PublishPerStep();
+      if (outcome == Integrator::kRoot) HandleWitnesses();
+    }
+  }
+
+  [[noreturn]] void Fail(const std::string& why) const {
+    std::ostringstream msg;
+    msg << "integrator '" << config_.integrator << "' failed at t = " << s_.time << ": " << why
+        << ". State:";
+    int shown = 0;
+    for (int e : plan_.derivative_entries) {
+      const SubsystemEntry& entry = plan_.entries[e];
+      if (++shown > 20) {
+        msg << " ...";
+        break;
+      }
+      msg << ' ' << entry.system->path() << " = [";
+      for (int k = 0; k < entry.xc.size; ++k)
+        msg << (k ? ", " : "") << s_.xc[entry.xc.offset + k];
+      msg << "]";
+    }
+    msg << ". Try a smaller max_step, looser tolerances or the stiff integrator cvode-bdf.";
+    throw SimulationError(msg.str());
+  }
+
+  void HandleUpdatesDueNow() {
+    const double t = s_.time;
+    bool any_discrete = false;
+    for (size_t i = 0; i < next_time_.size(); ++i) {
+      const EventEntry& e = plan_.periodic_events[i];
+      if (e.spec.kind == EventKind::kUnrestrictedUpdate && SameTime(next_time_[i], t)) {
+        RunUnrestricted(e);
+        SetNext(i, next_k_[i] + 1);
+      }
+    }
+    for (size_t i = 0; i < next_time_.size(); ++i) {
+      const EventEntry& e = plan_.periodic_events[i];
+      if (e.spec.kind == EventKind::kDiscreteUpdate && SameTime(next_time_[i], t)) {
+        if (!any_discrete) s_.xd_next = s_.xd;
+        any_discrete = true;
+        RunDiscrete(e);
+        SetNext(i, next_k_[i] + 1);
+      }
+    }
+    if (any_discrete) CommitDiscrete();
+  }
+
+  void RunDiscrete(const EventEntry& e) {
+    const SubsystemEntry& entry = plan_.entries[e.entry];
+    DiscreteValues next(s_.xd_next.data(), &entry.xd_groups);
+    entry.leaf->discrete_handler(e.spec.handler)(*s_.views[e.entry], &next);
+    ++stats_.discrete_updates;
+  }
+
+  // All discrete updates at one time read the old state; the new one takes effect together.
+  void CommitDiscrete() {
+    if (s_.xd_next == s_.xd) return;
+    for (const Range& r : plan_.dynamics_xd)
+      if (s_.xd_next.segment(r.offset, r.size) != s_.xd.segment(r.offset, r.size))
+        needs_restart_ = true;  // the derivatives or a witness can see this change
+    s_.xd.swap(s_.xd_next);
+    s_.Invalidate();
+  }
+
+  void RunUnrestricted(const EventEntry& e) { RunUnrestricted(e.entry, e.spec.handler); }
+  void RunUnrestricted(int entry_index, int handler) {
+    const SubsystemEntry& entry = plan_.entries[entry_index];
+    Context& view = *s_.views[entry_index];
+    State state(&view);
+    entry.leaf->unrestricted_handler(handler)(view, &state);
+    ++stats_.unrestricted_updates;
+  }
+
+  void RunPublish(const EventEntry& e) {
+    plan_.entries[e.entry].leaf->publish_handler(e.spec.handler)(*s_.views[e.entry]);
+    ++stats_.publishes;
+  }
+
+  void PublishPerStep() {
+    for (const EventEntry& e : plan_.per_step_events) RunPublish(e);
+  }
+
+  void PublishDueAt(double t) {
+    for (size_t i = 0; i < next_time_.size(); ++i) {
+      const EventEntry& e = plan_.periodic_events[i];
+      if (e.spec.kind == EventKind::kPublish && SameTime(next_time_[i], t)) {
+        RunPublish(e);
+        SetNext(i, next_k_[i] + 1);
+      }
+    }
+  }
+
+  // Periodic publishes strictly inside the step just taken see the solver's dense output.
+  void PublishInside(double t_prev, double t) {
+    for (;;) {
+      const double tp = NextTime(/*publish=*/true);
+      if (!(tp > t_prev && tp < t) || SameTime(tp, t)) return;
+      integrator_->Interpolate(tp, scratch_);
+      const double saved_time = s_.time;
+      s_.xc_active = N_VGetArrayPointer(scratch_);
+      s_.time = tp;
+      s_.Invalidate();
+      try {
+        PublishDueAt(tp);
+      } catch (...) {
+        s_.xc_active = s_.xc.data();
+        s_.time = saved_time;
+        s_.Invalidate();
+        throw;
+      }
+      s_.xc_active = s_.xc.data();
+      s_.time = saved_time;
+      s_.Invalidate();
+    }
+  }
+
+  void HandleWitnesses() {
+    integrator_->RootsFound(roots_.data());
+    for (size_t i = 0; i < plan_.witnesses.size(); ++i) {
+      if (roots_[i] == 0) continue;
+      ++stats_.witness_triggers;
+      const WitnessEntry& w = plan_.witnesses[i];
+      const int handler = plan_.entries[w.entry].leaf->witnesses()[w.witness].handler;
+      if (handler >= 0) RunUnrestricted(w.entry, handler);
+    }
+  }
+
+  ContextStorage& s_;
+  const Plan& plan_;
+  SimulatorConfig config_;
+  SolverHooks hooks_;
+  SUNContext sunctx_ = nullptr;
+  N_Vector y_ = nullptr;
+  N_Vector scratch_ = nullptr;
+  std::unique_ptr<Integrator> integrator_;
+  std::vector<long long> next_k_;
+  std::vector<double> next_time_;
+  std::vector<int> roots_;
+  std::uint64_t seen_changes_ = 0;
+  bool needs_restart_ = false;
+  bool initialized_ = false;
+};
+
+Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
+                     SimulatorConfig config)
+    : system_(system), context_(std::move(context)), config_(std::move(config)) {
+  if (!context_) context_ = system_.CreateDefaultContext();
+  if (&context_->system() != &system_ || !context_->is_root())
+    throw DiagramError("Simulator: the context does not belong to system '" + system_.name() +
+                       "'");
+  impl_ = std::make_unique<Impl>(*context_, config_);
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::set_config(const SimulatorConfig& config) {
+  if (has_integrator()) throw DiagramError("Simulator::set_config after Initialize");
+  config_ = config;
+  impl_ = std::make_unique<Impl>(*context_, config_);
+}
+
+void Simulator::Initialize() {
+  WallClock clock(&impl_->stats_.wall_time);
+  impl_->Initialize();
+}
+
+void Simulator::AdvanceTo(double t) {
+  WallClock clock(&impl_->stats_.wall_time);
+  impl_->AdvanceTo(t);
+}
+
+const SimulatorStatistics& Simulator::statistics() const {
+  statistics_ = impl_->Statistics();
+  return statistics_;
+}
+
+bool Simulator::has_integrator() const { return impl_->has_integrator(); }
+
+}  // namespace handsim

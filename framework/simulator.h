@@ -1,0 +1,77 @@
+// Simulator: advances a System's Context through time. Continuous state is integrated by a
+// SUNDIALS solver chosen by name; periodic events stop the integrator exactly at their times;
+// witness functions are located by the solver's root finder; the integrator restarts only after
+// an event that changed the state. A system with no continuous state needs no integrator.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/context.h"
+#include "framework/system.h"
+
+namespace handsim {
+
+struct SimulatorConfig {
+  /// "cvode-bdf" (stiff, dense direct solver), "cvode-adams", "arkode-erk" (Dormand-Prince 5(4)),
+  /// "rk4" and "euler" (fixed step, for reference).
+  std::string integrator = "cvode-bdf";
+  double rtol = 1e-6;       ///< relative tolerance (adaptive integrators)
+  double atol = 1e-8;       ///< absolute tolerance (adaptive integrators)
+  double max_step = 0;      ///< largest step in s; 0 means no limit
+  double fixed_step = 1e-3; ///< step of rk4 and euler, in s
+};
+
+/// The integrator names SimulatorConfig::integrator accepts.
+const std::vector<std::string>& IntegratorNames();
+
+struct SimulatorStatistics {
+  long steps = 0;                ///< integrator steps taken
+  long rhs_evaluations = 0;      ///< right-hand-side evaluations by the integrator
+  long jacobian_rhs_evaluations = 0;  ///< of which for finite-difference Jacobians
+  long jacobian_evaluations = 0;
+  long root_evaluations = 0;     ///< witness (root function) evaluations
+  long discrete_updates = 0;     ///< discrete-update events handled
+  long unrestricted_updates = 0; ///< unrestricted updates and witness resets handled
+  long publishes = 0;            ///< publish events handled
+  long witness_triggers = 0;     ///< zero crossings located
+  long integrator_restarts = 0;  ///< re-initialisations after a state change
+  double wall_time = 0;          ///< seconds spent in Initialize and AdvanceTo
+};
+
+class Simulator {
+ public:
+  /// Simulates `system` (which must outlive the Simulator) from `context`, or from a default
+  /// context when none is given.
+  explicit Simulator(const System& system, std::unique_ptr<Context> context = nullptr,
+                     SimulatorConfig config = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Runs initialization events and the first publish; AdvanceTo calls it if needed.
+  void Initialize();
+  /// Advances to time `t` exactly. Updates due at `t` itself run at the start of the next call.
+  void AdvanceTo(double t);
+
+  const Context& get_context() const { return *context_; }
+  /// Changing the state here between AdvanceTo calls is allowed: the integrator restarts.
+  Context& get_mutable_context() { return *context_; }
+  const SimulatorConfig& config() const { return config_; }
+  /// Only before Initialize().
+  void set_config(const SimulatorConfig& config);
+  const SimulatorStatistics& statistics() const;
+  /// True when the system has continuous state and an integrator was created.
+  bool has_integrator() const;
+
+ private:
+  class Impl;
+  const System& system_;
+  std::unique_ptr<Context> context_;
+  SimulatorConfig config_;
+  std::unique_ptr<Impl> impl_;
+  mutable SimulatorStatistics statistics_;
+};
+
+}  // namespace handsim

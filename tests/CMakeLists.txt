@@ -1,0 +1,16 @@
+# Catch2 tests, one executable per library folder; catch_discover_tests makes every TEST_CASE its
+# own CTest entry.
+include(Catch)
+
+add_library(handsim_catch_main OBJECT catch_main.cc)
+target_link_libraries(handsim_catch_main PUBLIC Catch2::Catch2)
+
+function(handsim_add_tests target)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE handsim_catch_main handsim_blocks handsim_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${target} TEST_PREFIX "${target}: " PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(framework)
+add_subdirectory(blocks)

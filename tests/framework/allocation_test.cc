@@ -1,0 +1,77 @@
+// The hot path allocates nothing: once a simulation has taken its first step, AdvanceTo makes no
+// heap allocation. Counted with a replaced global operator new.
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <new>
+
+#include "blocks/continuous/integrator.h"
+#include "blocks/discrete/zero_order_hold.h"
+#include "blocks/math/gain.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+#include "test_systems.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace handsim;
+
+namespace {
+// A damped oscillator under a sampled feedback: continuous state, a 1 kHz discrete update that
+// restarts the integrator, outputs and inputs -- every mechanism of the hot path.
+std::unique_ptr<Diagram> MakeLoop() {
+  DiagramBuilder b;
+  auto* x = b.AddNamedSystem<Integrator>("position", Vector::Constant(1, 1.0));
+  auto* v = b.AddNamedSystem<Integrator>("velocity", 1);
+  auto* k = b.AddNamedSystem<Gain>("stiffness", -40.0);
+  auto* zoh = b.AddNamedSystem<ZeroOrderHold>("zoh", 1e-3);
+  b.Connect(*v, *x);
+  b.Connect(*x, *zoh);
+  b.Connect(*zoh, *k);
+  b.Connect(*k, *v);
+  return b.Build("loop");
+}
+}  // namespace
+
+TEST_CASE("AdvanceTo allocates no heap memory after the first step") {
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "arkode-erk", "rk4"}) {
+    INFO(name);
+    auto d = MakeLoop();
+    SimulatorConfig config;
+    config.integrator = name;
+    config.fixed_step = 1e-4;
+    Simulator sim(*d, nullptr, config);
+    sim.AdvanceTo(0.01);
+    const long before = g_allocations.load();
+    sim.AdvanceTo(1.0);
+    CHECK(g_allocations.load() - before == 0);
+    CHECK(sim.statistics().discrete_updates >= 1000);
+  }
+}
+
+TEST_CASE("a witness-driven simulation allocates nothing after the first step") {
+  // The bouncing ball records impact times in a vector; reserve it so that only the engine is
+  // measured.
+  testing::BouncingBall ball(1.0, 0.5, 9.81);
+  Simulator sim(ball);
+  sim.get_mutable_context().get_mutable_abstract_state<std::vector<double>>(0).reserve(1000);
+  sim.AdvanceTo(0.01);
+  const long before = g_allocations.load();
+  sim.AdvanceTo(1.5);
+  CHECK(g_allocations.load() - before == 0);
+  CHECK(sim.statistics().witness_triggers >= 2);
+}

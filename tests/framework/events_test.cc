@@ -1,0 +1,186 @@
+// Events against analytic answers: witness-located impacts of a bouncing ball, periodic updates
+// at exactly k*T, a 1 kHz discrete controller on a continuous plant against the exact
+// discretisation, and integrator restarts only when an event changed something.
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "blocks/continuous/integrator.h"
+#include "blocks/discrete/zero_order_hold.h"
+#include "blocks/math/gain.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+#include "test_systems.h"
+
+using namespace handsim;
+
+TEST_CASE("bouncing ball: ten impact times match the analytic ones within 1e-6 s") {
+  const double h0 = 1.0, e = 0.8, g = 9.81;
+  testing::BouncingBall ball(h0, e, g);
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  for (const std::string name : {"cvode-bdf", "arkode-erk"}) {
+    INFO(name);
+    config.integrator = name;
+    Simulator sim(ball, nullptr, config);
+    // Flight k lasts 2 e^k v1 / g after the first fall of sqrt(2 h0 / g).
+    const double t1 = std::sqrt(2 * h0 / g);
+    const double v1 = g * t1;
+    std::vector<double> expected{t1};
+    for (int k = 1; k < 10; ++k) expected.push_back(expected.back() + 2 * std::pow(e, k) * v1 / g);
+    sim.AdvanceTo(expected.back() + 0.01);
+    const auto& impacts = ball.impacts(sim.get_context());
+    REQUIRE(impacts.size() >= 10);
+    for (int k = 0; k < 10; ++k) CHECK(std::abs(impacts[k] - expected[k]) < 1e-6);
+    CHECK(sim.statistics().witness_triggers >= 10);
+  }
+}
+
+namespace {
+// Counts its periodic updates and records the largest |t - k T| it saw.
+class Ticker final : public LeafSystem {
+ public:
+  explicit Ticker(double period) : period_(period) {
+    DeclareDiscreteState(Eigen::Vector2d(0, 0));  // (count, max deviation)
+    DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &Ticker::Tick);
+  }
+  double period_;
+
+ private:
+  void Tick(const Context& c, DiscreteValues* next) const {
+    const auto x = c.get_discrete_state();
+    const double expected = x[0] * period_;
+    VectorView n = next->get_mutable_vector();
+    n[0] = x[0] + 1;
+    n[1] = std::max(x[1], std::abs(c.get_time() - expected));
+  }
+};
+}  // namespace
+
+TEST_CASE("periodic updates happen at exactly k*T over 1e5 periods, with and without an integrator") {
+  const double T = 1e-3;
+  for (bool with_plant : {false, true}) {
+    INFO("with continuous plant: " << with_plant);
+    DiagramBuilder b;
+    auto* ticker = b.AddNamedSystem<Ticker>("ticker", T);
+    if (with_plant) {
+      auto* c = b.AddNamedSystem<Constant>("one", 1.0);
+      auto* integ = b.AddNamedSystem<Integrator>("integ", 1);
+      b.Connect(*c, *integ);
+    }
+    auto d = b.Build();
+    Simulator sim(*d);
+    sim.AdvanceTo(1e5 * T);
+    const auto x = sim.get_context().GetSubsystemContext(*ticker).get_discrete_state();
+    // Updates at 0, T, ..., (1e5 - 1) T; the one at 1e5 T runs at the start of the next advance.
+    CHECK(x[0] == 1e5);
+    CHECK(x[1] == 0.0);  // bitwise k*T: nothing accumulated
+    CHECK(sim.has_integrator() == with_plant);
+    if (with_plant) {
+      const auto& ic = sim.get_context().GetSubsystemContext(d->GetSubsystemByName("integ"));
+      CHECK(ic.get_continuous_state()[0] == Approx(100.0).epsilon(1e-9));
+      // A constant input: the Ticker's updates change nothing the derivatives read.
+      CHECK(sim.statistics().integrator_restarts == 0);
+    }
+  }
+}
+
+namespace {
+// Plant x' = A x + B u, u read from an input; output x.
+class LinearPlant final : public LeafSystem {
+ public:
+  LinearPlant(Matrix A, Matrix B) : A_(std::move(A)), B_(std::move(B)) {
+    DeclareVectorInputPort("u", static_cast<int>(B_.cols()));
+    DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
+    DeclareVectorOutputPort("x", 2, &LinearPlant::CalcX, DependsOn::NoInputs());
+  }
+  void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
+    d.noalias() = A_ * c.get_continuous_state() + B_ * EvalVectorInput(c, 0);
+  }
+
+ private:
+  void CalcX(const Context& c, VectorView y) const { y = c.get_continuous_state(); }
+  Matrix A_, B_;
+};
+}  // namespace
+
+TEST_CASE("a 1 kHz discrete controller on a continuous plant matches the exact discretisation") {
+  // Mass-spring-damper (m = 1 kg, k = 40 N/m, c = 0.5 N s/m) under u_k = -K x_k held for T.
+  const double T = 1e-3;
+  Matrix A(2, 2), B(2, 1), K(1, 2);
+  A << 0, 1, -40, -0.5;
+  B << 0, 1;
+  K << 25, 3;
+  DiagramBuilder b;
+  auto* plant = b.AddNamedSystem<LinearPlant>("plant", A, B);
+  auto* zoh = b.AddNamedSystem<ZeroOrderHold>("zoh", T, 2);
+  auto* gain = b.AddNamedSystem<Gain>("controller", Matrix(-K));
+  b.Connect(*plant, *zoh);
+  b.Connect(*zoh, *gain);
+  b.Connect(*gain, *plant);
+  auto d = b.Build();
+  SimulatorConfig config;
+  config.rtol = 1e-12;
+  config.atol = 1e-14;
+  Simulator sim(*d, nullptr, config);
+  // Exact discretisation from the block matrix exponential exp([A B; 0 0] T).
+  Matrix M = Matrix::Zero(3, 3);
+  M.topLeftCorner(2, 2) = A;
+  M.topRightCorner(2, 1) = B;
+  const Matrix E = (M * T).exp();
+  const Matrix Phi = E.topLeftCorner(2, 2), Gamma = E.topRightCorner(2, 1);
+  Eigen::Vector2d x(1.0, 0.0);
+  double worst = 0;
+  for (int k = 1; k <= 500; ++k) {
+    x = (Phi - Gamma * K) * x;  // the controller latched x_{k-1} at t = (k-1) T
+    sim.AdvanceTo(k * T);
+    const auto xs = sim.get_context().GetSubsystemContext(*plant).get_continuous_state();
+    worst = std::max(worst, (xs - x).norm());
+  }
+  CHECK(worst < 1e-8);
+  // The held value changes every period, so the integrator restarts about once per period.
+  CHECK(sim.statistics().integrator_restarts >= 499);
+  CHECK(sim.statistics().integrator_restarts <= 501);
+}
+
+TEST_CASE("a diagram with no continuous state simulates without an integrator") {
+  DiagramBuilder b;
+  auto* c = b.AddNamedSystem<Constant>("c", 2.0);
+  auto* zoh = b.AddNamedSystem<ZeroOrderHold>("zoh", 0.1);
+  b.Connect(*c, *zoh);
+  auto d = b.Build();
+  Simulator sim(*d);
+  sim.AdvanceTo(1.0);
+  CHECK_FALSE(sim.has_integrator());
+  CHECK(zoh->get_output_port(0).Eval(sim.get_context())[0] == 2.0);
+  CHECK(sim.statistics().steps == 0);
+  CHECK(sim.statistics().discrete_updates == 10);
+}
+
+TEST_CASE("a diagram with no state at all simulates") {
+  DiagramBuilder b;
+  auto* c = b.AddNamedSystem<Constant>("c", 2.0);
+  auto* g = b.AddNamedSystem<Gain>("g", 3.0);
+  b.Connect(*c, *g);
+  auto d = b.Build();
+  Simulator sim(*d);
+  sim.AdvanceTo(5.0);
+  CHECK(sim.get_context().get_time() == 5.0);
+  CHECK(g->get_output_port(0).Eval(sim.get_context())[0] == 6.0);
+}
+
+TEST_CASE("changing the state between AdvanceTo calls restarts the integrator from it") {
+  testing::HarmonicOscillator osc(1.0);
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(osc, nullptr, config);
+  sim.AdvanceTo(1.0);
+  sim.get_mutable_context().SetContinuousState(Eigen::Vector2d(0.0, 1.0));  // x = sin(t - 1)
+  sim.AdvanceTo(2.0);
+  CHECK(sim.get_context().get_continuous_state()[0] == Approx(std::sin(1.0)).epsilon(1e-8));
+  CHECK(sim.statistics().integrator_restarts == 1);
+}

@@ -1,0 +1,103 @@
+// Each integrator against closed-form solutions: the harmonic oscillator, Robertson's stiff
+// problem (mass conservation and reference values), and first-order convergence of Euler.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "framework/simulator.h"
+#include "test_systems.h"
+
+using namespace handsim;
+using handsim::testing::HarmonicOscillator;
+using handsim::testing::Robertson;
+
+namespace {
+double OscillatorError(const std::string& integrator, double rtol, double fixed_step) {
+  const double omega = 2 * M_PI;  // period 1 s
+  HarmonicOscillator osc(omega);
+  SimulatorConfig config;
+  config.integrator = integrator;
+  config.rtol = rtol;
+  config.atol = rtol * 1e-2;
+  config.fixed_step = fixed_step;
+  Simulator sim(osc, nullptr, config);
+  sim.AdvanceTo(10.0);  // ten periods
+  const auto x = sim.get_context().get_continuous_state();
+  // Exact: x = cos(omega t), v = -omega sin(omega t); at t = 10 s: (1, 0).
+  return std::max(std::abs(x[0] - std::cos(omega * 10.0)),
+                  std::abs(x[1] + omega * std::sin(omega * 10.0)) / omega);
+}
+}  // namespace
+
+TEST_CASE("harmonic oscillator: adaptive integrators at rtol 1e-8 stay within 1e-6 over 10 periods") {
+  for (const std::string name : {"cvode-adams", "arkode-erk"}) {
+    INFO(name);
+    CHECK(OscillatorError(name, 1e-8, 0) < 1e-6);
+  }
+  // BDF's phase error on an undamped oscillator is larger: 1.2e-6 at rtol 1e-8 (measured), so
+  // it is held to 1e-6 at rtol 1e-9 and to a tenfold looser bound at 1e-8.
+  CHECK(OscillatorError("cvode-bdf", 1e-9, 0) < 1e-6);
+  CHECK(OscillatorError("cvode-bdf", 1e-8, 0) < 1e-5);
+}
+
+TEST_CASE("harmonic oscillator: rk4 with 1 ms steps stays within 1e-6 over 10 periods") {
+  // RK4's global error is O(h^4): (2 pi 1e-3)^4 * 10 periods is far below 1e-6.
+  CHECK(OscillatorError("rk4", 0, 1e-3) < 1e-6);
+}
+
+TEST_CASE("euler converges at first order: halving the step halves the error") {
+  const double e1 = OscillatorError("euler", 0, 1e-4);
+  const double e2 = OscillatorError("euler", 0, 5e-5);
+  CHECK(e1 / e2 == Approx(2.0).epsilon(0.05));
+}
+
+TEST_CASE("rk4 converges at fourth order") {
+  const double e1 = OscillatorError("rk4", 0, 2e-2);
+  const double e2 = OscillatorError("rk4", 0, 1e-2);
+  CHECK(e1 / e2 == Approx(16.0).epsilon(0.1));
+}
+
+TEST_CASE("Robertson: cvode-bdf solves the stiff problem in few steps and conserves mass") {
+  for (bool analytic : {false, true}) {
+    INFO("analytic Jacobian: " << analytic);
+    Robertson rob(analytic);
+    SimulatorConfig config;
+    config.integrator = "cvode-bdf";
+    config.rtol = 1e-6;
+    config.atol = 1e-12;
+    Simulator sim(rob, nullptr, config);
+    sim.AdvanceTo(40.0);
+    const auto y = sim.get_context().get_continuous_state();
+    // Reference values at t = 40 (Hairer & Wanner, Solving ODEs II).
+    CHECK(y[0] == Approx(0.7158270687).epsilon(1e-4));
+    CHECK(y[1] == Approx(9.185534764e-6).epsilon(1e-3));
+    CHECK(y[2] == Approx(0.2841637457).epsilon(1e-4));
+    CHECK(y.sum() == Approx(1.0).epsilon(1e-9));
+    const SimulatorStatistics& st = sim.statistics();
+    CHECK(st.steps < 400);
+    CHECK(st.jacobian_evaluations > 0);
+    if (analytic) CHECK(st.jacobian_rhs_evaluations == 0);
+    if (!analytic) CHECK(st.jacobian_rhs_evaluations > 0);
+  }
+}
+
+TEST_CASE("Robertson: an explicit method needs far more steps than cvode-bdf") {
+  Robertson a(false), b(false);
+  SimulatorConfig stiff;
+  stiff.rtol = 1e-6;
+  stiff.atol = 1e-12;
+  SimulatorConfig explicit_config = stiff;
+  explicit_config.integrator = "arkode-erk";
+  Simulator s1(a, nullptr, stiff), s2(b, nullptr, explicit_config);
+  s1.AdvanceTo(100.0);
+  s2.AdvanceTo(100.0);
+  CHECK(s2.statistics().steps > 20 * s1.statistics().steps);
+}
+
+TEST_CASE("an unknown integrator name is refused with the list of names") {
+  HarmonicOscillator osc(1.0);
+  SimulatorConfig config;
+  config.integrator = "cvode-bdff";
+  Simulator sim(osc, nullptr, config);
+  CHECK_THROWS_WITH(sim.Initialize(), Catch::Contains("unknown integrator 'cvode-bdff'") &&
+                                          Catch::Contains("cvode-bdf, cvode-adams, arkode-erk"));
+}
