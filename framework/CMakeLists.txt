@@ -1,11 +1,11 @@
 add_library(handsim_framework
-  arkode_integrator.cc
+  arkode_solver.cc
   context.cc
-  cvode_integrator.cc
+  cvode_solver.cc
   diagram.cc
   diagram_builder.cc
   graphviz.cc
-  integrator.cc
+  ode_solver.cc
   leaf_system.cc
   plan.cc
   simulator.cc

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "framework/integrator.h"
+#include "framework/ode_solver.h"
 #include "framework/plan.h"
 
 namespace handsim {
@@ -141,7 +141,7 @@ class Simulator::Impl {
     }
     const bool jacobian = plan_.entries[0].leaf != nullptr &&
                           static_cast<bool>(plan_.entries[0].leaf->jacobian_calc());
-    integrator_ = MakeIntegrator(config_, &hooks_, y_, sunctx_, s_.time, directions, jacobian);
+    integrator_ = MakeOdeSolver(config_, &hooks_, y_, sunctx_, s_.time, directions, jacobian);
   }
 
   void Integrate(double t_next) {
@@ -154,19 +154,19 @@ class Simulator::Impl {
       }
       const double t_prev = s_.time;
       double t = t_prev;
-      const Integrator::Outcome outcome = integrator_->Step(t_next, &t);
+      const OdeSolver::Outcome outcome = integrator_->Step(t_next, &t);
       if (hooks_.error) {
         std::exception_ptr e = hooks_.error;
         hooks_.error = nullptr;
         std::rethrow_exception(e);
       }
-      if (outcome == Integrator::kFailed) Fail(integrator_->last_error());
-      s_.time = (outcome == Integrator::kStopTime) ? t_next : t;
+      if (outcome == OdeSolver::kFailed) Fail(integrator_->last_error());
+      s_.time = (outcome == OdeSolver::kStopTime) ? t_next : t;
       s_.Invalidate();
       PublishInside(t_prev, s_.time);
       PublishDueAt(s_.time);
       PublishPerStep();
-      if (outcome == Integrator::kRoot) HandleWitnesses();
+      if (outcome == OdeSolver::kRoot) HandleWitnesses();
     }
   }
 
@@ -299,7 +299,7 @@ class Simulator::Impl {
   SUNContext sunctx_ = nullptr;
   N_Vector y_ = nullptr;
   N_Vector scratch_ = nullptr;
-  std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<OdeSolver> integrator_;
   std::vector<long long> next_k_;
   std::vector<double> next_time_;
   std::vector<int> roots_;

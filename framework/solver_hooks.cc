@@ -1,4 +1,4 @@
-#include "framework/integrator.h"
+#include "framework/ode_solver.h"
 #include "framework/plan.h"
 
 namespace handsim {

@@ -1,11 +1,11 @@
-// ARKODE's explicit Runge-Kutta stepper behind the Integrator interface: "arkode-erk" is the
+// ARKODE's explicit Runge-Kutta stepper behind the OdeSolver interface: "arkode-erk" is the
 // adaptive Dormand-Prince 5(4) pair; "rk4" and "euler" are the classical fixed-step methods,
 // given to ARKODE as Butcher tables so that they share its stop times and root finding.
 #include <arkode/arkode_erkstep.h>
 
 #include <cstdlib>
 
-#include "framework/integrator.h"
+#include "framework/ode_solver.h"
 
 namespace handsim {
 
@@ -47,9 +47,9 @@ ARKodeButcherTable FixedStepTable(const std::string& name) {
   return ARKodeButcherTable_Create(5, 4, 0, c, A, b, nullptr);
 }
 
-class ArkodeIntegrator final : public Integrator {
+class ArkodeSolver final : public OdeSolver {
  public:
-  ArkodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
+  ArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
                    double t0, const std::vector<int>& root_directions)
       : y_(y) {
     mem_ = ERKStepCreate(ArkRhs, t0, y, ctx);
@@ -78,7 +78,7 @@ class ArkodeIntegrator final : public Integrator {
     }
   }
 
-  ~ArkodeIntegrator() override {
+  ~ArkodeSolver() override {
     ERKStepFree(&mem_);
     if (table_ != nullptr) ARKodeButcherTable_Free(table_);
   }
@@ -131,10 +131,10 @@ class ArkodeIntegrator final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> MakeArkodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                                  N_Vector y, SUNContext ctx, double t0,
                                                  const std::vector<int>& root_directions) {
-  return std::make_unique<ArkodeIntegrator>(config, hooks, y, ctx, t0, root_directions);
+  return std::make_unique<ArkodeSolver>(config, hooks, y, ctx, t0, root_directions);
 }
 
 }  // namespace handsim

@@ -1,4 +1,4 @@
-#include "framework/integrator.h"
+#include "framework/ode_solver.h"
 
 namespace handsim {
 
@@ -8,7 +8,7 @@ const std::vector<std::string>& IntegratorNames() {
   return names;
 }
 
-std::unique_ptr<Integrator> MakeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeOdeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                            N_Vector y, SUNContext ctx, double t0,
                                            const std::vector<int>& root_directions,
                                            bool analytic_jacobian) {
@@ -18,9 +18,9 @@ std::unique_ptr<Integrator> MakeIntegrator(const SimulatorConfig& config, Solver
     throw DiagramError("integrator '" + name + "': rtol and atol must be > 0");
   if (config.max_step < 0) throw DiagramError("integrator '" + name + "': max_step must be >= 0");
   if (name == "cvode-bdf" || name == "cvode-adams")
-    return MakeCvodeIntegrator(config, hooks, y, ctx, t0, root_directions, analytic_jacobian);
+    return MakeCvodeSolver(config, hooks, y, ctx, t0, root_directions, analytic_jacobian);
   if (name == "arkode-erk" || name == "rk4" || name == "euler")
-    return MakeArkodeIntegrator(config, hooks, y, ctx, t0, root_directions);
+    return MakeArkodeSolver(config, hooks, y, ctx, t0, root_directions);
   std::string known;
   for (const auto& n : IntegratorNames()) known += (known.empty() ? "" : ", ") + n;
   throw DiagramError("unknown integrator '" + name + "'; choose one of: " + known);

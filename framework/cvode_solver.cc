@@ -1,4 +1,4 @@
-// CVODE behind the Integrator interface: "cvode-bdf" (Newton with a dense direct solver; the
+// CVODE behind the OdeSolver interface: "cvode-bdf" (Newton with a dense direct solver; the
 // Jacobian by CVODE's difference quotients unless the root leaf declares one) and "cvode-adams"
 // (fixed-point iteration, for non-stiff problems).
 #include <cvode/cvode.h>
@@ -8,7 +8,7 @@
 
 #include <cstdlib>
 
-#include "framework/integrator.h"
+#include "framework/ode_solver.h"
 
 namespace handsim {
 
@@ -36,9 +36,9 @@ std::string FlagName(int flag) {
   return s;
 }
 
-class CvodeIntegrator final : public Integrator {
+class CvodeSolver final : public OdeSolver {
  public:
-  CvodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
+  CvodeSolver(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
                   double t0, const std::vector<int>& root_directions, bool analytic_jacobian)
       : y_(y) {
     const bool bdf = config.integrator == "cvode-bdf";
@@ -68,7 +68,7 @@ class CvodeIntegrator final : public Integrator {
     }
   }
 
-  ~CvodeIntegrator() override {
+  ~CvodeSolver() override {
     CVodeFree(&mem_);
     if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
     if (matrix_ != nullptr) SUNMatDestroy(matrix_);
@@ -149,11 +149,11 @@ class CvodeIntegrator final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> MakeCvodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeCvodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                                 N_Vector y, SUNContext ctx, double t0,
                                                 const std::vector<int>& root_directions,
                                                 bool analytic_jacobian) {
-  return std::make_unique<CvodeIntegrator>(config, hooks, y, ctx, t0, root_directions,
+  return std::make_unique<CvodeSolver>(config, hooks, y, ctx, t0, root_directions,
                                            analytic_jacobian);
 }
 

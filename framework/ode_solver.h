@@ -26,10 +26,10 @@ struct SolverHooks {
   int Jacobian(double t, N_Vector y, double* column_major_J, int n);
 };
 
-class Integrator {
+class OdeSolver {
  public:
   enum Outcome { kStep = 0, kStopTime = 1, kRoot = 2, kFailed = -1 };
-  virtual ~Integrator() = default;
+  virtual ~OdeSolver() = default;
   /// Restarts the solver at time t from the current contents of y.
   virtual void Restart(double t) = 0;
   /// One step from the current time, never past t_stop (reached exactly when hit).
@@ -49,16 +49,16 @@ class Integrator {
 
 /// Creates the integrator `config.integrator` over `y` (size n). `root_directions` has one
 /// entry per witness (+1 rising, -1 falling, 0 both). Throws DiagramError for an unknown name.
-std::unique_ptr<Integrator> MakeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeOdeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                            N_Vector y, SUNContext sunctx, double t0,
                                            const std::vector<int>& root_directions,
                                            bool analytic_jacobian);
 
-std::unique_ptr<Integrator> MakeCvodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeCvodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                                 N_Vector y, SUNContext sunctx, double t0,
                                                 const std::vector<int>& root_directions,
                                                 bool analytic_jacobian);
-std::unique_ptr<Integrator> MakeArkodeIntegrator(const SimulatorConfig& config, SolverHooks* hooks,
+std::unique_ptr<OdeSolver> MakeArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                                  N_Vector y, SUNContext sunctx, double t0,
                                                  const std::vector<int>& root_directions);
 

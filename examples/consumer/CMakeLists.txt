@@ -1,0 +1,8 @@
+# A project of its own that uses an installed handsim, as a user's project would:
+#   cmake -S examples/consumer -B build/consumer -DCMAKE_PREFIX_PATH=<handsim install prefix>
+cmake_minimum_required(VERSION 3.25)
+project(handsim_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(handsim 0.1 REQUIRED)
+add_executable(handsim_consumer main.cc)
+target_link_libraries(handsim_consumer PRIVATE handsim::framework handsim::blocks)
