@@ -5,8 +5,9 @@ add_library(handsim_framework
   diagram.cc
   diagram_builder.cc
   graphviz.cc
-  ode_solver.cc
   leaf_system.cc
+  ode_solver.cc
+  parameter_paths.cc
   plan.cc
   simulator.cc
   solver_hooks.cc

@@ -1,0 +1,86 @@
+// Parameters by dotted path through nested diagrams: lookup, closest-name suggestions, checks,
+// and all-or-nothing application.
+#include <catch2/catch.hpp>
+
+#include "blocks/math/gain.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/parameter_paths.h"
+
+using namespace handsim;
+using Catch::Contains;
+
+namespace {
+class Motor final : public LeafSystem {
+ public:
+  Motor() {
+    DeclareNumericParameter("Kt", 0.05, "N*m/A", 0.0, 10.0, "torque constant");
+    DeclareNumericParameter("R", 2.0, "ohm", 1e-3, 1e3, "winding resistance");
+    DeclareVectorOutputPort("y", 1, [](const Context&, VectorView y) { y[0] = 0; });
+  }
+};
+
+std::unique_ptr<Diagram> Finger(const std::string& name) {
+  DiagramBuilder b;
+  b.AddNamedSystem<Motor>("motor");
+  return b.Build(name);
+}
+
+std::unique_ptr<Diagram> Hand() {
+  DiagramBuilder hand_b;
+  hand_b.AddSystem(Finger("finger1"));
+  hand_b.AddSystem(Finger("finger2"));
+  auto hand = hand_b.Build("hand");
+  DiagramBuilder b;
+  b.AddSystem(std::move(hand));
+  b.AddNamedSystem<Constant>("setpoint", 0.3, "rad");
+  return b.Build("experiment");
+}
+}  // namespace
+
+TEST_CASE("parameters are listed by dotted path through nested diagrams") {
+  auto d = Hand();
+  const auto params = ListParameters(*d);
+  std::vector<std::string> paths;
+  for (const auto& p : params) paths.push_back(p.path);
+  CHECK(paths == std::vector<std::string>{"hand.finger1.motor.Kt", "hand.finger1.motor.R",
+                                          "hand.finger2.motor.Kt", "hand.finger2.motor.R",
+                                          "setpoint.value"});
+  CHECK(FindParameter(params, "hand.finger2.motor.R").spec->unit == "ohm");
+}
+
+TEST_CASE("an unknown parameter path is refused with the closest existing paths") {
+  auto d = Hand();
+  const auto params = ListParameters(*d);
+  CHECK_THROWS_WITH(FindParameter(params, "hand.finger1.motor.kt"),
+                    Contains("unknown parameter 'hand.finger1.motor.kt'") &&
+                        Contains("closest: hand.finger1.motor.Kt"));
+  CHECK_THROWS_WITH(FindParameter(params, "Kt"), Contains("motor.Kt"));
+}
+
+TEST_CASE("assignments are checked whole before any is applied") {
+  auto d = Hand();
+  const auto params = ListParameters(*d);
+  auto ctx = d->CreateDefaultContext();
+  const System& motor1 = d->GetSubsystemByPath("hand.finger1.motor");
+  const std::vector<ParameterAssignment> bad = {
+      {"hand.finger1.motor.Kt", Matrix::Constant(1, 1, 0.2)},
+      {"hand.finger2.motor.R", Matrix::Constant(1, 1, -5.0)}};
+  CHECK_THROWS_WITH(ApplyParameters(params, bad, ctx.get()),
+                    Contains("hand.finger2.motor.R") && Contains("[ohm]") &&
+                        Contains("[0.001, 1000]") && Contains("-5"));
+  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(0) == 0.05);  // untouched
+  CHECK_THROWS_WITH(ApplyParameters(params, {{"setpoint.value", Matrix::Zero(2, 1)}}, ctx.get()),
+                    Contains("expects a 1x1 value, got 2x1"));
+  CHECK_THROWS_WITH(
+      ApplyParameters(params, {{"hand.finger1.motor.Kt", Matrix::Constant(1, 1, NAN)}}, ctx.get()),
+      Contains("not a number"));
+  ApplyParameters(params, {{"hand.finger1.motor.Kt", Matrix::Constant(1, 1, 0.2)}}, ctx.get());
+  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(0) == 0.2);
+}
+
+TEST_CASE("closest names rank by edit distance") {
+  const std::vector<std::string> names = {"alpha", "beta", "gamma", "delta"};
+  CHECK(ClosestNames("betta", names, 1) == std::vector<std::string>{"beta"});
+  CHECK(ClosestNames("dalta", names, 2).front() == "delta");
+}
