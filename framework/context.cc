@@ -26,7 +26,7 @@ ConstVectorView DiscreteValues::get_vector(int group) const {
   return ConstVectorView(base_ + r.offset, r.size);
 }
 
-std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan) {
+std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   auto storage = std::make_unique<ContextStorage>();
   ContextStorage& s = *storage;
   s.plan = plan;
@@ -66,6 +66,12 @@ std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan) {
   s.views[0] = root.get();
   root->owned_ = std::move(storage);
   return root;
+}
+
+Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_(entry) {
+  const SubsystemEntry& e = storage_->plan->entries[entry_];
+  inputs_ = e.inputs.data();
+  num_inputs_ = static_cast<int>(e.inputs.size());
 }
 
 Context::~Context() = default;
@@ -190,7 +196,7 @@ void Context::EnsureOutputs() const {
   if (storage_->outputs_version != storage_->version) ComputeOutputs(*storage_);
 }
 
-ConstVectorView Context::EvalVectorInput(int index) const {
+ConstVectorView Context::EvalVectorInputSlow(int index) const {
   const PortSource& src = InputSource(index);
   if (!src.vector)
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +

@@ -10,6 +10,7 @@
 
 #include "framework/abstract_value.h"
 #include "framework/port.h"
+#include "framework/port_source.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -18,8 +19,6 @@ class System;
 class Context;
 struct Plan;
 struct SubsystemEntry;
-struct Range;
-struct PortSource;
 
 /// The flat storage shared by every view of one Context tree. Engine-internal.
 struct ContextStorage {
@@ -67,7 +66,7 @@ class DiscreteValues {
 
 class Context {
  public:
-  Context(ContextStorage* storage, int entry) : storage_(storage), entry_(entry) {}
+  Context(ContextStorage* storage, int entry);
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
   ~Context();
@@ -119,7 +118,16 @@ class Context {
   }
 
   // ---- Ports ----
-  ConstVectorView EvalVectorInput(int index) const;
+  ConstVectorView EvalVectorInput(int index) const {
+    // The hot path: an input driven by a vector output whose cached value is current.
+    if (index >= 0 && index < num_inputs_) {
+      const PortSource& src = inputs_[index];
+      if (src.kind == PortSource::kOutput && src.vector &&
+          storage_->outputs_version == storage_->version)
+        return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+    }
+    return EvalVectorInputSlow(index);
+  }
   const AbstractValue& EvalAbstractInput(int index) const;
   ConstVectorView EvalVectorOutput(int index) const;
   const AbstractValue& EvalAbstractOutput(int index) const;
@@ -150,11 +158,15 @@ class Context {
   const PortSource& InputSource(int index) const;
   void EnsureOutputs() const;
 
+  ConstVectorView EvalVectorInputSlow(int index) const;
+
   ContextStorage* storage_;
   int entry_;
+  const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
+  int num_inputs_ = 0;
   std::unique_ptr<ContextStorage> owned_;  // root only
 
-  friend std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan);
+  friend std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan);
 };
 
 /// The mutable state of one leaf, given to unrestricted-update and witness handlers. Writes take
@@ -176,6 +188,6 @@ class State {
 };
 
 /// Allocates the storage and views of a context for `plan` with every value at its default.
-std::unique_ptr<Context> MakeContext(std::shared_ptr<const Plan> plan);
+std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan);
 
 }  // namespace handsim
