@@ -74,6 +74,8 @@ class Simulator::Impl {
       if (e.spec.kind == EventKind::kPublish) RunPublish(e);
     if (plan_.num_xc > 0) CreateIntegrator();
     seen_changes_ = s_.external_changes;
+    // Periodic publishes due at the start time, before that time's updates, as at any event time.
+    PublishDueAt(s_.time);
     PublishPerStep();
     initialized_ = true;
   }

@@ -1,0 +1,1 @@
+target_sources(handsim_blocks PRIVATE logger.cc signal_log.cc)

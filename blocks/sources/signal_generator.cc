@@ -1,0 +1,200 @@
+#include "blocks/sources/signal_generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace handsim {
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+// The parameter ranges are closed intervals; this is the closest one to "> 0".
+constexpr double kSmallestPositive = std::numeric_limits<double>::min();
+// Seeds are stored as double parameters, which hold every integer up to 2^53 exactly.
+constexpr double kLargestSeed = 9007199254740992.0;
+
+// The splitmix64 finaliser: a bijective 64-bit mix whose outputs pass statistical test suites,
+// which makes hash(seed, index) a good counter-based random number generator.
+std::uint64_t Mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+constexpr std::uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ULL;
+
+// The fractional part in [0, 1), also for negative arguments.
+double Fraction(double x) { return x - std::floor(x); }
+
+void Require(bool ok, Waveform waveform, const char* option, const char* allowed, double value) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "SignalGenerator (" << WaveformName(waveform) << "): option '" << option << "' must be "
+      << allowed << ", not " << value;
+  throw DiagramError(msg.str());
+}
+
+}  // namespace
+
+const char* WaveformName(Waveform waveform) {
+  switch (waveform) {
+    case Waveform::kSine:
+      return "sine";
+    case Waveform::kSquare:
+      return "square";
+    case Waveform::kSawtooth:
+      return "sawtooth";
+    case Waveform::kRandom:
+      return "random";
+    case Waveform::kStep:
+      return "step";
+    case Waveform::kPulse:
+      return "pulse";
+    case Waveform::kChirp:
+      return "chirp";
+  }
+  return "unknown";
+}
+
+SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions& o,
+                                 std::string unit)
+    : waveform_(waveform) {
+  const bool periodic = waveform == Waveform::kSine || waveform == Waveform::kSquare ||
+                        waveform == Waveform::kSawtooth || waveform == Waveform::kPulse;
+  const bool phased = waveform == Waveform::kSine || waveform == Waveform::kSquare ||
+                      waveform == Waveform::kSawtooth || waveform == Waveform::kChirp;
+  const bool random = waveform == Waveform::kRandom;
+
+  Require(std::isfinite(o.amplitude), waveform, "amplitude", "finite", o.amplitude);
+  Require(!random || o.amplitude >= 0, waveform, "amplitude", ">= 0 (it is the standard deviation)",
+          o.amplitude);
+  Require(std::isfinite(o.offset), waveform, "offset", "finite", o.offset);
+  amplitude_ = DeclareNumericParameter(
+      "amplitude", o.amplitude, unit, random ? 0.0 : -kInfinity, kInfinity,
+      random ? "standard deviation of the output" : "peak deviation of the output from offset");
+  offset_ = DeclareNumericParameter("offset", o.offset, unit, -kInfinity, kInfinity,
+                                    "constant added to the waveform");
+  if (periodic) {
+    Require(std::isfinite(o.frequency) && o.frequency >= 0, waveform, "frequency",
+            "finite and >= 0 Hz", o.frequency);
+    frequency_ = DeclareNumericParameter("frequency", o.frequency, "Hz", 0.0, kInfinity,
+                                         "cycles per second");
+  }
+  if (phased) {
+    Require(std::isfinite(o.phase), waveform, "phase", "finite (rad)", o.phase);
+    phase_ =
+        DeclareNumericParameter("phase", o.phase, "rad", -kInfinity, kInfinity, "phase at t = 0");
+  }
+  switch (waveform) {
+    case Waveform::kStep:
+      Require(std::isfinite(o.step_time), waveform, "step_time", "finite (s)", o.step_time);
+      step_time_ = DeclareNumericParameter("step_time", o.step_time, "s", -kInfinity, kInfinity,
+                                           "time of the step");
+      break;
+    case Waveform::kPulse:
+      Require(o.duty_cycle > 0 && o.duty_cycle <= 1, waveform, "duty_cycle", "in (0, 1]",
+              o.duty_cycle);
+      Require(std::isfinite(o.delay) && o.delay >= 0, waveform, "delay", "finite and >= 0 s",
+              o.delay);
+      duty_cycle_ = DeclareNumericParameter("duty_cycle", o.duty_cycle, "1", kSmallestPositive, 1.0,
+                                            "fraction of each period the pulse is on, > 0");
+      delay_ = DeclareNumericParameter("delay", o.delay, "s", 0.0, kInfinity,
+                                       "start of the first pulse");
+      break;
+    case Waveform::kChirp:
+      Require(std::isfinite(o.start_frequency) && o.start_frequency >= 0, waveform,
+              "start_frequency", "finite and >= 0 Hz", o.start_frequency);
+      Require(std::isfinite(o.target_frequency) && o.target_frequency >= 0, waveform,
+              "target_frequency", "finite and >= 0 Hz", o.target_frequency);
+      Require(std::isfinite(o.target_time) && o.target_time > 0, waveform, "target_time",
+              "finite and > 0 s", o.target_time);
+      start_frequency_ = DeclareNumericParameter("start_frequency", o.start_frequency, "Hz", 0.0,
+                                                 kInfinity, "frequency at t = 0");
+      target_frequency_ = DeclareNumericParameter("target_frequency", o.target_frequency, "Hz", 0.0,
+                                                  kInfinity, "frequency at target_time");
+      target_time_ = DeclareNumericParameter("target_time", o.target_time, "s", kSmallestPositive,
+                                             kInfinity, "when target_frequency is reached, > 0");
+      break;
+    case Waveform::kRandom:
+      Require(std::isfinite(o.sample_period) && o.sample_period > 0, waveform, "sample_period",
+              "finite and > 0 s", o.sample_period);
+      Require(static_cast<double>(o.seed) <= kLargestSeed, waveform, "seed", "<= 2^53",
+              static_cast<double>(o.seed));
+      sample_period_ =
+          DeclareNumericParameter("sample_period", o.sample_period, "s", kSmallestPositive,
+                                  kInfinity, "how long each random value is held, > 0");
+      seed_ = DeclareNumericParameter("seed", static_cast<double>(o.seed), "1", 0.0, kLargestSeed,
+                                      "selects the random sequence; the fraction is ignored");
+      break;
+    default:
+      break;
+  }
+  DeclareVectorOutputPort("y", 1, &SignalGenerator::CalcOutput, DependsOn::NoInputs());
+}
+
+double SignalGenerator::StandardNormalSample(std::uint64_t seed, std::int64_t index) {
+  // Two independent 64-bit words from (seed, index): hash the seed, step it by the index as
+  // splitmix64 steps its counter, and take two consecutive outputs of that counter.
+  const std::uint64_t counter =
+      Mix64(seed + kGoldenGamma) + static_cast<std::uint64_t>(index) * (2 * kGoldenGamma);
+  const std::uint64_t bits1 = Mix64(counter + kGoldenGamma);
+  const std::uint64_t bits2 = Mix64(counter + 2 * kGoldenGamma);
+  // Top 53 bits as doubles: u1 in (0, 1] so that log(u1) is finite, u2 in [0, 1).
+  constexpr double kUnit = 1.0 / 9007199254740992.0;
+  const double u1 = static_cast<double>((bits1 >> 11) + 1) * kUnit;
+  const double u2 = static_cast<double>(bits2 >> 11) * kUnit;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+}
+
+void SignalGenerator::CalcOutput(const Context& context, VectorView y) const {
+  const double t = context.get_time();
+  const double amplitude = context.get_numeric_parameter_scalar(amplitude_);
+  const double offset = context.get_numeric_parameter_scalar(offset_);
+  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  double value = 0;
+  switch (waveform_) {
+    case Waveform::kSine:
+      value = amplitude * std::sin(kTwoPi * param(frequency_) * t + param(phase_));
+      break;
+    case Waveform::kSquare: {
+      const double cycle = Fraction(param(frequency_) * t + param(phase_) / kTwoPi);
+      value = cycle < 0.5 ? amplitude : -amplitude;
+      break;
+    }
+    case Waveform::kSawtooth: {
+      const double cycle = Fraction(param(frequency_) * t + param(phase_) / kTwoPi);
+      value = amplitude * (2 * cycle - 1);
+      break;
+    }
+    case Waveform::kRandom: {
+      // Clamped so that the conversion to an integer is defined for any time.
+      constexpr double kIndexLimit = 4.0e18;
+      const double sample =
+          std::clamp(std::floor(t / param(sample_period_)), -kIndexLimit, kIndexLimit);
+      const auto seed = static_cast<std::uint64_t>(param(seed_));
+      value = amplitude * StandardNormalSample(seed, static_cast<std::int64_t>(sample));
+      break;
+    }
+    case Waveform::kStep:
+      value = t < param(step_time_) ? 0.0 : amplitude;
+      break;
+    case Waveform::kPulse: {
+      const double since_start = t - param(delay_);
+      const bool on =
+          since_start >= 0 && Fraction(since_start * param(frequency_)) < param(duty_cycle_);
+      value = on ? amplitude : 0.0;
+      break;
+    }
+    case Waveform::kChirp: {
+      const double f0 = param(start_frequency_);
+      const double sweep_rate = (param(target_frequency_) - f0) / param(target_time_);  // Hz/s
+      value = amplitude * std::sin(kTwoPi * (f0 * t + 0.5 * sweep_rate * t * t) + param(phase_));
+      break;
+    }
+  }
+  y[0] = offset + value;
+}
+
+}  // namespace handsim
