@@ -72,6 +72,10 @@ Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_
   const SubsystemEntry& e = storage_->plan->entries[entry_];
   inputs_ = e.inputs.data();
   num_inputs_ = static_cast<int>(e.inputs.size());
+  xc_ = e.xc;
+  parameter_offset_ = e.parameter_offset.data();
+  parameter_size_ = e.parameter_size.data();
+  num_parameters_ = static_cast<int>(e.parameter_offset.size());
 }
 
 Context::~Context() = default;
@@ -85,11 +89,6 @@ void Context::SetTime(double t) {
 }
 
 int Context::num_continuous_states() const { return entry().xc.size; }
-
-ConstVectorView Context::get_continuous_state() const {
-  const Range& r = entry().xc;
-  return ConstVectorView(storage_->xc_active + r.offset, r.size);
-}
 
 VectorView Context::get_mutable_continuous_state() {
   storage_->Changed();
@@ -141,12 +140,8 @@ AbstractValue& Context::record(int index) const {
   return *storage_->records[e.record_begin + index];
 }
 
-ConstVectorView Context::get_numeric_parameter(int index) const {
-  const SubsystemEntry& e = entry();
-  if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_parameters())
-    throw DiagramError(Where(*this) + " has no parameter " + std::to_string(index));
-  return ConstVectorView(storage_->parameters.data() + e.parameter_offset[index],
-                         e.leaf->get_parameter_spec(index).size());
+ConstVectorView Context::BadParameter(int index) const {
+  throw DiagramError(Where(*this) + " has no parameter " + std::to_string(index));
 }
 
 ConstMatrixView Context::get_numeric_parameter_matrix(int index) const {

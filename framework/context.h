@@ -80,7 +80,9 @@ class Context {
 
   // ---- Continuous state (of this system's whole subtree) ----
   int num_continuous_states() const;
-  ConstVectorView get_continuous_state() const;
+  ConstVectorView get_continuous_state() const {
+    return ConstVectorView(storage_->xc_active + xc_.offset, xc_.size);
+  }
   VectorView get_mutable_continuous_state();
   void SetContinuousState(const Vector& x);
 
@@ -107,7 +109,12 @@ class Context {
   }
 
   // ---- Numeric parameters (leaf only) ----
-  ConstVectorView get_numeric_parameter(int index) const;
+  ConstVectorView get_numeric_parameter(int index) const {
+    if (index >= 0 && index < num_parameters_)
+      return ConstVectorView(storage_->parameters.data() + parameter_offset_[index],
+                             parameter_size_[index]);
+    return BadParameter(index);
+  }
   double get_numeric_parameter_scalar(int index) const { return get_numeric_parameter(index)[0]; }
   ConstMatrixView get_numeric_parameter_matrix(int index) const;
   /// Sets a parameter, checking its shape and range; throws DiagramError naming the parameter,
@@ -159,11 +166,16 @@ class Context {
   void EnsureOutputs() const;
 
   ConstVectorView EvalVectorInputSlow(int index) const;
+  [[noreturn]] ConstVectorView BadParameter(int index) const;
 
   ContextStorage* storage_;
   int entry_;
   const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
   int num_inputs_ = 0;
+  Range xc_;                               ///< this system's continuous state
+  const int* parameter_offset_ = nullptr;  ///< leaf: where each parameter starts
+  const int* parameter_size_ = nullptr;
+  int num_parameters_ = 0;
   std::unique_ptr<ContextStorage> owned_;  // root only
 
   friend std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan);

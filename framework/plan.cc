@@ -74,6 +74,7 @@ class Compiler {
       }
       for (int p = 0; p < leaf.num_parameters(); ++p) {
         e.parameter_offset.push_back(plan_->num_parameters);
+        e.parameter_size.push_back(leaf.get_parameter_spec(p).size());
         plan_->num_parameters += leaf.get_parameter_spec(p).size();
       }
       e.abstract_state_begin = plan_->num_abstract_states;

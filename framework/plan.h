@@ -22,6 +22,7 @@ struct SubsystemEntry {
   Range xd;                          ///< discrete state of the whole subtree
   std::vector<Range> xd_groups;      ///< leaf: each declared discrete vector
   std::vector<int> parameter_offset; ///< leaf: first double of each declared parameter
+  std::vector<int> parameter_size;   ///< leaf: number of doubles of each parameter
   int abstract_state_begin = 0;
   int record_begin = 0;
   std::vector<PortSource> inputs;
