@@ -7,3 +7,11 @@ find_package(Bullet 3.24 REQUIRED)  # used by plants/bullet
 if(HANDSIM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()
+# The handsim command (examples/handsim): command line, run configs and batch specs, run.json.
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+option(HANDSIM_WITH_MPI "Build handsim batch with MPI (runs sharded over ranks)" ON)
+if(HANDSIM_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()

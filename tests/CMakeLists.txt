@@ -14,3 +14,8 @@ endfunction()
 
 add_subdirectory(framework)
 add_subdirectory(blocks)
+add_subdirectory(plants)
+add_subdirectory(diagrams)
+if(HANDSIM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

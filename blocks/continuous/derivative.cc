@@ -1,0 +1,32 @@
+#include "blocks/continuous/derivative.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace handsim {
+
+Derivative::Derivative(double tau, int size) {
+  if (!(tau > 0) || !std::isfinite(tau))
+    throw DiagramError("Derivative: the filter time constant tau must be > 0 s and finite, not " +
+                       std::to_string(tau));
+  if (size < 1) throw DiagramError("Derivative: size must be >= 1, not " + std::to_string(size));
+  // Parameter ranges are closed; the smallest positive normal double stands for "> 0".
+  tau_ = DeclareNumericParameter("tau", tau, "s", std::numeric_limits<double>::min(), kInfinity,
+                                 "time constant of the derivative filter s/(tau s + 1)");
+  DeclareVectorInputPort("u", size);
+  DeclareContinuousState(size);
+  DeclareVectorOutputPort("y", size, &Derivative::CalcOutput, DependsOn::AllInputs());
+}
+
+void Derivative::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
+  const double tau = context.get_numeric_parameter_scalar(tau_);
+  derivatives = (EvalVectorInput(context, 0) - context.get_continuous_state()) / tau;
+}
+
+void Derivative::CalcOutput(const Context& context, VectorView y) const {
+  const double tau = context.get_numeric_parameter_scalar(tau_);
+  y = (EvalVectorInput(context, 0) - context.get_continuous_state()) / tau;
+}
+
+}  // namespace handsim

@@ -1,0 +1,1 @@
+target_sources(handsim_blocks PRIVATE pid_controller.cc discrete_pid_controller.cc)

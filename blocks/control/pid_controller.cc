@@ -1,0 +1,131 @@
+#include "blocks/control/pid_controller.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+namespace handsim {
+
+namespace internal {
+
+namespace {
+
+bool IsCompound(const std::string& unit) { return unit.find_first_of("*/") != std::string::npos; }
+
+// "a*b", leaving out factors of "1"; a quotient on the left is parenthesised.
+std::string Times(const std::string& a, const std::string& b) {
+  if (a == "1") return b;
+  if (b == "1") return a;
+  return (a.find('/') != std::string::npos ? "(" + a + ")" : a) + "*" + b;
+}
+
+// "a/b" with "1" denominators left out and compound operands parenthesised.
+std::string Per(const std::string& a, const std::string& b) {
+  if (b == "1") return a;
+  const std::string den = IsCompound(b) ? "(" + b + ")" : b;
+  if (a == "1") return "1/" + den;
+  return (a.find('/') != std::string::npos ? "(" + a + ")" : a) + "/" + den;
+}
+
+[[noreturn]] void Fail(const std::string& block, const std::string& field, double value,
+                       const std::string& allowed) {
+  std::ostringstream msg;
+  msg << block << ": gains." << field << " = " << value << " is not allowed; it must be "
+      << allowed;
+  throw DiagramError(msg.str());
+}
+
+}  // namespace
+
+void CheckPidGains(const std::string& block, const PidGains& g, bool discrete) {
+  if (!std::isfinite(g.kp)) Fail(block, "kp", g.kp, "finite");
+  if (!std::isfinite(g.ki)) Fail(block, "ki", g.ki, "finite");
+  if (!std::isfinite(g.kd)) Fail(block, "kd", g.kd, "finite");
+  if (discrete) {
+    if (!(g.tf >= 0) || !std::isfinite(g.tf)) Fail(block, "tf", g.tf, ">= 0 s and finite");
+    if (g.kb != 0)
+      Fail(block, "kb", g.kb,
+           "0: the discrete controller uses clamping anti-windup, not back-calculation");
+  } else {
+    if (!(g.tf > 0) || !std::isfinite(g.tf)) Fail(block, "tf", g.tf, "> 0 s and finite");
+    if (!(g.kb >= 0) || !std::isfinite(g.kb)) Fail(block, "kb", g.kb, ">= 0 1/s and finite");
+  }
+  if (std::isnan(g.u_min) || g.u_min == kInfinity)
+    Fail(block, "u_min", g.u_min, "a number below +inf");
+  if (std::isnan(g.u_max) || g.u_max == -kInfinity)
+    Fail(block, "u_max", g.u_max, "a number above -inf");
+  if (!(g.u_min <= g.u_max)) {
+    std::ostringstream allowed;
+    allowed << "<= u_max = " << g.u_max;
+    Fail(block, "u_min", g.u_min, allowed.str());
+  }
+}
+
+std::vector<ParameterSpec> PidParameterSpecs(const PidGains& g, const PidUnits& units,
+                                             bool discrete) {
+  const std::string& e = units.error;
+  const std::string& u = units.output;
+  auto scalar = [](double v) { return Matrix::Constant(1, 1, v); };
+  // Parameter ranges are closed; the smallest positive normal double stands for "> 0".
+  const double tf_min = discrete ? 0.0 : std::numeric_limits<double>::min();
+  std::vector<ParameterSpec> specs{
+      {"Kp", scalar(g.kp), Per(u, e), -kInfinity, kInfinity, "proportional gain"},
+      {"Ki", scalar(g.ki), Per(u, Times(e, "s")), -kInfinity, kInfinity, "integral gain"},
+      {"Kd", scalar(g.kd), Per(Times(u, "s"), e), -kInfinity, kInfinity, "derivative gain"},
+      {"Tf", scalar(g.tf), "s", tf_min, kInfinity,
+       "time constant of the derivative filter Kd s/(Tf s + 1)"},
+      {"u_min", scalar(g.u_min), u, -kInfinity, kInfinity, "lower output limit"},
+      {"u_max", scalar(g.u_max), u, -kInfinity, kInfinity, "upper output limit"},
+  };
+  if (!discrete)
+    specs.push_back({"Kb", scalar(g.kb), "1/s", 0.0, kInfinity,
+                     "back-calculation anti-windup gain; 0 disables anti-windup"});
+  return specs;
+}
+
+}  // namespace internal
+
+PidController::PidController(const PidGains& gains, const PidUnits& units) {
+  internal::CheckPidGains("PidController", gains, /*discrete=*/false);
+  std::vector<ParameterSpec> specs = internal::PidParameterSpecs(gains, units, false);
+  p_.kp = DeclareNumericParameter(std::move(specs[0]));
+  p_.ki = DeclareNumericParameter(std::move(specs[1]));
+  p_.kd = DeclareNumericParameter(std::move(specs[2]));
+  p_.tf = DeclareNumericParameter(std::move(specs[3]));
+  p_.u_min = DeclareNumericParameter(std::move(specs[4]));
+  p_.u_max = DeclareNumericParameter(std::move(specs[5]));
+  p_.kb = DeclareNumericParameter(std::move(specs[6]));
+  DeclareVectorInputPort("error", 1);
+  DeclareContinuousState(2);
+  DeclareVectorOutputPort("u", 1, &PidController::CalcOutput, DependsOn::AllInputs());
+}
+
+double PidController::Unsaturated(const Context& context, double error) const {
+  const ConstVectorView x = context.get_continuous_state();
+  const double derivative = context.get_numeric_parameter_scalar(p_.kd) *
+                            (error - x[kFilterState]) / context.get_numeric_parameter_scalar(p_.tf);
+  return context.get_numeric_parameter_scalar(p_.kp) * error + x[kIntegralState] + derivative;
+}
+
+double PidController::Saturated(const Context& context, double v) const {
+  return internal::Saturate(v, context.get_numeric_parameter_scalar(p_.u_min),
+                            context.get_numeric_parameter_scalar(p_.u_max));
+}
+
+void PidController::CalcOutput(const Context& context, VectorView u) const {
+  u[0] = Saturated(context, Unsaturated(context, EvalVectorInput(context, 0)[0]));
+}
+
+void PidController::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
+  const double error = EvalVectorInput(context, 0)[0];
+  const double v = Unsaturated(context, error);
+  const double u = Saturated(context, v);
+  const ConstVectorView x = context.get_continuous_state();
+  derivatives[kIntegralState] = context.get_numeric_parameter_scalar(p_.ki) * error +
+                                context.get_numeric_parameter_scalar(p_.kb) * (u - v);
+  derivatives[kFilterState] =
+      (error - x[kFilterState]) / context.get_numeric_parameter_scalar(p_.tf);
+}
+
+}  // namespace handsim

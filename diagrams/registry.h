@@ -1,0 +1,47 @@
+// The diagram registry: every runnable diagram of handsim under a name, with a one-line
+// description, its default duration, integrator and logged signals. The handsim command, batch
+// runs and the reproduction report find diagrams here.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "framework/diagram.h"
+#include "framework/simulator.h"
+
+namespace handsim {
+
+struct DiagramEntry {
+  std::string name;         ///< "mass_spring_pid"
+  std::string description;  ///< one line
+  double duration = 1.0;    ///< default simulated time [s]
+  SimulatorConfig simulator;
+  double log_period = 0;    ///< [s]; 0 logs every integrator step and event
+  /// Builds the diagram. Its exported outputs are the logged signals, named by the output names.
+  std::function<std::unique_ptr<Diagram>()> build;
+  /// Unit of each logged signal (by output name), for plot axes; "1" when absent.
+  std::map<std::string, std::string> units;
+  /// Paper the diagram reproduces ("003"), or "" for an example.
+  std::string paper;
+};
+
+class DiagramRegistry {
+ public:
+  /// Adds an entry; a second entry of the same name is refused.
+  void Add(DiagramEntry entry);
+  /// The entry called `name`; an unknown name is refused with the closest names.
+  const DiagramEntry& Find(std::string_view name) const;
+  const std::vector<DiagramEntry>& entries() const { return entries_; }
+
+ private:
+  std::vector<DiagramEntry> entries_;
+};
+
+/// The registry holding every diagram that ships with handsim.
+const DiagramRegistry& BuiltinDiagrams();
+
+}  // namespace handsim

@@ -1,0 +1,56 @@
+#include "diagrams/run.h"
+
+#include "framework/diagram_builder.h"
+
+namespace handsim {
+
+PreparedDiagram::PreparedDiagram(const DiagramEntry& entry) : entry_(entry) {
+  std::unique_ptr<Diagram> model = entry_.build();
+  if (model->name().empty()) model->set_name(entry_.name);
+  if (model->num_output_ports() == 0)
+    throw DiagramError("diagram '" + entry_.name + "' exports no outputs: nothing to log");
+  DiagramBuilder builder;
+  model_ = builder.AddSystem(std::move(model));
+  std::vector<const OutputPort*> ports;
+  std::vector<std::string> names;
+  for (int i = 0; i < model_->num_output_ports(); ++i) {
+    ports.push_back(&model_->get_output_port(i));
+    names.push_back(model_->get_output_port(i).name());
+  }
+  logger_ = LogOutputs(builder, ports, entry_.log_period, "logger", names);
+  root_ = builder.Build(entry_.name + "_run");
+  // Paths are relative to the model: "plant.mass", not "mass_spring_pid.plant.mass".
+  parameters_ = ListParameters(*model_);
+}
+
+RunRequest PreparedDiagram::DefaultRequest() const {
+  RunRequest r;
+  r.t_final = entry_.duration;
+  r.simulator = entry_.simulator;
+  return r;
+}
+
+RunResult PreparedDiagram::Run(const RunRequest& request) const {
+  RunResult result;
+  auto context = root_->CreateDefaultContext();
+  ApplyParameters(parameters_, request.parameters, context.get());  // throws before running
+  result.parameters = parameters_;
+  for (const ParameterInfo& p : parameters_) {
+    const Context& c = context->GetSubsystemContext(*p.system);
+    result.parameter_values.push_back(c.get_numeric_parameter_matrix(p.index));
+  }
+  const double t_final = request.t_final > 0 ? request.t_final : entry_.duration;
+  Simulator simulator(*root_, std::move(context), request.simulator);
+  try {
+    simulator.AdvanceTo(t_final);
+    result.ok = true;
+  } catch (const std::exception& e) {
+    result.error = e.what();
+  }
+  result.statistics = simulator.statistics();
+  result.t_reached = simulator.get_context().get_time();
+  result.log = logger_->GetLog(simulator.get_context());
+  return result;
+}
+
+}  // namespace handsim

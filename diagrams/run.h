@@ -1,0 +1,55 @@
+// Running a registered diagram: the diagram is built once, wrapped with a Logger of its exported
+// outputs, and simulated any number of times -- from any number of threads at once, each run with
+// a Context of its own -- with parameters set by dotted path.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocks/sinks/logger.h"
+#include "diagrams/registry.h"
+#include "framework/parameter_paths.h"
+
+namespace handsim {
+
+struct RunRequest {
+  std::vector<ParameterAssignment> parameters;  ///< applied all or nothing
+  double t_final = 0;                           ///< [s]; <= 0 uses the entry's duration
+  SimulatorConfig simulator;
+};
+
+struct RunResult {
+  bool ok = false;
+  std::string error;  ///< what went wrong when !ok (the run's exception message)
+  SignalLog log;      ///< what was logged up to the end or the failure
+  SimulatorStatistics statistics;
+  double t_reached = 0;
+  std::vector<ParameterInfo> parameters;  ///< every parameter, for reporting values used
+  std::vector<Matrix> parameter_values;   ///< the value of each, as used
+};
+
+class PreparedDiagram {
+ public:
+  explicit PreparedDiagram(const DiagramEntry& entry);
+  const DiagramEntry& entry() const { return entry_; }
+  const Diagram& diagram() const { return *root_; }
+  /// The model diagram (without the logger), for drawings and parameter listings.
+  const Diagram& model() const { return *model_; }
+  const std::vector<ParameterInfo>& parameters() const { return parameters_; }
+  const std::vector<std::string>& signal_names() const { return logger_->columns(); }
+  /// A request with the entry's defaults.
+  RunRequest DefaultRequest() const;
+  /// Simulates once. Parameter errors throw DiagramError before anything runs; simulation
+  /// failures are returned in the result with the log so far.
+  RunResult Run(const RunRequest& request) const;
+
+ private:
+  DiagramEntry entry_;
+  std::unique_ptr<Diagram> root_;
+  const Diagram* model_ = nullptr;
+  const Logger* logger_ = nullptr;
+  std::vector<ParameterInfo> parameters_;
+};
+
+}  // namespace handsim

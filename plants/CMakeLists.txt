@@ -1,0 +1,7 @@
+# handsim::plants: physical models (the robot hands' fingers, objects and contacts in later work).
+add_library(handsim_plants
+  mass_spring_damper.cc
+)
+add_library(handsim::plants ALIAS handsim_plants)
+set_target_properties(handsim_plants PROPERTIES EXPORT_NAME plants POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(handsim_plants PUBLIC handsim_blocks PRIVATE handsim_warnings)

@@ -1,0 +1,2 @@
+handsim_add_tests(diagrams_tests run_test.cc)
+target_link_libraries(diagrams_tests PRIVATE handsim_diagrams)

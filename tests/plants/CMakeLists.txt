@@ -1,0 +1,2 @@
+handsim_add_tests(plants_tests mass_spring_damper_test.cc)
+target_link_libraries(plants_tests PRIVATE handsim_plants)
