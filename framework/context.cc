@@ -161,7 +161,7 @@ void Context::SetNumericParameter(int index, const Matrix& value) {
                        std::to_string(value.rows()) + "x" + std::to_string(value.cols()));
   for (Eigen::Index i = 0; i < value.size(); ++i) {
     const double x = value.data()[i];
-    if (!(x >= spec.min && x <= spec.max)) {
+    if (!spec.Contains(x)) {
       std::ostringstream msg;
       msg << "parameter '" << name << "'" << unit << ": " << x << " is outside its valid range "
           << spec.RangeText();

@@ -68,6 +68,14 @@ int LeafSystem::DeclareNumericParameter(std::string name, double value, std::str
                                     std::move(unit), min, max, std::move(description)});
 }
 
+int LeafSystem::DeclarePositiveParameter(std::string name, double value, std::string unit,
+                                         std::string description, double max) {
+  ParameterSpec spec{std::move(name), Matrix::Constant(1, 1, value), std::move(unit), 0.0, max,
+                     std::move(description)};
+  spec.min_exclusive = true;
+  return AddParameter(std::move(spec));
+}
+
 void LeafSystem::CheckPeriod(double period, double offset) const {
   if (!(period > 0) || !std::isfinite(period))
     throw DiagramError("system '" + path() + "': an event period must be > 0 and finite, not " +

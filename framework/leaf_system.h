@@ -152,6 +152,9 @@ class LeafSystem : public System {
   int DeclareNumericParameter(ParameterSpec spec);
   int DeclareNumericParameter(std::string name, double value, std::string unit, double min,
                               double max, std::string description);
+  /// A scalar parameter that must be > 0 (and <= max): its range is (0, max].
+  int DeclarePositiveParameter(std::string name, double value, std::string unit,
+                               std::string description, double max = kInfinity);
 
   // ---- Events ----
   template <class S>

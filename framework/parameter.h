@@ -15,11 +15,17 @@ struct ParameterSpec {
   double min = -kInfinity;  ///< every element must lie in [min, max]
   double max = kInfinity;
   std::string description;
+  bool min_exclusive = false;  ///< the range is (min, ... rather than [min, ...
+  bool max_exclusive = false;
 
+  /// Whether `x` lies in the valid range (NaN never does).
+  bool Contains(double x) const {
+    return (min_exclusive ? x > min : x >= min) && (max_exclusive ? x < max : x <= max);
+  }
   int rows() const { return static_cast<int>(default_value.rows()); }
   int cols() const { return static_cast<int>(default_value.cols()); }
   int size() const { return static_cast<int>(default_value.size()); }
-  /// "[0, inf)": the valid range as written in messages.
+  /// "[0, inf)", "(0, 1]": the valid range as written in messages.
   std::string RangeText() const;
 };
 

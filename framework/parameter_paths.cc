@@ -94,7 +94,7 @@ void CheckParameterValue(const ParameterInfo& parameter, const Matrix& value) {
   }
   for (Eigen::Index i = 0; i < value.size(); ++i) {
     const double x = value.data()[i];
-    if (!(x >= spec.min && x <= spec.max)) {
+    if (!spec.Contains(x)) {
       std::ostringstream m;
       m << what << x << " is " << (std::isnan(x) ? "not a number" : "out of range");
       throw DiagramError(m.str());

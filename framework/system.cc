@@ -40,8 +40,8 @@ std::string PortNames(const std::vector<std::unique_ptr<Port>>& ports) {
 }  // namespace
 
 std::string ParameterSpec::RangeText() const {
-  return std::string(std::isinf(min) ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) +
-         (std::isinf(max) ? ")" : "]");
+  return std::string(std::isinf(min) || min_exclusive ? "(" : "[") + FormatNumber(min) + ", " +
+         FormatNumber(max) + (std::isinf(max) || max_exclusive ? ")" : "]");
 }
 
 System::~System() = default;
@@ -135,7 +135,7 @@ int System::AddParameter(ParameterSpec spec) {
     throw DiagramError("parameter '" + spec.name + "' of '" + path() + "': min > max");
   for (Eigen::Index i = 0; i < spec.default_value.size(); ++i) {
     double v = spec.default_value.data()[i];
-    if (!(v >= spec.min && v <= spec.max))
+    if (!spec.Contains(v))
       throw DiagramError("parameter '" + spec.name + "' of '" + path() + "': default " +
                          FormatNumber(v) + " is outside its range " + spec.RangeText());
   }

@@ -11,9 +11,8 @@ Derivative::Derivative(double tau, int size) {
     throw DiagramError("Derivative: the filter time constant tau must be > 0 s and finite, not " +
                        std::to_string(tau));
   if (size < 1) throw DiagramError("Derivative: size must be >= 1, not " + std::to_string(size));
-  // Parameter ranges are closed; the smallest positive normal double stands for "> 0".
-  tau_ = DeclareNumericParameter("tau", tau, "s", std::numeric_limits<double>::min(), kInfinity,
-                                 "time constant of the derivative filter s/(tau s + 1)");
+  tau_ = DeclarePositiveParameter("tau", tau, "s",
+                                  "time constant of the derivative filter s/(tau s + 1)");
   DeclareVectorInputPort("u", size);
   DeclareContinuousState(size);
   DeclareVectorOutputPort("y", size, &Derivative::CalcOutput, DependsOn::AllInputs());

@@ -67,14 +67,13 @@ std::vector<ParameterSpec> PidParameterSpecs(const PidGains& g, const PidUnits& 
   const std::string& e = units.error;
   const std::string& u = units.output;
   auto scalar = [](double v) { return Matrix::Constant(1, 1, v); };
-  // Parameter ranges are closed; the smallest positive normal double stands for "> 0".
-  const double tf_min = discrete ? 0.0 : std::numeric_limits<double>::min();
   std::vector<ParameterSpec> specs{
       {"Kp", scalar(g.kp), Per(u, e), -kInfinity, kInfinity, "proportional gain"},
       {"Ki", scalar(g.ki), Per(u, Times(e, "s")), -kInfinity, kInfinity, "integral gain"},
       {"Kd", scalar(g.kd), Per(Times(u, "s"), e), -kInfinity, kInfinity, "derivative gain"},
-      {"Tf", scalar(g.tf), "s", tf_min, kInfinity,
-       "time constant of the derivative filter Kd s/(Tf s + 1)"},
+      {"Tf", scalar(g.tf), "s", 0.0, kInfinity,
+       "time constant of the derivative filter Kd s/(Tf s + 1)",
+       /*min_exclusive=*/!discrete},  // the continuous filter needs Tf > 0
       {"u_min", scalar(g.u_min), u, -kInfinity, kInfinity, "lower output limit"},
       {"u_max", scalar(g.u_max), u, -kInfinity, kInfinity, "upper output limit"},
   };

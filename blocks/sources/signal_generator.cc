@@ -11,7 +11,6 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 // The parameter ranges are closed intervals; this is the closest one to "> 0".
-constexpr double kSmallestPositive = std::numeric_limits<double>::min();
 // Seeds are stored as double parameters, which hold every integer up to 2^53 exactly.
 constexpr double kLargestSeed = 9007199254740992.0;
 
@@ -98,8 +97,8 @@ SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions
               o.duty_cycle);
       Require(std::isfinite(o.delay) && o.delay >= 0, waveform, "delay", "finite and >= 0 s",
               o.delay);
-      duty_cycle_ = DeclareNumericParameter("duty_cycle", o.duty_cycle, "1", kSmallestPositive, 1.0,
-                                            "fraction of each period the pulse is on, > 0");
+      duty_cycle_ = DeclarePositiveParameter("duty_cycle", o.duty_cycle, "1",
+                                             "fraction of each period the pulse is on", 1.0);
       delay_ = DeclareNumericParameter("delay", o.delay, "s", 0.0, kInfinity,
                                        "start of the first pulse");
       break;
@@ -114,17 +113,16 @@ SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions
                                                  kInfinity, "frequency at t = 0");
       target_frequency_ = DeclareNumericParameter("target_frequency", o.target_frequency, "Hz", 0.0,
                                                   kInfinity, "frequency at target_time");
-      target_time_ = DeclareNumericParameter("target_time", o.target_time, "s", kSmallestPositive,
-                                             kInfinity, "when target_frequency is reached, > 0");
+      target_time_ = DeclarePositiveParameter("target_time", o.target_time, "s",
+                                              "when target_frequency is reached");
       break;
     case Waveform::kRandom:
       Require(std::isfinite(o.sample_period) && o.sample_period > 0, waveform, "sample_period",
               "finite and > 0 s", o.sample_period);
       Require(static_cast<double>(o.seed) <= kLargestSeed, waveform, "seed", "<= 2^53",
               static_cast<double>(o.seed));
-      sample_period_ =
-          DeclareNumericParameter("sample_period", o.sample_period, "s", kSmallestPositive,
-                                  kInfinity, "how long each random value is held, > 0");
+      sample_period_ = DeclarePositiveParameter("sample_period", o.sample_period, "s",
+                                                "how long each random value is held");
       seed_ = DeclareNumericParameter("seed", static_cast<double>(o.seed), "1", 0.0, kLargestSeed,
                                       "selects the random sequence; the fraction is ignored");
       break;

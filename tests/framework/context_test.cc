@@ -95,3 +95,19 @@ TEST_CASE("subsystem contexts are views of one storage") {
   CHECK_THROWS_WITH(ctx->GetSubsystemContext(stranger), Contains("stranger") &&
                                                             Contains("not part of"));
 }
+
+namespace {
+class Filter final : public LeafSystem {
+ public:
+  Filter() { DeclarePositiveParameter("tau", 0.1, "s", "time constant"); }
+};
+}  // namespace
+
+TEST_CASE("a positive parameter refuses zero and says its range is open") {
+  Filter f;
+  f.set_name("filter");
+  auto ctx = f.CreateDefaultContext();
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, 0.0), Contains("filter.tau") && Contains("(0, inf)"));
+  ctx->SetNumericParameter(0, 1e-300);
+  CHECK(ctx->get_numeric_parameter_scalar(0) == 1e-300);
+}
