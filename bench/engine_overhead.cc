@@ -63,8 +63,8 @@ class ChainMass final : public LeafSystem {
     const ConstVectorView l = EvalVectorInput(c, 1);
     const ConstVectorView r = EvalVectorInput(c, 2);
     d[0] = s[1];
-    d[1] = (f + kStiffness * (l[0] - s[0]) + kDamping * (l[1] - s[1]) +
-            kStiffness * (r[0] - s[0]) + kDamping * (r[1] - s[1])) /
+    d[1] = (f + kStiffness * (l[0] - s[0]) + kDamping * (l[1] - s[1]) + kStiffness * (r[0] - s[0]) +
+            kDamping * (r[1] - s[1])) /
            kMass;
   }
 
@@ -93,10 +93,10 @@ std::unique_ptr<Diagram> BuildChain() {
   auto* wall_left = b.AddNamedSystem<Constant>("wall_left", Vector::Zero(2), "m");
   auto* wall_right = b.AddNamedSystem<Constant>("wall_right", Vector::Zero(2), "m");
   for (int i = 0; i < kMasses; ++i) {
-    const OutputPort& left = i == 0 ? wall_left->get_output_port(0)
-                                    : masses[i - 1]->get_output_port("state");
-    const OutputPort& right = i == kMasses - 1 ? wall_right->get_output_port(0)
-                                               : masses[i + 1]->get_output_port("state");
+    const OutputPort& left =
+        i == 0 ? wall_left->get_output_port(0) : masses[i - 1]->get_output_port("state");
+    const OutputPort& right =
+        i == kMasses - 1 ? wall_right->get_output_port(0) : masses[i + 1]->get_output_port("state");
     b.Connect(left, masses[i]->get_input_port("left"));
     b.Connect(right, masses[i]->get_input_port("right"));
   }
@@ -202,8 +202,9 @@ int main() {
   const double ratio = Median(t_handsim) / Median(t_hand);
   const double per_block_ns =
       1e9 * (Median(t_handsim) - Median(t_hand)) / (static_cast<double>(h.rhs) * blocks);
-  std::printf("model: %d masses, %d blocks, %d states, %.0f s simulated, cvode-bdf rtol %g atol %g\n",
-              kMasses, blocks, 4 * kMasses, kDuration, kRtol, kAtol);
+  std::printf(
+      "model: %d masses, %d blocks, %d states, %.0f s simulated, cvode-bdf rtol %g atol %g\n",
+      kMasses, blocks, 4 * kMasses, kDuration, kRtol, kAtol);
   std::printf("handsim:      %ld steps, %ld RHS evaluations, median %.2f ms, x_last %.9f\n",
               h.steps, h.rhs, 1e3 * Median(t_handsim), h.x_last);
   std::printf("hand-written: %ld steps, %ld RHS evaluations, median %.2f ms, x_last %.9f\n",

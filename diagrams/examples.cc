@@ -19,10 +19,10 @@ constexpr double kControlPeriod = 1e-3;  // [s], 1 kHz
 
 PidGains MassSpringGains() {
   PidGains g;
-  g.kp = 2000;   // [N/m]
-  g.ki = 5000;   // [N/(m*s)]
-  g.kd = 100;    // [N*s/m]
-  g.tf = 0.002;  // [s]
+  g.kp = 2000;    // [N/m]
+  g.ki = 5000;    // [N/(m*s)]
+  g.kd = 100;     // [N*s/m]
+  g.tf = 0.002;   // [s]
   g.u_min = -60;  // [N]: the actuator's force limit
   g.u_max = 60;
   return g;
@@ -33,7 +33,7 @@ std::unique_ptr<Diagram> BuildMassSpringPid(bool discrete) {
   SignalGeneratorOptions wave;
   wave.amplitude = 0.05;  // [m]
   wave.offset = 0.05;
-  wave.frequency = 0.5;   // [Hz]
+  wave.frequency = 0.5;    // [Hz]
   wave.phase = -M_PI / 2;  // 0.05 - 0.05 cos(w t): starts at rest, no derivative kick
   auto* setpoint = b.AddNamedSystem<SignalGenerator>("setpoint", Waveform::kSine, wave, "m");
   auto* error = b.AddNamedSystem<Sum>("error", "+-");

@@ -20,7 +20,7 @@ struct DiagramEntry {
   std::string description;  ///< one line
   double duration = 1.0;    ///< default simulated time [s]
   SimulatorConfig simulator;
-  double log_period = 0;    ///< [s]; 0 logs every integrator step and event
+  double log_period = 0;  ///< [s]; 0 logs every integrator step and event
   /// Builds the diagram. Its exported outputs are the logged signals, named by the output names.
   std::function<std::unique_ptr<Diagram>()> build;
   /// Unit of each logged signal (by output name), for plot axes; "1" when absent.

@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
     double worst = 0;
     for (int r = 0; r < result.log.rows(); ++r)
       if (result.log.times[r] >= 3.5) worst = std::max(worst, std::abs(setpoint[r] - position[r]));
-    std::printf("%-26s %5d rows -> %s; |error| after 3.5 s <= %.2e m; %ld steps, %ld RHS, "
-                "%.1f ms\n",
-                name, result.log.rows(), csv.c_str(), worst, result.statistics.steps,
-                result.statistics.rhs_evaluations, 1e3 * result.statistics.wall_time);
+    std::printf(
+        "%-26s %5d rows -> %s; |error| after 3.5 s <= %.2e m; %ld steps, %ld RHS, "
+        "%.1f ms\n",
+        name, result.log.rows(), csv.c_str(), worst, result.statistics.steps,
+        result.statistics.rhs_evaluations, 1e3 * result.statistics.wall_time);
   }
   return 0;
 }

@@ -37,7 +37,9 @@ template <class T>
 class Value final : public AbstractValue {
  public:
   explicit Value(T value) : value_(std::move(value)) {}
-  std::unique_ptr<AbstractValue> Clone() const override { return std::make_unique<Value<T>>(value_); }
+  std::unique_ptr<AbstractValue> Clone() const override {
+    return std::make_unique<Value<T>>(value_);
+  }
   void SetFrom(const AbstractValue& other) override { value_ = other.get<T>(); }
   std::type_index type() const override { return std::type_index(typeid(T)); }
   const std::type_info& type_info() const override { return typeid(T); }

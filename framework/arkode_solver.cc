@@ -50,7 +50,7 @@ ARKodeButcherTable FixedStepTable(const std::string& name) {
 class ArkodeSolver final : public OdeSolver {
  public:
   ArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
-                   double t0, const std::vector<int>& root_directions)
+               double t0, const std::vector<int>& root_directions)
       : y_(y) {
     mem_ = ERKStepCreate(ArkRhs, t0, y, ctx);
     if (mem_ == nullptr) throw SimulationError("ERKStepCreate failed");
@@ -89,9 +89,12 @@ class ArkodeSolver final : public OdeSolver {
     int flag = ERKStepSetStopTime(mem_, t_stop);
     if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem_, t_stop, y_, t, ARK_ONE_STEP);
     switch (flag) {
-      case ARK_SUCCESS: return kStep;
-      case ARK_TSTOP_RETURN: return kStopTime;
-      case ARK_ROOT_RETURN: return kRoot;
+      case ARK_SUCCESS:
+        return kStep;
+      case ARK_TSTOP_RETURN:
+        return kStopTime;
+      case ARK_ROOT_RETURN:
+        return kRoot;
       default:
         last_error_ = FlagName(flag) + (last_error_.empty() ? "" : " (" + last_error_ + ")");
         return kFailed;
@@ -132,8 +135,8 @@ class ArkodeSolver final : public OdeSolver {
 }  // namespace
 
 std::unique_ptr<OdeSolver> MakeArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
-                                                 N_Vector y, SUNContext ctx, double t0,
-                                                 const std::vector<int>& root_directions) {
+                                            N_Vector y, SUNContext ctx, double t0,
+                                            const std::vector<int>& root_directions) {
   return std::make_unique<ArkodeSolver>(config, hooks, y, ctx, t0, root_directions);
 }
 

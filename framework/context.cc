@@ -36,8 +36,10 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   s.outputs = Vector::Zero(plan->num_output_doubles);
   s.fixed = Vector::Zero(plan->num_fixed_doubles);
   s.fixed_set.assign(plan->root->num_input_ports(), 0);
-  for (const AbstractValue* m : plan->abstract_output_models) s.abstract_outputs.push_back(m->Clone());
-  for (const AbstractValue* m : plan->abstract_state_models) s.abstract_states.push_back(m->Clone());
+  for (const AbstractValue* m : plan->abstract_output_models)
+    s.abstract_outputs.push_back(m->Clone());
+  for (const AbstractValue* m : plan->abstract_state_models)
+    s.abstract_states.push_back(m->Clone());
   for (const AbstractValue* m : plan->record_models) s.records.push_back(m->Clone());
   s.fixed_abstract.resize(plan->num_fixed_abstract);
   for (size_t i = 0; i < plan->entries.size(); ++i) {
@@ -116,8 +118,7 @@ ConstVectorView Context::get_discrete_state(int group) const {
   }
   if (group < 0 || group >= static_cast<int>(e.xd_groups.size()))
     throw DiagramError(Where(*this) + " has no discrete state group " + std::to_string(group));
-  return ConstVectorView(storage_->xd.data() + e.xd_groups[group].offset,
-                         e.xd_groups[group].size);
+  return ConstVectorView(storage_->xd.data() + e.xd_groups[group].offset, e.xd_groups[group].size);
 }
 
 VectorView Context::get_mutable_discrete_state(int group) {
@@ -157,8 +158,8 @@ void Context::SetNumericParameter(int index, const Matrix& value) {
   const std::string unit = " [" + spec.unit + "]";
   if (value.rows() != spec.rows() || value.cols() != spec.cols())
     throw DiagramError("parameter '" + name + "'" + unit + " is " + std::to_string(spec.rows()) +
-                       "x" + std::to_string(spec.cols()) + ", not " +
-                       std::to_string(value.rows()) + "x" + std::to_string(value.cols()));
+                       "x" + std::to_string(spec.cols()) + ", not " + std::to_string(value.rows()) +
+                       "x" + std::to_string(value.cols()));
   for (Eigen::Index i = 0; i < value.size(); ++i) {
     const double x = value.data()[i];
     if (!spec.Contains(x)) {
@@ -286,8 +287,7 @@ std::unique_ptr<Context> Context::Clone() const {
 void Context::SetFrom(const Context& other) {
   ContextStorage& d = *storage_;
   const ContextStorage& s = other.storage();
-  if (d.plan != s.plan)
-    throw DiagramError("SetFrom: the contexts belong to different systems");
+  if (d.plan != s.plan) throw DiagramError("SetFrom: the contexts belong to different systems");
   d.time = s.time;
   d.xc = ConstVectorView(s.xc_active, s.xc.size());
   d.xc_active = d.xc.data();

@@ -36,12 +36,12 @@ struct ContextStorage {
   std::vector<std::unique_ptr<AbstractValue>> abstract_states;
   std::vector<std::unique_ptr<AbstractValue>> records;
   std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
-  std::uint64_t version = 1;         ///< bumped by every change of time, state or parameters
-  std::uint64_t outputs_version = 0; ///< the version the output cache was computed for
+  std::uint64_t version = 1;          ///< bumped by every change of time, state or parameters
+  std::uint64_t outputs_version = 0;  ///< the version the output cache was computed for
   /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
   /// setters (not by the integrator): tells the Simulator to restart its integrator.
   std::uint64_t external_changes = 0;
-  std::vector<Context*> views;  ///< one per subsystem entry, root first
+  std::vector<Context*> views;                            ///< one per subsystem entry, root first
   std::vector<std::unique_ptr<Context>> subsystem_views;  ///< owns views[1..]
 
   void Invalidate() { ++version; }

@@ -39,7 +39,7 @@ std::string FlagName(int flag) {
 class CvodeSolver final : public OdeSolver {
  public:
   CvodeSolver(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
-                  double t0, const std::vector<int>& root_directions, bool analytic_jacobian)
+              double t0, const std::vector<int>& root_directions, bool analytic_jacobian)
       : y_(y) {
     const bool bdf = config.integrator == "cvode-bdf";
     mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx);
@@ -87,9 +87,12 @@ class CvodeSolver final : public OdeSolver {
     int flag = CVodeSetStopTime(mem_, t_stop);
     if (flag == CV_SUCCESS) flag = CVode(mem_, t_stop, y_, t, CV_ONE_STEP);
     switch (flag) {
-      case CV_SUCCESS: return kStep;
-      case CV_TSTOP_RETURN: return kStopTime;
-      case CV_ROOT_RETURN: return kRoot;
+      case CV_SUCCESS:
+        return kStep;
+      case CV_TSTOP_RETURN:
+        return kStopTime;
+      case CV_ROOT_RETURN:
+        return kRoot;
       default:
         last_error_ = FlagName(flag) + (last_error_.empty() ? "" : " (" + last_error_ + ")");
         return kFailed;
@@ -150,11 +153,11 @@ class CvodeSolver final : public OdeSolver {
 }  // namespace
 
 std::unique_ptr<OdeSolver> MakeCvodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
-                                                N_Vector y, SUNContext ctx, double t0,
-                                                const std::vector<int>& root_directions,
-                                                bool analytic_jacobian) {
+                                           N_Vector y, SUNContext ctx, double t0,
+                                           const std::vector<int>& root_directions,
+                                           bool analytic_jacobian) {
   return std::make_unique<CvodeSolver>(config, hooks, y, ctx, t0, root_directions,
-                                           analytic_jacobian);
+                                       analytic_jacobian);
 }
 
 }  // namespace handsim

@@ -50,8 +50,7 @@ void DiagramBuilder::Connect(const OutputPort& source, const InputPort& destinat
   CheckOwned(source.system(), "source");
   CheckOwned(destination.system(), "destination");
   const std::string what = "cannot connect " + source.FullName() + " (" + source.Describe() +
-                           ") to " + destination.FullName() + " (" + destination.Describe() +
-                           "): ";
+                           ") to " + destination.FullName() + " (" + destination.Describe() + "): ";
   if (source.kind() != destination.kind())
     throw DiagramError(what + "one is a vector port and the other abstract");
   if (source.is_vector() && source.size() != destination.size())
@@ -91,8 +90,8 @@ int DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
     const InputPort& first = *inputs_[i].second.front();
     if (first.kind() != input.kind() || first.size() != input.size() ||
         first.abstract_type() != input.abstract_type())
-      throw DiagramError("cannot export " + input.FullName() + " (" + input.Describe() +
-                         ") as '" + name + "': that input already carries " + first.Describe());
+      throw DiagramError("cannot export " + input.FullName() + " (" + input.Describe() + ") as '" +
+                         name + "': that input already carries " + first.Describe());
     inputs_[i].second.push_back(&input);
     return static_cast<int>(i);
   }

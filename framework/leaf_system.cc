@@ -25,8 +25,7 @@ const InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size) 
 }
 
 const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size,
-                                                      VectorOutputCalc calc,
-                                                      DependsOn depends_on) {
+                                                      VectorOutputCalc calc, DependsOn depends_on) {
   if (size < 0) throw DiagramError("system '" + path() + "': output '" + name + "' has size < 0");
   if (!calc) throw DiagramError("system '" + path() + "': output '" + name + "' has no callback");
   const OutputPort& port = AddOutputPort(std::move(name), PortKind::kVector, size, typeid(Vector),
@@ -39,8 +38,8 @@ const OutputPort& LeafSystem::DeclareAbstractOutputPortImpl(std::string name,
                                                             std::unique_ptr<AbstractValue> model,
                                                             AbstractOutputCalc calc,
                                                             DependsOn depends_on) {
-  const OutputPort& port = AddOutputPort(std::move(name), PortKind::kAbstract, 0, model->type(),
-                                         std::move(depends_on));
+  const OutputPort& port =
+      AddOutputPort(std::move(name), PortKind::kAbstract, 0, model->type(), std::move(depends_on));
   output_calcs_.push_back({nullptr, std::move(calc), std::move(model)});
   return port;
 }
@@ -60,18 +59,21 @@ int LeafSystem::DeclareDiscreteState(const Vector& initial) {
   return num_discrete_groups() - 1;
 }
 
-int LeafSystem::DeclareNumericParameter(ParameterSpec spec) { return AddParameter(std::move(spec)); }
+int LeafSystem::DeclareNumericParameter(ParameterSpec spec) {
+  return AddParameter(std::move(spec));
+}
 
 int LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
                                         double min, double max, std::string description) {
-  return AddParameter(ParameterSpec{std::move(name), Matrix::Constant(1, 1, value),
-                                    std::move(unit), min, max, std::move(description)});
+  return AddParameter(ParameterSpec{std::move(name), Matrix::Constant(1, 1, value), std::move(unit),
+                                    min, max, std::move(description)});
 }
 
 int LeafSystem::DeclarePositiveParameter(std::string name, double value, std::string unit,
                                          std::string description, double max) {
-  ParameterSpec spec{std::move(name), Matrix::Constant(1, 1, value), std::move(unit), 0.0, max,
-                     std::move(description)};
+  ParameterSpec spec{
+      std::move(name),       Matrix::Constant(1, 1, value), std::move(unit), 0.0, max,
+      std::move(description)};
   spec.min_exclusive = true;
   return AddParameter(std::move(spec));
 }

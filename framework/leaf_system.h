@@ -164,8 +164,8 @@ class LeafSystem : public System {
     AddEvent(EventTrigger::kPeriodic, period, offset, WrapDiscrete(handler));
   }
   template <class S>
-  void DeclareInitializationDiscreteUpdateEvent(
-      void (S::*handler)(const Context&, DiscreteValues*) const) {
+  void DeclareInitializationDiscreteUpdateEvent(void (S::*handler)(const Context&, DiscreteValues*)
+                                                    const) {
     AddEvent(EventTrigger::kInitialization, 0, 0, WrapDiscrete(handler));
   }
   template <class S>
@@ -174,8 +174,8 @@ class LeafSystem : public System {
     AddEvent(EventTrigger::kPeriodic, period, offset, WrapUnrestricted(handler));
   }
   template <class S>
-  void DeclareInitializationUnrestrictedUpdateEvent(
-      void (S::*handler)(const Context&, State*) const) {
+  void DeclareInitializationUnrestrictedUpdateEvent(void (S::*handler)(const Context&, State*)
+                                                        const) {
     AddEvent(EventTrigger::kInitialization, 0, 0, WrapUnrestricted(handler));
   }
   template <class S>

@@ -9,9 +9,9 @@ const std::vector<std::string>& IntegratorNames() {
 }
 
 std::unique_ptr<OdeSolver> MakeOdeSolver(const SimulatorConfig& config, SolverHooks* hooks,
-                                           N_Vector y, SUNContext ctx, double t0,
-                                           const std::vector<int>& root_directions,
-                                           bool analytic_jacobian) {
+                                         N_Vector y, SUNContext ctx, double t0,
+                                         const std::vector<int>& root_directions,
+                                         bool analytic_jacobian) {
   const std::string& name = config.integrator;
   const bool adaptive = name == "cvode-bdf" || name == "cvode-adams" || name == "arkode-erk";
   if (adaptive && (!(config.rtol > 0) || !(config.atol > 0)))

@@ -50,16 +50,16 @@ class OdeSolver {
 /// Creates the integrator `config.integrator` over `y` (size n). `root_directions` has one
 /// entry per witness (+1 rising, -1 falling, 0 both). Throws DiagramError for an unknown name.
 std::unique_ptr<OdeSolver> MakeOdeSolver(const SimulatorConfig& config, SolverHooks* hooks,
+                                         N_Vector y, SUNContext sunctx, double t0,
+                                         const std::vector<int>& root_directions,
+                                         bool analytic_jacobian);
+
+std::unique_ptr<OdeSolver> MakeCvodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
                                            N_Vector y, SUNContext sunctx, double t0,
                                            const std::vector<int>& root_directions,
                                            bool analytic_jacobian);
-
-std::unique_ptr<OdeSolver> MakeCvodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
-                                                N_Vector y, SUNContext sunctx, double t0,
-                                                const std::vector<int>& root_directions,
-                                                bool analytic_jacobian);
 std::unique_ptr<OdeSolver> MakeArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks,
-                                                 N_Vector y, SUNContext sunctx, double t0,
-                                                 const std::vector<int>& root_directions);
+                                            N_Vector y, SUNContext sunctx, double t0,
+                                            const std::vector<int>& root_directions);
 
 }  // namespace handsim

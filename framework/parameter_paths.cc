@@ -53,7 +53,8 @@ std::vector<std::string> ClosestNames(std::string_view name,
   for (const std::string& c : candidates) {
     // A candidate whose last component matches is close whatever its prefix.
     const size_t dot = c.rfind('.');
-    const std::string_view last = dot == std::string::npos ? c : std::string_view(c).substr(dot + 1);
+    const std::string_view last =
+        dot == std::string::npos ? c : std::string_view(c).substr(dot + 1);
     const size_t d = std::min(EditDistance(name, c), EditDistance(name, last) + 1);
     scored.push_back({d, c});
   }
@@ -84,12 +85,12 @@ const ParameterInfo& FindParameter(const std::vector<ParameterInfo>& parameters,
 
 void CheckParameterValue(const ParameterInfo& parameter, const Matrix& value) {
   const ParameterSpec& spec = *parameter.spec;
-  const std::string what = "parameter '" + parameter.path + "' [" + spec.unit + "], range " +
-                           spec.RangeText() + ": ";
+  const std::string what =
+      "parameter '" + parameter.path + "' [" + spec.unit + "], range " + spec.RangeText() + ": ";
   if (value.rows() != spec.rows() || value.cols() != spec.cols()) {
     std::ostringstream m;
-    m << what << "expects a " << spec.rows() << "x" << spec.cols() << " value, got "
-      << value.rows() << "x" << value.cols();
+    m << what << "expects a " << spec.rows() << "x" << spec.cols() << " value, got " << value.rows()
+      << "x" << value.cols();
     throw DiagramError(m.str());
   }
   for (Eigen::Index i = 0; i < value.size(); ++i) {

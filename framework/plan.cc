@@ -22,8 +22,8 @@ namespace {
 struct EdgeInfo {
   int input_port;
 };
-using OutputGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS,
-                                          boost::no_property, EdgeInfo>;
+using OutputGraph =
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, EdgeInfo>;
 
 struct NodeInfo {
   int entry;
@@ -149,8 +149,8 @@ class Compiler {
       const auto& d = static_cast<const Diagram&>(*plan_->entries[i].system);
       std::unordered_map<const InputPort*, PortSource> driven;
       for (const Connection& c : d.connections())
-        driven[c.destination] = plan_->entries[EntryOf(c.source->system())]
-                                    .outputs[c.source->index()];
+        driven[c.destination] =
+            plan_->entries[EntryOf(c.source->system())].outputs[c.source->index()];
       for (int k = 0; k < d.num_input_ports(); ++k)
         for (const InputPort* inner : d.exported_input(k))
           driven[inner] = plan_->entries[i].inputs[k];
@@ -277,10 +277,9 @@ class Compiler {
         graph, boost::keep_all(), in_component);
     std::vector<OutputGraph::vertex_descriptor> pred(boost::num_vertices(graph));
     for (size_t v = 0; v < pred.size(); ++v) pred[v] = v;
-    boost::breadth_first_search(
-        sub, start,
-        boost::visitor(boost::make_bfs_visitor(
-            boost::record_predecessors(pred.data(), boost::on_tree_edge()))));
+    boost::breadth_first_search(sub, start,
+                                boost::visitor(boost::make_bfs_visitor(boost::record_predecessors(
+                                    pred.data(), boost::on_tree_edge()))));
     // Find an edge u -> start closing the loop; walk predecessors back from u.
     int last = -1, closing_input = -1;
     for (size_t u = 0; u < pred.size() && last < 0; ++u) {
@@ -324,8 +323,12 @@ class Compiler {
       for (const EventSpec& ev : leaf->events()) {
         EventEntry entry{static_cast<int>(i), ev};
         switch (ev.trigger) {
-          case EventTrigger::kPeriodic: plan_->periodic_events.push_back(entry); break;
-          case EventTrigger::kPerStep: plan_->per_step_events.push_back(entry); break;
+          case EventTrigger::kPeriodic:
+            plan_->periodic_events.push_back(entry);
+            break;
+          case EventTrigger::kPerStep:
+            plan_->per_step_events.push_back(entry);
+            break;
           case EventTrigger::kInitialization:
             plan_->initialization_events.push_back(entry);
             break;
@@ -366,8 +369,8 @@ void ComputeOutputs(ContextStorage& s) {
       const Context& view = *s.views[step.entry];
       const LeafSystem& leaf = *plan.entries[step.entry].leaf;
       if (step.vector) {
-        leaf.vector_output_calc(step.port)(view, VectorView(s.outputs.data() + step.offset,
-                                                            step.size));
+        leaf.vector_output_calc(step.port)(view,
+                                           VectorView(s.outputs.data() + step.offset, step.size));
       } else {
         leaf.abstract_output_calc(step.port)(view, s.abstract_outputs[step.offset].get());
       }
@@ -386,8 +389,8 @@ void ComputeOutputs(ContextStorage& s) {
       if (i >= 0) {
         std::ostringstream msg;
         msg << "output port '"
-            << plan.entries[step.entry].system->get_output_port(step.port).FullName() << "' ["
-            << i << "] is " << value << " at t = " << s.time;
+            << plan.entries[step.entry].system->get_output_port(step.port).FullName() << "' [" << i
+            << "] is " << value << " at t = " << s.time;
         throw SimulationError(msg.str());
       }
     }

@@ -18,11 +18,11 @@ struct SubsystemEntry {
   const System* system = nullptr;
   const LeafSystem* leaf = nullptr;  ///< null for a diagram
   int parent = -1;
-  Range xc;                          ///< continuous state of the whole subtree
-  Range xd;                          ///< discrete state of the whole subtree
-  std::vector<Range> xd_groups;      ///< leaf: each declared discrete vector
-  std::vector<int> parameter_offset; ///< leaf: first double of each declared parameter
-  std::vector<int> parameter_size;   ///< leaf: number of doubles of each parameter
+  Range xc;                           ///< continuous state of the whole subtree
+  Range xd;                           ///< discrete state of the whole subtree
+  std::vector<Range> xd_groups;       ///< leaf: each declared discrete vector
+  std::vector<int> parameter_offset;  ///< leaf: first double of each declared parameter
+  std::vector<int> parameter_size;    ///< leaf: number of doubles of each parameter
   int abstract_state_begin = 0;
   int record_begin = 0;
   std::vector<PortSource> inputs;
@@ -50,8 +50,8 @@ struct EvalStep {
 struct Plan {
   const System* root = nullptr;
   std::vector<SubsystemEntry> entries;
-  std::vector<EvalStep> eval_order;          ///< every leaf output, inputs before their readers
-  std::vector<int> derivative_entries;       ///< leaves with continuous state
+  std::vector<EvalStep> eval_order;     ///< every leaf output, inputs before their readers
+  std::vector<int> derivative_entries;  ///< leaves with continuous state
   /// Discrete state that the derivatives or witness guards can read (their own leaf's, or
   /// through outputs). Only a change there restarts the integrator.
   std::vector<Range> dynamics_xd;

@@ -40,7 +40,11 @@ class PortBase {
  public:
   PortBase(const System* system, int index, std::string name, PortKind kind, int size,
            std::type_index type)
-      : system_(system), index_(index), name_(std::move(name)), kind_(kind), size_(size),
+      : system_(system),
+        index_(index),
+        name_(std::move(name)),
+        kind_(kind),
+        size_(size),
         type_(type) {}
   const System& system() const { return *system_; }
   int index() const { return index_; }

@@ -15,11 +15,11 @@ struct PortSource {
   enum Kind : std::uint8_t { kOutput, kFixed };
   Kind kind = kOutput;
   bool vector = true;
-  int offset = 0;      ///< vector: first double in the outputs (or fixed-inputs) buffer
-  int size = 0;        ///< vector: number of doubles
-  int abstract = -1;   ///< abstract: index into the abstract outputs (or fixed abstract inputs)
-  int fixed_slot = -1; ///< kFixed: which root input this is
-  int node = -1;       ///< kOutput: the output's index in Plan::eval_order's graph
+  int offset = 0;       ///< vector: first double in the outputs (or fixed-inputs) buffer
+  int size = 0;         ///< vector: number of doubles
+  int abstract = -1;    ///< abstract: index into the abstract outputs (or fixed abstract inputs)
+  int fixed_slot = -1;  ///< kFixed: which root input this is
+  int node = -1;        ///< kOutput: the output's index in Plan::eval_order's graph
 };
 
 }  // namespace handsim

@@ -13,9 +13,7 @@ namespace handsim {
 namespace {
 
 // Two event times are the same when they differ by rounding only (k*T computed for two periods).
-bool SameTime(double a, double b) {
-  return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
-}
+bool SameTime(double a, double b) { return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b)); }
 
 class WallClock {
  public:
@@ -130,15 +128,22 @@ class Simulator::Impl {
   }
 
   void CreateIntegrator() {
-    if (SUNContext_Create(nullptr, &sunctx_) != 0) throw SimulationError("SUNContext_Create failed");
+    if (SUNContext_Create(nullptr, &sunctx_) != 0)
+      throw SimulationError("SUNContext_Create failed");
     y_ = N_VMake_Serial(plan_.num_xc, s_.xc.data(), sunctx_);
     scratch_ = N_VNew_Serial(plan_.num_xc, sunctx_);
     std::vector<int> directions;
     for (const WitnessEntry& w : plan_.witnesses) {
       switch (plan_.entries[w.entry].leaf->witnesses()[w.witness].direction) {
-        case WitnessDirection::kRising: directions.push_back(1); break;
-        case WitnessDirection::kFalling: directions.push_back(-1); break;
-        case WitnessDirection::kCrossing: directions.push_back(0); break;
+        case WitnessDirection::kRising:
+          directions.push_back(1);
+          break;
+        case WitnessDirection::kFalling:
+          directions.push_back(-1);
+          break;
+        case WitnessDirection::kCrossing:
+          directions.push_back(0);
+          break;
       }
     }
     const bool jacobian = plan_.entries[0].leaf != nullptr &&
@@ -184,8 +189,7 @@ class Simulator::Impl {
         break;
       }
       msg << ' ' << entry.system->path() << " = [";
-      for (int k = 0; k < entry.xc.size; ++k)
-        msg << (k ? ", " : "") << s_.xc[entry.xc.offset + k];
+      for (int k = 0; k < entry.xc.size; ++k) msg << (k ? ", " : "") << s_.xc[entry.xc.offset + k];
       msg << "]";
     }
     msg << ". Try a smaller max_step, looser tolerances or the stiff integrator cvode-bdf.";
@@ -310,13 +314,11 @@ class Simulator::Impl {
   bool initialized_ = false;
 };
 
-Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
-                     SimulatorConfig config)
+Simulator::Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config)
     : system_(system), context_(std::move(context)), config_(std::move(config)) {
   if (!context_) context_ = system_.CreateDefaultContext();
   if (&context_->system() != &system_ || !context_->is_root())
-    throw DiagramError("Simulator: the context does not belong to system '" + system_.name() +
-                       "'");
+    throw DiagramError("Simulator: the context does not belong to system '" + system_.name() + "'");
   impl_ = std::make_unique<Impl>(*context_, config_);
 }
 

@@ -17,27 +17,27 @@ struct SimulatorConfig {
   /// "cvode-bdf" (stiff, dense direct solver), "cvode-adams", "arkode-erk" (Dormand-Prince 5(4)),
   /// "rk4" and "euler" (fixed step, for reference).
   std::string integrator = "cvode-bdf";
-  double rtol = 1e-6;       ///< relative tolerance (adaptive integrators)
-  double atol = 1e-8;       ///< absolute tolerance (adaptive integrators)
-  double max_step = 0;      ///< largest step in s; 0 means no limit
-  double fixed_step = 1e-3; ///< step of rk4 and euler, in s
+  double rtol = 1e-6;        ///< relative tolerance (adaptive integrators)
+  double atol = 1e-8;        ///< absolute tolerance (adaptive integrators)
+  double max_step = 0;       ///< largest step in s; 0 means no limit
+  double fixed_step = 1e-3;  ///< step of rk4 and euler, in s
 };
 
 /// The integrator names SimulatorConfig::integrator accepts.
 const std::vector<std::string>& IntegratorNames();
 
 struct SimulatorStatistics {
-  long steps = 0;                ///< integrator steps taken
-  long rhs_evaluations = 0;      ///< right-hand-side evaluations by the integrator
+  long steps = 0;                     ///< integrator steps taken
+  long rhs_evaluations = 0;           ///< right-hand-side evaluations by the integrator
   long jacobian_rhs_evaluations = 0;  ///< of which for finite-difference Jacobians
   long jacobian_evaluations = 0;
-  long root_evaluations = 0;     ///< witness (root function) evaluations
-  long discrete_updates = 0;     ///< discrete-update events handled
-  long unrestricted_updates = 0; ///< unrestricted updates and witness resets handled
-  long publishes = 0;            ///< publish events handled
-  long witness_triggers = 0;     ///< zero crossings located
-  long integrator_restarts = 0;  ///< re-initialisations after a state change
-  double wall_time = 0;          ///< seconds spent in Initialize and AdvanceTo
+  long root_evaluations = 0;      ///< witness (root function) evaluations
+  long discrete_updates = 0;      ///< discrete-update events handled
+  long unrestricted_updates = 0;  ///< unrestricted updates and witness resets handled
+  long publishes = 0;             ///< publish events handled
+  long witness_triggers = 0;      ///< zero crossings located
+  long integrator_restarts = 0;   ///< re-initialisations after a state change
+  double wall_time = 0;           ///< seconds spent in Initialize and AdvanceTo
 };
 
 class Simulator {

@@ -105,8 +105,8 @@ int System::GetParameterIndex(std::string_view name) const {
 void System::CheckNewPortName(const std::string& name, bool input) const {
   if (name.empty()) throw DiagramError("system '" + path() + "': a port needs a name");
   if (input ? has_input_port(name) : has_output_port(name))
-    throw DiagramError("system '" + path() + "' already has an " +
-                       (input ? "input" : "output") + " port named '" + name + "'");
+    throw DiagramError("system '" + path() + "' already has an " + (input ? "input" : "output") +
+                       " port named '" + name + "'");
 }
 
 InputPort& System::AddInputPort(std::string name, PortKind kind, int size, std::type_index type) {

@@ -12,8 +12,7 @@ MassSpringDamper::MassSpringDamper(const MassSpringDamperParameters& p) {
   DeclareVectorOutputPort("velocity", 1, &MassSpringDamper::CalcVelocity, DependsOn::NoInputs());
 }
 
-void MassSpringDamper::DoCalcTimeDerivatives(const Context& context,
-                                             VectorView derivatives) const {
+void MassSpringDamper::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const ConstVectorView x = context.get_continuous_state();
   const double force = EvalVectorInput(context, 0)[0];
   const double m = context.get_numeric_parameter_scalar(mass_);

@@ -10,7 +10,8 @@ class Constant final : public LeafSystem {
  public:
   /// `unit` is the SI unit of the value, for parameter listings.
   explicit Constant(const Vector& value, std::string unit = "1");
-  explicit Constant(double value, std::string unit = "1") : Constant(Vector::Constant(1, value), std::move(unit)) {}
+  explicit Constant(double value, std::string unit = "1")
+      : Constant(Vector::Constant(1, value), std::move(unit)) {}
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;

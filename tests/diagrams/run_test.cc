@@ -1,11 +1,11 @@
 // Registered diagrams run by name with parameters by path; one prepared diagram runs from many
 // threads with identical results.
+#include "diagrams/run.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <thread>
-
-#include "diagrams/run.h"
 
 using namespace handsim;
 using Catch::Contains;
@@ -30,7 +30,8 @@ TEST_CASE("a registered diagram tracks its set-point and logs every exported out
   // C = Kp + Ki/s + Kd s/(Tf s + 1) (the gains of diagrams/examples.cc).
   const std::complex<double> s(0, M_PI);
   const double m = 1, c = 2, k = 100, kp = 2000, ki = 5000, kd = 100, tf = 0.002;
-  const std::complex<double> loop = (kp + ki / s + kd * s / (tf * s + 1.0)) / (m * s * s + c * s + k);
+  const std::complex<double> loop =
+      (kp + ki / s + kd * s / (tf * s + 1.0)) / (m * s * s + c * s + k);
   const double amplitude = 0.05 * std::abs(1.0 / (1.0 + loop));
   const auto sp = result.log.Column("setpoint");
   const auto x = result.log.Column("position");
@@ -64,8 +65,7 @@ TEST_CASE("one prepared diagram gives identical results from several threads") {
   const RunResult serial = prepared.Run(request);
   std::vector<RunResult> results(3);
   std::vector<std::thread> threads;
-  for (int i = 0; i < 3; ++i)
-    threads.emplace_back([&, i] { results[i] = prepared.Run(request); });
+  for (int i = 0; i < 3; ++i) threads.emplace_back([&, i] { results[i] = prepared.Run(request); });
   for (auto& t : threads) t.join();
   for (const RunResult& r : results) {
     CHECK(r.log.values == serial.log.values);

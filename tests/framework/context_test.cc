@@ -17,8 +17,8 @@ class Motor final : public LeafSystem {
  public:
   Motor() {
     kt_ = DeclareNumericParameter("Kt", 0.05, "N*m/A", 0.0, 10.0, "torque constant");
-    DeclareNumericParameter({"inertia", Matrix::Identity(2, 2) * 1e-5, "kg*m^2", 0.0, 1.0,
-                             "rotor inertia matrix"});
+    DeclareNumericParameter(
+        {"inertia", Matrix::Identity(2, 2) * 1e-5, "kg*m^2", 0.0, 1.0, "rotor inertia matrix"});
     DeclareVectorInputPort("current", 1);
     DeclareVectorOutputPort("torque", 1, &Motor::Calc);
   }
@@ -92,8 +92,8 @@ TEST_CASE("subsystem contexts are views of one storage") {
   CHECK(ctx->get_continuous_state() == Eigen::Vector3d(3, 5, 6));
   Gain stranger(1.0);
   stranger.set_name("stranger");
-  CHECK_THROWS_WITH(ctx->GetSubsystemContext(stranger), Contains("stranger") &&
-                                                            Contains("not part of"));
+  CHECK_THROWS_WITH(ctx->GetSubsystemContext(stranger),
+                    Contains("stranger") && Contains("not part of"));
 }
 
 namespace {
@@ -107,7 +107,8 @@ TEST_CASE("a positive parameter refuses zero and says its range is open") {
   Filter f;
   f.set_name("filter");
   auto ctx = f.CreateDefaultContext();
-  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, 0.0), Contains("filter.tau") && Contains("(0, inf)"));
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, 0.0),
+                    Contains("filter.tau") && Contains("(0, inf)"));
   ctx->SetNumericParameter(0, 1e-300);
   CHECK(ctx->get_numeric_parameter_scalar(0) == 1e-300);
 }

@@ -165,8 +165,8 @@ TEST_CASE("Connect refuses a second connection to one input") {
   auto* c2 = b.AddNamedSystem<Constant>("c2", 2.0);
   auto* g = b.AddNamedSystem<Gain>("gain", 2.0);
   b.Connect(*c1, *g);
-  CHECK_THROWS_WITH(b.Connect(*c2, *g), Contains("c2.y") && Contains("gain.u") &&
-                                            Contains("already driven by c1.y"));
+  CHECK_THROWS_WITH(b.Connect(*c2, *g),
+                    Contains("c2.y") && Contains("gain.u") && Contains("already driven by c1.y"));
 }
 
 TEST_CASE("Build refuses an unconnected input, naming it") {
@@ -209,7 +209,8 @@ TEST_CASE("a loop broken by an integrator is not an algebraic loop") {
   config.atol = 1e-12;
   Simulator sim(*d, nullptr, config);
   sim.AdvanceTo(2.0);
-  CHECK(integ->get_output_port(0).Eval(sim.get_context())[0] == Approx(std::exp(-2.0)).epsilon(1e-8));
+  CHECK(integ->get_output_port(0).Eval(sim.get_context())[0] ==
+        Approx(std::exp(-2.0)).epsilon(1e-8));
 }
 
 TEST_CASE("duplicate subsystem names are refused; missing names are generated") {

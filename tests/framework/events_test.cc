@@ -1,10 +1,9 @@
 // Events against analytic answers: witness-located impacts of a bouncing ball, periodic updates
 // at exactly k*T, a 1 kHz discrete controller on a continuous plant against the exact
 // discretisation, and integrator restarts only when an event changed something.
-#include <unsupported/Eigen/MatrixFunctions>
-
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "blocks/continuous/integrator.h"
 #include "blocks/discrete/zero_order_hold.h"
@@ -60,7 +59,8 @@ class Ticker final : public LeafSystem {
 };
 }  // namespace
 
-TEST_CASE("periodic updates happen at exactly k*T over 1e5 periods, with and without an integrator") {
+TEST_CASE(
+    "periodic updates happen at exactly k*T over 1e5 periods, with and without an integrator") {
   const double T = 1e-3;
   for (bool with_plant : {false, true}) {
     INFO("with continuous plant: " << with_plant);

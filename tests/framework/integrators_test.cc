@@ -28,7 +28,8 @@ double OscillatorError(const std::string& integrator, double rtol, double fixed_
 }
 }  // namespace
 
-TEST_CASE("harmonic oscillator: adaptive integrators at rtol 1e-8 stay within 1e-6 over 10 periods") {
+TEST_CASE(
+    "harmonic oscillator: adaptive integrators at rtol 1e-8 stay within 1e-6 over 10 periods") {
   for (const std::string name : {"cvode-adams", "arkode-erk"}) {
     INFO(name);
     CHECK(OscillatorError(name, 1e-8, 0) < 1e-6);

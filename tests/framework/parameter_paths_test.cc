@@ -1,11 +1,12 @@
 // Parameters by dotted path through nested diagrams: lookup, closest-name suggestions, checks,
 // and all-or-nothing application.
+#include "framework/parameter_paths.h"
+
 #include <catch2/catch.hpp>
 
 #include "blocks/math/gain.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
-#include "framework/parameter_paths.h"
 
 using namespace handsim;
 using Catch::Contains;

@@ -44,8 +44,8 @@ class Robertson final : public LeafSystem {
  private:
   void CalcJacobian(const Context& c, Eigen::Ref<Matrix> J) const {
     const auto y = c.get_continuous_state();
-    J << -0.04, 1e4 * y[2], 1e4 * y[1],                                //
-        0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1],                   //
+    J << -0.04, 1e4 * y[2], 1e4 * y[1],               //
+        0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1],  //
         0, 6e7 * y[1], 0;
   }
 };

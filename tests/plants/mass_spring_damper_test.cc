@@ -1,9 +1,10 @@
 // MassSpringDamper against the closed-form free response of an underdamped oscillator.
+#include "plants/mass_spring_damper.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "framework/simulator.h"
-#include "plants/mass_spring_damper.h"
 
 using namespace handsim;
 
@@ -21,7 +22,8 @@ TEST_CASE("a released mass-spring-damper follows the underdamped free response")
   config.atol = 1e-12;
   Simulator sim(plant, std::move(context), config);
   // x = x0 e^{-zeta wn t} (cos wd t + zeta wn / wd sin wd t).
-  const double wn = std::sqrt(p.stiffness / p.mass), zeta = p.damping / (2 * std::sqrt(p.stiffness * p.mass));
+  const double wn = std::sqrt(p.stiffness / p.mass),
+               zeta = p.damping / (2 * std::sqrt(p.stiffness * p.mass));
   const double wd = wn * std::sqrt(1 - zeta * zeta);
   for (double t : {0.3, 1.0, 2.7}) {
     sim.AdvanceTo(t);
