@@ -1,0 +1,466 @@
+#include "cli.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "diagrams/registry.h"
+#include "diagrams/run.h"
+#include "external_tools.h"
+#include "framework/parameter_paths.h"
+#include "framework/simulator.h"
+#include "run_config.h"
+
+#ifndef HANDSIM_VERSION
+#define HANDSIM_VERSION "unknown"
+#endif
+
+namespace handsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Bad input found after the command line parsed (a value, a file, a name): exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string ShortNumber(double x) { return FormatValue(Matrix::Constant(1, 1, x)); }
+
+// For messages: 6 significant digits ("0.049", not "0.04900000000000004").
+std::string Display(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
+
+// Columns padded to their widest cell; the last column is not padded.
+std::string FormatTable(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> widths;
+  for (const auto& row : rows) {
+    if (widths.size() < row.size()) widths.resize(row.size(), 0);
+    for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::string text;
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size()) line += std::string(widths[c] - row[c].size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    text += line + '\n';
+  }
+  return text;
+}
+
+std::string UnitOf(const DiagramEntry& entry, const std::string& signal) {
+  const auto it = entry.units.find(signal);
+  return it == entry.units.end() ? "1" : it->second;
+}
+
+// ---- list, params, graph ----------------------------------------------------------------------
+
+int ListCommand(std::ostream& out) {
+  std::vector<std::vector<std::string>> rows{{"DIAGRAM", "DURATION", "INTEGRATOR", "DESCRIPTION"}};
+  for (const DiagramEntry& e : BuiltinDiagrams().entries())
+    rows.push_back({e.name, ShortNumber(e.duration) + " s", e.simulator.integrator, e.description});
+  out << FormatTable(rows);
+  return kExitOk;
+}
+
+int ParamsCommand(const std::string& diagram, std::ostream& out) {
+  const PreparedDiagram prepared(BuiltinDiagrams().Find(diagram));
+  std::vector<std::vector<std::string>> rows{
+      {"PARAMETER", "VALUE", "UNIT", "RANGE", "DESCRIPTION"}};
+  for (const ParameterInfo& p : prepared.parameters())
+    rows.push_back({p.path, FormatValue(p.spec->default_value), p.spec->unit, p.spec->RangeText(),
+                    p.spec->description});
+  out << FormatTable(rows);
+  return kExitOk;
+}
+
+int GraphCommand(const std::string& diagram, const std::string& output, std::ostream& out) {
+  const fs::path path(output);
+  const std::string extension = path.extension().string();
+  if (extension != ".dot" && extension != ".svg")
+    throw UsageError("graph: the output file must end in .dot or .svg, not '" + output + "'");
+  const PreparedDiagram prepared(BuiltinDiagrams().Find(diagram));
+  const std::string dot_text = prepared.model().ToGraphviz();
+  if (extension == ".dot") {
+    WriteFileAtomically(output, dot_text);
+  } else {
+    if (!FindExecutable("dot"))
+      throw std::runtime_error(
+          "graph: Graphviz 'dot' is not installed (not found in PATH); "
+          "install graphviz or write a .dot file instead");
+    const std::string temp = output + ".tmp-" + std::to_string(getpid());
+    const std::string temp_dot = temp + ".dot";
+    WriteFileAtomically(temp_dot, dot_text);
+    const ToolResult r = RunTool({"dot", "-Tsvg", temp_dot, "-o", temp});
+    std::error_code ignored;
+    fs::remove(temp_dot, ignored);
+    if (!r.started || r.exit_code != 0) {
+      fs::remove(temp, ignored);
+      throw std::runtime_error("graph: dot -Tsvg failed (exit status " +
+                               std::to_string(r.exit_code) + "): " + r.output);
+    }
+    std::error_code ec;
+    fs::rename(temp, output, ec);
+    if (ec) {
+      fs::remove(temp, ignored);
+      throw std::runtime_error("graph: cannot write '" + output + "': " + ec.message());
+    }
+  }
+  out << "wrote " << output << '\n';
+  return kExitOk;
+}
+
+// ---- run --------------------------------------------------------------------------------------
+
+struct RunOptions {
+  std::string diagram;
+  std::vector<std::string> sets;
+  std::string config;
+  double t_final = 0;
+  std::string integrator;
+  double rtol = 0;
+  double atol = 0;
+  double max_step = 0;
+  double fixed_step = 0;
+  std::string out_dir;
+  bool no_plots = false;
+  // The options given on the command line, which override the run config.
+  CLI::Option* t_final_option = nullptr;
+  CLI::Option* integrator_option = nullptr;
+  CLI::Option* rtol_option = nullptr;
+  CLI::Option* atol_option = nullptr;
+  CLI::Option* max_step_option = nullptr;
+  CLI::Option* fixed_step_option = nullptr;
+};
+
+bool Given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
+
+void CheckPositive(const char* name, double x) {
+  if (!(x > 0) || !std::isfinite(x))
+    throw UsageError(std::string(name) + " must be a positive number, not " + ShortNumber(x));
+}
+
+// The request a run is made with: the diagram's defaults, then the run config, then the command
+// line. Everything is checked here so that nothing runs (and nothing is written) on bad input.
+RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
+  RunSettings settings;
+  if (!o.config.empty()) settings = LoadRunConfig(o.config);
+  std::vector<ParameterAssignment> sets;
+  for (const std::string& s : o.sets) sets.push_back(ParseAssignment(s));
+
+  RunRequest request = prepared.DefaultRequest();
+  request.parameters = MergeAssignments(std::move(settings.parameters), sets);
+  SimulatorConfig& sim = request.simulator;
+  if (settings.t_final) request.t_final = *settings.t_final;
+  if (settings.integrator) sim.integrator = *settings.integrator;
+  if (settings.rtol) sim.rtol = *settings.rtol;
+  if (settings.atol) sim.atol = *settings.atol;
+  if (settings.max_step) sim.max_step = *settings.max_step;
+  if (settings.fixed_step) sim.fixed_step = *settings.fixed_step;
+  if (Given(o.t_final_option)) request.t_final = o.t_final;
+  if (Given(o.integrator_option)) sim.integrator = o.integrator;
+  if (Given(o.rtol_option)) sim.rtol = o.rtol;
+  if (Given(o.atol_option)) sim.atol = o.atol;
+  if (Given(o.max_step_option)) sim.max_step = o.max_step;
+  if (Given(o.fixed_step_option)) sim.fixed_step = o.fixed_step;
+
+  const auto& names = IntegratorNames();
+  if (std::find(names.begin(), names.end(), sim.integrator) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw UsageError("unknown integrator '" + sim.integrator + "'; one of: " + list);
+  }
+  CheckPositive("t_final", request.t_final);
+  CheckPositive("rtol", sim.rtol);
+  CheckPositive("atol", sim.atol);
+  CheckPositive("fixed_step", sim.fixed_step);
+  if (!(sim.max_step >= 0) || !std::isfinite(sim.max_step))
+    throw UsageError("max_step must be 0 (no limit) or positive, not " + ShortNumber(sim.max_step));
+  for (const ParameterAssignment& a : request.parameters)
+    CheckParameterValue(FindParameter(prepared.parameters(), a.path), a.value);
+  return request;
+}
+
+nlohmann::ordered_json ValueJson(const Matrix& value) {
+  if (value.size() == 1) return value(0, 0);
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (Eigen::Index r = 0; r < value.rows(); ++r) {
+    if (value.cols() == 1) {
+      rows.push_back(value(r, 0));
+      continue;
+    }
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (Eigen::Index c = 0; c < value.cols(); ++c) row.push_back(value(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
+                    const RunResult& result, double wall_time) {
+  nlohmann::ordered_json j;
+  j["handsim_version"] = HANDSIM_VERSION;
+  j["diagram"] = prepared.entry().name;
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < result.parameters.size(); ++i) {
+    const ParameterInfo& p = result.parameters[i];
+    parameters[p.path] = {{"value", ValueJson(result.parameter_values[i])}, {"unit", p.spec->unit}};
+  }
+  j["parameters"] = std::move(parameters);
+  const SimulatorConfig& sim = request.simulator;
+  j["integrator"] = sim.integrator;
+  j["rtol"] = sim.rtol;
+  j["atol"] = sim.atol;
+  j["max_step"] = sim.max_step;
+  j["fixed_step"] = sim.fixed_step;
+  j["t_final"] = request.t_final;
+  j["t_reached"] = result.t_reached;
+  j["ok"] = result.ok;
+  j["error"] = result.error;
+  const SimulatorStatistics& s = result.statistics;
+  j["statistics"] = {{"steps", s.steps},
+                     {"rhs_evaluations", s.rhs_evaluations},
+                     {"jacobian_rhs_evaluations", s.jacobian_rhs_evaluations},
+                     {"jacobian_evaluations", s.jacobian_evaluations},
+                     {"root_evaluations", s.root_evaluations},
+                     {"discrete_updates", s.discrete_updates},
+                     {"unrestricted_updates", s.unrestricted_updates},
+                     {"publishes", s.publishes},
+                     {"witness_triggers", s.witness_triggers},
+                     {"integrator_restarts", s.integrator_restarts},
+                     {"wall_time", s.wall_time}};
+  nlohmann::ordered_json signals = nlohmann::ordered_json::object();
+  for (const std::string& name : result.log.columns) signals[name] = UnitOf(prepared.entry(), name);
+  j["signals"] = std::move(signals);
+  j["rows"] = result.log.rows();
+  j["wall_time"] = wall_time;
+  return j.dump(2) + '\n';
+}
+
+// A file name for a signal: letters, digits, '-', '_' and '.' kept, anything else '_'.
+std::string SignalFileName(const std::string& signal) {
+  std::string name = signal;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  if (name.empty() || name[0] == '.') name = "_" + name;
+  return name + ".png";
+}
+
+// A gnuplot single-quoted string: only the quote itself needs doubling.
+std::string GnuplotQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// One PNG per logged signal, all drawn by a single gnuplot process from signals.csv. The script
+// stays in the output folder as plots.gp so the plots can be redrawn or restyled.
+void WritePlots(const PreparedDiagram& prepared, const SignalLog& log, const fs::path& dir,
+                std::ostream& err) {
+  if (!FindExecutable("gnuplot")) {
+    err << "handsim run: warning: gnuplot is not installed (not found in PATH): no plots; "
+           "signals.csv and run.json are complete\n";
+    return;
+  }
+  std::string script =
+      "# Plots of signals.csv, one PNG per signal. Redraw with: cd <this folder>; gnuplot "
+      "plots.gp\n"
+      "set datafile separator ','\n"
+      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+      "  set terminal pngcairo noenhanced size 800,500\n"
+      "} else {\n"
+      "  set terminal png noenhanced size 800,500\n"
+      "}\n"
+      "set key autotitle columnhead\n"
+      "unset key\n"
+      "set grid\n"
+      "set xlabel 'time [s]'\n";
+  for (int c = 0; c < log.cols(); ++c) {
+    const std::string& signal = log.columns[static_cast<size_t>(c)];
+    script += "set output " + GnuplotQuoted(SignalFileName(signal)) + "\n";
+    script += "set title " + GnuplotQuoted(prepared.entry().name + ": " + signal) + "\n";
+    script += "set ylabel " +
+              GnuplotQuoted(signal + " [" + UnitOf(prepared.entry(), signal) + "]") + "\n";
+    script += "plot 'signals.csv' using 1:" + std::to_string(c + 2) + " with lines lw 1.5\n";
+  }
+  script += "unset output\n";
+  const fs::path script_path = fs::absolute(dir / "plots.gp");
+  WriteFileAtomically(script_path.string(), script);
+  const ToolResult r = RunTool(
+      {"gnuplot", "-e", "cd " + GnuplotQuoted(fs::absolute(dir).string()), script_path.string()});
+  if (!r.started || r.exit_code != 0)
+    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(r.exit_code) +
+                             ") on " + script_path.string() + ": " + r.output);
+}
+
+int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
+  const Clock::time_point start = Clock::now();
+  const PreparedDiagram prepared(BuiltinDiagrams().Find(o.diagram));
+  const RunRequest request = BuildRequest(o, prepared);
+
+  const fs::path dir(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw UsageError("cannot create the output folder '" + o.out_dir +
+                     "': " + (ec ? ec.message() : std::string("not a folder")));
+
+  const RunResult result = prepared.Run(request);
+  result.log.WriteCsv((dir / "signals.csv").string());
+  const double run_wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  WriteFileAtomically((dir / "run.json").string(),
+                      RunJson(prepared, request, result, run_wall_time));
+  if (!result.ok) {
+    err << "handsim run: simulation failed at t = " << Display(result.t_reached)
+        << " s: " << result.error << '\n';
+  } else if (!o.no_plots && result.log.rows() > 0) {
+    WritePlots(prepared, result.log, dir, err);
+  }
+  const double wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  std::ostringstream summary;
+  summary.precision(3);
+  summary << prepared.entry().name << ": " << (result.ok ? "ok" : "FAILED") << ", "
+          << result.log.rows() << " rows, " << result.statistics.steps
+          << " steps, t = " << Display(result.t_reached) << " s, " << std::fixed << wall_time * 1e3
+          << " ms wall, output in " << o.out_dir << '\n';
+  out << summary.str();
+  return result.ok ? kExitOk : kExitFailure;
+}
+
+// ---- the command line -------------------------------------------------------------------------
+
+std::string DiagramNames() {
+  std::string names;
+  for (const DiagramEntry& e : BuiltinDiagrams().entries())
+    names += (names.empty() ? "" : ", ") + e.name;
+  return names;
+}
+
+std::string IntegratorList() {
+  std::string names;
+  for (const std::string& n : IntegratorNames()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+}  // namespace
+
+const char* Version() { return HANDSIM_VERSION; }
+
+int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app("handsim " HANDSIM_VERSION
+               ": block-diagram simulation of robot hands. Lists, describes, draws and runs the "
+               "registered diagrams.",
+               "handsim");
+  app.set_version_flag("--version", HANDSIM_VERSION);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 success, 1 simulation failure, 2 bad usage or bad input.");
+
+  CLI::App* list = app.add_subcommand("list",
+                                      "List the registered diagrams: name, default "
+                                      "duration, integrator and description");
+
+  std::string params_diagram;
+  CLI::App* params = app.add_subcommand(
+      "params",
+      "List every parameter of a diagram: dotted path, default value, unit, range and "
+      "description");
+  params->add_option("diagram", params_diagram, "Diagram name (" + DiagramNames() + ")")
+      ->required();
+
+  std::string graph_diagram;
+  std::string graph_output;
+  CLI::App* graph = app.add_subcommand(
+      "graph",
+      "Draw a diagram's blocks and connections as Graphviz DOT (.dot) or SVG (.svg, "
+      "needs Graphviz dot)");
+  graph->add_option("diagram", graph_diagram, "Diagram name (" + DiagramNames() + ")")->required();
+  graph->add_option("-o,--output", graph_output, "Output file, FILE.dot or FILE.svg")->required();
+
+  RunOptions run_options;
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Simulate a diagram once; writes signals.csv, run.json and one PNG plot per logged "
+      "signal (<signal>.png, with gnuplot) into the output folder");
+  run->add_option("diagram", run_options.diagram, "Diagram name (" + DiagramNames() + ")")
+      ->required();
+  run->add_option("--set", run_options.sets,
+                  "Set a parameter: path=value, where value is a number (2.5, 1e-3), a vector "
+                  "\"[1, 2, 3]\" or a matrix \"[[1, 2], [3, 4]]\"; repeatable; overrides --config")
+      ->allow_extra_args(false);
+  run->add_option("--config", run_options.config,
+                  "YAML run config with keys parameters (map path -> value), t_final, integrator, "
+                  "rtol, atol, max_step, fixed_step");
+  run_options.t_final_option = run->add_option("--t-final", run_options.t_final,
+                                               "Simulated time [s] (default: the diagram's)");
+  run_options.integrator_option =
+      run->add_option("--integrator", run_options.integrator, "Integrator: " + IntegratorList());
+  run_options.rtol_option =
+      run->add_option("--rtol", run_options.rtol, "Relative tolerance (adaptive integrators)");
+  run_options.atol_option =
+      run->add_option("--atol", run_options.atol, "Absolute tolerance (adaptive integrators)");
+  run_options.max_step_option =
+      run->add_option("--max-step", run_options.max_step, "Largest step [s]; 0 means no limit");
+  run_options.fixed_step_option = run->add_option("--fixed-step", run_options.fixed_step,
+                                                  "Step of the fixed-step integrators rk4 and "
+                                                  "euler [s]");
+  run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
+  run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  const char* command = "handsim";
+  try {
+    if (list->parsed()) {
+      command = "handsim list";
+      return ListCommand(out);
+    }
+    if (params->parsed()) {
+      command = "handsim params";
+      return ParamsCommand(params_diagram, out);
+    }
+    if (graph->parsed()) {
+      command = "handsim graph";
+      return GraphCommand(graph_diagram, graph_output, out);
+    }
+    if (run->parsed()) {
+      command = "handsim run";
+      return RunCommand(run_options, out, err);
+    }
+  } catch (const DiagramError& e) {
+    err << command << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    err << command << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    err << command << ": error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+  return kExitUsage;
+}
+
+}  // namespace handsim::cli

@@ -1,0 +1,426 @@
+// The handsim command, run as a real process: exit codes (0 success, 1 simulation failure, 2 bad
+// usage or input), the messages that tell a user what to fix, and the files a run writes, checked
+// against hand-known truths (the set-point's closed form, the number of log rows at 1 kHz, the PNG
+// signature). Also the value parser of --set directly.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_config.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `handsim <args>` through the shell with stderr folded into stdout; `environment` is
+// prefixed as variable assignments ("PATH=/nonexistent").
+Outcome Handsim(const std::string& args, const std::string& environment = "") {
+  const std::string command =
+      environment + " '" + std::string(HANDSIM_EXECUTABLE) + "' " + args + " 2>&1";
+  Outcome outcome;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) outcome.output.append(buffer, n);
+  const int status = pclose(pipe);
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return outcome;
+}
+
+// A fresh folder per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    char name[] = "/tmp/handsim-cli-test-XXXXXX";
+    REQUIRE(mkdtemp(name) != nullptr);
+    path_ = name;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream s(text);
+  std::string line;
+  while (std::getline(s, line)) lines.push_back(line);
+  return lines;
+}
+
+std::vector<double> ParseCsvRow(const std::string& line) {
+  std::vector<double> values;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) {
+    size_t used = 0;
+    values.push_back(std::stod(cell, &used));
+    REQUIRE(used == cell.size());
+  }
+  return values;
+}
+
+bool ProgramInstalled(const char* name) {
+  return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+const std::string kFast = " --t-final 0.5 --no-plots";
+
+}  // namespace
+
+TEST_CASE("handsim list names both example diagrams with their duration and integrator") {
+  const Outcome r = Handsim("list");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("mass_spring_pid ") != std::string::npos);
+  CHECK(r.output.find("mass_spring_pid_discrete") != std::string::npos);
+  CHECK(r.output.find("4 s") != std::string::npos);
+  CHECK(r.output.find("cvode-bdf") != std::string::npos);
+}
+
+TEST_CASE("handsim params lists each parameter with its value, unit and range") {
+  const Outcome r = Handsim("params mass_spring_pid");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  bool found_mass = false;
+  for (const std::string& line : Lines(r.output)) {
+    if (line.rfind("plant.mass ", 0) != 0) continue;
+    found_mass = true;
+    CHECK(line.find(" 1 ") != std::string::npos);  // the default mass is 1 kg
+    CHECK(line.find("kg") != std::string::npos);
+    CHECK(line.find("[1e-09, 1e+09]") != std::string::npos);
+  }
+  CHECK(found_mass);
+  CHECK(r.output.find("controller.Tf") != std::string::npos);
+}
+
+TEST_CASE("handsim run writes one CSV row per millisecond of the default 4 s, set-point exact") {
+  TempDir dir;
+  const Outcome r = Handsim("run mass_spring_pid --no-plots --out '" + dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "signals.csv"));
+  REQUIRE(lines.size() == 4002);
+  CHECK(lines[0] == "time,setpoint,position,velocity,force");
+  for (size_t i = 1; i < lines.size(); i += 250) {
+    const std::vector<double> row = ParseCsvRow(lines[i]);
+    REQUIRE(row.size() == 5);
+    const double t = row[0];
+    CHECK(t == Approx(static_cast<double>(i - 1) * 1e-3).margin(1e-12));
+    // The set-point is 0.05 - 0.05 cos(2 pi 0.5 t) by construction of the example.
+    CHECK(row[1] == Approx(0.05 - 0.05 * std::cos(M_PI * t)).margin(1e-12));
+    for (double v : row) CHECK(std::isfinite(v));
+  }
+  CHECK(ParseCsvRow(lines.back())[0] == Approx(4.0));
+  CHECK(r.output.find("4001 rows") != std::string::npos);
+}
+
+TEST_CASE("handsim run records in run.json the parameter values and settings it used") {
+  TempDir dir;
+  const Outcome r = Handsim(
+      "run mass_spring_pid --set plant.mass=2 --set 'controller.Kp = 1500'"
+      " --integrator rk4 --fixed-step 5e-4 --out '" +
+      dir.path().string() + "'" + kFast);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "run.json"));
+  CHECK(j["diagram"] == "mass_spring_pid");
+  CHECK(j["parameters"]["plant.mass"]["value"] == 2.0);
+  CHECK(j["parameters"]["plant.mass"]["unit"] == "kg");
+  CHECK(j["parameters"]["controller.Kp"]["value"] == 1500.0);
+  CHECK(j["parameters"]["plant.stiffness"]["value"] == 100.0);  // untouched default
+  CHECK(j["integrator"] == "rk4");
+  CHECK(j["fixed_step"] == 5e-4);
+  CHECK(j["t_final"] == 0.5);
+  CHECK(j["t_reached"].get<double>() == Approx(0.5));
+  CHECK(j["ok"] == true);
+  CHECK(j["error"] == "");
+  // rk4 at 0.5 ms over 0.5 s takes exactly 1000 steps.
+  CHECK(j["statistics"]["steps"] == 1000);
+  CHECK(j["statistics"].contains("rhs_evaluations"));
+  CHECK(j["rows"] == 501);
+  CHECK(j["signals"]["force"] == "N");
+  CHECK(j["handsim_version"].get<std::string>().find('.') != std::string::npos);
+}
+
+TEST_CASE("handsim run takes a YAML run config that --set overrides") {
+  TempDir dir;
+  WriteFile(dir / "run.yaml",
+            "t_final: 0.25\n"
+            "integrator: cvode-adams\n"
+            "rtol: 1e-7\n"
+            "parameters:\n"
+            "  plant.mass: 3\n"
+            "  plant.damping: 4.5\n");
+  const Outcome r = Handsim("run mass_spring_pid --no-plots --config '" + dir / "run.yaml" +
+                            "' --set plant.damping=7 --out '" + dir / "out" + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "out/run.json"));
+  CHECK(j["parameters"]["plant.mass"]["value"] == 3.0);
+  CHECK(j["parameters"]["plant.damping"]["value"] == 7.0);
+  CHECK(j["integrator"] == "cvode-adams");
+  CHECK(j["rtol"] == 1e-7);
+  CHECK(j["t_final"] == 0.25);
+  CHECK(j["statistics"]["steps"].get<long>() > 0);
+  CHECK(Lines(ReadFile(dir / "out/signals.csv")).size() == 252);  // header + 0..250 ms
+}
+
+TEST_CASE("an unknown parameter path is refused with the closest names and nothing runs") {
+  TempDir dir;
+  const Outcome r =
+      Handsim("run mass_spring_pid --set plant.mas=2 --out '" + dir / "out" + "'" + kFast);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("closest") != std::string::npos);
+  CHECK(r.output.find("plant.mass") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out"));
+}
+
+TEST_CASE("an out-of-range value is refused naming the unit and the range") {
+  TempDir dir;
+  const Outcome r =
+      Handsim("run mass_spring_pid --set plant.mass=-1 --out '" + dir / "out" + "'" + kFast);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("kg") != std::string::npos);
+  CHECK(r.output.find("[1e-09, 1e+09]") != std::string::npos);
+}
+
+TEST_CASE("a value that is not a number, vector or matrix is refused naming the parameter") {
+  TempDir dir;
+  for (const std::string value : {"abc", "2x", "[1, 2", "[[1, 2], [3]]", "nan", ""}) {
+    const Outcome r = Handsim("run mass_spring_pid --set 'plant.mass=" + value + "' --out '" +
+                              dir / "out" + "'" + kFast);
+    INFO(value << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("plant.mass") != std::string::npos);
+  }
+  // A vector where a scalar is declared: the shape is refused.
+  const Outcome r =
+      Handsim("run mass_spring_pid --set 'plant.mass=[1, 2]' --out '" + dir / "out" + "'" + kFast);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("1x1") != std::string::npos);
+}
+
+TEST_CASE("a run config with an unknown key or malformed YAML is refused naming file and line") {
+  TempDir dir;
+  WriteFile(dir / "unknown.yaml", "t_final: 0.5\nparameters:\n  plant.mass: 2\nrtoll: 1e-6\n");
+  WriteFile(dir / "unknown3.yaml", "t_final: 0.5\nrtol: 1e-6\nmax_stepp: 0.1\n");
+  WriteFile(dir / "malformed.yaml", "t_final: 0.5\nintegrator: rk4\n  bad: indent\n");
+  WriteFile(dir / "badvalue.yaml", "t_final: 0.5\nparameters:\n  plant.mass: heavy\n");
+  const struct {
+    const char* file;
+    const char* line;
+  } cases[] = {{"unknown.yaml", "line 4"},
+               {"unknown3.yaml", "line 3"},
+               {"malformed.yaml", "line 3"},
+               {"badvalue.yaml", "line 3"}};
+  for (const auto& c : cases) {
+    const Outcome r = Handsim("run mass_spring_pid --config '" + dir / c.file + "' --out '" +
+                              dir / "out" + "'" + kFast);
+    INFO(c.file << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(c.file) != std::string::npos);
+    CHECK(r.output.find(c.line) != std::string::npos);
+  }
+  const Outcome missing = Handsim("run mass_spring_pid --config '" + dir / "none.yaml" +
+                                  "' --out '" + dir / "out" + "'" + kFast);
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.output.find("none.yaml") != std::string::npos);
+}
+
+TEST_CASE("an unknown diagram or integrator is refused with what exists") {
+  TempDir dir;
+  const Outcome diagram = Handsim("run mass_spring --out '" + dir / "out" + "'" + kFast);
+  INFO(diagram.output);
+  CHECK(diagram.exit_code == 2);
+  CHECK(diagram.output.find("mass_spring_pid") != std::string::npos);
+  CHECK(Handsim("params nothing").exit_code == 2);
+  const Outcome integrator =
+      Handsim("run mass_spring_pid --integrator rk5 --out '" + dir / "out" + "'" + kFast);
+  INFO(integrator.output);
+  CHECK(integrator.exit_code == 2);
+  CHECK(integrator.output.find("cvode-bdf") != std::string::npos);
+  CHECK(integrator.output.find("euler") != std::string::npos);
+  const Outcome tolerance =
+      Handsim("run mass_spring_pid --rtol -1 --out '" + dir / "out" + "'" + kFast);
+  CHECK(tolerance.exit_code == 2);
+  CHECK(tolerance.output.find("rtol") != std::string::npos);
+}
+
+TEST_CASE("command-line mistakes exit with 2") {
+  CHECK(Handsim("").exit_code == 2);  // no subcommand
+  CHECK(Handsim("frobnicate").exit_code == 2);
+  CHECK(Handsim("run mass_spring_pid").exit_code == 2);  // no --out
+  CHECK(Handsim("run mass_spring_pid --out /tmp/x --no-such-flag").exit_code == 2);
+  CHECK(Handsim("run mass_spring_pid --out /tmp/x --t-final soon").exit_code == 2);
+  CHECK(Handsim("graph mass_spring_pid").exit_code == 2);  // no -o
+  CHECK(Handsim("params").exit_code == 2);
+}
+
+TEST_CASE("--help of the program and of each subcommand exits 0 and shows the options") {
+  const struct {
+    const char* args;
+    std::vector<const char*> mentions;
+  } cases[] = {
+      {"--help", {"list", "params", "graph", "run"}},
+      {"list --help", {"--help"}},
+      {"params --help", {"diagram"}},
+      {"graph --help", {"--output", ".svg"}},
+      {"run --help",
+       {"--set", "--config", "--t-final", "--integrator", "--rtol", "--atol", "--max-step",
+        "--fixed-step", "--out", "--no-plots"}},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = Handsim(c.args);
+    INFO(c.args << ": " << r.output);
+    CHECK(r.exit_code == 0);
+    for (const char* m : c.mentions) CHECK(r.output.find(m) != std::string::npos);
+  }
+}
+
+TEST_CASE("handsim graph writes DOT, and SVG through Graphviz when it is installed") {
+  TempDir dir;
+  const Outcome dot = Handsim("graph mass_spring_pid -o '" + dir / "g.dot" + "'");
+  INFO(dot.output);
+  CHECK(dot.exit_code == 0);
+  const std::string text = ReadFile(dir / "g.dot");
+  CHECK(text.rfind("digraph", 0) == 0);
+  CHECK(text.find("plant") != std::string::npos);
+  CHECK(Handsim("graph mass_spring_pid -o '" + dir / "g.png" + "'").exit_code == 2);
+  if (ProgramInstalled("dot")) {
+    const Outcome svg = Handsim("graph mass_spring_pid -o '" + dir / "g.svg" + "'");
+    INFO(svg.output);
+    CHECK(svg.exit_code == 0);
+    CHECK(ReadFile(dir / "g.svg").find("<svg") != std::string::npos);
+  }
+  // Only the requested files are left: no temporaries.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    (void)entry;
+    ++files;
+  }
+  CHECK(files == (ProgramInstalled("dot") ? 2 : 1));
+}
+
+TEST_CASE("a diverging simulation exits 1 and still writes the rows so far and run.json") {
+  TempDir dir;
+  // Explicit Euler at 1 ms on a 1 ug mass with Kd = 100 N*s/m is far outside its stability
+  // region (|1 - dt Kd / m| >> 1): the state blows up to infinity within a few steps.
+  const Outcome r = Handsim(
+      "run mass_spring_pid --set plant.mass=1e-9 --integrator euler"
+      " --fixed-step 1e-3 --out '" +
+      dir.path().string() + "'" + kFast);
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("simulation failed") != std::string::npos);
+  REQUIRE(fs::exists(dir / "signals.csv"));
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "signals.csv"));
+  CHECK(lines[0] == "time,setpoint,position,velocity,force");
+  CHECK(lines.size() < 502);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "run.json"));
+  CHECK(j["ok"] == false);
+  CHECK_FALSE(j["error"].get<std::string>().empty());
+  CHECK(j["t_reached"].get<double>() < 0.5);
+}
+
+TEST_CASE("without gnuplot a run warns, skips the plots and still succeeds with CSV and JSON") {
+  TempDir dir;
+  const Outcome r = Handsim("run mass_spring_pid --t-final 0.1 --out '" + dir.path().string() + "'",
+                            "PATH=/nonexistent");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("warning") != std::string::npos);
+  CHECK(r.output.find("gnuplot") != std::string::npos);
+  CHECK(fs::exists(dir / "signals.csv"));
+  CHECK(fs::exists(dir / "run.json"));
+  CHECK_FALSE(fs::exists(dir / "position.png"));
+}
+
+TEST_CASE("without Graphviz an SVG drawing fails with exit 1 and says dot is missing") {
+  TempDir dir;
+  const Outcome r =
+      Handsim("graph mass_spring_pid -o '" + dir / "g.svg" + "'", "PATH=/nonexistent");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK(r.output.find("dot") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "g.svg"));
+}
+
+TEST_CASE("handsim run draws one PNG per signal when gnuplot is installed") {
+  if (!ProgramInstalled("gnuplot")) {
+    WARN("gnuplot is not installed: plots not tested");
+    return;
+  }
+  TempDir dir;
+  const Outcome r =
+      Handsim("run mass_spring_pid --t-final 0.5 --out '" + dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string png_signature = "\x89PNG\r\n\x1a\n";
+  for (const char* signal : {"setpoint", "position", "velocity", "force"}) {
+    INFO(signal);
+    const std::string png = ReadFile(dir / (std::string(signal) + ".png"));
+    CHECK(png.compare(0, png_signature.size(), png_signature) == 0);
+  }
+}
+
+TEST_CASE("values parse as numbers, columns and row-major matrices, anything else is refused") {
+  using handsim::cli::ParseValue;
+  auto scalar = ParseValue(" 1e-3 ");
+  REQUIRE(scalar);
+  CHECK(scalar->rows() == 1);
+  CHECK((*scalar)(0, 0) == 1e-3);
+  auto column = ParseValue("[1, 2.5, -3]");
+  REQUIRE(column);
+  CHECK(column->rows() == 3);
+  CHECK(column->cols() == 1);
+  CHECK((*column)(1, 0) == 2.5);
+  auto matrix = ParseValue("[[1,2,3],[4,5,6]]");
+  REQUIRE(matrix);
+  CHECK(matrix->rows() == 2);
+  CHECK(matrix->cols() == 3);
+  CHECK((*matrix)(0, 2) == 3);
+  CHECK((*matrix)(1, 0) == 4);
+  for (const char* bad :
+       {"", "abc", "1 2", "[]", "[1,]", "[[1],[2,3]]", "[1, [2]]", "inf", "[1, 2] x", "--1"})
+    CHECK_FALSE(ParseValue(bad));
+  // FormatValue writes what ParseValue reads, digit for digit.
+  const handsim::Matrix m = *ParseValue("[[0.1, -2], [3e-09, 4]]");
+  CHECK(handsim::cli::FormatValue(m) == "[[0.1, -2], [3e-09, 4]]");
+  CHECK(handsim::cli::ParseValue(handsim::cli::FormatValue(m))->isApprox(m, 0));
+}
