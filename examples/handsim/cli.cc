@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "batch/batch.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "external_tools.h"
@@ -425,6 +426,21 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
   run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
   run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
 
+  batch::BatchOptions batch_options;
+  CLI::App* batch_command = app.add_subcommand(
+      "batch",
+      "Run a batch of simulations from a YAML spec (grid sweep and/or Monte Carlo sample of "
+      "parameters, metrics per run) on a thread pool, or over MPI ranks under mpirun; writes "
+      "OUT/summary.csv, resumes an interrupted batch");
+  batch_command->add_option("spec", batch_options.spec_path, "Batch spec (YAML)")->required();
+  batch_command->add_option("-o,--out", batch_options.out_dir,
+                            "Output folder (default: the spec's 'out')");
+  batch_command
+      ->add_option("--threads", batch_options.threads, "Worker threads (default 0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  bool no_progress = false;
+  batch_command->add_flag("--no-progress", no_progress, "Print no progress");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -449,6 +465,10 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
     if (run->parsed()) {
       command = "handsim run";
       return RunCommand(run_options, out, err);
+    }
+    if (batch_command->parsed()) {
+      batch_options.progress = !no_progress;
+      return batch::RunBatch(batch_options);
     }
   } catch (const DiagramError& e) {
     err << command << ": error: " << e.what() << '\n';
