@@ -1,7 +1,9 @@
 // The example diagrams: a mass-spring-damper positioned by a PID controller following a
 // sinusoidal set-point from a signal generator, once with a continuous PID and once with a PID
 // sampled at 1 kHz and held, as a digital controller board would run it.
+#include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "blocks/control/discrete_pid_controller.h"
 #include "blocks/control/pid_controller.h"
@@ -64,6 +66,28 @@ std::unique_ptr<Diagram> BuildMassSpringPid(bool discrete) {
 void RegisterExampleDiagrams(DiagramRegistry* registry) {
   const std::map<std::string, std::string> units = {
       {"setpoint", "m"}, {"position", "m"}, {"velocity", "m/s"}, {"force", "N"}};
+  // The loop is linear while the force stays within its limits, so after the start the tracking
+  // error is a sinusoid whose amplitude the closed-loop frequency response predicts.
+  const auto key_figures = [](const SignalLog& log) {
+    const std::vector<double> sp = log.Column("setpoint"), x = log.Column("position");
+    const std::vector<double> f = log.Column("force");
+    double error = 0, force = 0;
+    for (int r = 0; r < log.rows(); ++r) {
+      if (log.times[r] >= 2.0) error = std::max(error, std::abs(sp[r] - x[r]));
+      force = std::max(force, std::abs(f[r]));
+    }
+    const MassSpringDamperParameters p;
+    const PidGains g = MassSpringGains();
+    const std::complex<double> s(0, M_PI);  // the set-point's 0.5 Hz
+    const std::complex<double> loop = (g.kp + g.ki / s + g.kd * s / (g.tf * s + 1.0)) /
+                                      (p.mass * s * s + p.damping * s + p.stiffness);
+    const double predicted = 0.05 * std::abs(1.0 / (1.0 + loop));
+    std::vector<KeyFigure> figures;
+    figures.push_back({"tracking error amplitude after 2 s", error, "m", "",
+                       "linear closed-loop prediction " + std::to_string(predicted) + " m"});
+    figures.push_back({"peak actuator force", force, "N", "", "limit 60 N"});
+    return figures;
+  };
   DiagramEntry continuous;
   continuous.name = "mass_spring_pid";
   continuous.description =
@@ -72,6 +96,7 @@ void RegisterExampleDiagrams(DiagramRegistry* registry) {
   continuous.log_period = 1e-3;
   continuous.build = [] { return BuildMassSpringPid(false); };
   continuous.units = units;
+  continuous.key_figures = key_figures;
   registry->Add(continuous);
 
   DiagramEntry sampled = continuous;

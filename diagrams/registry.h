@@ -10,10 +10,20 @@
 #include <string_view>
 #include <vector>
 
+#include "blocks/sinks/signal_log.h"
 #include "framework/diagram.h"
 #include "framework/simulator.h"
 
 namespace handsim {
+
+/// A number a reproduction is judged by, next to the paper's value where the paper gives one.
+struct KeyFigure {
+  std::string name;   ///< "tracking error amplitude"
+  double value = 0;   ///< what the simulation gives
+  std::string unit;   ///< SI unit of value
+  std::string paper;  ///< the paper's value as it prints it; "" when it gives none
+  std::string note;   ///< what to compare it with, and whether the claim holds
+};
 
 struct DiagramEntry {
   std::string name;         ///< "mass_spring_pid"
@@ -27,6 +37,8 @@ struct DiagramEntry {
   std::map<std::string, std::string> units;
   /// Paper the diagram reproduces ("003"), or "" for an example.
   std::string paper;
+  /// The numbers the report shows for a default run (optional).
+  std::function<std::vector<KeyFigure>(const SignalLog&)> key_figures;
 };
 
 class DiagramRegistry {

@@ -60,13 +60,22 @@ class DotWriter {
 
   void Emit(const System& system, const std::string& indent) {
     if (!system.is_diagram()) {
-      out_ << indent << Id(system) << " [label=\"{{";
-      for (int i = 0; i < system.num_input_ports(); ++i)
-        out_ << (i ? "|" : "") << "<i" << i << "> " << Escape(system.get_input_port(i).name());
-      out_ << "}|" << Escape(system.name()) << "|{";
-      for (int i = 0; i < system.num_output_ports(); ++i)
-        out_ << (i ? "|" : "") << "<o" << i << "> " << Escape(system.get_output_port(i).name());
-      out_ << "}}\"];\n";
+      // {inputs}|name|{outputs}, leaving out a side without ports.
+      out_ << indent << Id(system) << " [label=\"{";
+      if (system.num_input_ports() > 0) {
+        out_ << "{";
+        for (int i = 0; i < system.num_input_ports(); ++i)
+          out_ << (i ? "|" : "") << "<i" << i << "> " << Escape(system.get_input_port(i).name());
+        out_ << "}|";
+      }
+      out_ << Escape(system.name());
+      if (system.num_output_ports() > 0) {
+        out_ << "|{";
+        for (int i = 0; i < system.num_output_ports(); ++i)
+          out_ << (i ? "|" : "") << "<o" << i << "> " << Escape(system.get_output_port(i).name());
+        out_ << "}";
+      }
+      out_ << "}\"];\n";
       return;
     }
     const auto& d = static_cast<const Diagram&>(system);

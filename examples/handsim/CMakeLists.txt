@@ -1,8 +1,10 @@
 # The handsim command: lists, describes, draws and runs the registered diagrams. The logic is the
 # library handsim_cli (so tests can call it directly); the executable is a thin main.
 add_library(handsim_cli STATIC
+  artifacts.cc
   cli.cc
   external_tools.cc
+  reproduce.cc
   run_config.cc
 )
 target_include_directories(handsim_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

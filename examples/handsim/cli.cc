@@ -1,7 +1,5 @@
 #include "cli.h"
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -14,12 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "artifacts.h"
 #include "batch/batch.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "external_tools.h"
 #include "framework/parameter_paths.h"
 #include "framework/simulator.h"
+#include "reproduce.h"
 #include "run_config.h"
 
 #ifndef HANDSIM_VERSION
@@ -68,11 +68,6 @@ std::string FormatTable(const std::vector<std::vector<std::string>>& rows) {
   return text;
 }
 
-std::string UnitOf(const DiagramEntry& entry, const std::string& signal) {
-  const auto it = entry.units.find(signal);
-  return it == entry.units.end() ? "1" : it->second;
-}
-
 // ---- list, params, graph ----------------------------------------------------------------------
 
 int ListCommand(std::ostream& out) {
@@ -95,37 +90,11 @@ int ParamsCommand(const std::string& diagram, std::ostream& out) {
 }
 
 int GraphCommand(const std::string& diagram, const std::string& output, std::ostream& out) {
-  const fs::path path(output);
-  const std::string extension = path.extension().string();
+  const std::string extension = fs::path(output).extension().string();
   if (extension != ".dot" && extension != ".svg")
     throw UsageError("graph: the output file must end in .dot or .svg, not '" + output + "'");
   const PreparedDiagram prepared(BuiltinDiagrams().Find(diagram));
-  const std::string dot_text = prepared.model().ToGraphviz();
-  if (extension == ".dot") {
-    WriteFileAtomically(output, dot_text);
-  } else {
-    if (!FindExecutable("dot"))
-      throw std::runtime_error(
-          "graph: Graphviz 'dot' is not installed (not found in PATH); "
-          "install graphviz or write a .dot file instead");
-    const std::string temp = output + ".tmp-" + std::to_string(getpid());
-    const std::string temp_dot = temp + ".dot";
-    WriteFileAtomically(temp_dot, dot_text);
-    const ToolResult r = RunTool({"dot", "-Tsvg", temp_dot, "-o", temp});
-    std::error_code ignored;
-    fs::remove(temp_dot, ignored);
-    if (!r.started || r.exit_code != 0) {
-      fs::remove(temp, ignored);
-      throw std::runtime_error("graph: dot -Tsvg failed (exit status " +
-                               std::to_string(r.exit_code) + "): " + r.output);
-    }
-    std::error_code ec;
-    fs::rename(temp, output, ec);
-    if (ec) {
-      fs::remove(temp, ignored);
-      throw std::runtime_error("graph: cannot write '" + output + "': " + ec.message());
-    }
-  }
+  WriteDrawing(prepared.model(), output);
   out << "wrote " << output << '\n';
   return kExitOk;
 }
@@ -257,62 +226,6 @@ std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
   return j.dump(2) + '\n';
 }
 
-// A file name for a signal: letters, digits, '-', '_' and '.' kept, anything else '_'.
-std::string SignalFileName(const std::string& signal) {
-  std::string name = signal;
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-  if (name.empty() || name[0] == '.') name = "_" + name;
-  return name + ".png";
-}
-
-// A gnuplot single-quoted string: only the quote itself needs doubling.
-std::string GnuplotQuoted(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
-  return quoted + "'";
-}
-
-// One PNG per logged signal, all drawn by a single gnuplot process from signals.csv. The script
-// stays in the output folder as plots.gp so the plots can be redrawn or restyled.
-void WritePlots(const PreparedDiagram& prepared, const SignalLog& log, const fs::path& dir,
-                std::ostream& err) {
-  if (!FindExecutable("gnuplot")) {
-    err << "handsim run: warning: gnuplot is not installed (not found in PATH): no plots; "
-           "signals.csv and run.json are complete\n";
-    return;
-  }
-  std::string script =
-      "# Plots of signals.csv, one PNG per signal. Redraw with: cd <this folder>; gnuplot "
-      "plots.gp\n"
-      "set datafile separator ','\n"
-      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-      "  set terminal pngcairo noenhanced size 800,500\n"
-      "} else {\n"
-      "  set terminal png noenhanced size 800,500\n"
-      "}\n"
-      "set key autotitle columnhead\n"
-      "unset key\n"
-      "set grid\n"
-      "set xlabel 'time [s]'\n";
-  for (int c = 0; c < log.cols(); ++c) {
-    const std::string& signal = log.columns[static_cast<size_t>(c)];
-    script += "set output " + GnuplotQuoted(SignalFileName(signal)) + "\n";
-    script += "set title " + GnuplotQuoted(prepared.entry().name + ": " + signal) + "\n";
-    script += "set ylabel " +
-              GnuplotQuoted(signal + " [" + UnitOf(prepared.entry(), signal) + "]") + "\n";
-    script += "plot 'signals.csv' using 1:" + std::to_string(c + 2) + " with lines lw 1.5\n";
-  }
-  script += "unset output\n";
-  const fs::path script_path = fs::absolute(dir / "plots.gp");
-  WriteFileAtomically(script_path.string(), script);
-  const ToolResult r = RunTool(
-      {"gnuplot", "-e", "cd " + GnuplotQuoted(fs::absolute(dir).string()), script_path.string()});
-  if (!r.started || r.exit_code != 0)
-    throw std::runtime_error("gnuplot failed (exit status " + std::to_string(r.exit_code) +
-                             ") on " + script_path.string() + ": " + r.output);
-}
-
 int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const Clock::time_point start = Clock::now();
   const PreparedDiagram prepared(BuiltinDiagrams().Find(o.diagram));
@@ -334,7 +247,7 @@ int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
     err << "handsim run: simulation failed at t = " << Display(result.t_reached)
         << " s: " << result.error << '\n';
   } else if (!o.no_plots && result.log.rows() > 0) {
-    WritePlots(prepared, result.log, dir, err);
+    WritePlots(prepared.entry(), result.log, dir, "handsim run", err);
   }
   const double wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   std::ostringstream summary;
@@ -426,6 +339,14 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
   run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
   run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
 
+  std::string reproduce_out, reproduce_only;
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce",
+      "Run every registered paper reproduction (and example) with its defaults and write "
+      "OUT/index.html: per diagram its drawing, plots and key figures next to the paper's");
+  reproduce->add_option("-o,--out", reproduce_out, "Output folder (created if needed)")->required();
+  reproduce->add_option("--only", reproduce_only, "Run only this diagram");
+
   batch::BatchOptions batch_options;
   CLI::App* batch_command = app.add_subcommand(
       "batch",
@@ -465,6 +386,10 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
     if (run->parsed()) {
       command = "handsim run";
       return RunCommand(run_options, out, err);
+    }
+    if (reproduce->parsed()) {
+      command = "handsim reproduce";
+      return ReproduceCommand(reproduce_out, reproduce_only, out, err);
     }
     if (batch_command->parsed()) {
       batch_options.progress = !no_progress;

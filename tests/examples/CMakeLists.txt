@@ -2,7 +2,8 @@
 if(TARGET handsim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cc)
   handsim_add_tests(cli_tests cli_test.cc)
   target_link_libraries(cli_tests PRIVATE handsim_cli)
-  target_compile_definitions(cli_tests PRIVATE HANDSIM_EXECUTABLE="$<TARGET_FILE:handsim>")
+  target_compile_definitions(cli_tests PRIVATE HANDSIM_EXECUTABLE="$<TARGET_FILE:handsim>"
+                             HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(cli_tests handsim)
 endif()
 if(TARGET handsim_batch AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.cc)

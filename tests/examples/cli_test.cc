@@ -424,3 +424,38 @@ TEST_CASE("values parse as numbers, columns and row-major matrices, anything els
   CHECK(handsim::cli::FormatValue(m) == "[[0.1, -2], [3e-09, 4]]");
   CHECK(handsim::cli::ParseValue(handsim::cli::FormatValue(m))->isApprox(m, 0));
 }
+
+TEST_CASE("handsim reproduce writes an HTML report with the drawing, plots and key figures") {
+  TempDir dir;
+  const Outcome r = Handsim("reproduce --only mass_spring_pid --out '" + dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string html = ReadFile(dir / "index.html");
+  CHECK(html.rfind("<!DOCTYPE html>", 0) == 0);
+  CHECK(html.find("</html>") != std::string::npos);
+  CHECK(html.find("<h3 id=\"mass_spring_pid\">") != std::string::npos);
+  CHECK(html.find("tracking error amplitude after 2 s") != std::string::npos);
+  CHECK(fs::exists(dir / "mass_spring_pid/signals.csv"));
+  if (ProgramInstalled("dot")) {
+    CHECK(html.find("mass_spring_pid/diagram.svg") != std::string::npos);
+    CHECK(ReadFile(dir / "mass_spring_pid/diagram.svg").find("<svg") != std::string::npos);
+  }
+  if (ProgramInstalled("gnuplot")) CHECK(fs::exists(dir / "mass_spring_pid/position.png"));
+  const Outcome unknown = Handsim("reproduce --only nope --out '" + dir.path().string() + "'");
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.output.find("unknown diagram 'nope'") != std::string::npos);
+}
+
+TEST_CASE("handsim batch runs an example spec and its summary has one row per run") {
+  TempDir dir;
+  const Outcome r = Handsim("batch " + std::string(HANDSIM_SOURCE_DIR) +
+                            "/examples/batch/mass_spring_grid.yaml --threads 2 --no-progress "
+                            "--out '" +
+                            dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::vector<std::string> lines = Lines(ReadFile(dir / "summary.csv"));
+  REQUIRE(lines.size() == 7);  // header + 3 masses x 2 gains
+  CHECK(lines[0].rfind("run,plant.mass,controller.Kp,", 0) == 0);
+  for (size_t i = 1; i < lines.size(); ++i) CHECK(lines[i].find(",ok,") != std::string::npos);
+}

@@ -1,0 +1,159 @@
+#include "reproduce.h"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "artifacts.h"
+#include "cli.h"
+#include "diagrams/run.h"
+#include "external_tools.h"
+
+namespace handsim::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Html(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", x);
+  return buffer;
+}
+
+// One diagram's section of the report; its files go to dir/<name>/.
+std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std::ostream& out,
+                   std::ostream& err) {
+  const fs::path sub = dir / entry.name;
+  fs::create_directories(sub);
+  std::ostringstream html;
+  html << "<section><h3 id=\"" << Html(entry.name) << "\">" << Html(entry.name) << "</h3>\n<p>"
+       << Html(entry.description) << "</p>\n";
+  try {
+    const PreparedDiagram prepared(entry);
+    const RunResult result = prepared.Run(prepared.DefaultRequest());
+    result.log.WriteCsv((sub / "signals.csv").string());
+    std::string drawing_note;
+    try {
+      WriteDrawing(prepared.model(), (sub / "diagram.svg").string());
+    } catch (const std::exception& e) {
+      WriteDrawing(prepared.model(), (sub / "diagram.dot").string());
+      drawing_note = std::string("(no SVG: ") + e.what() + "; see diagram.dot)";
+    }
+    const bool plotted = result.ok && WritePlots(entry, result.log, sub, "handsim reproduce", err);
+    const SimulatorStatistics& st = result.statistics;
+    html << "<p class=\"" << (result.ok ? "ok" : "failed") << "\">"
+         << (result.ok ? "ran to " : "FAILED at ") << Number(result.t_reached) << " s with "
+         << Html(entry.simulator.integrator) << ": " << st.steps << " steps, " << st.rhs_evaluations
+         << " RHS evaluations, " << st.discrete_updates << " discrete updates, "
+         << Number(1e3 * st.wall_time) << " ms. "
+         << "<a href=\"" << Html(entry.name) << "/signals.csv\">signals.csv</a></p>\n";
+    if (!result.ok) html << "<pre>" << Html(result.error) << "</pre>\n";
+    if (drawing_note.empty())
+      html << "<figure><img class=\"diagram\" src=\"" << Html(entry.name)
+           << "/diagram.svg\" alt=\"block diagram\"><figcaption>block diagram</figcaption>"
+              "</figure>\n";
+    else
+      html << "<p>" << Html(drawing_note) << "</p>\n";
+    if (result.ok && entry.key_figures) {
+      html << "<table><tr><th>key figure</th><th>handsim</th><th>unit</th><th>paper</th>"
+              "<th>note</th></tr>\n";
+      for (const KeyFigure& k : entry.key_figures(result.log))
+        html << "<tr><td>" << Html(k.name) << "</td><td>" << Number(k.value) << "</td><td>"
+             << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
+             << "</td><td>" << Html(k.note) << "</td></tr>\n";
+      html << "</table>\n";
+    }
+    if (plotted) {
+      html << "<div class=\"plots\">\n";
+      for (const std::string& signal : result.log.columns)
+        html << "<img src=\"" << Html(entry.name) << "/" << Html(SignalFileName(signal))
+             << "\" alt=\"" << Html(signal) << " against time\">\n";
+      html << "</div>\n";
+    }
+    *ok = result.ok;
+    out << entry.name << ": " << (result.ok ? "ok" : "FAILED") << " (" << st.steps << " steps, "
+        << Number(1e3 * st.wall_time) << " ms)\n";
+  } catch (const std::exception& e) {
+    *ok = false;
+    html << "<p class=\"failed\">could not run:</p><pre>" << Html(e.what()) << "</pre>\n";
+    err << "handsim reproduce: " << entry.name << ": " << e.what() << '\n';
+  }
+  html << "</section>\n";
+  return html.str();
+}
+
+}  // namespace
+
+int ReproduceCommand(const std::string& out_dir, const std::string& only, std::ostream& out,
+                     std::ostream& err) {
+  const fs::path dir(out_dir);
+  fs::create_directories(dir);
+  std::vector<const DiagramEntry*> entries;
+  for (const DiagramEntry& e : BuiltinDiagrams().entries())
+    if (only.empty() || e.name == only) entries.push_back(&e);
+  if (entries.empty()) BuiltinDiagrams().Find(only);  // throws with the closest names
+  // Papers in order, the examples last.
+  std::map<std::string, std::vector<const DiagramEntry*>> by_paper;
+  for (const DiagramEntry* e : entries) by_paper[e->paper.empty() ? "~" : e->paper].push_back(e);
+
+  bool all_ok = true;
+  std::ostringstream body;
+  for (const auto& [paper, group] : by_paper) {
+    body << "<h2>" << (paper == "~" ? std::string("Examples") : "Paper " + Html(paper))
+         << "</h2>\n";
+    for (const DiagramEntry* e : group) {
+      bool ok = false;
+      body << RunOne(*e, dir, &ok, out, err);
+      all_ok = all_ok && ok;
+    }
+  }
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+       << "<title>handsim reproductions</title>\n<style>\n"
+       << "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}\n"
+       << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
+          "padding:.3em .6em;text-align:left}\n"
+       << "img{max-width:100%}.plots img{width:48%}.diagram{max-height:400px}\n"
+       << ".ok{color:#1a6e1a}.failed{color:#b00020}section{border-top:1px solid #ddd;"
+          "margin-top:2em}\n</style></head><body>\n"
+       << "<h1>handsim reproductions</h1>\n<p>handsim " << Version() << ", generated " << date
+       << ". Each diagram ran once with its registered defaults; values the papers leave out are "
+          "parameters chosen for these runs (<code>handsim params DIAGRAM</code> lists them).</p>\n"
+       << body.str() << "</body></html>\n";
+  WriteFileAtomically((dir / "index.html").string(), html.str());
+  out << "wrote " << (dir / "index.html").string() << '\n';
+  return all_ok ? kExitOk : kExitFailure;
+}
+
+}  // namespace handsim::cli
