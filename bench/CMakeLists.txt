@@ -3,3 +3,15 @@ add_executable(engine_overhead engine_overhead.cc)
 target_link_libraries(engine_overhead PRIVATE handsim_blocks handsim_warnings
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+
+# The batch runner and the handsim command exist only when the examples are built.
+if(TARGET handsim_batch)
+  add_executable(batch_scaling batch_scaling.cc)
+  target_link_libraries(batch_scaling PRIVATE handsim_batch handsim_warnings)
+endif()
+if(TARGET handsim)
+  add_executable(cli_overhead cli_overhead.cc)
+  target_link_libraries(cli_overhead PRIVATE handsim_warnings)
+  target_compile_definitions(cli_overhead PRIVATE HANDSIM_EXE="$<TARGET_FILE:handsim>")
+  add_dependencies(cli_overhead handsim)
+endif()

@@ -80,6 +80,7 @@ class Simulator::Impl {
 
   void AdvanceTo(double t_final) {
     if (!initialized_) Initialize();
+    steps_this_advance_ = 0;
     if (std::isnan(t_final) || t_final < s_.time)
       throw DiagramError("AdvanceTo(" + std::to_string(t_final) +
                          "): the simulation is already at t = " + std::to_string(s_.time));
@@ -153,6 +154,9 @@ class Simulator::Impl {
 
   void Integrate(double t_next) {
     while (s_.time < t_next && !SameTime(s_.time, t_next)) {
+      if (config_.max_steps > 0 && ++steps_this_advance_ > config_.max_steps)
+        Fail("it took more than max_steps = " + std::to_string(config_.max_steps) +
+             " steps in one AdvanceTo");
       if (s_.external_changes != seen_changes_ || needs_restart_) {
         integrator_->Restart(s_.time);
         ++stats_.integrator_restarts;
@@ -311,6 +315,7 @@ class Simulator::Impl {
   std::vector<int> roots_;
   std::uint64_t seen_changes_ = 0;
   bool needs_restart_ = false;
+  long steps_this_advance_ = 0;
   bool initialized_ = false;
 };
 

@@ -21,6 +21,9 @@ struct SimulatorConfig {
   double atol = 1e-8;        ///< absolute tolerance (adaptive integrators)
   double max_step = 0;       ///< largest step in s; 0 means no limit
   double fixed_step = 1e-3;  ///< step of rk4 and euler, in s
+  /// Most integrator steps one AdvanceTo may take before it gives up with a SimulationError
+  /// (a simulation that grinds with ever smaller steps); 0 means no limit.
+  long max_steps = 0;
 };
 
 /// The integrator names SimulatorConfig::integrator accepts.

@@ -5,5 +5,8 @@ handsim_add_tests(framework_tests
   integrators_test.cc
   parameter_paths_test.cc
 )
-# Counts heap allocations with a replaced global operator new: its own executable.
-handsim_add_tests(framework_allocation_tests allocation_test.cc)
+# Counts heap allocations with a replaced global operator new: its own executable, and not under
+# the sanitizers, whose allocator the replacement would fight.
+if(NOT HANDSIM_SANITIZE)
+  handsim_add_tests(framework_allocation_tests allocation_test.cc)
+endif()

@@ -102,3 +102,62 @@ TEST_CASE("an unknown integrator name is refused with the list of names") {
   CHECK_THROWS_WITH(sim.Initialize(), Catch::Contains("unknown integrator 'cvode-bdff'") &&
                                           Catch::Contains("cvode-bdf, cvode-adams, arkode-erk"));
 }
+
+namespace {
+// x' = x^2 from x(0) = 1: x = 1 / (1 - t) blows up at t = 1.
+class FiniteTimeBlowUp final : public LeafSystem {
+ public:
+  FiniteTimeBlowUp() { DeclareContinuousState(Vector::Constant(1, 1.0)); }
+  void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
+    d[0] = c.get_continuous_state()[0] * c.get_continuous_state()[0];
+  }
+};
+}  // namespace
+
+TEST_CASE("a solver failure says when, and the state of every block") {
+  FiniteTimeBlowUp blow_up;
+  blow_up.set_name("runaway");
+  Simulator sim(blow_up);
+  try {
+    sim.AdvanceTo(2.0);
+    FAIL("the integration past t = 1 succeeded");
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(m.find("runaway") != std::string::npos);
+    CHECK(m.find("t = 0.9") != std::string::npos);  // it fails just before the blow-up
+  }
+  CHECK(sim.get_context().get_time() < 1.0);
+}
+
+namespace {
+// x' = -1e6 sign(x): a relay the error control cannot step across.
+class Chatter final : public LeafSystem {
+ public:
+  Chatter() { DeclareContinuousState(Vector::Constant(1, 1e-3)); }
+  void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
+    d[0] = c.get_continuous_state()[0] > 0 ? -1e6 : 1e6;
+  }
+};
+}  // namespace
+
+TEST_CASE("a simulation that grinds stops at max_steps with the time and every block's state") {
+  Chatter chatter;
+  chatter.set_name("relay");
+  SimulatorConfig config;
+  config.integrator = "cvode-adams";
+  config.rtol = 1e-10;
+  config.atol = 1e-14;
+  config.max_steps = 20000;  // CVODE alone would grind on with ever smaller steps
+  Simulator sim(chatter, nullptr, config);
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL("the relay integrated without complaint");
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(m.find("integrator 'cvode-adams' failed at t = ") != std::string::npos);
+    CHECK(m.find("relay = [") != std::string::npos);
+    CHECK(m.find("max_steps = 20000") != std::string::npos);
+  }
+}
