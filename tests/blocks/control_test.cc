@@ -15,22 +15,13 @@
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
+#include "time_signal.h"
 
 using namespace handsim;
 
 namespace {
 
-// A scalar source y = f(t), for error signals with a known waveform.
-class TimeSignal final : public LeafSystem {
- public:
-  explicit TimeSignal(std::function<double(double)> f) : f_(std::move(f)) {
-    DeclareVectorOutputPort("y", 1, &TimeSignal::CalcOutput, DependsOn::NoInputs());
-  }
-
- private:
-  void CalcOutput(const Context& context, VectorView y) const { y[0] = f_(context.get_time()); }
-  std::function<double(double)> f_;
-};
+using testing::TimeSignal;
 
 // e = r - y: the tracking error fed to a controller (kept local so the test needs no Sum).
 class TrackingError final : public LeafSystem {
