@@ -15,9 +15,9 @@ if(TARGET handsim_batch AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.cc)
   endif()
 endif()
 if(TARGET handsim AND HANDSIM_WITH_MPI)
-  add_test(NAME "mpi: batch under mpirun -np 2 equals the threaded batch"
+  add_test(NAME "mpi: batch under mpirun -np 1 and 2 equals the threaded batch"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_batch_test.sh $<TARGET_FILE:handsim>
                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/batch/mass_spring_monte_carlo.yaml)
-  set_tests_properties("mpi: batch under mpirun -np 2 equals the threaded batch" PROPERTIES
+  set_tests_properties("mpi: batch under mpirun -np 1 and 2 equals the threaded batch" PROPERTIES
                        TIMEOUT 120)
 endif()
