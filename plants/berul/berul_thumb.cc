@@ -1,0 +1,254 @@
+#include "plants/berul/berul_thumb.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace handsim {
+namespace berul {
+namespace {
+
+JointVector LinkAngles(const ThumbModel& m, double theta0) {
+  return m.offset + m.coupling * theta0;
+}
+
+double RodInertia(const PlanarChain& c, int i) {
+  return c.masses[i] * c.lengths[i] * c.lengths[i] / 12.0;
+}
+
+// Absolute angle of link i: the sum of the joint angles up to it.
+double AbsoluteAngle(const JointVector& q, int i) { return q.head(i + 1).sum(); }
+
+// A point (x, y) of the chain plane, turned by psi about the base x axis.
+Eigen::Vector3d Turn(const Eigen::Vector2d& p, double psi) {
+  return Eigen::Vector3d(p.x(), p.y() * std::cos(psi), p.y() * std::sin(psi));
+}
+
+}  // namespace
+
+Eigen::Matrix2d ThumbMassMatrixDerivative(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  const PlanarChain& chain = model.chain;
+  const JointVector q = LinkAngles(model, theta[0]);
+  const JointVector& c = model.coupling;
+  Eigen::Matrix2d dM = Eigen::Matrix2d::Zero();
+  // d(c^T M c)/dtheta_0 = sum_s c_s c^T (dM/dq_s) c.
+  for (int s = 0; s < chain.num_links(); ++s)
+    dM(0, 0) += c[s] * c.dot(MassMatrixDerivative(chain, q, s) * c);
+  // d/dtheta_0 of sum m_i y_i^2 + I_i sin^2 phi_i.
+  for (int i = 0; i < chain.num_links(); ++i) {
+    const double y = LinkCenter(chain, q, i).y();
+    const double dy = (LinkCenterJacobian(chain, q, i) * c).y();
+    const double phi = AbsoluteAngle(q, i), dphi = c.head(i + 1).sum();
+    dM(1, 1) += 2 * chain.masses[i] * y * dy +
+                2 * RodInertia(chain, i) * std::sin(phi) * std::cos(phi) * dphi;
+  }
+  return dM;
+}
+
+ThumbDynamics ComputeThumbDynamics(const ThumbModel& model, const Eigen::Vector2d& theta,
+                                   const Eigen::Vector2d& theta_dot) {
+  const PlanarChain& chain = model.chain;
+  const JointVector q = LinkAngles(model, theta[0]);
+  const JointVector& c = model.coupling;
+  const double psi = theta[1];
+  ThumbDynamics out;
+  out.mass.setZero();
+  out.mass(0, 0) = c.dot(MassMatrix(chain, q) * c);
+  out.mass(1, 1) = model.abduction_inertia;
+  out.gravity.setZero();
+  for (int i = 0; i < chain.num_links(); ++i) {
+    const Eigen::Vector2d p = LinkCenter(chain, q, i);
+    const Eigen::Vector2d w = LinkCenterJacobian(chain, q, i) * c;  // dp_i / dtheta_0
+    const double phi = AbsoluteAngle(q, i);
+    out.mass(1, 1) +=
+        chain.masses[i] * p.y() * p.y() + RodInertia(chain, i) * std::sin(phi) * std::sin(phi);
+    // U = -sum m_i g . P_i: G = dU/dtheta.
+    out.gravity[0] -= chain.masses[i] * model.gravity.dot(Turn(w, psi));
+    out.gravity[1] -= chain.masses[i] * model.gravity.dot(Eigen::Vector3d(0, -p.y() * std::sin(psi),
+                                                                          p.y() * std::cos(psi)));
+  }
+  // Christoffel symbols; M depends on theta_0 only, so dM/dtheta_1 = 0.
+  const Eigen::Matrix2d dM[2] = {ThumbMassMatrixDerivative(model, theta), Eigen::Matrix2d::Zero()};
+  out.coriolis.setZero();
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int s = 0; s < 2; ++s)
+        out.coriolis[k] +=
+            0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * theta_dot[s] * theta_dot[j];
+  return out;
+}
+
+double ThumbPotentialEnergy(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  double U = 0;
+  for (int i = 0; i < model.chain.num_links(); ++i)
+    U -= model.chain.masses[i] * model.gravity.dot(ThumbLinkCenter(model, theta, i));
+  return U;
+}
+
+double ThumbKineticEnergy(const ThumbModel& model, const Eigen::Vector2d& theta,
+                          const Eigen::Vector2d& theta_dot) {
+  return 0.5 * theta_dot.dot(ComputeThumbDynamics(model, theta, theta_dot).mass * theta_dot);
+}
+
+Eigen::Vector3d ThumbLinkCenter(const ThumbModel& model, const Eigen::Vector2d& theta, int i) {
+  return Turn(LinkCenter(model.chain, LinkAngles(model, theta[0]), i), theta[1]);
+}
+
+Eigen::Vector3d ThumbTipPosition(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  return Turn(FingertipPosition(model.chain, LinkAngles(model, theta[0])), theta[1]);
+}
+
+SpatialJacobian ThumbTipJacobian(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  const JointVector q = LinkAngles(model, theta[0]);
+  const Eigen::Vector2d p = FingertipPosition(model.chain, q);
+  const Eigen::Vector2d w = FingertipJacobian(model.chain, q) * model.coupling;
+  const double psi = theta[1];
+  SpatialJacobian J(3, 2);
+  J.col(0) = Turn(w, psi);
+  J.col(1) = Eigen::Vector3d(0, -p.y() * std::sin(psi), p.y() * std::cos(psi));
+  return J;
+}
+
+}  // namespace berul
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+[[noreturn]] void Fail(const std::string& what) { throw DiagramError("BerulThumb: " + what); }
+
+ParameterSpec Spec(std::string name, Matrix value, std::string unit, double min, double max,
+                   std::string description, bool min_exclusive = false) {
+  ParameterSpec s{std::move(name),       std::move(value), std::move(unit), min, max,
+                  std::move(description)};
+  s.min_exclusive = min_exclusive;
+  return s;
+}
+
+}  // namespace
+
+BerulThumb::BerulThumb(const BerulThumbParameters& p) {
+  num_links_ = static_cast<int>(p.link_lengths.size());
+  const int n = num_links_;
+  if (n < 1 || n > berul::kMaxLinks)
+    Fail("link_lengths must have 1 to " + std::to_string(berul::kMaxLinks) + " entries, got " +
+         std::to_string(n));
+  if (p.link_masses.size() != n || p.coupling.size() != n)
+    Fail("link_masses and coupling must have one entry per link (" + std::to_string(n) + ")");
+  if (p.coupling.cwiseAbs().maxCoeff() == 0) Fail("coupling must not be all zero");
+  const Vector offset = p.link_angle_offset.size() == 0 ? Vector::Zero(n) : p.link_angle_offset;
+  if (offset.size() != n) Fail("link_angle_offset must have one entry per link");
+  for (int i = 0; i < 2; ++i)
+    if (p.stiction[i] < p.coulomb[i]) Fail("stiction must be >= coulomb friction");
+
+  lengths_ = DeclareNumericParameter(Spec("link_lengths", p.link_lengths, "m", 0, 1,
+                                          "length of each link (joint to joint)", true));
+  masses_ = DeclareNumericParameter(
+      Spec("link_masses", p.link_masses, "kg", 0, 10, "mass of each link, a uniform rod", true));
+  coupling_ = DeclareNumericParameter(
+      Spec("coupling", p.coupling, "1", -10, 10, "push-rod ratios d(link angle)/d(theta_0)"));
+  offset_ = DeclareNumericParameter(Spec("link_angle_offset", offset, "rad", -2 * kPi, 2 * kPi,
+                                         "link angles when the push-rod coordinate is zero"));
+  gravity_ = DeclareNumericParameter(
+      Spec("gravity", Vector(p.gravity), "m/s^2", -100, 100, "gravity in the thumb base frame"));
+  center_ = DeclareNumericParameter(Spec("object_center", Vector(p.object_center), "m", -1, 1,
+                                         "object centre: origin of the spherical frame of r"));
+  viscous_ = DeclareNumericParameter(
+      Spec("viscous_friction", Vector(p.viscous), "N*m*s/rad", 0, kInfinity, "viscous b"));
+  coulomb_ = DeclareNumericParameter(
+      Spec("coulomb_friction", Vector(p.coulomb), "N*m", 0, kInfinity, "Coulomb level Fc"));
+  stiction_ = DeclareNumericParameter(Spec("stiction_friction", Vector(p.stiction), "N*m", 0,
+                                           kInfinity, "breakaway (stiction) level Fs, >= Fc"));
+  stribeck_ = DeclarePositiveParameter("stribeck_velocity", p.stribeck_velocity, "rad/s",
+                                       "speed over which stiction decays to Coulomb friction");
+  smoothing_ = DeclarePositiveParameter("smoothing_velocity", p.smoothing_velocity, "rad/s",
+                                        "width of the tanh that smooths sign(speed)");
+  abduction_inertia_ =
+      DeclarePositiveParameter("abduction_inertia", p.abduction_inertia, "kg*m^2",
+                               "inertia of the base and rotor turning with the abduction angle");
+
+  DeclareVectorInputPort("torque", 2);
+  Vector x0(4);
+  x0 << p.theta0, p.theta_dot0;
+  DeclareContinuousState(x0);
+  DeclareVectorOutputPort("q", 2, &BerulThumb::CalcQ, DependsOn::NoInputs());
+  DeclareVectorOutputPort("qd", 2, &BerulThumb::CalcQd, DependsOn::NoInputs());
+  DeclareVectorOutputPort("link_angles", n, &BerulThumb::CalcLinkAngles, DependsOn::NoInputs());
+  DeclareVectorOutputPort("fingertip", 3, &BerulThumb::CalcFingertip, DependsOn::NoInputs());
+  DeclareVectorOutputPort("r", 1, &BerulThumb::CalcRadius, DependsOn::NoInputs());
+}
+
+berul::ThumbModel BerulThumb::GetModel(const Context& context) const {
+  berul::ThumbModel m;
+  m.chain.lengths = context.get_numeric_parameter(lengths_);
+  m.chain.masses = context.get_numeric_parameter(masses_);
+  m.coupling = context.get_numeric_parameter(coupling_);
+  m.offset = context.get_numeric_parameter(offset_);
+  m.gravity = context.get_numeric_parameter(gravity_);
+  m.abduction_inertia = context.get_numeric_parameter_scalar(abduction_inertia_);
+  return m;
+}
+
+berul::FrictionParameters BerulThumb::GetFriction(const Context& context, int dof) const {
+  berul::FrictionParameters f;
+  f.viscous = context.get_numeric_parameter(viscous_)[dof];
+  f.coulomb = context.get_numeric_parameter(coulomb_)[dof];
+  f.stiction = context.get_numeric_parameter(stiction_)[dof];
+  f.stribeck_velocity = context.get_numeric_parameter_scalar(stribeck_);
+  f.smoothing_velocity = context.get_numeric_parameter_scalar(smoothing_);
+  return f;
+}
+
+void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
+  const ConstVectorView x = context.get_continuous_state();
+  const Eigen::Vector2d theta = x.head<2>(), theta_dot = x.tail<2>();
+  const berul::ThumbDynamics dyn = berul::ComputeThumbDynamics(GetModel(context), theta, theta_dot);
+  Eigen::Vector2d rhs = EvalVectorInput(context, 0);
+  rhs -= dyn.coriolis + dyn.gravity;
+  for (int i = 0; i < 2; ++i)
+    rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
+  derivatives.head<2>() = theta_dot;
+  // M is diagonal (see the header).
+  derivatives[2] = rhs[0] / dyn.mass(0, 0);
+  derivatives[3] = rhs[1] / dyn.mass(1, 1);
+}
+
+void BerulThumb::CalcQ(const Context& context, VectorView y) const {
+  y = context.get_continuous_state().head<2>();
+}
+
+void BerulThumb::CalcQd(const Context& context, VectorView y) const {
+  y = context.get_continuous_state().tail<2>();
+}
+
+void BerulThumb::CalcLinkAngles(const Context& context, VectorView y) const {
+  const berul::ThumbModel m = GetModel(context);
+  y = m.offset + m.coupling * context.get_continuous_state()[0];
+}
+
+void BerulThumb::CalcFingertip(const Context& context, VectorView y) const {
+  y = berul::ThumbTipPosition(GetModel(context), context.get_continuous_state().head<2>());
+}
+
+void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
+  const Eigen::Vector3d center = context.get_numeric_parameter(center_);
+  y[0] = (berul::ThumbTipPosition(GetModel(context), context.get_continuous_state().head<2>()) -
+          center)
+             .norm();
+}
+
+// Human-scale, chosen (the paper gives no dimensions or masses for the thumb).
+BerulThumbParameters ThumbParameters() {
+  BerulThumbParameters p;
+  p.link_lengths = Eigen::Vector3d(0.045, 0.035, 0.028);
+  p.link_masses = Eigen::Vector3d(0.030, 0.020, 0.012);
+  p.coupling = Eigen::Vector3d(1.0, 0.9, 0.7);
+  p.viscous = Eigen::Vector2d(3e-4, 3e-4);
+  p.coulomb = Eigen::Vector2d(4e-3, 3e-3);
+  p.stiction = Eigen::Vector2d(6e-3, 4e-3);
+  // The thumb rests turned 0.5 rad away from its abduction axis (x), as a human thumb does.
+  p.link_angle_offset = Eigen::Vector3d(0.5, 0.0, 0.0);
+  return p;
+}
+
+}  // namespace handsim

@@ -1,0 +1,203 @@
+#include "plants/berul/finger_model.h"
+
+#include <cmath>
+#include <string>
+
+#include "framework/types.h"
+
+namespace handsim::berul {
+namespace {
+
+// Absolute link directions u_j = (cos phi_j, sin phi_j) and their derivatives u'_j = d u_j/d phi_j.
+struct LinkDirections {
+  std::array<Eigen::Vector2d, kMaxLinks> u;
+  std::array<Eigen::Vector2d, kMaxLinks> du;
+};
+
+LinkDirections Directions(const JointVector& q) {
+  LinkDirections d;
+  double phi = 0;
+  for (int j = 0; j < q.size(); ++j) {
+    phi += q[j];
+    d.u[j] = Eigen::Vector2d(std::cos(phi), std::sin(phi));
+    d.du[j] = Eigen::Vector2d(-std::sin(phi), std::cos(phi));
+  }
+  return d;
+}
+
+// The lever of link j in the position of the centre of link i: a whole link before it, half of
+// link i itself.
+double Lever(const PlanarChain& chain, int i, int j) {
+  return j < i ? chain.lengths[j] : 0.5 * chain.lengths[i];
+}
+
+double RodInertia(const PlanarChain& chain, int i) {
+  return chain.masses[i] * chain.lengths[i] * chain.lengths[i] / 12.0;
+}
+
+// Column k of Jv_i: d p_ci / d q_k = sum_{j=k..i} a_ij u'_j (phi_j depends on q_k iff k <= j).
+PlanarJacobian CenterJacobian(const PlanarChain& chain, const LinkDirections& d, int i) {
+  const int n = chain.num_links();
+  PlanarJacobian J = PlanarJacobian::Zero(2, n);
+  for (int k = 0; k <= i; ++k)
+    for (int j = k; j <= i; ++j) J.col(k) += Lever(chain, i, j) * d.du[j];
+  return J;
+}
+
+// d Jv_i / d q_s: since d u'_j / d q_s = -u_j [s <= j], column k is -sum_{j=max(k,s)..i} a_ij u_j.
+PlanarJacobian CenterJacobianDerivative(const PlanarChain& chain, const LinkDirections& d, int i,
+                                        int s) {
+  const int n = chain.num_links();
+  PlanarJacobian dJ = PlanarJacobian::Zero(2, n);
+  for (int k = 0; k <= i; ++k)
+    for (int j = std::max(k, s); j <= i; ++j) dJ.col(k) -= Lever(chain, i, j) * d.u[j];
+  return dJ;
+}
+
+}  // namespace
+
+Eigen::Vector2d GravityVector(double g, double angle) {
+  return g * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+}
+
+void CheckChain(const PlanarChain& chain, const char* who) {
+  const int n = chain.num_links();
+  if (n < 1 || n > kMaxLinks)
+    throw DiagramError(std::string(who) + ": the finger must have 1 to " +
+                       std::to_string(kMaxLinks) + " links, got " + std::to_string(n));
+  if (chain.masses.size() != n)
+    throw DiagramError(std::string(who) + ": link_masses must have one entry per link (" +
+                       std::to_string(n) + "), got " + std::to_string(chain.masses.size()));
+  for (int i = 0; i < n; ++i) {
+    if (!(chain.lengths[i] > 0))
+      throw DiagramError(std::string(who) + ": link_lengths must be > 0 m");
+    if (!(chain.masses[i] > 0))
+      throw DiagramError(std::string(who) + ": link_masses must be > 0 kg");
+  }
+}
+
+Eigen::Vector2d LinkCenter(const PlanarChain& chain, const JointVector& q, int i) {
+  const LinkDirections d = Directions(q);
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (int j = 0; j <= i; ++j) p += Lever(chain, i, j) * d.u[j];
+  return p;
+}
+
+PlanarJacobian LinkCenterJacobian(const PlanarChain& chain, const JointVector& q, int i) {
+  return CenterJacobian(chain, Directions(q), i);
+}
+
+JointMatrix MassMatrix(const PlanarChain& chain, const JointVector& q) {
+  const int n = chain.num_links();
+  const LinkDirections d = Directions(q);
+  JointMatrix M = JointMatrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
+    M.noalias() += chain.masses[i] * Jv.transpose() * Jv;
+    // Jw_i is 1 for joints 0..i: the rotational term fills the leading (i+1) x (i+1) block.
+    M.topLeftCorner(i + 1, i + 1).array() += RodInertia(chain, i);
+  }
+  return M;
+}
+
+JointMatrix MassMatrixDerivative(const PlanarChain& chain, const JointVector& q, int s) {
+  const int n = chain.num_links();
+  const LinkDirections d = Directions(q);
+  JointMatrix dM = JointMatrix::Zero(n, n);
+  // The rotational terms are constant; only the translational ones depend on q.
+  for (int i = s; i < n; ++i) {  // link i does not depend on q_s for s > i
+    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
+    const PlanarJacobian dJv = CenterJacobianDerivative(chain, d, i, s);
+    const JointMatrix product = dJv.transpose() * Jv;
+    dM += chain.masses[i] * (product + product.transpose());
+  }
+  return dM;
+}
+
+JointMatrix CoriolisMatrix(const PlanarChain& chain, const JointVector& q, const JointVector& qd) {
+  const int n = chain.num_links();
+  std::array<JointMatrix, kMaxLinks> dM;
+  for (int s = 0; s < n; ++s) dM[s] = MassMatrixDerivative(chain, q, s);
+  JointMatrix V = JointMatrix::Zero(n, n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int s = 0; s < n; ++s)
+        V(k, j) += 0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * qd[s];
+  return V;
+}
+
+JointVector GravityTorque(const PlanarChain& chain, const JointVector& q) {
+  const int n = chain.num_links();
+  const LinkDirections d = Directions(q);
+  JointVector G = JointVector::Zero(n);
+  for (int i = 0; i < n; ++i)
+    G.noalias() -= chain.masses[i] * CenterJacobian(chain, d, i).transpose() * chain.gravity;
+  return G;
+}
+
+double PotentialEnergy(const PlanarChain& chain, const JointVector& q) {
+  double U = 0;
+  for (int i = 0; i < chain.num_links(); ++i)
+    U -= chain.masses[i] * chain.gravity.dot(LinkCenter(chain, q, i));
+  return U;
+}
+
+double KineticEnergy(const PlanarChain& chain, const JointVector& q, const JointVector& qd) {
+  return 0.5 * qd.dot(MassMatrix(chain, q) * qd);
+}
+
+Eigen::Vector2d FingertipPosition(const PlanarChain& chain, const JointVector& q) {
+  const LinkDirections d = Directions(q);
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (int j = 0; j < chain.num_links(); ++j) p += chain.lengths[j] * d.u[j];
+  return p;
+}
+
+PlanarJacobian FingertipJacobian(const PlanarChain& chain, const JointVector& q) {
+  const int n = chain.num_links();
+  const LinkDirections d = Directions(q);
+  PlanarJacobian J = PlanarJacobian::Zero(2, n);
+  for (int k = 0; k < n; ++k)
+    for (int j = k; j < n; ++j) J.col(k) += chain.lengths[j] * d.du[j];
+  return J;
+}
+
+TaskRadius CylindricalRadius(const Eigen::Vector2d& tip, const PlanarJacobian& tip_jacobian,
+                             const Eigen::Vector2d& center) {
+  TaskRadius out;
+  const Eigen::Vector2d e = tip - center;
+  out.r = e.norm();
+  out.jacobian = JointVector::Zero(tip_jacobian.cols());
+  if (out.r > 0) out.jacobian.noalias() = tip_jacobian.transpose() * (e / out.r);
+  return out;
+}
+
+TaskRadius SphericalRadius(const Eigen::Vector3d& tip, const SpatialJacobian& tip_jacobian,
+                           const Eigen::Vector3d& center) {
+  TaskRadius out;
+  const Eigen::Vector3d e = tip - center;
+  out.r = e.norm();
+  out.jacobian = JointVector::Zero(tip_jacobian.cols());
+  if (out.r > 0) out.jacobian.noalias() = tip_jacobian.transpose() * (e / out.r);
+  return out;
+}
+
+double FrictionTorque(const FrictionParameters& p, double velocity) {
+  const double x = velocity / p.stribeck_velocity;
+  const double level = p.coulomb + (p.stiction - p.coulomb) * std::exp(-x * x);
+  return p.viscous * velocity + level * std::tanh(velocity / p.smoothing_velocity);
+}
+
+ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& coupling,
+                               const JointVector& offset, const JointVector& theta,
+                               const JointVector& theta_dot) {
+  const JointVector q = offset + coupling * theta;
+  const JointVector qd = coupling * theta_dot;
+  ReducedDynamics out;
+  out.mass = coupling.transpose() * MassMatrix(chain, q) * coupling;
+  out.coriolis = coupling.transpose() * (CoriolisMatrix(chain, q, qd) * qd);
+  out.gravity = coupling.transpose() * GravityTorque(chain, q);
+  return out;
+}
+
+}  // namespace handsim::berul
