@@ -4,6 +4,8 @@ add_library(handsim_plants
   berul/finger_model.cc
   berul/berul_finger.cc
   berul/berul_thumb.cc
+  berul/grasped_object.cc
+  berul/pressure_sensor.cc
 )
 add_library(handsim::plants ALIAS handsim_plants)
 set_target_properties(handsim_plants PROPERTIES EXPORT_NAME plants POSITION_INDEPENDENT_CODE ON)
