@@ -1,0 +1,73 @@
+#include "blocks/compliance/gf_tuner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace handsim {
+
+GfTuner::GfTuner(const GfTunerSettings& s) : period_(s.period), n_(s.samples_above_F_L1) {
+  auto fail = [](const std::string& what, double value) {
+    throw DiagramError("GfTuner: " + what + ", not " + std::to_string(value));
+  };
+  if (!(s.period > 0) || !std::isfinite(s.period))
+    fail("the sample period must be > 0 s and finite", s.period);
+  if (s.samples_above_F_L1 < 1) fail("samples_above_F_L1 (N) must be >= 1", s.samples_above_F_L1);
+  if (!(s.initial_G_f > 0) || !std::isfinite(s.initial_G_f))
+    fail("initial_G_f must be > 0 m/(N*s^2) and finite", s.initial_G_f);
+  if (!(s.F_L1 >= 0) || !std::isfinite(s.F_L1)) fail("F_L1 must be >= 0 N and finite", s.F_L1);
+  if (!(s.F_L2 >= s.F_L1) || !std::isfinite(s.F_L2))
+    fail("F_L2 must be >= F_L1 (" + std::to_string(s.F_L1) + " N) and finite", s.F_L2);
+  if (!(s.decay > 0 && s.decay <= 1)) fail("decay must lie in (0, 1]", s.decay);
+
+  initial_g_f_ = DeclarePositiveParameter("initial_G_f", s.initial_G_f, "m/(N*s^2)",
+                                          "G_f before tuning (large: very compliant)");
+  f_l1_ = DeclareNumericParameter("F_L1", s.F_L1, "N", 0, kInfinity,
+                                  "contact force above which tuning starts (after N samples)");
+  f_l2_ = DeclareNumericParameter("F_L2", s.F_L2, "N", 0, kInfinity,
+                                  "contact force above which G_f is frozen (>= F_L1)");
+  ParameterSpec decay{"decay", Matrix::Constant(1, 1, s.decay),
+                      "1",     0,
+                      1,       "factor applied to G_f at each sample while tuning"};
+  decay.min_exclusive = true;
+  decay_ = DeclareNumericParameter(std::move(decay));
+  DeclareVectorInputPort("f_s", 1);
+  DeclareDiscreteState(Eigen::Vector3d(s.initial_G_f, 0, 0));
+  DeclareVectorOutputPort("G_f", 1, &GfTuner::CalcGf, DependsOn::NoInputs());
+  DeclareVectorOutputPort("frozen", 1, &GfTuner::CalcFrozen, DependsOn::NoInputs());
+  DeclareInitializationDiscreteUpdateEvent(&GfTuner::Initialize);
+  DeclarePeriodicDiscreteUpdateEvent(s.period, 0.0, &GfTuner::Update);
+}
+
+void GfTuner::Initialize(const Context& context, DiscreteValues* next) const {
+  VectorView x = next->get_mutable_vector(0);
+  x[kGfState] = context.get_numeric_parameter_scalar(initial_g_f_);
+  x[kCountState] = 0;
+  x[kFrozenState] = 0;
+}
+
+void GfTuner::Update(const Context& context, DiscreteValues* next) const {
+  const ConstVectorView x = context.get_discrete_state(0);
+  VectorView n = next->get_mutable_vector(0);
+  n = x;
+  if (x[kFrozenState] != 0) return;
+  const double f = EvalVectorInput(context, 0)[0];
+  if (f > context.get_numeric_parameter_scalar(f_l2_)) {
+    n[kFrozenState] = 1;
+    return;
+  }
+  const bool above = f > context.get_numeric_parameter_scalar(f_l1_);
+  n[kCountState] = above ? std::min(x[kCountState] + 1, static_cast<double>(n_)) : 0.0;
+  if (n[kCountState] >= n_)
+    n[kGfState] = context.get_numeric_parameter_scalar(decay_) * x[kGfState];
+}
+
+void GfTuner::CalcGf(const Context& context, VectorView y) const {
+  y[0] = context.get_discrete_state(0)[kGfState];
+}
+
+void GfTuner::CalcFrozen(const Context& context, VectorView y) const {
+  y[0] = context.get_discrete_state(0)[kFrozenState];
+}
+
+}  // namespace handsim

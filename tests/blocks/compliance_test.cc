@@ -1,0 +1,307 @@
+// Paper 003's compliance blocks: the virtual reference model (eq 19) against closed-form
+// second-order step and pulse responses, its (K_s, K_i, G_f) <-> (m_v, c_v, k_v, zeta, omega_n)
+// views against the paper's cases 1 and 3, and the G_f tuner (Fig 5) on hand-made force sequences.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "blocks/compliance/gf_tuner.h"
+#include "blocks/compliance/virtual_reference_model.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+#include "time_signal.h"
+
+using namespace handsim;
+
+namespace {
+
+using Vrm = VirtualReferenceModel;
+
+// Holds values[k] from t = k T (a discrete state changed by a periodic event, so the integrator
+// stops exactly at the jumps) and the last value after the table ends.
+class PiecewiseConstant final : public LeafSystem {
+ public:
+  PiecewiseConstant(double period, std::vector<double> values)
+      : period_(period), values_(std::move(values)) {
+    DeclareDiscreteState(Vector::Constant(1, values_.front()));
+    DeclareVectorOutputPort("y", 1, &PiecewiseConstant::CalcOutput, DependsOn::NoInputs());
+    DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &PiecewiseConstant::Update);
+  }
+
+ private:
+  void Update(const Context& c, DiscreteValues* next) const {
+    const auto k = static_cast<std::size_t>(std::llround(c.get_time() / period_));
+    next->get_mutable_vector()[0] = values_[std::min(k, values_.size() - 1)];
+  }
+  void CalcOutput(const Context& c, VectorView y) const { y[0] = c.get_discrete_state()[0]; }
+  double period_;
+  std::vector<double> values_;
+};
+
+// Closed-form unit-step response of x'' + 2 zeta w x' + w^2 x = w^2 u, from rest at t = 0.
+double UnitStepResponse(double K_s, double K_i, double t) {
+  if (t <= 0) return 0;
+  const double w = std::sqrt(K_i), zeta = K_s / (2 * w);
+  if (zeta < 1) {
+    const double wd = w * std::sqrt(1 - zeta * zeta);
+    return 1 - std::exp(-zeta * w * t) *
+                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+  }
+  REQUIRE(zeta > 1);  // the critically damped case is not used here
+  const double root = w * std::sqrt(zeta * zeta - 1);
+  const double p1 = -zeta * w + root, p2 = -zeta * w - root;
+  return 1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2);
+}
+
+SimulatorConfig TightConfig() {
+  SimulatorConfig config;
+  config.rtol = 1e-11;
+  config.atol = 1e-15;
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("case 3's gains K_s = 8, K_i = 18 give omega_n = 4.24 rad/s and zeta = 0.94") {
+  CHECK(Vrm::NaturalFrequency(18) == Approx(4.2426406871).epsilon(1e-9));
+  CHECK(Vrm::DampingRatio(8, 18) == Approx(0.9428090416).epsilon(1e-9));
+  CHECK(std::round(Vrm::NaturalFrequency(18) * 100) / 100 == 4.24);
+  CHECK(std::round(Vrm::DampingRatio(8, 18) * 100) / 100 == 0.94);
+  const ReferenceModelGains back =
+      Vrm::FromDampingRatio(Vrm::DampingRatio(8, 18), Vrm::NaturalFrequency(18), 1.0);
+  CHECK(back.K_s == Approx(8).epsilon(1e-12));
+  CHECK(back.K_i == Approx(18).epsilon(1e-12));
+}
+
+TEST_CASE("case 1's zeta = 5.59 is K_s = 25, K_i = 5; the figure's other sets give 0.894 and 0.4") {
+  // Fig 8 caption: (K_i, K_s) = (5, 4): omega 2.23, zeta 0.894; (5, 25): zeta 5.59; (25, 4):
+  // omega 5, zeta 0.4. zeta = K_s / (2 sqrt(K_i)) by hand.
+  CHECK(Vrm::NaturalFrequency(5) == Approx(2.2360679775).epsilon(1e-9));
+  CHECK(Vrm::DampingRatio(4, 5) == Approx(0.8944271910).epsilon(1e-9));
+  CHECK(Vrm::DampingRatio(25, 5) == Approx(5.5901699437).epsilon(1e-9));
+  CHECK(Vrm::NaturalFrequency(25) == Approx(5.0).epsilon(1e-12));
+  CHECK(Vrm::DampingRatio(4, 25) == Approx(0.4).epsilon(1e-12));
+  // The swapped reading (K_s, K_i) = (5, 4), (5, 25), (25, 4) cannot give 5.59.
+  CHECK(Vrm::DampingRatio(5, 4) == Approx(1.25).epsilon(1e-12));
+  CHECK(Vrm::DampingRatio(5, 25) == Approx(0.5).epsilon(1e-12));
+  CHECK(Vrm::DampingRatio(25, 4) == Approx(6.25).epsilon(1e-12));
+}
+
+TEST_CASE("the mass-spring-damper view is m_v = 1/G_f, c_v = K_s m_v, k_v = K_i m_v and back") {
+  const VirtualMassSpringDamper msd = Vrm::ToMassSpringDamper({4, 25, 2.28});
+  CHECK(msd.m_v == Approx(1 / 2.28).epsilon(1e-12));
+  CHECK(msd.c_v == Approx(4 / 2.28).epsilon(1e-12));
+  CHECK(msd.k_v == Approx(25 / 2.28).epsilon(1e-12));
+  const ReferenceModelGains g = Vrm::FromMassSpringDamper({0.5, 3.0, 20.0});
+  CHECK(g.K_s == Approx(6).epsilon(1e-12));
+  CHECK(g.K_i == Approx(40).epsilon(1e-12));
+  CHECK(g.G_f == Approx(2).epsilon(1e-12));
+  // The paper's G_f multiplies volts: per newton it is G_f / 4.33 (4.33 N/V, errata).
+  const ReferenceModelGains si = Vrm::FromPaperGains(8, 18, 2.28);
+  CHECK(si.G_f == Approx(2.28 / 4.33).epsilon(1e-12));
+  CHECK(Vrm::FromPaperGains(8, 18, 2.28, 0.01).G_f == Approx(0.0228 / 4.33).epsilon(1e-12));
+  CHECK_THROWS_AS(Vrm::ToMassSpringDamper({4, 25, 0}), DiagramError);
+  CHECK_THROWS_AS(Vrm::FromMassSpringDamper({0, 1, 1}), DiagramError);
+}
+
+TEST_CASE("a force step moves r_r out of the object along the closed-form second-order response") {
+  const double r_d = 0.05, force = 0.1, g_f = 0.5;
+  // Underdamped (zeta 0.4) and overdamped (zeta 5.59) sets of case 1.
+  for (const auto& [k_s, k_i] : {std::pair{4.0, 25.0}, std::pair{25.0, 5.0}}) {
+    INFO("K_s = " << k_s << ", K_i = " << k_i);
+    DiagramBuilder b;
+    auto* demand = b.AddNamedSystem<Constant>("r_d", r_d, "m");
+    auto* contact = b.AddNamedSystem<Constant>("f_s", force, "N");
+    auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, g_f}, r_d);
+    b.Connect(*demand, "y", *model, "r_d");
+    b.Connect(*contact, "y", *model, "f_s");
+    auto d = b.Build();
+    Simulator sim(*d, nullptr, TightConfig());
+    const double amplitude = g_f * force / k_i;  // the static deflection G_f f_s / K_i
+    for (int i = 1; i <= 60; ++i) {
+      const double t = 0.05 * i;
+      sim.AdvanceTo(t);
+      const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
+      const double expected = amplitude * UnitStepResponse(k_s, k_i, t);
+      CHECK(std::abs((x[0] - r_d) - expected) <= 1e-6 * amplitude);
+      CHECK(x[0] > r_d);  // yields outwards, never into the object
+    }
+  }
+}
+
+TEST_CASE("a rectangular force pulse gives the difference of two shifted step responses") {
+  const double r_d = 0.03, force = 0.108, g_f = 2.28 / 4.33, t_on = 0.4, t_off = 1.2;
+  for (const auto& [k_s, k_i] : {std::pair{4.0, 25.0}, std::pair{25.0, 5.0}}) {
+    INFO("K_s = " << k_s << ", K_i = " << k_i);
+    DiagramBuilder b;
+    auto* demand = b.AddNamedSystem<Constant>("r_d", r_d, "m");
+    // f_s = force on [0.4, 1.2) s, 0 elsewhere.
+    auto* contact =
+        b.AddNamedSystem<PiecewiseConstant>("f_s", 0.4, std::vector<double>{0, force, force, 0});
+    auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, g_f}, r_d);
+    b.Connect(*demand, "y", *model, "r_d");
+    b.Connect(*contact, "y", *model, "f_s");
+    auto d = b.Build();
+    Simulator sim(*d, nullptr, TightConfig());
+    const double amplitude = g_f * force / k_i;
+    for (int i = 1; i <= 80; ++i) {
+      const double t = 0.05 * i + 0.013;
+      sim.AdvanceTo(t);
+      const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
+      const double expected = amplitude * (UnitStepResponse(k_s, k_i, t - t_on) -
+                                           UnitStepResponse(k_s, k_i, t - t_off));
+      CHECK(std::abs((x[0] - r_d) - expected) <= 1e-6 * amplitude);
+    }
+  }
+}
+
+TEST_CASE("without contact force r_r stays at a constant r_d, and tracks a moving one") {
+  {
+    const double r_d = 0.042;
+    DiagramBuilder b;
+    auto* demand = b.AddNamedSystem<Constant>("r_d", r_d, "m");
+    auto* contact = b.AddNamedSystem<Constant>("f_s", 0.0, "N");
+    auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{8, 18, 10}, r_d);
+    b.Connect(*demand, "y", *model, "r_d");
+    b.Connect(*contact, "y", *model, "f_s");
+    auto d = b.Build();
+    Simulator sim(*d, nullptr, TightConfig());
+    for (int i = 1; i <= 20; ++i) {
+      sim.AdvanceTo(0.25 * i);
+      const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
+      CHECK(x[0] == Approx(r_d).margin(1e-15));
+      CHECK(x[1] == Approx(0).margin(1e-15));
+    }
+  }
+  {
+    // With r_d' and r_d'' supplied, R_e = 0 solves eq 19 for any r_d(t): r_r = r_d = a sin(w t).
+    const double a = 0.01, w = 3.0;
+    DiagramBuilder b;
+    auto* demand = b.AddNamedSystem<testing::TimeSignal>(
+        "r_d", [=](double t) { return 0.05 + a * std::sin(w * t); });
+    auto* rate = b.AddNamedSystem<testing::TimeSignal>(
+        "r_d_dot", [=](double t) { return a * w * std::cos(w * t); });
+    auto* accel = b.AddNamedSystem<testing::TimeSignal>(
+        "r_d_ddot", [=](double t) { return -a * w * w * std::sin(w * t); });
+    auto* contact = b.AddNamedSystem<Constant>("f_s", 0.0, "N");
+    auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{8, 18, 10}, 0.05, a * w, true);
+    b.Connect(*demand, "y", *model, "r_d");
+    b.Connect(*rate, "y", *model, "r_d_dot");
+    b.Connect(*accel, "y", *model, "r_d_ddot");
+    b.Connect(*contact, "y", *model, "f_s");
+    auto d = b.Build();
+    Simulator sim(*d, nullptr, TightConfig());
+    for (int i = 1; i <= 20; ++i) {
+      const double t = 0.15 * i;
+      sim.AdvanceTo(t);
+      const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
+      CHECK(x[0] == Approx(0.05 + a * std::sin(w * t)).margin(1e-9 * a));
+      CHECK(x[1] == Approx(a * w * std::cos(w * t)).margin(1e-8 * a * w));
+    }
+  }
+}
+
+TEST_CASE("r_r feeds back into r_d without an algebraic loop; bad gains are refused") {
+  DiagramBuilder b;
+  auto* contact = b.AddNamedSystem<Constant>("f_s", 0.0, "N");
+  auto* model = b.AddNamedSystem<Vrm>("model");
+  b.Connect(*model, "r_r", *model, "r_d");
+  b.Connect(*contact, "y", *model, "f_s");
+  CHECK_NOTHROW(b.Build());
+  CHECK_THROWS_AS(Vrm(ReferenceModelGains{-1, 18, 1}), DiagramError);
+  CHECK_THROWS_AS(Vrm(ReferenceModelGains{8, 0, 1}), DiagramError);
+  CHECK_THROWS_AS(Vrm(ReferenceModelGains{8, 18, -1}), DiagramError);
+}
+
+namespace {
+// Runs a GfTuner at 1 kHz on f_s = forces[k] at t = k T; returns (G_f, frozen) after each sample.
+std::vector<std::pair<double, double>> RunTuner(const GfTunerSettings& settings,
+                                                const std::vector<double>& forces) {
+  DiagramBuilder b;
+  const double T = settings.period;
+  auto* source = b.AddNamedSystem<testing::TimeSignal>("f_s", [T, forces](double t) {
+    const auto k = static_cast<std::size_t>(std::llround(t / T));
+    return forces[std::min(k, forces.size() - 1)];
+  });
+  auto* tuner = b.AddNamedSystem<GfTuner>("tuner", settings);
+  b.Connect(*source, *tuner);
+  auto d = b.Build();
+  Simulator sim(*d);
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t k = 0; k < forces.size(); ++k) {
+    sim.AdvanceTo((static_cast<double>(k) + 0.5) * T);  // just after the sample at k T
+    const Context& c = sim.get_context();
+    out.emplace_back(tuner->get_output_port("G_f").Eval(c)[0],
+                     tuner->get_output_port("frozen").Eval(c)[0]);
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE(
+    "the tuner waits for N samples above F_L1, halves G_f per sample, then freezes above F_L2") {
+  GfTunerSettings s;
+  s.initial_G_f = 20;
+  s.F_L1 = 1;
+  s.F_L2 = 5;
+  s.samples_above_F_L1 = 3;
+  s.decay = 0.5;
+  // k:                       0  1  2  3  4  5  6  7  8  9 10 11 12 13 14 15
+  const std::vector<double> f{0, 2, 2, 0, 2, 2, 2, 2, 3, 0, 5, 2, 6, 2, 0, 9};
+  // By hand: samples 1-2 above F_L1 but the dip at 3 restarts the count; 4, 5, 6 are three in a
+  // row, so G_f halves at 6, 7, 8; the dip at 9 stops it; 5 = F_L2 at 10 is not above F_L2 (it
+  // counts as above F_L1: count 1), 11 counts 2; 6 > F_L2 at 12 freezes G_f at 2.5 for good.
+  const std::vector<double> g{20,  20,  20,  20,  20,  20,  10,  5,
+                              2.5, 2.5, 2.5, 2.5, 2.5, 2.5, 2.5, 2.5};
+  const auto out = RunTuner(s, f);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    INFO("sample " << k);
+    CHECK(out[k].first == g[k]);
+    CHECK(out[k].second == (k >= 12 ? 1.0 : 0.0));
+  }
+}
+
+TEST_CASE("on the same rising force a higher F_L2 freezes a lower G_f, decay^n of the start") {
+  GfTunerSettings s;
+  s.initial_G_f = 20;
+  s.F_L1 = 0.0205;
+  s.samples_above_F_L1 = 5;
+  s.decay = 0.999;
+  std::vector<double> ramp;  // 1 mN per sample
+  for (int k = 0; k < 200; ++k) ramp.push_back(1e-3 * k);
+  // Above F_L1 from k = 21, so the fifth sample in a row is k = 25: decreases at k = 25 ... K-1,
+  // where K is the first sample above F_L2 (51 for 0.0505 N, 101 for 0.1005 N).
+  s.F_L2 = 0.0505;
+  const auto low = RunTuner(s, ramp);
+  s.F_L2 = 0.1005;
+  const auto high = RunTuner(s, ramp);
+  CHECK(low.back().first == Approx(20 * std::pow(0.999, 26)).epsilon(1e-12));
+  CHECK(high.back().first == Approx(20 * std::pow(0.999, 76)).epsilon(1e-12));
+  CHECK(high.back().first < low.back().first);
+  CHECK(low[24].first == 20.0);
+  CHECK(low[25].first == Approx(20 * 0.999).epsilon(1e-15));
+  CHECK(low[50].second == 0.0);
+  CHECK(low[51].second == 1.0);
+  CHECK(high[100].second == 0.0);
+  CHECK(high[101].second == 1.0);
+}
+
+TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsistent settings") {
+  GfTuner tuner;
+  Simulator sim(tuner);
+  sim.get_mutable_context().SetNumericParameter(0, 12.5);  // initial_G_f
+  sim.Initialize();
+  CHECK(tuner.get_output_port("G_f").Eval(sim.get_context())[0] == 12.5);
+  CHECK(tuner.period() == 1e-3);
+  GfTunerSettings bad;
+  bad.F_L1 = 0.1;
+  bad.F_L2 = 0.05;
+  CHECK_THROWS_AS(GfTuner(bad), DiagramError);
+  bad = {};
+  bad.decay = 0;
+  CHECK_THROWS_AS(GfTuner(bad), DiagramError);
+  bad = {};
+  bad.samples_above_F_L1 = 0;
+  CHECK_THROWS_AS(GfTuner(bad), DiagramError);
+}
