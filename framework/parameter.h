@@ -29,4 +29,14 @@ struct ParameterSpec {
   std::string RangeText() const;
 };
 
+/// A spec in one call; `min_exclusive` makes the range (min, max].
+inline ParameterSpec MakeParameterSpec(std::string name, Matrix value, std::string unit, double min,
+                                       double max, std::string description,
+                                       bool min_exclusive = false) {
+  ParameterSpec spec{std::move(name),       std::move(value), std::move(unit), min, max,
+                     std::move(description)};
+  spec.min_exclusive = min_exclusive;
+  return spec;
+}
+
 }  // namespace handsim

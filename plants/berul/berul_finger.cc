@@ -23,14 +23,6 @@ Vector SizedOrFilled(const Vector& v, int n, double fill, const char* name) {
   return v;
 }
 
-ParameterSpec Spec(std::string name, Matrix value, std::string unit, double min, double max,
-                   std::string description, bool min_exclusive = false) {
-  ParameterSpec s{std::move(name),       std::move(value), std::move(unit), min, max,
-                  std::move(description)};
-  s.min_exclusive = min_exclusive;
-  return s;
-}
-
 }  // namespace
 
 BerulFinger::BerulFinger(const BerulFingerParameters& p) {
@@ -63,26 +55,29 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   const Vector theta_dot0 = SizedOrFilled(p.theta_dot0, d, 0.0, "theta_dot0");
 
   // Ranges are bounds for a robot finger: links up to 1 m and 10 kg.
-  lengths_ = DeclareNumericParameter(Spec("link_lengths", p.link_lengths, "m", 0, 1,
-                                          "length of each link (joint to joint)", true));
-  masses_ = DeclareNumericParameter(
-      Spec("link_masses", p.link_masses, "kg", 0, 10, "mass of each link, a uniform rod", true));
-  coupling_ = DeclareNumericParameter(Spec("coupling", p.coupling, "1", -10, 10,
-                                           "push-rod ratios d(link angle)/d(actuated coordinate)"));
-  offset_ = DeclareNumericParameter(Spec("link_angle_offset", offset, "rad", -2 * kPi, 2 * kPi,
-                                         "link angles when the actuated coordinates are zero"));
+  lengths_ = DeclareNumericParameter(MakeParameterSpec(
+      "link_lengths", p.link_lengths, "m", 0, 1, "length of each link (joint to joint)", true));
+  masses_ = DeclareNumericParameter(MakeParameterSpec("link_masses", p.link_masses, "kg", 0, 10,
+                                                      "mass of each link, a uniform rod", true));
+  coupling_ = DeclareNumericParameter(
+      MakeParameterSpec("coupling", p.coupling, "1", -10, 10,
+                        "push-rod ratios d(link angle)/d(actuated coordinate)"));
+  offset_ = DeclareNumericParameter(
+      MakeParameterSpec("link_angle_offset", offset, "rad", -2 * kPi, 2 * kPi,
+                        "link angles when the actuated coordinates are zero"));
   gravity_ = DeclareNumericParameter("gravity", p.gravity, "m/s^2", 0, 100,
                                      "magnitude of gravity in the finger plane");
   gravity_angle_ = DeclareNumericParameter("gravity_angle", p.gravity_angle, "rad", -2 * kPi,
                                            2 * kPi, "direction of gravity from the base x axis");
-  center_ = DeclareNumericParameter(Spec("object_center", Vector(p.object_center), "m", -1, 1,
-                                         "object centre: axis of the cylindrical frame of r"));
-  viscous_ = DeclareNumericParameter(
-      Spec("viscous_friction", viscous, "N*m*s/rad", 0, kInfinity, "viscous friction b"));
-  coulomb_ = DeclareNumericParameter(
-      Spec("coulomb_friction", coulomb, "N*m", 0, kInfinity, "Coulomb friction level Fc"));
-  stiction_ = DeclareNumericParameter(Spec("stiction_friction", stiction, "N*m", 0, kInfinity,
-                                           "breakaway (stiction) level Fs, >= Fc"));
+  center_ = DeclareNumericParameter(
+      MakeParameterSpec("object_center", Vector(p.object_center), "m", -1, 1,
+                        "object centre: axis of the cylindrical frame of r"));
+  viscous_ = DeclareNumericParameter(MakeParameterSpec("viscous_friction", viscous, "N*m*s/rad", 0,
+                                                       kInfinity, "viscous friction b"));
+  coulomb_ = DeclareNumericParameter(MakeParameterSpec("coulomb_friction", coulomb, "N*m", 0,
+                                                       kInfinity, "Coulomb friction level Fc"));
+  stiction_ = DeclareNumericParameter(MakeParameterSpec(
+      "stiction_friction", stiction, "N*m", 0, kInfinity, "breakaway (stiction) level Fs, >= Fc"));
   stribeck_ = DeclarePositiveParameter("stribeck_velocity", p.stribeck_velocity, "rad/s",
                                        "speed over which stiction decays to Coulomb friction");
   smoothing_ = DeclarePositiveParameter("smoothing_velocity", p.smoothing_velocity, "rad/s",

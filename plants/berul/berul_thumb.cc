@@ -117,14 +117,6 @@ constexpr double kPi = std::numbers::pi;
 
 [[noreturn]] void Fail(const std::string& what) { throw DiagramError("BerulThumb: " + what); }
 
-ParameterSpec Spec(std::string name, Matrix value, std::string unit, double min, double max,
-                   std::string description, bool min_exclusive = false) {
-  ParameterSpec s{std::move(name),       std::move(value), std::move(unit), min, max,
-                  std::move(description)};
-  s.min_exclusive = min_exclusive;
-  return s;
-}
-
 }  // namespace
 
 BerulThumb::BerulThumb(const BerulThumbParameters& p) {
@@ -141,24 +133,27 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
   for (int i = 0; i < 2; ++i)
     if (p.stiction[i] < p.coulomb[i]) Fail("stiction must be >= coulomb friction");
 
-  lengths_ = DeclareNumericParameter(Spec("link_lengths", p.link_lengths, "m", 0, 1,
-                                          "length of each link (joint to joint)", true));
-  masses_ = DeclareNumericParameter(
-      Spec("link_masses", p.link_masses, "kg", 0, 10, "mass of each link, a uniform rod", true));
-  coupling_ = DeclareNumericParameter(
-      Spec("coupling", p.coupling, "1", -10, 10, "push-rod ratios d(link angle)/d(theta_0)"));
-  offset_ = DeclareNumericParameter(Spec("link_angle_offset", offset, "rad", -2 * kPi, 2 * kPi,
-                                         "link angles when the push-rod coordinate is zero"));
-  gravity_ = DeclareNumericParameter(
-      Spec("gravity", Vector(p.gravity), "m/s^2", -100, 100, "gravity in the thumb base frame"));
-  center_ = DeclareNumericParameter(Spec("object_center", Vector(p.object_center), "m", -1, 1,
-                                         "object centre: origin of the spherical frame of r"));
-  viscous_ = DeclareNumericParameter(
-      Spec("viscous_friction", Vector(p.viscous), "N*m*s/rad", 0, kInfinity, "viscous b"));
-  coulomb_ = DeclareNumericParameter(
-      Spec("coulomb_friction", Vector(p.coulomb), "N*m", 0, kInfinity, "Coulomb level Fc"));
-  stiction_ = DeclareNumericParameter(Spec("stiction_friction", Vector(p.stiction), "N*m", 0,
-                                           kInfinity, "breakaway (stiction) level Fs, >= Fc"));
+  lengths_ = DeclareNumericParameter(MakeParameterSpec(
+      "link_lengths", p.link_lengths, "m", 0, 1, "length of each link (joint to joint)", true));
+  masses_ = DeclareNumericParameter(MakeParameterSpec("link_masses", p.link_masses, "kg", 0, 10,
+                                                      "mass of each link, a uniform rod", true));
+  coupling_ = DeclareNumericParameter(MakeParameterSpec(
+      "coupling", p.coupling, "1", -10, 10, "push-rod ratios d(link angle)/d(theta_0)"));
+  offset_ = DeclareNumericParameter(
+      MakeParameterSpec("link_angle_offset", offset, "rad", -2 * kPi, 2 * kPi,
+                        "link angles when the push-rod coordinate is zero"));
+  gravity_ = DeclareNumericParameter(MakeParameterSpec("gravity", Vector(p.gravity), "m/s^2", -100,
+                                                       100, "gravity in the thumb base frame"));
+  center_ = DeclareNumericParameter(
+      MakeParameterSpec("object_center", Vector(p.object_center), "m", -1, 1,
+                        "object centre: origin of the spherical frame of r"));
+  viscous_ = DeclareNumericParameter(MakeParameterSpec("viscous_friction", Vector(p.viscous),
+                                                       "N*m*s/rad", 0, kInfinity, "viscous b"));
+  coulomb_ = DeclareNumericParameter(MakeParameterSpec("coulomb_friction", Vector(p.coulomb), "N*m",
+                                                       0, kInfinity, "Coulomb level Fc"));
+  stiction_ =
+      DeclareNumericParameter(MakeParameterSpec("stiction_friction", Vector(p.stiction), "N*m", 0,
+                                                kInfinity, "breakaway (stiction) level Fs, >= Fc"));
   stribeck_ = DeclarePositiveParameter("stribeck_velocity", p.stribeck_velocity, "rad/s",
                                        "speed over which stiction decays to Coulomb friction");
   smoothing_ = DeclarePositiveParameter("smoothing_velocity", p.smoothing_velocity, "rad/s",
