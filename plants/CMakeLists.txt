@@ -1,12 +1,11 @@
-# handsim::plants: physical models (the robot hands' fingers, objects and contacts in later work).
-add_library(handsim_plants
-  mass_spring_damper.cc
-  berul/finger_model.cc
-  berul/berul_finger.cc
-  berul/berul_thumb.cc
-  berul/grasped_object.cc
-  berul/pressure_sensor.cc
-)
+# handsim::plants: physical models (robot fingers and hands, grasped objects, contact). Each
+# domain folder adds its sources with target_sources in its own CMakeLists.txt.
+add_library(handsim_plants mass_spring_damper.cc)
 add_library(handsim::plants ALIAS handsim_plants)
 set_target_properties(handsim_plants PROPERTIES EXPORT_NAME plants POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(handsim_plants PUBLIC handsim_blocks PRIVATE handsim_warnings)
+foreach(domain berul assembly bullet)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${domain}/CMakeLists.txt)
+    add_subdirectory(${domain})
+  endif()
+endforeach()

@@ -84,6 +84,8 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
                                         "width of the tanh that smooths sign(speed)");
 
   DeclareVectorInputPort("torque", d);
+  contact_force_input_ = p.contact_force_input;
+  if (contact_force_input_) DeclareVectorInputPort("contact_force", 1);
   Vector x0(2 * d);
   x0 << theta0, theta_dot0;
   DeclareContinuousState(x0);
@@ -92,6 +94,7 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   DeclareVectorOutputPort("link_angles", n, &BerulFinger::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 2, &BerulFinger::CalcFingertip, DependsOn::NoInputs());
   DeclareVectorOutputPort("r", 1, &BerulFinger::CalcRadius, DependsOn::NoInputs());
+  DeclareVectorOutputPort("r_dot", 1, &BerulFinger::CalcRadiusRate, DependsOn::NoInputs());
 }
 
 berul::PlanarChain BerulFinger::GetChain(const Context& context) const {
@@ -137,6 +140,9 @@ void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView deriv
   rhs -= dyn.coriolis + dyn.gravity;
   for (int i = 0; i < d; ++i)
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
+  // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
+  if (contact_force_input_)
+    rhs += TaskCoordinate(context).jacobian * EvalVectorInput(context, 1)[0];
   derivatives.head(d) = theta_dot;
   derivatives.tail(d) = dyn.mass.llt().solve(rhs);
 }
@@ -162,6 +168,21 @@ void BerulFinger::CalcRadius(const Context& context, VectorView y) const {
   const berul::JointVector q = GetLinkAngles(context);
   const Eigen::Vector2d center = context.get_numeric_parameter(center_);
   y[0] = (berul::FingertipPosition(chain, q) - center).norm();
+}
+
+berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
+  const berul::PlanarChain chain = GetChain(context);
+  const berul::JointVector q = GetLinkAngles(context);
+  const Eigen::Vector2d center = context.get_numeric_parameter(center_);
+  berul::TaskRadius task = berul::CylindricalRadius(berul::FingertipPosition(chain, q),
+                                                    berul::FingertipJacobian(chain, q), center);
+  // dr/dtheta = dr/dq * C.
+  task.jacobian = GetCoupling(context).transpose() * task.jacobian;
+  return task;
+}
+
+void BerulFinger::CalcRadiusRate(const Context& context, VectorView y) const {
+  y[0] = TaskCoordinate(context).jacobian.dot(context.get_continuous_state().tail(num_dofs_));
 }
 
 // Human-scale values. The paper gives neither link masses nor friction: these are chosen. Link

@@ -29,12 +29,16 @@ struct BerulFingerParameters {
   double smoothing_velocity = 0.01;            ///< eps [rad/s], > 0
   Vector theta0;      ///< initial generalised coordinates [rad] (empty: zero)
   Vector theta_dot0;  ///< initial rates [rad/s] (empty: zero)
+  /// Declare the input "contact_force": a force on the fingertip along +r (out of the object).
+  bool contact_force_input = false;
 };
 
 class BerulFinger final : public LeafSystem {
  public:
-  /// Input "torque" (n_dof) [N*m]; outputs (state only) "q" (n_dof) [rad], "qd" (n_dof) [rad/s],
-  /// "link_angles" (n_links) [rad], "fingertip" (2) [m] in the finger-base frame, "r" (1) [m].
+  /// Input "torque" (n_dof) [N*m] and, with contact_force_input, "contact_force" (1) [N]: the
+  /// force of an object on the fingertip along +r, which adds J^T f to the torques (J = dr/dtheta).
+  /// Outputs (state only) "q" (n_dof) [rad], "qd" (n_dof) [rad/s], "link_angles" (n_links) [rad],
+  /// "fingertip" (2) [m] in the finger-base frame, "r" (1) [m], "r_dot" (1) [m/s].
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity [m/s^2], gravity_angle [rad], object_center [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -58,8 +62,12 @@ class BerulFinger final : public LeafSystem {
   void CalcLinkAngles(const Context& context, VectorView y) const;
   void CalcFingertip(const Context& context, VectorView y) const;
   void CalcRadius(const Context& context, VectorView y) const;
+  void CalcRadiusRate(const Context& context, VectorView y) const;
+  /// r and J = dr/dtheta (through the coupling) at the context's state.
+  berul::TaskRadius TaskCoordinate(const Context& context) const;
 
   int num_links_, num_dofs_;
+  bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_;
 };

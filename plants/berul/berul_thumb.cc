@@ -163,6 +163,8 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
                                "inertia of the base and rotor turning with the abduction angle");
 
   DeclareVectorInputPort("torque", 2);
+  contact_force_input_ = p.contact_force_input;
+  if (contact_force_input_) DeclareVectorInputPort("contact_force", 1);
   Vector x0(4);
   x0 << p.theta0, p.theta_dot0;
   DeclareContinuousState(x0);
@@ -171,6 +173,7 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
   DeclareVectorOutputPort("link_angles", n, &BerulThumb::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 3, &BerulThumb::CalcFingertip, DependsOn::NoInputs());
   DeclareVectorOutputPort("r", 1, &BerulThumb::CalcRadius, DependsOn::NoInputs());
+  DeclareVectorOutputPort("r_dot", 1, &BerulThumb::CalcRadiusRate, DependsOn::NoInputs());
 }
 
 berul::ThumbModel BerulThumb::GetModel(const Context& context) const {
@@ -202,6 +205,9 @@ void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView deriva
   rhs -= dyn.coriolis + dyn.gravity;
   for (int i = 0; i < 2; ++i)
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
+  // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
+  if (contact_force_input_)
+    rhs += TaskCoordinate(context).jacobian.head<2>() * EvalVectorInput(context, 1)[0];
   derivatives.head<2>() = theta_dot;
   // M is diagonal (see the header).
   derivatives[2] = rhs[0] / dyn.mass(0, 0);
@@ -230,6 +236,18 @@ void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
   y[0] = (berul::ThumbTipPosition(GetModel(context), context.get_continuous_state().head<2>()) -
           center)
              .norm();
+}
+
+berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
+  const berul::ThumbModel model = GetModel(context);
+  const Eigen::Vector2d theta = context.get_continuous_state().head<2>();
+  return berul::SphericalRadius(berul::ThumbTipPosition(model, theta),
+                                berul::ThumbTipJacobian(model, theta),
+                                context.get_numeric_parameter(center_));
+}
+
+void BerulThumb::CalcRadiusRate(const Context& context, VectorView y) const {
+  y[0] = TaskCoordinate(context).jacobian.head<2>().dot(context.get_continuous_state().tail<2>());
 }
 
 // Human-scale, chosen (the paper gives no dimensions or masses for the thumb).

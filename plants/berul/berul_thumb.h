@@ -63,12 +63,16 @@ struct BerulThumbParameters {
   double abduction_inertia = 2e-6;   ///< base + rotor inertia about the abduction axis [kg*m^2]
   Eigen::Vector2d theta0{0, 0};      ///< initial (theta_0, psi) [rad]
   Eigen::Vector2d theta_dot0{0, 0};  ///< initial rates [rad/s]
+  /// Declare the input "contact_force": a force on the tip along +r (out of the object).
+  bool contact_force_input = false;
 };
 
 class BerulThumb final : public LeafSystem {
  public:
-  /// Input "torque" (2) [N*m] on (push-rod, abduction); outputs (state only) "q" (2) [rad],
-  /// "qd" (2) [rad/s], "link_angles" (n_links) [rad], "fingertip" (3) [m], "r" (1) [m].
+  /// Input "torque" (2) [N*m] on (push-rod, abduction) and, with contact_force_input,
+  /// "contact_force" (1) [N] along +r (adds J^T f, J = dr/dtheta). Outputs (state only) "q" (2)
+  /// [rad], "qd" (2) [rad/s], "link_angles" (n_links) [rad], "fingertip" (3) [m], "r" (1) [m],
+  /// "r_dot" (1) [m/s].
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity (3) [m/s^2], object_center (3) [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -87,8 +91,11 @@ class BerulThumb final : public LeafSystem {
   void CalcLinkAngles(const Context& context, VectorView y) const;
   void CalcFingertip(const Context& context, VectorView y) const;
   void CalcRadius(const Context& context, VectorView y) const;
+  void CalcRadiusRate(const Context& context, VectorView y) const;
+  berul::TaskRadius TaskCoordinate(const Context& context) const;
 
   int num_links_;
+  bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_;
 };

@@ -1,5 +1,4 @@
-handsim_add_tests(plants_tests mass_spring_damper_test.cc)
+# One executable for the plants; every *_test.cc here is part of it.
+file(GLOB plant_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+handsim_add_tests(plants_tests ${plant_tests})
 target_link_libraries(plants_tests PRIVATE handsim_plants)
-target_sources(plants_tests PRIVATE berul_finger_model_test.cc berul_finger_test.cc
-                                   berul_thumb_test.cc)
-target_sources(plants_tests PRIVATE berul_contact_test.cc)

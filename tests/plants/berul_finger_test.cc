@@ -188,3 +188,52 @@ TEST_CASE("bad finger parameters are rejected with the block's name") {
   p.link_lengths = Eigen::Vector2d(0.045, -0.01);
   CHECK_THROWS_AS(BerulFinger(p), DiagramError);
 }
+
+TEST_CASE("the finger's r_dot is the time derivative of r along its motion") {
+  for (BerulFingerParameters p : {IndexFingerParameters(), RingFingerParameters()}) {
+    const int d = static_cast<int>(p.coupling.cols());
+    p.theta0 = Vector::LinSpaced(d, 0.4, 0.8);
+    p.theta_dot0 = Vector::LinSpaced(d, 1.5, -2.0);
+    const BerulFinger finger(p);
+    // Central difference of r at theta -/+ h theta_dot (r is smooth away from the centre).
+    const double h = 1e-6;
+    auto r_at = [&](double sign) {
+      BerulFingerParameters shifted = p;
+      shifted.theta0 = p.theta0 + sign * h * p.theta_dot0;
+      const BerulFinger f(shifted);
+      return f.get_output_port("r").Eval(*f.CreateDefaultContext())[0];
+    };
+    const double fd = (r_at(+1) - r_at(-1)) / (2 * h);
+    const auto context = finger.CreateDefaultContext();
+    CHECK(finger.get_output_port("r_dot").Eval(*context)[0] == Approx(fd).epsilon(1e-7));
+    CHECK(std::abs(fd) > 1e-3);  // a real motion, not 0 = 0
+  }
+}
+
+TEST_CASE("a constant contact force along r does the work f * (r - r0) on a frictionless finger") {
+  // Power balance: dE/dt = f r_dot, so E - f r is conserved for constant f (an independent law:
+  // it does not use the Jacobian the block applies the force through).
+  for (BerulFingerParameters p : {IndexFingerParameters(), RingFingerParameters()}) {
+    p = Frictionless(p);
+    p.contact_force_input = true;
+    const int d = static_cast<int>(p.coupling.cols());
+    p.theta0 = Vector::LinSpaced(d, 0.5, 0.9);
+    const BerulFinger finger(p);
+    auto context = finger.CreateDefaultContext();
+    const double f = 0.3;  // [N]
+    context->FixInputPort(0, Vector::Zero(d));
+    context->FixInputPort(1, Vector::Constant(1, f));
+    Simulator sim(finger, std::move(context), Tight());
+    const auto& r_port = finger.get_output_port("r");
+    const double r0 = r_port.Eval(sim.get_context())[0];
+    const double e0 = Energy(finger, sim.get_context());
+    double moved = 0;
+    for (double t = 0.05; t <= 0.5; t += 0.05) {
+      sim.AdvanceTo(t);
+      const double r = r_port.Eval(sim.get_context())[0];
+      CHECK(Energy(finger, sim.get_context()) - f * r == Approx(e0 - f * r0).epsilon(1e-6));
+      moved = std::max(moved, std::abs(r - r0));
+    }
+    CHECK(moved > 1e-3);  // the force and gravity really moved the finger [m]
+  }
+}

@@ -159,3 +159,45 @@ TEST_CASE("the thumb block's r is the 3D tip distance and it conserves energy un
   }
   CHECK(std::abs(sim.get_context().get_continuous_state()[1] - 0.3) > 0.1);  // it really moved
 }
+
+TEST_CASE("the thumb's r_dot is dr/dt and a contact force along r does the work f * (r - r0)") {
+  BerulThumbParameters p = ThumbParameters();
+  p.viscous.setZero();
+  p.coulomb.setZero();
+  p.stiction.setZero();
+  p.theta0 = Eigen::Vector2d(0.4, 0.3);
+  p.theta_dot0 = Eigen::Vector2d(1.0, -2.0);
+  p.contact_force_input = true;
+  const BerulThumb thumb(p);
+  const double h = 1e-6;
+  auto r_at = [&](double sign) {
+    BerulThumbParameters shifted = p;
+    shifted.theta0 = p.theta0 + sign * h * p.theta_dot0;
+    const BerulThumb t(shifted);
+    return t.get_output_port("r").Eval(*t.CreateDefaultContext())[0];
+  };
+  auto context = thumb.CreateDefaultContext();
+  const double fd = (r_at(+1) - r_at(-1)) / (2 * h);
+  CHECK(thumb.get_output_port("r_dot").Eval(*context)[0] == Approx(fd).epsilon(1e-7));
+  CHECK(std::abs(fd) > 1e-3);
+
+  const double f = 0.2;  // [N]
+  context->FixInputPort(0, Vector::Zero(2));
+  context->FixInputPort(1, Vector::Constant(1, f));
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(thumb, std::move(context), config);
+  const berul::ThumbModel m = thumb.GetModel(sim.get_context());
+  auto energy = [&]() {
+    const ConstVectorView x = sim.get_context().get_continuous_state();
+    const Eigen::Vector2d th = x.head<2>(), rate = x.tail<2>();
+    return KineticByHand(m, th, rate) + PotentialByHand(m, th);
+  };
+  const auto& r_port = thumb.get_output_port("r");
+  const double balance0 = energy() - f * r_port.Eval(sim.get_context())[0];
+  for (double t = 0.05; t <= 0.5; t += 0.05) {
+    sim.AdvanceTo(t);
+    CHECK(energy() - f * r_port.Eval(sim.get_context())[0] == Approx(balance0).epsilon(1e-6));
+  }
+}
