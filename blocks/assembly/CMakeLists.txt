@@ -1,0 +1,1 @@
+target_sources(handsim_blocks PRIVATE environment_contact_force.cc indeg_amplifier.cc)

@@ -1,0 +1,1 @@
+target_sources(handsim_plants PRIVATE finger_motor.cc)
