@@ -2,6 +2,8 @@
 # and the code that runs a registered diagram with parameters by name.
 add_library(handsim_diagrams
   examples.cc
+  paper000_bolt_insertion.cc
+  paper000_stiffness_control.cc
   registry.cc
   run.cc
 )

@@ -5,6 +5,9 @@
 namespace handsim {
 
 void RegisterExampleDiagrams(DiagramRegistry* registry);  // diagrams/examples.cc
+void RegisterPaper003Diagrams(DiagramRegistry* registry);  // diagrams/paper003.cc
+void RegisterStiffnessControlDiagrams(DiagramRegistry* registry);  // paper000_stiffness_control.cc
+void RegisterBoltInsertionDiagrams(DiagramRegistry* registry);     // paper000_bolt_insertion.cc
 
 void DiagramRegistry::Add(DiagramEntry entry) {
   if (entry.name.empty() || !entry.build)
@@ -13,6 +16,15 @@ void DiagramRegistry::Add(DiagramEntry entry) {
     if (e.name == entry.name)
       throw DiagramError("a diagram named '" + entry.name + "' is already registered");
   entries_.push_back(std::move(entry));
+}
+
+void DiagramRegistry::AddStudy(StudyEntry study) {
+  if (study.name.empty() || !study.run)
+    throw DiagramError("a registered study needs a name and a run function");
+  for (const StudyEntry& s : studies_)
+    if (s.name == study.name)
+      throw DiagramError("a study named '" + study.name + "' is already registered");
+  studies_.push_back(std::move(study));
 }
 
 const DiagramEntry& DiagramRegistry::Find(std::string_view name) const {
@@ -34,6 +46,9 @@ const DiagramRegistry& BuiltinDiagrams() {
   static const DiagramRegistry registry = [] {
     DiagramRegistry r;
     RegisterExampleDiagrams(&r);
+    RegisterStiffnessControlDiagrams(&r);
+    RegisterBoltInsertionDiagrams(&r);
+    // RegisterPaper003Diagrams(&r);  (enabled once the controllers land)
     return r;
   }();
   return registry;

@@ -25,6 +25,14 @@ struct KeyFigure {
   std::string note;   ///< what to compare it with, and whether the claim holds
 };
 
+/// Several logged signals drawn on one plot (a paper figure's analogue), sharing a unit.
+struct FigureSpec {
+  std::string name;                  ///< file stem: "<name>.png"
+  std::string title;                 ///< "Fig 8(b): r, r_r and r_d"
+  std::vector<std::string> signals;  ///< logged signal names, drawn in this order
+  std::string unit;                  ///< y-axis unit
+};
+
 struct DiagramEntry {
   std::string name;         ///< "mass_spring_pid"
   std::string description;  ///< one line
@@ -39,6 +47,17 @@ struct DiagramEntry {
   std::string paper;
   /// The numbers the report shows for a default run (optional).
   std::function<std::vector<KeyFigure>(const SignalLog&)> key_figures;
+  /// Plots of several signals each; when empty, each logged signal gets a plot of its own.
+  std::vector<FigureSpec> figures;
+};
+
+/// A comparison across several runs (a trend a paper states, or an experiment it argues but does
+/// not plot): it runs what it needs and reports key figures. Shown by `handsim reproduce`.
+struct StudyEntry {
+  std::string name;         ///< "gf_tuning_trends"
+  std::string description;  ///< what is compared, one or two sentences
+  std::string paper;        ///< "003"
+  std::function<std::vector<KeyFigure>()> run;
 };
 
 class DiagramRegistry {
@@ -48,9 +67,13 @@ class DiagramRegistry {
   /// The entry called `name`; an unknown name is refused with the closest names.
   const DiagramEntry& Find(std::string_view name) const;
   const std::vector<DiagramEntry>& entries() const { return entries_; }
+  /// Adds a study; a second study of the same name is refused.
+  void AddStudy(StudyEntry study);
+  const std::vector<StudyEntry>& studies() const { return studies_; }
 
  private:
   std::vector<DiagramEntry> entries_;
+  std::vector<StudyEntry> studies_;
 };
 
 /// The registry holding every diagram that ships with handsim.

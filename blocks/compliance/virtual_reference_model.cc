@@ -19,7 +19,8 @@ void RequirePositive(double value, const char* function, const char* what) {
 }  // namespace
 
 VirtualReferenceModel::VirtualReferenceModel(const ReferenceModelGains& gains, double initial_r_r,
-                                             double initial_r_r_dot, bool demand_derivative_inputs)
+                                             double initial_r_r_dot, bool demand_derivative_inputs,
+                                             bool G_f_input)
     : with_derivatives_(demand_derivative_inputs) {
   RequireFinite(initial_r_r, "initial_r_r");
   RequireFinite(initial_r_r_dot, "initial_r_r_dot");
@@ -44,6 +45,7 @@ VirtualReferenceModel::VirtualReferenceModel(const ReferenceModelGains& gains, d
     DeclareVectorInputPort("r_d_dot", 1);
     DeclareVectorInputPort("r_d_ddot", 1);
   }
+  if (G_f_input) g_f_input_ = DeclareVectorInputPort("G_f", 1).index();
   DeclareContinuousState(Eigen::Vector2d(initial_r_r, initial_r_r_dot));
   DeclareVectorOutputPort("r_r", 1, &VirtualReferenceModel::CalcRr, DependsOn::NoInputs());
   DeclareVectorOutputPort("r_r_dot", 1, &VirtualReferenceModel::CalcRrDot, DependsOn::NoInputs());
@@ -53,7 +55,8 @@ void VirtualReferenceModel::DoCalcTimeDerivatives(const Context& context,
                                                   VectorView derivatives) const {
   const double k_s = context.get_numeric_parameter_scalar(k_s_);
   const double k_i = context.get_numeric_parameter_scalar(k_i_);
-  const double g_f = context.get_numeric_parameter_scalar(g_f_);
+  const double g_f = g_f_input_ >= 0 ? EvalVectorInput(context, g_f_input_)[0]
+                                      : context.get_numeric_parameter_scalar(g_f_);
   const ConstVectorView x = context.get_continuous_state();
   const double r_d = EvalVectorInput(context, 0)[0];
   const double f_s = EvalVectorInput(context, 1)[0];

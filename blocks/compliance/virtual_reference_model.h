@@ -39,12 +39,17 @@ class VirtualReferenceModel final : public LeafSystem {
   /// outwards, and f_s >= 0 is the magnitude of the compressive contact force the pad senses.
   /// Then G_f > 0 and f_s > 0 drive r_r outwards (r_r > r_d): the fingertip yields out of the
   /// object, as the errata require.
+  ///
+  /// With `G_f_input`, G_f comes from a last input port "G_f" [m/(N*s^2)] (the GfTuner's output)
+  /// and the parameter G_f is unused.
   explicit VirtualReferenceModel(const ReferenceModelGains& gains = {}, double initial_r_r = 0,
-                                 double initial_r_r_dot = 0, bool demand_derivative_inputs = false);
+                                 double initial_r_r_dot = 0, bool demand_derivative_inputs = false,
+                                 bool G_f_input = false);
 
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
+  bool has_G_f_input() const { return g_f_input_ >= 0; }
   int K_s_index() const { return k_s_; }
   int K_i_index() const { return k_i_; }
   int G_f_index() const { return g_f_; }
@@ -71,6 +76,7 @@ class VirtualReferenceModel final : public LeafSystem {
   void CalcRrDot(const Context& context, VectorView y) const;
 
   bool with_derivatives_;
+  int g_f_input_ = -1;  // input port index of G_f, -1 without
   int k_s_, k_i_, g_f_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <stdexcept>
 
@@ -34,6 +35,14 @@ std::string GnuplotQuoted(const std::string& text) {
 
 // One PNG per logged signal, all drawn by a single gnuplot process from signals.csv. The script
 // stays in the output folder as plots.gp so the plots can be redrawn or restyled.
+std::vector<std::string> PlotFileNames(const DiagramEntry& entry, const SignalLog& log) {
+  std::vector<std::string> files;
+  if (entry.figures.empty())
+    for (const std::string& signal : log.columns) files.push_back(SignalFileName(signal));
+  for (const FigureSpec& figure : entry.figures) files.push_back(SignalFileName(figure.name));
+  return files;
+}
+
 bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path& dir,
                 const std::string& command, std::ostream& err) {
   if (!FindExecutable("gnuplot")) {
@@ -55,12 +64,32 @@ bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path&
       "unset key\n"
       "set grid\n"
       "set xlabel 'time [s]'\n";
-  for (int c = 0; c < log.cols(); ++c) {
-    const std::string& signal = log.columns[static_cast<size_t>(c)];
-    script += "set output " + GnuplotQuoted(SignalFileName(signal)) + "\n";
-    script += "set title " + GnuplotQuoted(entry.name + ": " + signal) + "\n";
-    script += "set ylabel " + GnuplotQuoted(signal + " [" + UnitOf(entry, signal) + "]") + "\n";
-    script += "plot 'signals.csv' using 1:" + std::to_string(c + 2) + " with lines lw 1.5\n";
+  if (entry.figures.empty()) {
+    for (int c = 0; c < log.cols(); ++c) {
+      const std::string& signal = log.columns[static_cast<size_t>(c)];
+      script += "set output " + GnuplotQuoted(SignalFileName(signal)) + "\n";
+      script += "set title " + GnuplotQuoted(entry.name + ": " + signal) + "\n";
+      script += "set ylabel " + GnuplotQuoted(signal + " [" + UnitOf(entry, signal) + "]") + "\n";
+      script += "plot 'signals.csv' using 1:" + std::to_string(c + 2) + " with lines lw 1.5\n";
+    }
+  } else {
+    script += "set key top right\n";
+    for (const FigureSpec& figure : entry.figures) {
+      std::string plot;
+      for (const std::string& signal : figure.signals) {
+        const auto it = std::find(log.columns.begin(), log.columns.end(), signal);
+        if (it == log.columns.end())
+          throw std::runtime_error("figure '" + figure.name + "' of " + entry.name +
+                                   " names the signal '" + signal + "', which is not logged");
+        plot += (plot.empty() ? "plot " : ", ") + std::string("'signals.csv' using 1:") +
+                std::to_string(it - log.columns.begin() + 2) + " with lines lw 1.5 title " +
+                GnuplotQuoted(signal);
+      }
+      script += "set output " + GnuplotQuoted(SignalFileName(figure.name)) + "\n";
+      script += "set title " + GnuplotQuoted(entry.name + ": " + figure.title) + "\n";
+      script += "set ylabel " + GnuplotQuoted("[" + figure.unit + "]") + "\n";
+      script += plot + "\n";
+    }
   }
   script += "unset output\n";
   const fs::path script_path = fs::absolute(dir / "plots.gp");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "blocks/sinks/signal_log.h"
 #include "diagrams/registry.h"
@@ -17,7 +18,10 @@ std::string UnitOf(const DiagramEntry& entry, const std::string& signal);
 /// The PNG file name of a signal's plot: "<signal>.png" with unsafe characters replaced.
 std::string SignalFileName(const std::string& signal);
 
-/// One PNG per logged signal in `dir` (which holds signals.csv), titled and with units on the
+/// The PNG files WritePlots draws, in order.
+std::vector<std::string> PlotFileNames(const DiagramEntry& entry, const SignalLog& log);
+
+/// One PNG per logged signal (or per figure, when the entry has figures) in `dir` (which holds signals.csv), titled and with units on the
 /// axes, drawn by one gnuplot process; the script stays as dir/plots.gp. Without gnuplot, warns
 /// on `err` (prefixed by `command`) and returns false; throws if gnuplot fails.
 bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const std::filesystem::path& dir,

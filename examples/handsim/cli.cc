@@ -75,6 +75,13 @@ int ListCommand(std::ostream& out) {
   for (const DiagramEntry& e : BuiltinDiagrams().entries())
     rows.push_back({e.name, ShortNumber(e.duration) + " s", e.simulator.integrator, e.description});
   out << FormatTable(rows);
+  const auto& studies = BuiltinDiagrams().studies();
+  if (!studies.empty()) {
+    std::vector<std::vector<std::string>> study_rows{{"STUDY (handsim reproduce --only)", "PAPER",
+                                                      "DESCRIPTION"}};
+    for (const StudyEntry& s : studies) study_rows.push_back({s.name, s.paper, s.description});
+    out << '\n' << FormatTable(study_rows);
+  }
   return kExitOk;
 }
 
@@ -345,7 +352,7 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
       "Run every registered paper reproduction (and example) with its defaults and write "
       "OUT/index.html: per diagram its drawing, plots and key figures next to the paper's");
   reproduce->add_option("-o,--out", reproduce_out, "Output folder (created if needed)")->required();
-  reproduce->add_option("--only", reproduce_only, "Run only this diagram");
+  reproduce->add_option("--only", reproduce_only, "Run only this diagram or study");
 
   batch::BatchOptions batch_options;
   CLI::App* batch_command = app.add_subcommand(

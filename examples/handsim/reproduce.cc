@@ -48,6 +48,18 @@ std::string Number(double x) {
   return buffer;
 }
 
+std::string KeyFigureTable(const std::vector<KeyFigure>& figures) {
+  std::ostringstream html;
+  html << "<table><tr><th>key figure</th><th>handsim</th><th>unit</th><th>paper</th>"
+          "<th>note</th></tr>\n";
+  for (const KeyFigure& k : figures)
+    html << "<tr><td>" << Html(k.name) << "</td><td>" << Number(k.value) << "</td><td>"
+         << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
+         << "</td><td>" << Html(k.note) << "</td></tr>\n";
+  html << "</table>\n";
+  return html.str();
+}
+
 // One diagram's section of the report; its files go to dir/<name>/.
 std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std::ostream& out,
                    std::ostream& err) {
@@ -82,20 +94,12 @@ std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std
               "</figure>\n";
     else
       html << "<p>" << Html(drawing_note) << "</p>\n";
-    if (result.ok && entry.key_figures) {
-      html << "<table><tr><th>key figure</th><th>handsim</th><th>unit</th><th>paper</th>"
-              "<th>note</th></tr>\n";
-      for (const KeyFigure& k : entry.key_figures(result.log))
-        html << "<tr><td>" << Html(k.name) << "</td><td>" << Number(k.value) << "</td><td>"
-             << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
-             << "</td><td>" << Html(k.note) << "</td></tr>\n";
-      html << "</table>\n";
-    }
+    if (result.ok && entry.key_figures) html << KeyFigureTable(entry.key_figures(result.log));
     if (plotted) {
       html << "<div class=\"plots\">\n";
-      for (const std::string& signal : result.log.columns)
-        html << "<img src=\"" << Html(entry.name) << "/" << Html(SignalFileName(signal))
-             << "\" alt=\"" << Html(signal) << " against time\">\n";
+      for (const std::string& file : PlotFileNames(entry, result.log))
+        html << "<img src=\"" << Html(entry.name) << "/" << Html(file) << "\" alt=\""
+             << Html(file) << "\">\n";
       html << "</div>\n";
     }
     *ok = result.ok;
@@ -110,6 +114,27 @@ std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std
   return html.str();
 }
 
+// A study's section: its comparison table, or what went wrong.
+std::string RunStudy(const StudyEntry& study, bool* ok, std::ostream& out, std::ostream& err) {
+  std::ostringstream html;
+  html << "<section><h3 id=\"" << Html(study.name) << "\">study: " << Html(study.name)
+       << "</h3>\n<p>" << Html(study.description) << "</p>\n";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    html << KeyFigureTable(study.run());
+    *ok = true;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out << study.name << ": ok (" << Number(seconds) << " s)\n";
+  } catch (const std::exception& e) {
+    *ok = false;
+    html << "<p class=\"failed\">could not run:</p><pre>" << Html(e.what()) << "</pre>\n";
+    err << "handsim reproduce: " << study.name << ": " << e.what() << '\n';
+  }
+  html << "</section>\n";
+  return html.str();
+}
+
 }  // namespace
 
 int ReproduceCommand(const std::string& out_dir, const std::string& only, std::ostream& out,
@@ -117,12 +142,20 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
   const fs::path dir(out_dir);
   fs::create_directories(dir);
   std::vector<const DiagramEntry*> entries;
+  std::vector<const StudyEntry*> studies;
   for (const DiagramEntry& e : BuiltinDiagrams().entries())
     if (only.empty() || e.name == only) entries.push_back(&e);
-  if (entries.empty()) BuiltinDiagrams().Find(only);  // throws with the closest names
+  for (const StudyEntry& s : BuiltinDiagrams().studies())
+    if (only.empty() || s.name == only) studies.push_back(&s);
+  if (entries.empty() && studies.empty()) BuiltinDiagrams().Find(only);  // throws: closest names
   // Papers in order, the examples last.
   std::map<std::string, std::vector<const DiagramEntry*>> by_paper;
   for (const DiagramEntry* e : entries) by_paper[e->paper.empty() ? "~" : e->paper].push_back(e);
+  std::map<std::string, std::vector<const StudyEntry*>> studies_by_paper;
+  for (const StudyEntry* s : studies) {
+    studies_by_paper[s->paper.empty() ? "~" : s->paper].push_back(s);
+    by_paper[s->paper.empty() ? "~" : s->paper];  // a paper with studies only still gets a heading
+  }
 
   bool all_ok = true;
   std::ostringstream body;
@@ -132,6 +165,11 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
     for (const DiagramEntry* e : group) {
       bool ok = false;
       body << RunOne(*e, dir, &ok, out, err);
+      all_ok = all_ok && ok;
+    }
+    for (const StudyEntry* s : studies_by_paper[paper]) {
+      bool ok = false;
+      body << RunStudy(*s, &ok, out, err);
       all_ok = all_ok && ok;
     }
   }

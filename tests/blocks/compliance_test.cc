@@ -305,3 +305,26 @@ TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsist
   bad.samples_above_F_L1 = 0;
   CHECK_THROWS_AS(GfTuner(bad), DiagramError);
 }
+
+TEST_CASE("with a G_f input the model uses the input's gain and ignores its G_f parameter") {
+  const double r_d = 0.05, force = 0.1, g_f = 0.8, k_s = 4, k_i = 25;
+  DiagramBuilder b;
+  auto* demand = b.AddNamedSystem<Constant>("r_d", r_d, "m");
+  auto* contact = b.AddNamedSystem<Constant>("f_s", force, "N");
+  auto* gain = b.AddNamedSystem<Constant>("G_f", g_f, "m/(N*s^2)");
+  // The parameter says 0.1: a model that read it would deflect 8 times less.
+  auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, 0.1}, r_d, 0.0,
+                                      false, true);
+  CHECK(model->has_G_f_input());
+  b.Connect(*demand, "y", *model, "r_d");
+  b.Connect(*contact, "y", *model, "f_s");
+  b.Connect(*gain, "y", *model, "G_f");
+  auto d = b.Build();
+  Simulator sim(*d, nullptr, TightConfig());
+  const double amplitude = g_f * force / k_i;
+  for (double t : {0.3, 1.0, 3.0}) {
+    sim.AdvanceTo(t);
+    const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
+    CHECK(std::abs((x[0] - r_d) - amplitude * UnitStepResponse(k_s, k_i, t)) <= 1e-6 * amplitude);
+  }
+}

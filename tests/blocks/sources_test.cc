@@ -10,6 +10,7 @@
 #include "blocks/continuous/integrator.h"
 #include "blocks/sources/constant.h"
 #include "blocks/sources/signal_generator.h"
+#include "blocks/sources/smooth_ramp.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 
@@ -361,4 +362,33 @@ TEST_CASE("an integrated sine matches its closed-form integral") {
   const double expected = offset * horizon + amplitude * (1 - std::cos(w * horizon)) / w;
   const double x = sim.get_context().GetSubsystemContext(*integrator).get_continuous_state()[0];
   CHECK(x == Approx(expected).epsilon(1e-7));
+}
+
+TEST_CASE("the smooth ramp moves along a half cosine, holds at both ends, and its rates are exact") {
+  SmoothRampOptions o;
+  o.start = 0.05;
+  o.end = 0.02;
+  o.start_time = 1.0;
+  o.duration = 2.0;
+  const SmoothRamp ramp(o, "m");
+  auto context = ramp.CreateDefaultContext();
+  auto at = [&](double t, const char* port) {
+    context->SetTime(t);
+    return ramp.get_output_port(port).Eval(*context)[0];
+  };
+  CHECK(at(0.5, "y") == 0.05);
+  CHECK(at(0.5, "y_dot") == 0.0);
+  CHECK(at(2.0, "y") == Approx(0.035));  // halfway in time: halfway in value
+  CHECK(at(3.5, "y") == 0.02);
+  CHECK(at(3.5, "y_ddot") == 0.0);
+  // Peak speed (end - start) pi / (2 T) at mid-ramp, by hand.
+  CHECK(at(2.0, "y_dot") == Approx(-0.03 * M_PI / 4));
+  // Central differences of y and y_dot inside the ramp.
+  const double h = 1e-5;
+  for (double t : {1.3, 2.2, 2.9}) {
+    CHECK(at(t, "y_dot") == Approx((at(t + h, "y") - at(t - h, "y")) / (2 * h)).epsilon(1e-6));
+    CHECK(at(t, "y_ddot") ==
+          Approx((at(t + h, "y_dot") - at(t - h, "y_dot")) / (2 * h)).epsilon(1e-5));
+  }
+  CHECK_THROWS_WITH(SmoothRamp(SmoothRampOptions{0, 1, 0, 0}), Catch::Contains("duration"));
 }
