@@ -9,7 +9,10 @@ function(handsim_add_tests target)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE handsim_catch_main handsim_blocks handsim_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${target} TEST_PREFIX "${target}: " PROPERTIES TIMEOUT 300)
+  # --warn NoTests: a CTest entry whose filter matches no test case fails instead of passing
+  # silently (a ";" in a test name once split names and skipped tests). Names must not hold ";".
+  catch_discover_tests(${target} TEST_PREFIX "${target}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_subdirectory(framework)

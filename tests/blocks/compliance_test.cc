@@ -74,7 +74,7 @@ TEST_CASE("case 3's gains K_s = 8, K_i = 18 give omega_n = 4.24 rad/s and zeta =
   CHECK(back.K_i == Approx(18).epsilon(1e-12));
 }
 
-TEST_CASE("case 1's zeta = 5.59 is K_s = 25, K_i = 5; the figure's other sets give 0.894 and 0.4") {
+TEST_CASE("case 1's zeta = 5.59 is K_s = 25, K_i = 5, the figure's other sets give 0.894 and 0.4") {
   // Fig 8 caption: (K_i, K_s) = (5, 4): omega 2.23, zeta 0.894; (5, 25): zeta 5.59; (25, 4):
   // omega 5, zeta 0.4. zeta = K_s / (2 sqrt(K_i)) by hand.
   CHECK(Vrm::NaturalFrequency(5) == Approx(2.2360679775).epsilon(1e-9));
@@ -202,7 +202,7 @@ TEST_CASE("without contact force r_r stays at a constant r_d, and tracks a movin
   }
 }
 
-TEST_CASE("r_r feeds back into r_d without an algebraic loop; bad gains are refused") {
+TEST_CASE("r_r feeds back into r_d without an algebraic loop, and bad gains are refused") {
   DiagramBuilder b;
   auto* contact = b.AddNamedSystem<Constant>("f_s", 0.0, "N");
   auto* model = b.AddNamedSystem<Vrm>("model");

@@ -41,7 +41,7 @@ TEST_CASE("a registered diagram tracks its set-point and logs every exported out
   for (double f : result.log.Column("force")) CHECK(std::abs(f) < 60);  // never saturated
 }
 
-TEST_CASE("parameters set by path change the run; bad ones are refused before it starts") {
+TEST_CASE("parameters set by path change the run, bad ones are refused before it starts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("mass_spring_pid"));
   RunRequest request = prepared.DefaultRequest();
   request.t_final = 1.0;

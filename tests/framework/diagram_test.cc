@@ -213,7 +213,7 @@ TEST_CASE("a loop broken by an integrator is not an algebraic loop") {
         Approx(std::exp(-2.0)).epsilon(1e-8));
 }
 
-TEST_CASE("duplicate subsystem names are refused; missing names are generated") {
+TEST_CASE("duplicate subsystem names are refused, missing names are generated") {
   DiagramBuilder b;
   b.AddNamedSystem<Constant>("same", 1.0);
   b.AddNamedSystem<Constant>("same", 2.0);

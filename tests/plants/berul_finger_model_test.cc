@@ -180,7 +180,7 @@ TEST_CASE("fingertip position and Jacobian match trigonometry and central differ
   }
 }
 
-TEST_CASE("the cylindrical radius r is the planar distance to the centre; dr/dq matches FD") {
+TEST_CASE("the cylindrical radius r is the planar distance to the centre and dr/dq matches FD") {
   const PlanarChain c = Chain(3);
   const Eigen::Vector2d center(0.04, 0.035);
   const JointVector q = Config(3, 0.6);
@@ -203,7 +203,7 @@ TEST_CASE("the cylindrical radius r is the planar distance to the centre; dr/dq 
   }
 }
 
-TEST_CASE("the spherical radius r is the 3D distance to the centre; dr/dq matches FD") {
+TEST_CASE("the spherical radius r is the 3D distance to the centre and dr/dq matches FD") {
   // A made-up spatial finger: a planar two-link chain whose plane turns by q2 about the base x axis
   // (a thumb-like abduction); tip = (x, y cos q2, y sin q2).
   const PlanarChain c = Chain(2);
