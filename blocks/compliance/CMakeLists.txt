@@ -1,1 +1,2 @@
 target_sources(handsim_blocks PRIVATE virtual_reference_model.cc gf_tuner.cc)
+target_sources(handsim_blocks PRIVATE ismc_task_controller.cc posture_controller.cc)

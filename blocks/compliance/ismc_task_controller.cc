@@ -1,0 +1,142 @@
+#include "blocks/compliance/ismc_task_controller.h"
+
+#include <cmath>
+#include <string>
+
+namespace handsim {
+namespace {
+
+constexpr const char* kWho = "IsmcTaskController";
+
+[[noreturn]] void Fail(const std::string& what) {
+  throw DiagramError(std::string(kWho) + ": " + what);
+}
+
+void Require(bool ok, const std::string& name, const std::string& range, double value) {
+  if (!ok || !std::isfinite(value))
+    Fail(name + " must be " + range + " and finite, not " + std::to_string(value));
+}
+
+// Offsets of the held outputs after the n torques.
+constexpr int kS = 0, kF0 = 1, kF1 = 2, kR = 3, kRDot = 4;
+
+}  // namespace
+
+IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> model,
+                                       const IsmcSettings& s)
+    : model_(std::move(model)), period_(s.period), with_derivatives_(s.demand_derivative_inputs) {
+  if (model_ == nullptr) Fail("the task-space model must not be null");
+  num_dofs_ = model_->num_dofs();
+  if (num_dofs_ < 1 || num_dofs_ > kMaxTaskDofs)
+    Fail("the model must have 1 to " + std::to_string(kMaxTaskDofs) + " dofs, got " +
+         std::to_string(num_dofs_));
+  Require(s.period > 0, "the sample period", "> 0 s", s.period);
+  Require(s.gains.K_s > 0, "K_s", "> 0 1/s", s.gains.K_s);
+  Require(s.gains.K_i > 0, "K_i", "> 0 1/s^2", s.gains.K_i);
+  if (!s.G_f_input) Require(s.gains.G_f >= 0, "G_f", ">= 0 m/(N*s^2)", s.gains.G_f);
+  Require(s.Gamma_0 >= 0, "Gamma_0", ">= 0 N", s.Gamma_0);
+  Require(s.delta > 0, "delta", "> 0 m/s", s.delta);
+  Require(s.mass_estimate_scale > 0, "mass_estimate_scale", "> 0", s.mass_estimate_scale);
+
+  k_s_ = DeclarePositiveParameter("K_s", s.gains.K_s, "1/s",
+                                  "damping coefficient of the sliding surface (2 zeta omega_n)");
+  k_i_ = DeclarePositiveParameter("K_i", s.gains.K_i, "1/s^2",
+                                  "stiffness coefficient of the sliding surface (omega_n^2)");
+  if (!s.G_f_input)
+    g_f_ = DeclareNumericParameter("G_f", s.gains.G_f, "m/(N*s^2)", 0, kInfinity,
+                                   "contact force gain of the sliding surface (1 / virtual mass)");
+  gamma_0_ = DeclareNumericParameter("Gamma_0", s.Gamma_0, "N", 0, kInfinity,
+                                     "sliding mode gain: bound on the unmodelled task force");
+  delta_ = DeclarePositiveParameter("delta", s.delta, "m/s",
+                                    "boundary layer of the sliding mode term (against chattering)");
+  scale_ = DeclarePositiveParameter("mass_estimate_scale", s.mass_estimate_scale, "1",
+                                    "M-hat, V-hat, G-hat as this multiple of the model");
+
+  const int n = num_dofs_;
+  q_in_ = DeclareVectorInputPort("q", n).index();
+  qd_in_ = DeclareVectorInputPort("qd", n).index();
+  r_d_in_ = DeclareVectorInputPort("r_d", 1).index();
+  if (with_derivatives_) {
+    r_d_dot_in_ = DeclareVectorInputPort("r_d_dot", 1).index();
+    r_d_ddot_in_ = DeclareVectorInputPort("r_d_ddot", 1).index();
+  }
+  f_s_in_ = DeclareVectorInputPort("f_s", 1).index();
+  if (s.G_f_input) g_f_input_ = DeclareVectorInputPort("G_f", 1).index();
+
+  DeclareDiscreteState(Vector::Zero(n + 9));
+  DeclareVectorOutputPort("torque", n, &IsmcTaskController::CalcTorque, DependsOn::NoInputs());
+  const char* names[] = {"s", "F_0", "F_1", "r", "r_dot"};
+  for (int entry = kS; entry <= kRDot; ++entry)
+    DeclareVectorOutputPort(
+        names[entry], 1, [this, entry](const Context& c, VectorView y) { CalcEntry(c, entry, y); },
+        DependsOn::NoInputs());
+  DeclarePeriodicDiscreteUpdateEvent(period_, 0.0, &IsmcTaskController::Update);
+}
+
+void IsmcTaskController::Update(const Context& context, DiscreteValues* next) const {
+  const int n = num_dofs_;
+  const ConstVectorView x = context.get_discrete_state(0);
+  VectorView out = next->get_mutable_vector(0);
+  out = x;
+
+  const DofVector q = EvalVectorInput(context, q_in_);
+  const DofVector qd = EvalVectorInput(context, qd_in_);
+  const double r_d = EvalVectorInput(context, r_d_in_)[0];
+  const double r_d_dot = with_derivatives_ ? EvalVectorInput(context, r_d_dot_in_)[0] : 0.0;
+  const double r_d_ddot = with_derivatives_ ? EvalVectorInput(context, r_d_ddot_in_)[0] : 0.0;
+  const double f_s = EvalVectorInput(context, f_s_in_)[0];
+  const double g_f = g_f_input_ >= 0 ? EvalVectorInput(context, g_f_input_)[0]
+                                     : context.get_numeric_parameter_scalar(g_f_);
+  const double k_s = context.get_numeric_parameter_scalar(k_s_);
+  const double k_i = context.get_numeric_parameter_scalar(k_i_);
+  const double gamma_0 = context.get_numeric_parameter_scalar(gamma_0_);
+  const double delta = context.get_numeric_parameter_scalar(delta_);
+  const double scale = context.get_numeric_parameter_scalar(scale_);
+
+  TaskSpaceTerms terms;
+  model_->Compute(q, qd, &terms);
+  const TaskSpaceDynamics task = ProjectToTaskSpace(terms, scale);
+
+  const double r = terms.r;
+  const double r_dot = terms.jacobian.dot(qd);
+  // e = r - r_d, r measured outwards from the object. Then eq 8 written with e is eq 20's s, and
+  // the sign of F_1 below makes V_s = s^2 / 2 decrease: with the closed loop
+  // M_bar s' = F_1 + d (d: what the model does not explain), s F_1 < 0. With the printed
+  // r_e = r_d - r the sliding variable is -s and the same F_1 would push s away from 0
+  // (errata of paper 003, eq 7 against the appendix).
+  const double e = r - r_d;
+  const double e_dot = r_dot - r_d_dot;
+  const double pd_term = e_dot + k_s * e;
+  if (x[started_state()] == 0) {
+    out[initial_term_state()] = pd_term;
+    out[started_state()] = 1;
+  }
+  const double s =
+      pd_term + k_i * x[integral_e_state()] - x[integral_force_state()] - out[initial_term_state()];
+  const double f_star = r_d_ddot - k_s * e_dot - k_i * e;
+  double f_0 = 0, f_1 = 0;
+  if (task.valid) {
+    f_0 = task.m_bar * f_star + task.v_bar_r_dot + task.g_bar;
+    f_1 = -gamma_0 * s / (std::abs(s) + delta);
+    out.head(n) = terms.jacobian * (f_0 + f_1);
+  } else {
+    out.head(n).setZero();
+  }
+  out[n + kS] = s;
+  out[n + kF0] = f_0;
+  out[n + kF1] = f_1;
+  out[n + kR] = r;
+  out[n + kRDot] = r_dot;
+  out[integral_e_state()] = x[integral_e_state()] + period_ * e;
+  out[integral_force_state()] = x[integral_force_state()] + period_ * g_f * f_s;
+}
+
+void IsmcTaskController::CalcTorque(const Context& context, VectorView y) const {
+  y = context.get_discrete_state(0).head(num_dofs_);
+}
+
+void IsmcTaskController::CalcEntry(const Context& context, int entry, VectorView y) const {
+  y[0] = context.get_discrete_state(0)[num_dofs_ + entry];
+}
+
+}  // namespace handsim

@@ -1,0 +1,142 @@
+#include "blocks/compliance/posture_controller.h"
+
+#include <cmath>
+#include <string>
+
+namespace handsim {
+namespace {
+
+constexpr const char* kWho = "PostureController";
+
+[[noreturn]] void Fail(const std::string& what) {
+  throw DiagramError(std::string(kWho) + ": " + what);
+}
+
+void RequirePositive(double value, const std::string& name, const std::string& unit) {
+  if (!(value > 0) || !std::isfinite(value))
+    Fail(name + " must be > 0 " + unit + " and finite, not " + std::to_string(value));
+}
+
+Vector SizedOrZero(const Vector& v, int n, const char* name) {
+  if (v.size() == 0) return Vector::Zero(n);
+  if (v.size() != n)
+    Fail(std::string(name) + " must have one entry per dof (" + std::to_string(n) + "), got " +
+         std::to_string(v.size()));
+  if (!v.allFinite()) Fail(std::string(name) + " must be finite");
+  return v;
+}
+
+}  // namespace
+
+NullSpaceProjections ComputeNullSpaceProjections(const DofMatrix& mass, const DofVector& jacobian) {
+  const int n = static_cast<int>(jacobian.size());
+  NullSpaceProjections out;
+  out.N_transpose = DofMatrix::Identity(n, n);
+  out.B = DofMatrix::Identity(n, n);
+  const double jj = jacobian.squaredNorm();
+  if (!(jj > 0)) return out;  // no task direction: nothing to protect
+  if (n == 1) {  // the task takes the only dof: exactly nothing is left (no rounding residue)
+    out.N_transpose.setZero();
+    out.B.setZero();
+    return out;
+  }
+  out.B.noalias() -= jacobian * (jacobian.transpose() / jj);
+  const Eigen::LLT<DofMatrix> llt(mass);
+  if (llt.info() != Eigen::Success) return out;
+  const DofVector m_inv_j = llt.solve(jacobian);
+  const double w = jacobian.dot(m_inv_j);  // 1 / M_bar
+  if (!(w > 0) || !std::isfinite(w)) return out;
+  // N^T = I - J M_bar J^T M^-1 = I - J (M^-1 J)^T / w, M symmetric.
+  out.N_transpose.noalias() -= jacobian * (m_inv_j.transpose() / w);
+  return out;
+}
+
+PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model,
+                                     const PostureSettings& s)
+    : model_(std::move(model)), period_(s.period) {
+  if (model_ == nullptr) Fail("the task-space model must not be null");
+  num_dofs_ = model_->num_dofs();
+  const int n = num_dofs_;
+  if (n < 1 || n > kMaxTaskDofs)
+    Fail("the model must have 1 to " + std::to_string(kMaxTaskDofs) + " dofs, got " +
+         std::to_string(n));
+  RequirePositive(s.period, "the sample period", "s");
+  RequirePositive(s.K_dp, "K_dp", "N*m*s/rad");
+  RequirePositive(s.K_SL, "K_SL", "1/s^2");
+  RequirePositive(s.K_v, "K_v", "rad^2/s");
+  RequirePositive(s.delta_SL, "delta_SL", "rad/s");
+  RequirePositive(s.mass_estimate_scale, "mass_estimate_scale", "");
+  const Vector weights = SizedOrZero(s.weights, n, "weights");
+  const Vector nominal = SizedOrZero(s.nominal, n, "nominal");
+  if ((weights.array() < 0).any()) Fail("weights must be >= 0 1/rad^2");
+
+  k_dp_ = DeclarePositiveParameter("K_dp", s.K_dp, "N*m*s/rad",
+                                   "joint damping of the posture motion (null space)");
+  k_sl_ = DeclarePositiveParameter("K_SL", s.K_SL, "1/s^2",
+                                   "sliding mode gain of the posture (multiplies M-hat)");
+  k_v_ = DeclarePositiveParameter("K_v", s.K_v, "rad^2/s",
+                                  "gradient descent rate on the posture cost U");
+  delta_sl_ = DeclarePositiveParameter("delta_SL", s.delta_SL, "rad/s",
+                                       "boundary layer of the posture sliding mode term");
+  weights_ = DeclareNumericParameter(
+      MakeParameterSpec("weights", weights, "1/rad^2", 0, kInfinity, "posture cost weights w_i"));
+  nominal_ = DeclareNumericParameter(MakeParameterSpec(
+      "nominal", nominal, "rad", -kInfinity, kInfinity, "nominal posture phi_i (minimum of U)"));
+  scale_ = DeclarePositiveParameter("mass_estimate_scale", s.mass_estimate_scale, "1",
+                                    "M-hat as this multiple of the model");
+
+  DeclareVectorInputPort("q", n);
+  DeclareVectorInputPort("qd", n);
+  DeclareDiscreteState(Vector::Zero(2 * n + 1));
+  DeclareVectorOutputPort("torque", n, &PostureController::CalcTorque, DependsOn::NoInputs());
+  DeclareVectorOutputPort("U", 1, &PostureController::CalcU, DependsOn::NoInputs());
+  DeclareVectorOutputPort("s_hat", n, &PostureController::CalcSHat, DependsOn::NoInputs());
+  DeclarePeriodicDiscreteUpdateEvent(period_, 0.0, &PostureController::Update);
+}
+
+void PostureController::Update(const Context& context, DiscreteValues* next) const {
+  const int n = num_dofs_;
+  VectorView out = next->get_mutable_vector(0);
+  const DofVector q = EvalVectorInput(context, 0);
+  const DofVector qd = EvalVectorInput(context, 1);
+  const double k_dp = context.get_numeric_parameter_scalar(k_dp_);
+  const double k_sl = context.get_numeric_parameter_scalar(k_sl_);
+  const double k_v = context.get_numeric_parameter_scalar(k_v_);
+  const double delta_sl = context.get_numeric_parameter_scalar(delta_sl_);
+  const ConstVectorView w = context.get_numeric_parameter(weights_);
+  const ConstVectorView phi = context.get_numeric_parameter(nominal_);
+  const double scale = context.get_numeric_parameter_scalar(scale_);
+
+  const DofVector offset = q - DofVector(phi);
+  const double U = w.dot(offset.cwiseProduct(offset));
+  const DofVector gradient = 2.0 * w.cwiseProduct(offset);  // (dU/dq)^T
+
+  TaskSpaceTerms terms;
+  model_->Compute(q, qd, &terms);
+  const DofMatrix mass_hat = scale * terms.mass;
+  const NullSpaceProjections p = ComputeNullSpaceProjections(mass_hat, terms.jacobian);
+  const DofVector s_hat = p.B * (qd + k_v * gradient);
+  if (n == 1) {
+    // The only motion is the task's: N = 0 exactly (up to rounding, which is dropped here).
+    out.head(n).setZero();
+  } else {
+    const DofVector v = -k_dp * qd - (k_sl / (s_hat.norm() + delta_sl)) * (mass_hat * s_hat);
+    out.head(n) = p.N_transpose * v;
+  }
+  out[n] = U;
+  out.tail(n) = s_hat;
+}
+
+void PostureController::CalcTorque(const Context& context, VectorView y) const {
+  y = context.get_discrete_state(0).head(num_dofs_);
+}
+
+void PostureController::CalcU(const Context& context, VectorView y) const {
+  y[0] = context.get_discrete_state(0)[num_dofs_];
+}
+
+void PostureController::CalcSHat(const Context& context, VectorView y) const {
+  y = context.get_discrete_state(0).tail(num_dofs_);
+}
+
+}  // namespace handsim

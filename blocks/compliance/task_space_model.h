@@ -1,0 +1,72 @@
+// TaskSpaceModel: what a finger controller of paper 003 believes about its finger -- joint-space
+// dynamics M, V qd, G (eq 1) and the scalar task coordinate r with its Jacobian (eq 2) -- and the
+// projection of those into the task space of r (eq 3-4). Blocks use it without knowing the plant.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace handsim {
+
+/// The most generalised coordinates a finger model may have.
+inline constexpr int kMaxTaskDofs = 4;
+
+/// Fixed-capacity types, so that nothing on the hot path allocates.
+using DofVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskDofs, 1>;
+using DofMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskDofs, kMaxTaskDofs>;
+
+struct TaskSpaceTerms {
+  DofMatrix mass;              ///< M(q) [kg m^2]
+  DofVector coriolis;          ///< V(q, qd) qd [N m]
+  DofVector gravity;           ///< G(q) [N m]
+  double r = 0;                ///< task coordinate [m]
+  DofVector jacobian;          ///< J = dr/dq, as a column [m/rad]
+  double jacobian_dot_qd = 0;  ///< (dJ/dt) qd [m/s^2]
+};
+
+/// A controller's model of a finger in its task coordinate r (the controller's *estimate*; the
+/// plant's true model may differ). Immutable, thread-safe, allocation-free Compute.
+class TaskSpaceModel {
+ public:
+  virtual ~TaskSpaceModel() = default;
+  virtual int num_dofs() const = 0;
+  /// Fills every field of `terms` for the generalised coordinates q and rates qd (both
+  /// num_dofs()); the vectors and M come out num_dofs() long / square.
+  virtual void Compute(const DofVector& q, const DofVector& qd, TaskSpaceTerms* terms) const = 0;
+};
+
+/// The task-space view of eq 3-4 (with the errata's eq 4), J a column:
+///   M_bar = (J^T M^-1 J)^-1, J_bar = M^-1 J M_bar, V_bar r_dot = J_bar^T (V qd) - M_bar Jdot qd,
+///   G_bar = J_bar^T G,
+/// so that M_bar r'' + V_bar r' + G_bar = J_bar^T tau for the finger M q'' + V qd + G = tau.
+struct TaskSpaceDynamics {
+  bool valid = false;  ///< false where J^T M^-1 J is not > 0 (J = 0, or M not positive definite)
+  double m_bar = 0;    ///< M_bar [kg]
+  DofVector m_inv_j;   ///< M^-1 J [m/(kg m^2)]
+  DofVector j_bar;     ///< J_bar = M^-1 J M_bar [rad/m]
+  double v_bar_r_dot = 0;  ///< V_bar r_dot [N]
+  double g_bar = 0;        ///< G_bar [N]
+};
+
+/// Projects `terms` after scaling M, V qd and G by `mass_scale` (a uniform mass error scales all
+/// three; J and Jdot qd are kinematic and stay). Allocation-free.
+inline TaskSpaceDynamics ProjectToTaskSpace(const TaskSpaceTerms& terms, double mass_scale = 1.0) {
+  TaskSpaceDynamics out;
+  const int n = static_cast<int>(terms.jacobian.size());
+  out.m_inv_j = DofVector::Zero(n);
+  out.j_bar = DofVector::Zero(n);
+  const Eigen::LLT<DofMatrix> llt(mass_scale * terms.mass);
+  if (llt.info() != Eigen::Success) return out;
+  out.m_inv_j = llt.solve(terms.jacobian);
+  const double w = terms.jacobian.dot(out.m_inv_j);  // J^T M^-1 J = 1 / M_bar
+  if (!(w > 0) || !std::isfinite(w)) return out;
+  out.valid = true;
+  out.m_bar = 1.0 / w;
+  out.j_bar = out.m_bar * out.m_inv_j;
+  out.v_bar_r_dot = mass_scale * out.j_bar.dot(terms.coriolis) - out.m_bar * terms.jacobian_dot_qd;
+  out.g_bar = mass_scale * out.j_bar.dot(terms.gravity);
+  return out;
+}
+
+}  // namespace handsim
