@@ -15,3 +15,10 @@ if(TARGET handsim)
   target_compile_definitions(cli_overhead PRIVATE HANDSIM_EXE="$<TARGET_FILE:handsim>")
   add_dependencies(cli_overhead handsim)
 endif()
+
+add_executable(ismc_grasp ismc_grasp.cc)
+target_link_libraries(ismc_grasp PRIVATE handsim_diagrams handsim_warnings)
+
+# plants/bullet: cost of one bolt/plate contact query and a Bullet bolt insertion's realtime factor.
+add_executable(bullet_contact bullet_contact.cc)
+target_link_libraries(bullet_contact PRIVATE handsim_plants handsim_warnings)

@@ -1,9 +1,11 @@
 # handsim::diagrams: the registry of runnable diagrams (examples now, the papers' diagrams later)
 # and the code that runs a registered diagram with parameters by name.
 add_library(handsim_diagrams
+  berul_finger_loop.cc
   examples.cc
   paper000_bolt_insertion.cc
   paper000_stiffness_control.cc
+  paper003.cc
   registry.cc
   run.cc
 )

@@ -4,8 +4,8 @@
 
 namespace handsim {
 
-void RegisterExampleDiagrams(DiagramRegistry* registry);  // diagrams/examples.cc
-void RegisterPaper003Diagrams(DiagramRegistry* registry);  // diagrams/paper003.cc
+void RegisterExampleDiagrams(DiagramRegistry* registry);           // diagrams/examples.cc
+void RegisterPaper003Diagrams(DiagramRegistry* registry);          // diagrams/paper003.cc
 void RegisterStiffnessControlDiagrams(DiagramRegistry* registry);  // paper000_stiffness_control.cc
 void RegisterBoltInsertionDiagrams(DiagramRegistry* registry);     // paper000_bolt_insertion.cc
 
@@ -48,7 +48,7 @@ const DiagramRegistry& BuiltinDiagrams() {
     RegisterExampleDiagrams(&r);
     RegisterStiffnessControlDiagrams(&r);
     RegisterBoltInsertionDiagrams(&r);
-    // RegisterPaper003Diagrams(&r);  (enabled once the controllers land)
+    RegisterPaper003Diagrams(&r);
     return r;
   }();
   return registry;

@@ -44,8 +44,8 @@ void SmoothRamp::CalcValue(const Context& context, VectorView y) const {
 void SmoothRamp::CalcRate(const Context& context, VectorView y) const {
   bool inside = false;
   const double tau = Tau(context, &inside);
-  const double span = context.get_numeric_parameter_scalar(end_) -
-                      context.get_numeric_parameter_scalar(start_);
+  const double span =
+      context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
   const double T = context.get_numeric_parameter_scalar(duration_);
   y[0] = inside ? span * kPi / (2 * T) * std::sin(kPi * tau) : 0.0;
 }
@@ -53,8 +53,8 @@ void SmoothRamp::CalcRate(const Context& context, VectorView y) const {
 void SmoothRamp::CalcAcceleration(const Context& context, VectorView y) const {
   bool inside = false;
   const double tau = Tau(context, &inside);
-  const double span = context.get_numeric_parameter_scalar(end_) -
-                      context.get_numeric_parameter_scalar(start_);
+  const double span =
+      context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
   const double T = context.get_numeric_parameter_scalar(duration_);
   y[0] = inside ? span * kPi * kPi / (2 * T * T) * std::cos(kPi * tau) : 0.0;
 }

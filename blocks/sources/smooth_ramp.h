@@ -11,8 +11,8 @@
 namespace handsim {
 
 struct SmoothRampOptions {
-  double start = 0;     ///< value before start_time (output unit)
-  double end = 1;       ///< value after start_time + duration
+  double start = 0;       ///< value before start_time (output unit)
+  double end = 1;         ///< value after start_time + duration
   double start_time = 0;  ///< [s], >= 0
   double duration = 1;    ///< [s], > 0
 };

@@ -21,9 +21,10 @@ std::string SignalFileName(const std::string& signal);
 /// The PNG files WritePlots draws, in order.
 std::vector<std::string> PlotFileNames(const DiagramEntry& entry, const SignalLog& log);
 
-/// One PNG per logged signal (or per figure, when the entry has figures) in `dir` (which holds signals.csv), titled and with units on the
-/// axes, drawn by one gnuplot process; the script stays as dir/plots.gp. Without gnuplot, warns
-/// on `err` (prefixed by `command`) and returns false; throws if gnuplot fails.
+/// One PNG per logged signal (or per figure, when the entry has figures) in `dir` (which holds
+/// signals.csv), titled and with units on the axes, drawn by one gnuplot process; the script stays
+/// as dir/plots.gp. Without gnuplot, warns on `err` (prefixed by `command`) and returns false;
+/// throws if gnuplot fails.
 bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const std::filesystem::path& dir,
                 const std::string& command, std::ostream& err);
 

@@ -77,8 +77,8 @@ int ListCommand(std::ostream& out) {
   out << FormatTable(rows);
   const auto& studies = BuiltinDiagrams().studies();
   if (!studies.empty()) {
-    std::vector<std::vector<std::string>> study_rows{{"STUDY (handsim reproduce --only)", "PAPER",
-                                                      "DESCRIPTION"}};
+    std::vector<std::vector<std::string>> study_rows{
+        {"STUDY (handsim reproduce --only)", "PAPER", "DESCRIPTION"}};
     for (const StudyEntry& s : studies) study_rows.push_back({s.name, s.paper, s.description});
     out << '\n' << FormatTable(study_rows);
   }

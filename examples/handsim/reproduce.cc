@@ -98,8 +98,8 @@ std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std
     if (plotted) {
       html << "<div class=\"plots\">\n";
       for (const std::string& file : PlotFileNames(entry, result.log))
-        html << "<img src=\"" << Html(entry.name) << "/" << Html(file) << "\" alt=\""
-             << Html(file) << "\">\n";
+        html << "<img src=\"" << Html(entry.name) << "/" << Html(file) << "\" alt=\"" << Html(file)
+             << "\">\n";
       html << "</div>\n";
     }
     *ok = result.ok;

@@ -1,5 +1,4 @@
 # One executable for the diagrams; every *_test.cc here is part of it.
 file(GLOB diagram_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-list(FILTER diagram_tests EXCLUDE REGEX "berul_finger_loop_test.cc$")  # until the controllers land
 handsim_add_tests(diagrams_tests ${diagram_tests})
 target_link_libraries(diagrams_tests PRIVATE handsim_diagrams)

@@ -1,0 +1,286 @@
+#include "diagrams/berul_finger_loop.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "blocks/math/gain.h"
+#include "blocks/math/sum.h"
+#include "blocks/sources/constant.h"
+#include "blocks/sources/signal_generator.h"
+#include "blocks/sources/smooth_ramp.h"
+#include "framework/diagram_builder.h"
+#include "plants/berul/pressure_sensor.h"
+#include "plants/berul/task_space_models.h"
+
+namespace handsim {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kControlPeriod = 1e-3;  // [s]: the paper's 1 kHz dSPACE loops
+
+// The hand is "kept upright" in the paper's cases 2 and 3: the fingers point up, so gravity acts
+// along -x of each finger's base frame (x runs along the extended finger).
+constexpr double kUprightGravityAngle = kPi;
+
+BerulFingerParameters FingerParameters(const FingerLoopOptions& o) {
+  BerulFingerParameters p =
+      o.digit == BerulDigit::kRing ? RingFingerParameters() : IndexFingerParameters();
+  p.gravity_angle = kUprightGravityAngle;
+  p.viscous *= o.friction_scale;
+  p.coulomb *= o.friction_scale;
+  p.stiction *= o.friction_scale;
+  p.smoothing_velocity = o.smoothing_velocity;
+  p.contact_force_input = true;
+  if (o.theta0.size() > 0) p.theta0 = o.theta0;
+  if (o.object) {
+    // Place the object centre beyond the fingertip along its closing direction (all actuated
+    // coordinates increasing), R + pad + gap away, so that r(0) = R + pad + gap.
+    const BerulFinger probe(p);
+    const auto context = probe.CreateDefaultContext();
+    const berul::PlanarChain chain = probe.GetChain(*context);
+    const berul::JointVector q = probe.GetLinkAngles(*context);
+    const Eigen::Vector2d closing =
+        berul::FingertipJacobian(chain, q) *
+        (probe.GetCoupling(*context) * berul::JointVector::Ones(probe.num_dofs()));
+    p.object_center =
+        berul::FingertipPosition(chain, q) +
+        (o.object->radius + o.object->pad_radius + o.object_gap) * closing.normalized();
+  }
+  return p;
+}
+
+BerulThumbParameters ThumbLoopParameters(const FingerLoopOptions& o) {
+  BerulThumbParameters p = ThumbParameters();
+  p.gravity = Eigen::Vector3d(-9.81, 0, 0);  // upright, as the fingers
+  p.viscous *= o.friction_scale;
+  p.coulomb *= o.friction_scale;
+  p.stiction *= o.friction_scale;
+  p.smoothing_velocity = o.smoothing_velocity;
+  p.contact_force_input = true;
+  if (o.theta0.size() > 0) p.theta0 = o.theta0.head<2>();
+  if (o.object) {
+    const BerulThumb probe(p);
+    const auto context = probe.CreateDefaultContext();
+    const berul::ThumbModel model = probe.GetModel(*context);
+    // Closing: the push-rod flexes the chain (theta_0 increasing); abduction stays.
+    const Eigen::Vector3d closing =
+        berul::ThumbTipJacobian(model, p.theta0) * Eigen::Vector2d(1, 0);
+    p.object_center =
+        berul::ThumbTipPosition(model, p.theta0) +
+        (o.object->radius + o.object->pad_radius + o.object_gap) * closing.normalized();
+  }
+  return p;
+}
+
+}  // namespace
+
+const char* DigitName(BerulDigit digit) {
+  switch (digit) {
+    case BerulDigit::kIndex:
+      return "index";
+    case BerulDigit::kRing:
+      return "ring";
+    case BerulDigit::kThumb:
+      return "thumb";
+  }
+  return "?";
+}
+
+FingerLoopOptions DefaultFingerLoopOptions(BerulDigit digit) {
+  // The controller settings chosen for the plants/berul fingers (Gamma_0 above the eq 26 bound,
+  // delta from the 1 kHz sampling; posture gains scaled to the light fingers): see
+  // plants/berul/task_space_models.cc.
+  FingerLoopOptions o;
+  o.digit = digit;
+  switch (digit) {
+    case BerulDigit::kIndex:
+      o.ismc = IndexFingerIsmcSettings();
+      o.posture_settings = IndexFingerPostureSettings();
+      o.theta0 = Eigen::Vector2d(0.15, 0.25);
+      break;
+    case BerulDigit::kRing:
+      o.ismc = RingFingerIsmcSettings();
+      o.posture = false;  // one actuator: no null space (N = 0)
+      o.theta0 = Vector::Constant(1, 0.2);
+      break;
+    case BerulDigit::kThumb:
+      o.ismc = ThumbIsmcSettings();
+      o.posture_settings = ThumbPostureSettings();
+      o.theta0 = Eigen::Vector2d(0.2, 0.3);
+      break;
+  }
+  o.gains = o.ismc.gains;
+  return o;
+}
+
+double InitialRadius(const FingerLoopOptions& options) {
+  if (options.digit == BerulDigit::kThumb) {
+    const BerulThumb thumb(ThumbLoopParameters(options));
+    return thumb.get_output_port("r").Eval(*thumb.CreateDefaultContext())[0];
+  }
+  const BerulFinger finger(FingerParameters(options));
+  return finger.get_output_port("r").Eval(*finger.CreateDefaultContext())[0];
+}
+
+std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::string& name) {
+  DiagramBuilder b;
+  const System* plant = nullptr;
+  std::shared_ptr<const TaskSpaceModel> model;
+  if (o.digit == BerulDigit::kThumb) {
+    const BerulThumbParameters p = ThumbLoopParameters(o);
+    plant = b.AddNamedSystem<BerulThumb>("finger", p);
+    model = std::make_shared<ThumbTaskSpaceModel>(p);
+  } else {
+    const BerulFingerParameters p = FingerParameters(o);
+    plant = b.AddNamedSystem<BerulFinger>("finger", p);
+    model = std::make_shared<FingerTaskSpaceModel>(p);
+  }
+  const int n = model->num_dofs();
+  const double r0 = InitialRadius(o);
+
+  // ---- demand r_d (and its derivatives for a moving demand) ----
+  const bool moving = o.demand.close_amplitude != 0 || o.demand.approach_time > 0;
+  const OutputPort* r_d = nullptr;
+  const OutputPort* r_d_dot = nullptr;
+  const OutputPort* r_d_ddot = nullptr;
+  if (o.demand.close_amplitude == 0 && moving) {
+    SmoothRampOptions ramp;
+    ramp.start = r0;
+    ramp.end = r0 - o.demand.depth;
+    ramp.duration = o.demand.approach_time;
+    auto* demand = b.AddNamedSystem<SmoothRamp>("demand", ramp, "m");
+    r_d = &demand->get_output_port("y");
+    r_d_dot = &demand->get_output_port("y_dot");
+    r_d_ddot = &demand->get_output_port("y_ddot");
+  } else if (moving) {
+    // r_d = r0 - depth - A/2 + (A/2) cos(w t), written as sines: each derivative adds pi/2.
+    const double half = o.demand.close_amplitude / 2, w = 2 * kPi * o.demand.close_frequency;
+    SignalGeneratorOptions wave;
+    wave.frequency = o.demand.close_frequency;
+    wave.amplitude = half;
+    wave.offset = r0 - o.demand.depth - half;
+    wave.phase = kPi / 2;
+    r_d = &b.AddNamedSystem<SignalGenerator>("demand", Waveform::kSine, wave, "m")
+               ->get_output_port(0);
+    wave.amplitude = half * w;
+    wave.offset = 0;
+    wave.phase = kPi;
+    r_d_dot = &b.AddNamedSystem<SignalGenerator>("demand_rate", Waveform::kSine, wave, "m/s")
+                   ->get_output_port(0);
+    wave.amplitude = half * w * w;
+    wave.phase = 3 * kPi / 2;
+    r_d_ddot =
+        &b.AddNamedSystem<SignalGenerator>("demand_acceleration", Waveform::kSine, wave, "m/s^2")
+             ->get_output_port(0);
+  } else {
+    r_d = &b.AddNamedSystem<Constant>("demand", r0 - o.demand.depth, "m")->get_output_port(0);
+  }
+
+  // ---- forces on the fingertip: the object's and the bursts, summed; the sensor sees both ----
+  const OutputPort* contact = nullptr;
+  if (o.object) {
+    auto* object = b.AddNamedSystem<GraspedObject>("object", *o.object);
+    b.Connect(*plant, "r", *object, "r");
+    b.Connect(*plant, "r_dot", *object, "r_dot");
+    contact = &object->get_output_port("force");
+  }
+  if (o.bursts.force > 0) {
+    SignalGeneratorOptions pulse;
+    pulse.amplitude = o.bursts.force;
+    pulse.frequency = 1.0 / o.bursts.period;
+    pulse.duty_cycle = o.bursts.width / o.bursts.period;
+    pulse.delay = o.bursts.delay;
+    const OutputPort& burst =
+        b.AddNamedSystem<SignalGenerator>("bursts", Waveform::kPulse, pulse, "N")
+            ->get_output_port(0);
+    if (contact) {
+      auto* total = b.AddNamedSystem<Sum>("fingertip_force", "++");
+      b.Connect(*contact, total->get_input_port(0));
+      b.Connect(burst, total->get_input_port(1));
+      contact = &total->get_output_port(0);
+    } else {
+      contact = &burst;
+    }
+  }
+  if (!contact) contact = &b.AddNamedSystem<Constant>("no_contact", 0.0, "N")->get_output_port(0);
+  b.Connect(*contact, plant->get_input_port("contact_force"));
+
+  PressureSensorParameters sensing;
+  sensing.sample_period = kControlPeriod;
+  sensing.noise_std = o.sensor_noise;
+  sensing.seed = o.seed;
+  auto* sensor = b.AddNamedSystem<PressureSensor>("sensor", sensing);
+  b.Connect(*contact, sensor->get_input_port(0));
+  // The controller works in N: volts times the sensor's 4.33 N/V.
+  auto* to_newtons = b.AddNamedSystem<Gain>("volts_to_newtons", sensing.gain);
+  b.Connect(*sensor, *to_newtons);
+  const OutputPort& f_s = to_newtons->get_output_port(0);
+
+  // ---- G_f: the tuner's, or a constant; one source feeds the controller and the model ----
+  const OutputPort* g_f = nullptr;
+  if (o.tuner) {
+    GfTunerSettings tuning = *o.tuner;
+    tuning.period = kControlPeriod;
+    auto* tuner = b.AddNamedSystem<GfTuner>("tuner", tuning);
+    b.Connect(f_s, tuner->get_input_port(0));
+    g_f = &tuner->get_output_port("G_f");
+  } else {
+    g_f = &b.AddNamedSystem<Constant>("G_f", o.gains.G_f, "m/(N*s^2)")->get_output_port(0);
+  }
+
+  auto* reference =
+      b.AddNamedSystem<VirtualReferenceModel>("reference_model", o.gains, r0, 0.0, moving, true);
+  b.Connect(*r_d, reference->get_input_port("r_d"));
+  b.Connect(f_s, reference->get_input_port("f_s"));
+  b.Connect(*g_f, reference->get_input_port("G_f"));
+
+  IsmcSettings ismc = o.ismc;
+  ismc.gains = o.gains;
+  ismc.period = kControlPeriod;
+  ismc.demand_derivative_inputs = moving;
+  ismc.G_f_input = true;
+  auto* controller = b.AddNamedSystem<IsmcTaskController>("controller", model, ismc);
+  b.Connect(*plant, "q", *controller, "q");
+  b.Connect(*plant, "qd", *controller, "qd");
+  b.Connect(*r_d, controller->get_input_port("r_d"));
+  if (moving) {
+    b.Connect(*r_d_dot, controller->get_input_port("r_d_dot"));
+    b.Connect(*r_d_ddot, controller->get_input_port("r_d_ddot"));
+    b.Connect(*r_d_dot, reference->get_input_port("r_d_dot"));
+    b.Connect(*r_d_ddot, reference->get_input_port("r_d_ddot"));
+  }
+  b.Connect(f_s, controller->get_input_port("f_s"));
+  b.Connect(*g_f, controller->get_input_port("G_f"));
+
+  const OutputPort* torque = &controller->get_output_port("torque");
+  const bool posture = o.posture && n > 1;
+  if (posture) {
+    PostureSettings ps = o.posture_settings;
+    ps.period = kControlPeriod;
+    ps.mass_estimate_scale = o.ismc.mass_estimate_scale;
+    auto* posture_controller = b.AddNamedSystem<PostureController>("posture", model, ps);
+    b.Connect(*plant, "q", *posture_controller, "q");
+    b.Connect(*plant, "qd", *posture_controller, "qd");
+    // Eq 11: the task torque plus the null-space posture torque.
+    auto* total = b.AddNamedSystem<Sum>("torque", "++", n);
+    b.Connect(*torque, total->get_input_port(0));
+    b.Connect(posture_controller->get_output_port("torque"), total->get_input_port(1));
+    torque = &total->get_output_port(0);
+    b.ExportOutput(posture_controller->get_output_port("U"), "U");
+  }
+  b.Connect(*torque, plant->get_input_port("torque"));
+
+  b.ExportOutput(*r_d, "r_d");
+  b.ExportOutput(reference->get_output_port("r_r"), "r_r");
+  b.ExportOutput(plant->get_output_port("r"), "r");
+  b.ExportOutput(f_s, "f_s");
+  b.ExportOutput(sensor->get_output_port(0), "volts");
+  b.ExportOutput(controller->get_output_port("s"), "s");
+  b.ExportOutput(controller->get_output_port("F_1"), "F_1");
+  b.ExportOutput(*torque, "torque");
+  b.ExportOutput(*g_f, "G_f");
+  return b.Build(name);
+}
+
+}  // namespace handsim

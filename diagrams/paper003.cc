@@ -1,0 +1,532 @@
+// Paper 003 (ISMC compliant grasping with the BERUL hand) as registered diagrams: the Fig 4 loop
+// on one finger (ismc_finger), the three-finger grasp with the G_f tuner (berul_grasp and its
+// variants: cases 4 and 5, Tables I-IV), the experiments of cases 1-3, and two studies that
+// compare runs: the tuner's trends and ISMC against plain feedback linearisation.
+//
+// Units: SI throughout, f_s in N. The paper's G_f is in its own units (f_s in V; we read its r in
+// metres, which makes its case-1 yield G_f f_s / K_i = 1.1 cm for a 0.108 N push, a plausible
+// finger compliance); G_f[SI] = G_f[paper] / 4.33 N/V.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "diagrams/berul_finger_loop.h"
+#include "diagrams/registry.h"
+#include "diagrams/run.h"
+#include "framework/diagram_builder.h"
+
+namespace handsim {
+
+namespace {
+
+constexpr double kNewtonsPerVolt = VirtualReferenceModel::kPaperSensorNewtonsPerVolt;
+
+std::string Fixed(double x, int digits = 3) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
+  return buffer;
+}
+
+// ---- statistics of logged signals ----
+double Rms(const SignalLog& log, const std::string& a, const std::string& b, double t_from = 0) {
+  const std::vector<double> x = log.Column(a), y = log.Column(b);
+  double sum = 0;
+  int n = 0;
+  for (int r = 0; r < log.rows(); ++r) {
+    if (log.times[r] < t_from) continue;
+    sum += (x[r] - y[r]) * (x[r] - y[r]);
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : 0.0;
+}
+
+double MaxAbs(const SignalLog& log, const std::string& a, double t_from = 0) {
+  const std::vector<double> x = log.Column(a);
+  double m = 0;
+  for (int r = 0; r < log.rows(); ++r)
+    if (log.times[r] >= t_from) m = std::max(m, std::abs(x[r]));
+  return m;
+}
+
+double Final(const SignalLog& log, const std::string& a) { return log.Column(a).back(); }
+
+// Closed-form unit-step response of x'' + K_s x' + K_i x = K_i u from rest (zeta != 1).
+double UnitStepResponse(double K_s, double K_i, double t) {
+  if (t <= 0) return 0;
+  const double w = std::sqrt(K_i), zeta = K_s / (2 * w);
+  if (zeta < 1) {
+    const double wd = w * std::sqrt(1 - zeta * zeta);
+    return 1 - std::exp(-zeta * w * t) *
+                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+  }
+  const double root = w * std::sqrt(zeta * zeta - 1);
+  const double p1 = -zeta * w + root, p2 = -zeta * w - root;
+  return 1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2);
+}
+
+// ---- the experiments' settings ----
+ReferenceModelGains PaperGains(double K_i, double K_s, double G_f_paper) {
+  return VirtualReferenceModel::FromPaperGains(K_s, K_i, G_f_paper);
+}
+
+// Case 3's reference model (K_s 8, K_i 18: omega_n 4.24 rad/s, zeta 0.94), also used for the
+// grasps (the paper does not say which it used there).
+const ReferenceModelGains kCase3Gains{8, 18, 0.5};
+
+// The grasp: the finger closes on the object along a 4 s half-cosine to r_d 2 cm inside the
+// object's surface (chosen: deep enough that the initial G_f gives a force near the 0.04 V level,
+// slow enough that touching does not spike the force past F_L2).
+constexpr double kGraspDepth = 0.02;      // [m] below the surface
+constexpr double kApproachTime = 4.0;     // [s]
+constexpr double kInitialGfPaper = 10.0;  // the tuned values (8.3-10) all start below 10
+
+FingerLoopOptions GraspOptions(BerulDigit digit, const GraspedObjectParameters& object,
+                               double F_L2_volts) {
+  FingerLoopOptions o = DefaultFingerLoopOptions(digit);
+  o.gains = kCase3Gains;
+  o.object = object;
+  o.demand.depth = o.object_gap + kGraspDepth;
+  o.demand.approach_time = kApproachTime;
+  GfTunerSettings tuning;
+  tuning.initial_G_f = kInitialGfPaper / kNewtonsPerVolt;
+  tuning.F_L1 = 0.005 * kNewtonsPerVolt;  // chosen: well above the sensor's noise
+  tuning.F_L2 = F_L2_volts * kNewtonsPerVolt;
+  tuning.samples_above_F_L1 = 5;  // "4-5 sampling instances"
+  tuning.decay = 0.99995;         // "very slowly": -5 % per second of pressing
+  o.tuner = tuning;
+  return o;
+}
+
+const BerulDigit kDigits[] = {BerulDigit::kThumb, BerulDigit::kIndex, BerulDigit::kRing};
+
+// Three loops side by side, each exported as "<digit>.<signal>". The object is held fixed (the
+// paper's tube holder), so each fingertip's contact follows from its own r.
+std::unique_ptr<Diagram> BuildHand(const std::vector<FingerLoopOptions>& loops,
+                                   const std::string& name) {
+  DiagramBuilder b;
+  for (const FingerLoopOptions& o : loops) {
+    const std::string digit = DigitName(o.digit);
+    std::unique_ptr<Diagram> loop = BuildFingerLoop(o, digit);
+    Diagram* added = b.AddSystem(std::move(loop));
+    for (int i = 0; i < added->num_output_ports(); ++i)
+      b.ExportOutput(added->get_output_port(i), digit + "." + added->get_output_port(i).name());
+  }
+  return b.Build(name);
+}
+
+std::map<std::string, std::string> LoopUnits(const std::string& prefix) {
+  std::map<std::string, std::string> u = {
+      {"r_d", "m"},         {"r_r", "m"},         {"r", "m"},           {"f_s", "N"},
+      {"volts", "V"},       {"s", "m/s"},         {"F_1", "N"},         {"U", "1"},
+      {"G_f", "m/(N*s^2)"}, {"torque[0]", "N*m"}, {"torque[1]", "N*m"}, {"torque", "N*m"}};
+  std::map<std::string, std::string> out;
+  for (const auto& [k, v] : u) out[prefix + k] = v;
+  return out;
+}
+
+std::vector<FigureSpec> LoopFigures(const std::string& prefix, const std::string& label,
+                                    bool posture, bool force) {
+  std::vector<FigureSpec> f;
+  f.push_back({prefix + "radius",
+               label + "r, r_r and r_d",
+               {prefix + "r", prefix + "r_r", prefix + "r_d"},
+               "m"});
+  if (force) f.push_back({prefix + "force", label + "sensed force f_s", {prefix + "f_s"}, "N"});
+  f.push_back({prefix + "sliding", label + "sliding variable s (eq 8)", {prefix + "s"}, "m/s"});
+  if (posture)
+    f.push_back({prefix + "posture", label + "posture cost U (eq 12)", {prefix + "U"}, "1"});
+  return f;
+}
+
+SimulatorConfig LoopSimulator() {
+  SimulatorConfig c;
+  c.integrator = "cvode-bdf";
+  c.rtol = 1e-6;
+  c.atol = 1e-9;
+  c.max_step = 1e-3;
+  return c;
+}
+
+// ---- ismc_finger: Fig 4 on the index finger pressing the rubber ball ----
+FingerLoopOptions IsmcFingerOptions() {
+  FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kIndex);
+  o.gains = kCase3Gains;
+  o.object = RubberBallParameters();
+  o.demand.depth = o.object_gap + 0.01;
+  o.demand.approach_time = 2.0;
+  return o;
+}
+
+// The static grasp force the reference model predicts, solved independently of the simulation:
+// at rest with s = 0, K_i (r - r_d) = G_f F and r = R + pad - delta, F = F(delta) the object's
+// static law (bisection on delta).
+double PredictedStaticForce(const FingerLoopOptions& o) {
+  const GraspedObjectParameters& p = *o.object;
+  const double surface = p.radius + p.pad_radius;
+  const double r_d = InitialRadius(o) - o.demand.depth;
+  double lo = 0, hi = surface - r_d;  // the penetration lies between 0 and the demand's depth
+  for (int i = 0; i < 200; ++i) {
+    const double delta = 0.5 * (lo + hi);
+    const double mismatch =
+        o.gains.K_i * (surface - delta - r_d) - o.gains.G_f * ContactForce(p, delta, 0);
+    (mismatch > 0 ? lo : hi) = delta;
+  }
+  return ContactForce(p, 0.5 * (lo + hi), 0);
+}
+
+void RegisterIsmcFinger(DiagramRegistry* registry) {
+  DiagramEntry e;
+  e.name = "ismc_finger";
+  e.paper = "003";
+  e.description =
+      "Fig 4: the index finger under ISMC task control (eq 3-8) and posture control (eq 10-13) at "
+      "1 kHz closes on the hard rubber ball; the virtual reference model (eq 19) makes it yield";
+  e.duration = 5.0;
+  e.simulator = LoopSimulator();
+  e.log_period = 2e-3;
+  e.build = [] { return BuildFingerLoop(IsmcFingerOptions(), "ismc_finger"); };
+  e.units = LoopUnits("");
+  e.figures = LoopFigures("", "", true, true);
+  e.key_figures = [](const SignalLog& log) {
+    const FingerLoopOptions o = IsmcFingerOptions();
+    const double predicted = PredictedStaticForce(o);
+    std::vector<KeyFigure> k;
+    k.push_back({"final contact force f_s", Final(log, "f_s"), "N", "",
+                 "static prediction K_i (r - r_d) = G_f F: " + Fixed(predicted, 4) + " N"});
+    k.push_back({"RMS of r - r_r after 0.5 s", Rms(log, "r", "r_r", 0.5), "m", "",
+                 "r should follow the virtual demand r_r (eq 20 with s = 0)"});
+    k.push_back({"largest |s|", MaxAbs(log, "s"), "m/s", "",
+                 "bounded by a multiple of delta (eq 7), from t = 0 (s(0) = 0)"});
+    k.push_back({"final posture cost U", Final(log, "U"), "1", "",
+                 "U(0) = " + Fixed(log.Column("U").front())});
+    return k;
+  };
+  registry->Add(e);
+}
+
+// ---- case 1: force bursts on the ring finger, three reference models (Fig 8) ----
+struct Case1Set {
+  const char* suffix;
+  double K_i, K_s;
+  const char* note;
+};
+
+FingerLoopOptions Case1Options(const Case1Set& set) {
+  FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kRing);
+  o.gains = PaperGains(set.K_i, set.K_s, 2.28);
+  o.bursts.force = 0.025 * kNewtonsPerVolt;  // capped at 0.025 V = 0.108 N
+  o.bursts.width = 1.5;
+  o.bursts.period = 6.0;
+  o.bursts.delay = 1.0;
+  return o;
+}
+
+void RegisterCase1(DiagramRegistry* registry) {
+  const Case1Set sets[] = {
+      {"a", 5, 4, "omega_n 2.24 rad/s, zeta 0.894 (Fig 8 b)"},
+      {"b", 5, 25, "zeta 5.59: sluggish (Fig 8 d)"},
+      {"c", 25, 4, "omega_n 5 rad/s, zeta 0.4: stiff and fast (Fig 8 f)"},
+  };
+  for (const Case1Set& set : sets) {
+    DiagramEntry e;
+    e.name = std::string("ismc_case1") + set.suffix;
+    e.paper = "003";
+    e.description = std::string("case 1: 0.108 N pushes on the ring finger's pad, r_d fixed, ") +
+                    "K_i " + Fixed(set.K_i, 0) + ", K_s " + Fixed(set.K_s, 0) +
+                    ", G_f 2.28 (paper units): " + set.note;
+    e.duration = 7.0;
+    e.simulator = LoopSimulator();
+    e.log_period = 2e-3;
+    e.build = [set] { return BuildFingerLoop(Case1Options(set), "ismc_case1"); };
+    e.units = LoopUnits("");
+    e.figures = LoopFigures("", "", false, true);
+    e.key_figures = [set](const SignalLog& log) {
+      const FingerLoopOptions o = Case1Options(set);
+      const double K_s = o.gains.K_s, K_i = o.gains.K_i;
+      const double push = o.bursts.force, width = o.bursts.width, t0 = o.bursts.delay;
+      // The reference model's closed-form response to the first push: the difference of two
+      // shifted step responses of G_f F / K_i.
+      double peak = 0, peak_time = 0;
+      for (double t = 0; t <= 5.0; t += 1e-3) {
+        const double y = o.gains.G_f * push / K_i *
+                         (UnitStepResponse(K_s, K_i, t) - UnitStepResponse(K_s, K_i, t - width));
+        if (y > peak) peak = y, peak_time = t;
+      }
+      const std::vector<double> r = log.Column("r"), r_d = log.Column("r_d");
+      double yield = 0, yield_time = 0;
+      for (int i = 0; i < log.rows(); ++i)
+        if (log.times[i] < t0 + 5.0 && r[i] - r_d[i] > yield)
+          yield = r[i] - r_d[i], yield_time = log.times[i] - t0;
+      std::vector<KeyFigure> k;
+      k.push_back({"largest yield r - r_d in the first push", yield, "m", "",
+                   "reference model, closed form: " + Fixed(1e3 * peak, 3) + " mm"});
+      k.push_back({"time of the largest yield after the push starts", yield_time, "s", "",
+                   "closed form: " + Fixed(peak_time, 3) + " s"});
+      k.push_back({"RMS of r - r_r", Rms(log, "r", "r_r"), "m", "",
+                   "r follows r_r (Fig 8: r and r_r overlap)"});
+      return k;
+    };
+    registry->Add(e);
+  }
+}
+
+// ---- cases 2 and 3: posture while enclosing a ball; tracking an opening/closing demand ----
+std::vector<FingerLoopOptions> Case2Loops() {
+  std::vector<FingerLoopOptions> loops;
+  for (BerulDigit d : {BerulDigit::kThumb, BerulDigit::kIndex}) {
+    FingerLoopOptions o = DefaultFingerLoopOptions(d);
+    o.gains = kCase3Gains;
+    o.object = SpongyBallParameters();  // "a ball with a diameter of about 6 cm"
+    o.demand.depth = o.object_gap + 0.003;
+    o.demand.approach_time = 2.0;
+    loops.push_back(o);
+  }
+  return loops;
+}
+
+std::vector<FingerLoopOptions> Case3Loops(bool ismc = true, double mass_scale = 1.0,
+                                          double friction_scale = 1.0) {
+  std::vector<FingerLoopOptions> loops;
+  for (BerulDigit d : kDigits) {
+    FingerLoopOptions o = DefaultFingerLoopOptions(d);
+    o.gains = kCase3Gains;
+    o.demand.close_amplitude = 0.02;  // close by 2 cm and open again
+    o.demand.close_frequency = 0.2;
+    o.ismc.mass_estimate_scale = mass_scale;
+    if (!ismc) o.ismc.Gamma_0 = 0;
+    o.friction_scale = friction_scale;
+    loops.push_back(o);
+  }
+  return loops;
+}
+
+void RegisterCases2And3(DiagramRegistry* registry) {
+  DiagramEntry c2;
+  c2.name = "berul_case2_posture";
+  c2.paper = "003";
+  c2.description =
+      "case 2: thumb and index finger close on a 6 cm ball while the posture controller (eq 11-13, "
+      "the paper's gains) pulls the redundant joints towards the nominal posture";
+  c2.duration = 6.0;
+  c2.simulator = LoopSimulator();
+  c2.log_period = 2e-3;
+  c2.build = [] { return BuildHand(Case2Loops(), "berul_case2_posture"); };
+  for (const char* d : {"thumb.", "index."}) {
+    c2.units.merge(LoopUnits(d));
+    const auto f = LoopFigures(d, std::string(d) + " ", true, true);
+    c2.figures.insert(c2.figures.end(), f.begin(), f.end());
+  }
+  c2.key_figures = [](const SignalLog& log) {
+    std::vector<KeyFigure> k;
+    for (const std::string d : {"thumb", "index"}) {
+      const std::vector<double> U = log.Column(d + ".U");
+      k.push_back({d + ": posture cost U at the start and the end", U.back(), "1", "",
+                   "U(0) = " + Fixed(U.front()) + "; eq 17: U decreases"});
+      k.push_back({d + ": RMS of r - r_r", Rms(log, d + ".r", d + ".r_r"), "m", "",
+                   "the task keeps priority over the posture"});
+    }
+    return k;
+  };
+  registry->Add(c2);
+
+  DiagramEntry c3;
+  c3.name = "berul_case3_tracking";
+  c3.paper = "003";
+  c3.description =
+      "case 3 (Fig 10): thumb, index and ring finger track a 2 cm close-and-open demand at 0.2 Hz "
+      "without an object, with stiction, K_s 8, K_i 18 (omega_n 4.24 rad/s, zeta 0.94)";
+  c3.duration = 10.0;
+  c3.simulator = LoopSimulator();
+  c3.log_period = 2e-3;
+  c3.build = [] { return BuildHand(Case3Loops(), "berul_case3_tracking"); };
+  for (BerulDigit d : kDigits) {
+    const std::string p = std::string(DigitName(d)) + ".";
+    c3.units.merge(LoopUnits(p));
+    const auto f = LoopFigures(p, p + " ", false, false);
+    c3.figures.push_back(f.front());
+  }
+  c3.key_figures = [](const SignalLog& log) {
+    std::vector<KeyFigure> k;
+    for (BerulDigit d : kDigits) {
+      const std::string p = DigitName(d);
+      k.push_back({p + ": RMS tracking error r - r_d", Rms(log, p + ".r", p + ".r_d"), "m", "",
+                   "Fig 10: r follows r_d while opening and closing (stroke 20 mm)"});
+    }
+    return k;
+  };
+  registry->Add(c3);
+}
+
+// ---- cases 4 and 5: the tuner on three objects (Tables I-IV) ----
+struct GraspCase {
+  const char* name;
+  const char* object_name;
+  GraspedObjectParameters (*object)();
+  double F_L2_volts;
+  const char* table;
+  double paper_G_f[3];  // thumb, index, ring
+};
+
+const GraspCase kGraspCases[] = {
+    {"berul_grasp",
+     "hard rubber ball",
+     RubberBallParameters,
+     0.01,
+     "Table I",
+     {9.519, 9.959, 9.993}},
+    {"berul_grasp_rubber_40mV",
+     "hard rubber ball",
+     RubberBallParameters,
+     0.04,
+     "Table II",
+     {8.349, 9.851, 9.118}},
+    {"berul_grasp_spongy",
+     "hard spongy ball",
+     SpongyBallParameters,
+     0.02,
+     "Table III",
+     {9.810, 9.969, 9.998}},
+    {"berul_grasp_balloon",
+     "soft balloon",
+     BalloonParameters,
+     0.02,
+     "Table IV",
+     {9.689, 9.866, 9.401}},
+};
+
+std::vector<FingerLoopOptions> GraspLoops(const GraspCase& c) {
+  std::vector<FingerLoopOptions> loops;
+  for (BerulDigit d : kDigits) loops.push_back(GraspOptions(d, c.object(), c.F_L2_volts));
+  return loops;
+}
+
+// The tuned G_f in the paper's units (f_s in V, r in m).
+double PaperUnitsGf(double G_f_si) { return G_f_si * kNewtonsPerVolt; }
+
+void RegisterGrasps(DiagramRegistry* registry) {
+  for (const GraspCase& c : kGraspCases) {
+    DiagramEntry e;
+    e.name = c.name;
+    e.paper = "003";
+    e.description =
+        std::string("case ") + (c.object == RubberBallParameters ? "4" : "5") +
+        ": thumb, index and ring finger close on the " + c.object_name +
+        "; the tuner (Fig 5) lowers G_f from 10 (paper units) until f_s passes F_L2 = " +
+        Fixed(c.F_L2_volts, 2) + " V (" + c.table + ")";
+    e.duration = 12.0;
+    e.simulator = LoopSimulator();
+    e.log_period = 5e-3;
+    e.build = [c] { return BuildHand(GraspLoops(c), c.name); };
+    for (BerulDigit d : kDigits) {
+      const std::string p = std::string(DigitName(d)) + ".";
+      e.units.merge(LoopUnits(p));
+      e.figures.push_back({p + "force", p + " sensed force f_s", {p + "f_s"}, "N"});
+      e.figures.push_back({p + "gain", p + " tuned G_f", {p + "G_f"}, "m/(N*s^2)"});
+    }
+    e.figures.push_back(
+        {"radius", "ring finger: r, r_r and r_d", {"ring.r", "ring.r_r", "ring.r_d"}, "m"});
+    e.key_figures = [c](const SignalLog& log) {
+      std::vector<KeyFigure> k;
+      for (int i = 0; i < 3; ++i) {
+        const std::string p = DigitName(kDigits[i]);
+        k.push_back({p + ": tuned G_f (paper units, f_s in V)",
+                     PaperUnitsGf(Final(log, p + ".G_f")), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
+                     c.table});
+        k.push_back({p + ": final f_s", Final(log, p + ".f_s"), "N", "",
+                     "F_L2 = " + Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N"});
+      }
+      return k;
+    };
+    registry->Add(e);
+  }
+}
+
+// ---- studies ----
+RunResult RunEntry(const DiagramRegistry& registry, const std::string& name) {
+  const PreparedDiagram prepared(registry.Find(name));
+  RunResult result = prepared.Run(prepared.DefaultRequest());
+  if (!result.ok) throw SimulationError(name + ": " + result.error);
+  return result;
+}
+
+void RegisterStudies(DiagramRegistry* registry) {
+  StudyEntry trends;
+  trends.name = "gf_tuning_trends";
+  trends.paper = "003";
+  trends.description =
+      "The tuner's trends stated in sections 5.4-5.5 and 6: on the same object a higher F_L2 gives "
+      "a lower G_f (Tables I, II); at the same F_L2 the softer object gives the lower G_f (Tables "
+      "III, IV). Runs the four berul_grasp diagrams.";
+  trends.run = [] {
+    // Looked up when the study runs: the registry being filled here is copied into place.
+    std::map<std::string, SignalLog> logs;
+    for (const GraspCase& c : kGraspCases) logs[c.name] = RunEntry(BuiltinDiagrams(), c.name).log;
+    std::vector<KeyFigure> k;
+    for (BerulDigit d : kDigits) {
+      const std::string p = std::string(DigitName(d)) + ".G_f";
+      const double low = PaperUnitsGf(Final(logs["berul_grasp"], p));
+      const double high = PaperUnitsGf(Final(logs["berul_grasp_rubber_40mV"], p));
+      const double spongy = PaperUnitsGf(Final(logs["berul_grasp_spongy"], p));
+      const double balloon = PaperUnitsGf(Final(logs["berul_grasp_balloon"], p));
+      k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
+                   "m/(V*s^2)", "< 0", high < low ? "holds" : "does NOT hold"});
+      k.push_back({std::string(DigitName(d)) + ": G_f(balloon) - G_f(spongy), 0.02 V",
+                   balloon - spongy, "m/(V*s^2)", "< 0",
+                   balloon < spongy ? "holds" : "does NOT hold"});
+    }
+    return k;
+  };
+  registry->AddStudy(trends);
+
+  StudyEntry robust;
+  robust.name = "ismc_vs_feedback_linearisation";
+  robust.paper = "003";
+  robust.description =
+      "The comparison the paper argues (section 3.1.2) but does not plot: case 3's tracking task "
+      "with a 30 % mass underestimate and the plants' stiction, once with ISMC and once with "
+      "F_1 = 0 (plain feedback linearisation, Gamma_0 = 0).";
+  robust.run = [] {
+    std::vector<KeyFigure> k;
+    double rms[2][3];
+    for (int with_ismc = 0; with_ismc < 2; ++with_ismc) {
+      DiagramEntry e;
+      e.name = with_ismc ? "case3_ismc" : "case3_feedback_linearisation";
+      e.duration = 10.0;
+      e.simulator = LoopSimulator();
+      e.log_period = 2e-3;
+      e.build = [with_ismc] { return BuildHand(Case3Loops(with_ismc == 1, 0.7, 1.0), "case3"); };
+      const PreparedDiagram prepared(e);
+      const RunResult result = prepared.Run(prepared.DefaultRequest());
+      if (!result.ok) throw SimulationError(e.name + ": " + result.error);
+      for (int i = 0; i < 3; ++i) {
+        const std::string p = DigitName(kDigits[i]);
+        rms[with_ismc][i] = Rms(result.log, p + ".r", p + ".r_d");
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const std::string p = DigitName(kDigits[i]);
+      k.push_back({p + ": RMS r - r_d, feedback linearisation only", rms[0][i], "m", "", ""});
+      k.push_back({p + ": RMS r - r_d, ISMC", rms[1][i], "m", "",
+                   rms[1][i] < rms[0][i]
+                       ? "ISMC " + Fixed(rms[0][i] / rms[1][i], 1) + " x smaller: the claim holds"
+                       : "ISMC is not better here: the claim does NOT hold"});
+    }
+    return k;
+  };
+  registry->AddStudy(robust);
+}
+
+}  // namespace
+
+void RegisterPaper003Diagrams(DiagramRegistry* registry) {
+  RegisterIsmcFinger(registry);
+  RegisterCase1(registry);
+  RegisterCases2And3(registry);
+  RegisterGrasps(registry);
+  RegisterStudies(registry);
+}
+
+}  // namespace handsim
