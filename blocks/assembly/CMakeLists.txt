@@ -1,1 +1,2 @@
-target_sources(handsim_blocks PRIVATE environment_contact_force.cc indeg_amplifier.cc)
+target_sources(handsim_blocks PRIVATE environment_contact_force.cc indeg_amplifier.cc
+  assembly_strategy.cc test_data_generator.cc)

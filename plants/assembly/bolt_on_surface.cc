@@ -1,0 +1,179 @@
+#include "plants/assembly/bolt_on_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace handsim::assembly {
+
+BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
+    : grasp_input_(o.grasp_stiffness_input), hole_input_(o.hole_position_input) {
+  CheckHoleContactParameters(o.contact, "BoltOnSurface");
+  const HoleContactParameters& c = o.contact;
+  mass_ = DeclarePositiveParameter("mass", 0.1, "kg", "bolt and fingertips moving with it");
+  damping_ratio_ = DeclareNumericParameter("damping_ratio", 0.7, "1", 0, kInfinity,
+                                           "zeta of the grasp: D_i = 2 zeta sqrt(K_i m)");
+  stiffness_ = DeclareNumericParameter(
+      ParameterSpec{"stiffness", Eigen::Vector2d(2000, 2000), "N/m", 0, kInfinity,
+                    "grasp stiffness K_x, K_y (unused with the grasp_stiffness input)"});
+  rotational_stiffness_ =
+      DeclareNumericParameter("rotational_stiffness", 0.05, "N*m/rad", 0, kInfinity,
+                              "K_psi about the bolt axis (unused with the grasp_stiffness input)");
+  rotational_damping_ = DeclarePositiveParameter("rotational_damping", 5e-4, "N*m*s/rad",
+                                                 "viscous resistance to turning the bolt");
+  insertion_damping_ = DeclarePositiveParameter("insertion_damping", 200, "N*s/m",
+                                                "viscous resistance to sliding into the hole");
+  hole_position_ = DeclareNumericParameter(
+      ParameterSpec{"hole_position", Vector(o.hole_position), "m", -kInfinity, kInfinity,
+                    "hole centre in the surface frame (origin: the bolt's start)"});
+  hole_depth_ = DeclarePositiveParameter("hole_depth", 0.02, "m", "depth of the hole");
+  edge_slope_ = DeclareNumericParameter("edge_slope", 1.0, "1", 0, kInfinity,
+                                        "lateral push per unsupported pressing force at the edge");
+  wall_stiffness_ = DeclareNumericParameter("wall_stiffness", 1e4, "N/m", 0, kInfinity,
+                                            "lateral stiffness of the hole's wall once in");
+  groove_lock_stiffness_ =
+      DeclareNumericParameter("groove_lock_stiffness", 1.0, "N*m/rad", 0, kInfinity,
+                              "torsional stiffness of the keys in the grooves once in");
+  engagement_depth_ = DeclarePositiveParameter(
+      "engagement_depth", 1e-3, "m", "depth over which the bolt becomes held by the hole");
+  hole_radius_ = DeclarePositiveParameter("hole_radius", c.hole_radius, "m",
+                                          "a: radius over which the force drops to 0 (eq 17-20)");
+  friction_coefficient_ = DeclareNumericParameter("friction_coefficient", c.friction_coefficient,
+                                                  "1", 0, kInfinity, "mu bolt/surface");
+  centring_tolerance_ = DeclarePositiveParameter("centring_tolerance", c.centring_tolerance, "m",
+                                                 "the bolt is centred for r below this");
+  groove_count_ = DeclareNumericParameter("groove_count", c.groove_count, "1", 1, 1e6,
+                                          "grooves around the bolt; the fraction is ignored");
+  groove_angle_ = DeclareNumericParameter("groove_angle", c.groove_angle, "rad", -kInfinity,
+                                          kInfinity, "bolt rotation at which the grooves match");
+  alignment_tolerance_ =
+      DeclarePositiveParameter("alignment_tolerance", c.alignment_tolerance, "rad",
+                               "misalignment over which the groove force ramps", std::numbers::pi);
+  slip_velocity_ = DeclarePositiveParameter("slip_velocity", c.slip_velocity, "m/s",
+                                            "friction regularisation speed");
+
+  DeclareVectorInputPort("position_command", 2);
+  DeclareVectorInputPort("rotation_command", 1);
+  DeclareVectorInputPort("force_command", 1);
+  if (grasp_input_) DeclareVectorInputPort("grasp_stiffness", 36);
+  if (hole_input_) hole_port_ = DeclareVectorInputPort("hole_position", 2).index();
+  DeclareContinuousState(6);
+  DeclareVectorOutputPort("position", 2, &BoltOnSurface::CalcPosition, DependsOn::NoInputs());
+  DeclareVectorOutputPort("velocity", 2, &BoltOnSurface::CalcVelocity, DependsOn::NoInputs());
+  DeclareVectorOutputPort("rotation", 1, &BoltOnSurface::CalcRotation, DependsOn::NoInputs());
+  DeclareVectorOutputPort("depth", 1, &BoltOnSurface::CalcDepth, DependsOn::NoInputs());
+  DeclareVectorOutputPort("force", 1, &BoltOnSurface::CalcForce,
+                          hole_input_ ? DependsOn::Inputs({"force_command", "hole_position"})
+                                      : DependsOn::Inputs({"force_command"}));
+}
+
+Eigen::Vector2d BoltOnSurface::Hole(const Context& context) const {
+  const ConstVectorView hole = hole_input_ ? EvalVectorInput(context, hole_port_)
+                                           : context.get_numeric_parameter(hole_position_);
+  return Eigen::Vector2d(hole[0], hole[1]);
+}
+
+HoleContactParameters BoltOnSurface::Contact(const Context& context, double pressing_force) const {
+  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  HoleContactParameters p;
+  p.pressing_force = pressing_force;
+  p.hole_radius = param(hole_radius_);
+  p.friction_coefficient = param(friction_coefficient_);
+  p.centring_tolerance = param(centring_tolerance_);
+  p.groove_count = static_cast<int>(param(groove_count_));
+  p.groove_angle = param(groove_angle_);
+  p.alignment_tolerance = param(alignment_tolerance_);
+  p.slip_velocity = param(slip_velocity_);
+  return p;
+}
+
+double BoltOnSurface::SurfaceForce(const Context& context) const {
+  const ConstVectorView s = context.get_continuous_state();
+  const Eigen::Vector2d hole = Hole(context);
+  const double f_cmd = std::max(0.0, EvalVectorInput(context, 2)[0]);
+  const double engaged =
+      SmoothStep(s[kDepth] / context.get_numeric_parameter_scalar(engagement_depth_));
+  return NormalContactForce(Contact(context, f_cmd), s[kX] - hole[0], s[kY] - hole[1],
+                            s[kRotation]) *
+         (1 - engaged);
+}
+
+void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdot) const {
+  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const ConstVectorView s = context.get_continuous_state();
+  const ConstVectorView cmd = EvalVectorInput(context, 0);
+  const double psi_cmd = EvalVectorInput(context, 1)[0];
+  const double f_cmd = std::max(0.0, EvalVectorInput(context, 2)[0]);
+  double kx, ky, kpsi;
+  if (grasp_input_) {
+    const ConstVectorView g = EvalVectorInput(context, 3);
+    kx = std::max(0.0, g[0]);
+    ky = std::max(0.0, g[7]);
+    kpsi = std::max(0.0, g[35]);
+  } else {
+    const ConstVectorView k = context.get_numeric_parameter(stiffness_);
+    kx = k[0];
+    ky = k[1];
+    kpsi = param(rotational_stiffness_);
+  }
+  const double m = param(mass_), zeta = param(damping_ratio_);
+  const Eigen::Vector2d hole = Hole(context);
+  const HoleContactParameters p = Contact(context, f_cmd);
+  const Eigen::Vector2d rel(s[kX] - hole[0], s[kY] - hole[1]);
+  const Eigen::Vector2d v(s[kVx], s[kVy]);
+  const double r = rel.norm();
+  const double engaged = SmoothStep(s[kDepth] / param(engagement_depth_));
+  const double delta = GrooveMisalignment(s[kRotation], p.groove_angle, p.groove_count);
+  const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
+
+  const Wrench friction =
+      ContactWrench(normal * (1 - engaged), p.friction_coefficient, v, p.slip_velocity);
+  const Eigen::Vector2d edge = -param(edge_slope_) * (f_cmd - normal) * (1 - engaged) * rel /
+                               std::max(r, 0.5 * p.centring_tolerance);
+  const Eigen::Vector2d wall = -param(wall_stiffness_) * engaged * rel;
+  const Eigen::Vector2d spring(kx * (cmd[0] - s[kX]), ky * (cmd[1] - s[kY]));
+  const Eigen::Vector2d damper(2 * zeta * std::sqrt(kx * m) * v.x(),
+                               2 * zeta * std::sqrt(ky * m) * v.y());
+  const Eigen::Vector2d a = (spring - damper + friction.head<2>() + edge + wall) / m;
+
+  const double centred = 1 - SmoothStep(r / p.centring_tolerance);
+  const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
+  const double gate = std::max(centred * aligned, engaged);
+  const double z_rate =
+      s[kDepth] < param(hole_depth_) ? gate * f_cmd / param(insertion_damping_) : 0.0;
+
+  xdot[kX] = v.x();
+  xdot[kY] = v.y();
+  xdot[kVx] = a.x();
+  xdot[kVy] = a.y();
+  xdot[kDepth] = z_rate;
+  xdot[kRotation] =
+      (kpsi * (psi_cmd - s[kRotation]) - param(groove_lock_stiffness_) * engaged * delta) /
+      param(rotational_damping_);
+}
+
+void BoltOnSurface::CalcPosition(const Context& context, VectorView y) const {
+  const ConstVectorView s = context.get_continuous_state();
+  y[0] = s[kX];
+  y[1] = s[kY];
+}
+
+void BoltOnSurface::CalcVelocity(const Context& context, VectorView y) const {
+  const ConstVectorView s = context.get_continuous_state();
+  y[0] = s[kVx];
+  y[1] = s[kVy];
+}
+
+void BoltOnSurface::CalcRotation(const Context& context, VectorView y) const {
+  y[0] = context.get_continuous_state()[kRotation];
+}
+
+void BoltOnSurface::CalcDepth(const Context& context, VectorView y) const {
+  y[0] = context.get_continuous_state()[kDepth];
+}
+
+void BoltOnSurface::CalcForce(const Context& context, VectorView y) const {
+  y[0] = SurfaceForce(context);
+}
+
+}  // namespace handsim::assembly

@@ -1,0 +1,81 @@
+// BoltOnSurface: the grooved bolt of paper 000 held compliantly by the hand and pressed on the
+// holed surface: its planar position, its penetration depth into the hole and its rotation about
+// its axis, under the grasp stiffness, surface friction, the hole's edge (eq 17-20) and groove.
+//
+// Frame: the surface plane (x, y), origin at the bolt's start (the state's initial value); the hole
+// centre is the parameter "hole_position". Depth z >= 0 grows into the hole.
+//
+// Model (state x, y, v_x, v_y, z, psi):
+//   m a = K (p_cmd - p) - D v + f_friction + f_edge + f_wall,   D_i = 2 zeta sqrt(K_i m)
+//   F_N = NormalContactForce(hole params with F_C = force_command, p - hole, psi)  (eq 20 + groove)
+//   e = SmoothStep(z / engagement_depth): how far the bolt is in the hole (0 on the surface)
+//   f_friction = Coulomb friction mu (1 - e) F_N against v, regularised below slip_velocity
+//   f_edge = -edge_slope (F_cmd - F_N)(1 - e) (p - hole) / max(r, centring_tolerance / 2): the
+//            part of the pressing force the hole's edge does not carry turns into a push towards
+//            the centre (a chamfer of slope edge_slope); it is what lets a soft grasp centre itself
+//   f_wall = -wall_stiffness e (p - hole): the hole's wall once the bolt is in
+//   z' = gate F_cmd / insertion_damping until hole_depth, gate = max(centred(r) aligned(psi), e),
+//        centred = 1 - SmoothStep(r / centring_tolerance), aligned = 1 - SmoothStep(|delta| /
+//        alignment_tolerance), delta the groove misalignment: the bolt drops in only when centred
+//        with its groove aligned, and once in it keeps going
+//   D_psi psi' = K_psi (psi_cmd - psi) - groove_lock_stiffness e delta
+#pragma once
+
+#include "blocks/assembly/environment_contact_force.h"
+#include "framework/leaf_system.h"
+
+namespace handsim::assembly {
+
+struct BoltOnSurfaceOptions {
+  /// true: an input "grasp_stiffness" (36, a row-major 6x6 in the surface frame, translations
+  /// x, y, z then rotations) gives K_x = G(0,0), K_y = G(1,1), K_psi = G(5,5); false: the
+  /// parameters "stiffness" and "rotational_stiffness" do.
+  bool grasp_stiffness_input = false;
+  /// true: an input "hole_position" (2) [m] gives the hole centre instead of the parameter.
+  bool hole_position_input = false;
+  HoleContactParameters contact;  ///< pressing_force is unused: force_command gives it
+  Eigen::Vector2d hole_position = Eigen::Vector2d::Zero();  ///< [m]
+};
+
+/// Inputs: "position_command" (2) [m], "rotation_command" (1) [rad], "force_command" (1) [N]
+/// (negative is taken as 0), with grasp_stiffness_input "grasp_stiffness" (36), then with
+/// hole_position_input "hole_position" (2) [m].
+/// Outputs: "position" (2) [m], "velocity" (2) [m/s], "rotation" (1) [rad], "depth" (1) [m]
+/// (state only); "force" (1) [N]: the surface's normal force F_N (1 - e), which depends on
+/// force_command directly.
+/// Parameters: "mass" [kg] (0, inf) 0.1; "damping_ratio" [1] [0, inf) 0.7; "stiffness" (2)
+/// [N/m] [0, inf) (2000, 2000); "rotational_stiffness" [N*m/rad] [0, inf) 0.05;
+/// "rotational_damping" [N*m*s/rad] (0, inf) 5e-4; "insertion_damping" [N*s/m] (0, inf) 200;
+/// "hole_position" (2) [m]; "hole_depth" [m] (0, inf) 0.02; "edge_slope" [1] [0, inf) 1;
+/// "wall_stiffness" [N/m] [0, inf) 1e4; "groove_lock_stiffness" [N*m/rad] [0, inf) 1;
+/// "engagement_depth" [m] (0, inf) 1e-3; and the hole's "hole_radius", "friction_coefficient",
+/// "centring_tolerance", "groove_count", "groove_angle", "alignment_tolerance", "slip_velocity"
+/// as in EnvironmentContactForce.
+class BoltOnSurface final : public LeafSystem {
+ public:
+  /// Throws DiagramError for contact parameters outside their ranges.
+  explicit BoltOnSurface(const BoltOnSurfaceOptions& options = {});
+
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
+
+  static constexpr int kX = 0, kY = 1, kVx = 2, kVy = 3, kDepth = 4, kRotation = 5;
+
+ private:
+  Eigen::Vector2d Hole(const Context& context) const;
+  HoleContactParameters Contact(const Context& context, double pressing_force) const;
+  double SurfaceForce(const Context& context) const;
+  void CalcPosition(const Context& context, VectorView y) const;
+  void CalcVelocity(const Context& context, VectorView y) const;
+  void CalcRotation(const Context& context, VectorView y) const;
+  void CalcDepth(const Context& context, VectorView y) const;
+  void CalcForce(const Context& context, VectorView y) const;
+
+  bool grasp_input_, hole_input_;
+  int hole_port_ = -1;
+  int mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
+      insertion_damping_, hole_position_, hole_depth_, edge_slope_, wall_stiffness_,
+      groove_lock_stiffness_, engagement_depth_, hole_radius_, friction_coefficient_,
+      centring_tolerance_, groove_count_, groove_angle_, alignment_tolerance_, slip_velocity_;
+};
+
+}  // namespace handsim::assembly

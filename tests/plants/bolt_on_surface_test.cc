@@ -1,0 +1,172 @@
+// BoltOnSurface against closed forms: the steady lag of a bolt dragged over the surface
+// ((mu F + D v) / K), the Coulomb stopping distance of a free bolt, and the rule that the bolt
+// drops into the hole only when centred with its groove aligned (then at F / insertion_damping).
+#include "plants/assembly/bolt_on_surface.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "blocks/continuous/integrator.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+
+using namespace handsim;
+using namespace handsim::assembly;
+
+namespace {
+
+SimulatorConfig Tight() {
+  SimulatorConfig c;
+  c.rtol = 1e-9;
+  c.atol = 1e-12;
+  return c;
+}
+
+int Param(const BoltOnSurface& plant, const std::string& name) {
+  for (int i = 0; i < plant.num_parameters(); ++i)
+    if (plant.get_parameter_spec(i).name == name) return i;
+  FAIL("no parameter " << name);
+  return -1;
+}
+
+void Fix(Context* c, const Eigen::Vector2d& position, double rotation, double force) {
+  c->FixInputPort(0, Vector(position));
+  c->FixInputPort(1, Vector::Constant(1, rotation));
+  c->FixInputPort(2, Vector::Constant(1, force));
+}
+
+}  // namespace
+
+TEST_CASE("a bolt dragged over the flat surface lags its command by (mu F + D v) / K") {
+  BoltOnSurfaceOptions o;
+  o.hole_position = Eigen::Vector2d(1, 1);  // far away: flat surface, F_N = F_cmd
+  const double v = 0.02, f = 10, mu = o.contact.friction_coefficient, k = 2000, m = 0.1;
+  const double zeta = 0.5;
+  DiagramBuilder b;
+  auto* speed = b.AddSystem<Constant>(Vector(Eigen::Vector2d(v, 0)));
+  auto* ramp = b.AddSystem<Integrator>(2);
+  auto* plant = b.AddNamedSystem<BoltOnSurface>("bolt", o);
+  auto* zero = b.AddSystem<Constant>(0.0);
+  auto* force = b.AddSystem<Constant>(f);
+  b.Connect(*speed, *ramp);
+  b.Connect(ramp->get_output_port(0), plant->get_input_port("position_command"));
+  b.Connect(zero->get_output_port(0), plant->get_input_port("rotation_command"));
+  b.Connect(force->get_output_port(0), plant->get_input_port("force_command"));
+  auto d = b.Build();
+  Simulator sim(*d, nullptr, Tight());
+  Context& pc = sim.get_mutable_context().GetMutableSubsystemContext(*plant);
+  pc.SetNumericParameter(Param(*plant, "damping_ratio"), zeta);
+  pc.SetNumericParameter(Param(*plant, "mass"), m);
+  sim.AdvanceTo(0.5);  // the transient (decay rate zeta omega = 70 /s) is gone
+  const Context& c = sim.get_context();
+  const double lag =
+      v * 0.5 - plant->get_output_port("position").Eval(c.GetSubsystemContext(*plant))[0];
+  const double expected = (mu * f + 2 * zeta * std::sqrt(k * m) * v) / k;
+  CHECK(lag == Approx(expected).epsilon(1e-5));
+  CHECK(std::abs(plant->get_output_port("position").Eval(c.GetSubsystemContext(*plant))[1]) <
+        1e-12);
+  CHECK(plant->get_output_port("force").Eval(c.GetSubsystemContext(*plant))[0] == Approx(f));
+}
+
+TEST_CASE("a free bolt sliding on the surface stops after m v0^2 / (2 mu F)") {
+  BoltOnSurfaceOptions o;
+  o.hole_position = Eigen::Vector2d(1, 1);
+  BoltOnSurface plant(o);
+  Simulator sim(plant, nullptr, Tight());
+  Context& c = sim.get_mutable_context();
+  c.SetNumericParameter(Param(plant, "stiffness"), Matrix::Zero(2, 1));  // no grasp spring
+  Fix(&c, Eigen::Vector2d::Zero(), 0, 10);
+  Vector x0 = Vector::Zero(6);
+  const double v0 = 0.1, m = 0.1, f = 10, mu = 0.2, v_eps = o.contact.slip_velocity;
+  x0[BoltOnSurface::kVx] = v0;
+  c.SetContinuousState(x0);
+  sim.AdvanceTo(0.05);  // stops after v0 / a = 5 ms
+  // Constant deceleration a = mu F / m down to v_eps, then (regularised) exponential decay with
+  // time constant v_eps / a, which adds v_eps^2 / a: (v0^2 - v_eps^2) / 2a + v_eps^2 / a.
+  const double a = mu * f / m;
+  const double expected = (v0 * v0 + v_eps * v_eps) / (2 * a);
+  CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kX] ==
+        Approx(expected).epsilon(1e-6));
+  CHECK(std::abs(sim.get_context().get_continuous_state()[BoltOnSurface::kVx]) < 1e-9);
+}
+
+TEST_CASE("the bolt drops into the hole only when centred with its groove aligned") {
+  BoltOnSurfaceOptions o;  // hole at the origin, groove at 0 rad, one groove
+  const double f = 10, c_z = 200;
+  SECTION("centred, misaligned: stays on the surface, feeling the full force") {
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Fix(&sim.get_mutable_context(), Eigen::Vector2d::Zero(), 0.5, f);
+    Vector x0 = Vector::Zero(6);
+    x0[BoltOnSurface::kRotation] = 0.5;
+    sim.get_mutable_context().SetContinuousState(x0);
+    sim.AdvanceTo(0.2);
+    CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kDepth] == 0.0);
+    CHECK(plant.get_output_port("force").Eval(sim.get_context())[0] == Approx(f));
+  }
+  SECTION("aligned but 1 mm off the centre (no edge push): stays on the surface") {
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Context& c = sim.get_mutable_context();
+    c.SetNumericParameter(Param(plant, "edge_slope"), 0.0);
+    Fix(&c, Eigen::Vector2d(1e-3, 0), 0, f);
+    Vector x0 = Vector::Zero(6);
+    x0[BoltOnSurface::kX] = 1e-3;
+    c.SetContinuousState(x0);
+    sim.AdvanceTo(0.2);
+    CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kDepth] == 0.0);
+    // On the edge: eq 19, F = (F / a) sqrt(r (2a - r)).
+    const double a = o.contact.hole_radius, r = 1e-3;
+    CHECK(plant.get_output_port("force").Eval(sim.get_context())[0] ==
+          Approx(f / a * std::sqrt(r * (2 * a - r))));
+  }
+  SECTION("centred and aligned: goes in at F / insertion_damping, with no surface force") {
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Fix(&sim.get_mutable_context(), Eigen::Vector2d::Zero(), 0, f);
+    CHECK(plant.get_output_port("force").Eval(sim.get_context())[0] == Approx(0).margin(1e-12));
+    sim.AdvanceTo(0.01);
+    CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kDepth] ==
+          Approx(f / c_z * 0.01).epsilon(1e-6));
+  }
+  SECTION("aligned, 1 mm off, soft grasp: the edge pushes it to the centre and it goes in") {
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Context& c = sim.get_mutable_context();
+    c.SetNumericParameter(Param(plant, "stiffness"), Matrix::Constant(2, 1, 200.0));
+    Fix(&c, Eigen::Vector2d(1e-3, 0), 0, f);
+    Vector x0 = Vector::Zero(6);
+    x0[BoltOnSurface::kX] = 1e-3;
+    c.SetContinuousState(x0);
+    sim.AdvanceTo(0.7);  // the wall's lightly damped ringing (decay rate ~31 /s) has died out
+    const ConstVectorView s = sim.get_context().get_continuous_state();
+    CHECK(s[BoltOnSurface::kDepth] > 5e-3);
+    // Held by the wall (1e4 N/m) against the grasp spring pulling 1 mm away (200 N/m): the
+    // equilibrium 200 * 1e-3 / (1e4 + 200) from the centre.
+    CHECK(s[BoltOnSurface::kX] == Approx(200 * 1e-3 / (1e4 + 200)).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("with the grasp stiffness input the bolt uses G(0,0), G(1,1) and G(5,5)") {
+  BoltOnSurfaceOptions o;
+  o.grasp_stiffness_input = true;
+  o.hole_position = Eigen::Vector2d(1, 1);
+  BoltOnSurface plant(o);
+  Simulator sim(plant, nullptr, Tight());
+  Context& c = sim.get_mutable_context();
+  c.SetNumericParameter(Param(plant, "friction_coefficient"), 0.0);
+  Fix(&c, Eigen::Vector2d(1e-3, 2e-3), 0.3, 10);
+  Eigen::Matrix<double, 36, 1> g = Eigen::Matrix<double, 36, 1>::Zero();
+  g[0] = 500;
+  g[7] = 5000;
+  g[35] = 0.1;
+  c.FixInputPort(3, Vector(g));
+  sim.AdvanceTo(0.5);
+  const ConstVectorView s = sim.get_context().get_continuous_state();
+  // No friction: the springs bring the bolt to its command exactly.
+  CHECK(s[BoltOnSurface::kX] == Approx(1e-3).epsilon(1e-6));
+  CHECK(s[BoltOnSurface::kY] == Approx(2e-3).epsilon(1e-6));
+  // Rotation: first order with time constant D / K = 5e-4 / 0.1 = 5 ms: settled.
+  CHECK(s[BoltOnSurface::kRotation] == Approx(0.3).epsilon(1e-6));
+}
