@@ -8,7 +8,8 @@ install(TARGETS handsim_framework handsim_blocks handsim_plants handsim_diagrams
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim)
 foreach(dir framework blocks plants diagrams)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
-          FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE)
+          FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
+          PATTERN "bullet_internal.h" EXCLUDE)  # the one header that includes Bullet
 endforeach()
 install(EXPORT handsimTargets NAMESPACE handsim:: FILE handsimTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)
