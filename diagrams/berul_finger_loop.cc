@@ -19,6 +19,15 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kControlPeriod = 1e-3;  // [s]: the paper's 1 kHz dSPACE loops
 
+// Reflected actuator inertia [kg*m^2], chosen: a 1e-7 kg*m^2 rotor behind a ~70:1 lead-screw and
+// push-rod transmission. It makes the task-space mass ~0.3 kg instead of 10-40 g, the posture
+// gains come close to the paper's, and the stiffest mode (the stiction slope Fs / eps over the
+// inertia, ~800 1/s) slow enough for a fixed 1 ms explicit step. (delta stays at the
+// task_space_models value: at 0.005 m/s the ring finger hunted in stick-slip on the rubber ball.)
+constexpr double kActuatorInertia = 5e-4;
+constexpr double kPostureDamping = 0.05;     // K_dp [N*m*s/rad]: K_dp T / M < 2 at 1 kHz
+constexpr double kPostureSlidingGain = 200;  // K_SL [1/s^2]: above |B M^-1 G| (eq 29)
+
 // The hand is "kept upright" in the paper's cases 2 and 3: the fingers point up, so gravity acts
 // along -x of each finger's base frame (x runs along the extended finger).
 constexpr double kUprightGravityAngle = kPi;
@@ -31,9 +40,10 @@ BerulFingerParameters FingerParameters(const FingerLoopOptions& o) {
   p.coulomb *= o.friction_scale;
   p.stiction *= o.friction_scale;
   p.smoothing_velocity = o.smoothing_velocity;
+  p.actuator_inertia = Vector::Constant(p.coupling.cols(), o.actuator_inertia);
   p.contact_force_input = true;
   if (o.theta0.size() > 0) p.theta0 = o.theta0;
-  if (o.object) {
+  {
     // Place the object centre beyond the fingertip along its closing direction (all actuated
     // coordinates increasing), R + pad + gap away, so that r(0) = R + pad + gap.
     const BerulFinger probe(p);
@@ -43,9 +53,9 @@ BerulFingerParameters FingerParameters(const FingerLoopOptions& o) {
     const Eigen::Vector2d closing =
         berul::FingertipJacobian(chain, q) *
         (probe.GetCoupling(*context) * berul::JointVector::Ones(probe.num_dofs()));
-    p.object_center =
-        berul::FingertipPosition(chain, q) +
-        (o.object->radius + o.object->pad_radius + o.object_gap) * closing.normalized();
+    const double distance =
+        o.object ? o.object->radius + o.object->pad_radius + o.object_gap : o.free_center_distance;
+    p.object_center = berul::FingertipPosition(chain, q) + distance * closing.normalized();
   }
   return p;
 }
@@ -57,18 +67,19 @@ BerulThumbParameters ThumbLoopParameters(const FingerLoopOptions& o) {
   p.coulomb *= o.friction_scale;
   p.stiction *= o.friction_scale;
   p.smoothing_velocity = o.smoothing_velocity;
+  p.actuator_inertia = Eigen::Vector2d::Constant(o.actuator_inertia);
   p.contact_force_input = true;
   if (o.theta0.size() > 0) p.theta0 = o.theta0.head<2>();
-  if (o.object) {
+  {
     const BerulThumb probe(p);
     const auto context = probe.CreateDefaultContext();
     const berul::ThumbModel model = probe.GetModel(*context);
     // Closing: the push-rod flexes the chain (theta_0 increasing); abduction stays.
     const Eigen::Vector3d closing =
         berul::ThumbTipJacobian(model, p.theta0) * Eigen::Vector2d(1, 0);
-    p.object_center =
-        berul::ThumbTipPosition(model, p.theta0) +
-        (o.object->radius + o.object->pad_radius + o.object_gap) * closing.normalized();
+    const double distance =
+        o.object ? o.object->radius + o.object->pad_radius + o.object_gap : o.free_center_distance;
+    p.object_center = berul::ThumbTipPosition(model, p.theta0) + distance * closing.normalized();
   }
   return p;
 }
@@ -111,6 +122,12 @@ FingerLoopOptions DefaultFingerLoopOptions(BerulDigit digit) {
       break;
   }
   o.gains = o.ismc.gains;
+  o.actuator_inertia = kActuatorInertia;
+  if (o.posture) {
+    o.posture_settings.K_dp = kPostureDamping;
+    o.posture_settings.K_SL = kPostureSlidingGain;
+    o.posture_settings.delta_SL = kPostureSlidingGain * kControlPeriod;
+  }
   return o;
 }
 

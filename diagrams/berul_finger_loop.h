@@ -60,11 +60,20 @@ struct FingerLoopOptions {
   double friction_scale = 1;
   /// Plant friction smoothing velocity [rad/s] (see berul::FrictionParameters).
   double smoothing_velocity = 0.01;
+  /// Reflected actuator inertia on each actuated coordinate [kg*m^2] (plant and controller
+  /// model). The paper's BERUL fingers are driven by motors through lead screws and push-rods;
+  /// their rotors seen through the transmission dominate the light links' inertia. Chosen: see
+  /// DefaultFingerLoopOptions.
+  double actuator_inertia = 0;
   /// The grasped object; none: free motion (f_s = the bursts only).
   std::optional<GraspedObjectParameters> object;
   /// Gap between the pad and the object at the start [m]: the object centre is placed this far
   /// beyond R + pad along the fingertip's closing direction.
   double object_gap = 0.004;
+  /// Without an object, the centre of the task frame is placed this far [m] along the closing
+  /// direction, so that r(0) is this and closing strokes of a few cm stay clear of the
+  /// kinematic minimum of r (where J = 0).
+  double free_center_distance = 0.05;
   DemandProfile demand;
   ForceBursts bursts;
   /// The G_f tuner of Fig 5; none: G_f is the constant gains.G_f.

@@ -141,12 +141,13 @@ std::vector<FigureSpec> LoopFigures(const std::string& prefix, const std::string
   return f;
 }
 
+// Fixed-step rk4 at the controllers' 1 ms: with the actuator inertia of the loops the stiffest
+// mode is ~800 1/s (lambda h = 0.8, inside RK4's stability region), and on ismc_finger the
+// result agrees with cvode-bdf (rtol 1e-6) to 1e-10 m and 1e-10 N at 13x less work.
 SimulatorConfig LoopSimulator() {
   SimulatorConfig c;
-  c.integrator = "cvode-bdf";
-  c.rtol = 1e-6;
-  c.atol = 1e-9;
-  c.max_step = 1e-3;
+  c.integrator = "rk4";
+  c.fixed_step = 1e-3;
   return c;
 }
 

@@ -52,6 +52,7 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
       Fail("stiction must be >= coulomb friction (the breakaway torque is the larger), got " +
            std::to_string(stiction[i]) + " < " + std::to_string(coulomb[i]) + " N*m");
   const Vector theta0 = SizedOrFilled(p.theta0, d, 0.0, "theta0");
+  const Vector actuator_inertia = SizedOrFilled(p.actuator_inertia, d, 0.0, "actuator_inertia");
   const Vector theta_dot0 = SizedOrFilled(p.theta_dot0, d, 0.0, "theta_dot0");
 
   // Ranges are bounds for a robot finger: links up to 1 m and 10 kg.
@@ -82,6 +83,10 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
                                        "speed over which stiction decays to Coulomb friction");
   smoothing_ = DeclarePositiveParameter("smoothing_velocity", p.smoothing_velocity, "rad/s",
                                         "width of the tanh that smooths sign(speed)");
+
+  actuator_inertia_ = DeclareNumericParameter(
+      MakeParameterSpec("actuator_inertia", actuator_inertia, "kg*m^2", 0, 1,
+                        "reflected motor and lead-screw inertia on each actuated coordinate"));
 
   DeclareVectorInputPort("torque", d);
   contact_force_input_ = p.contact_force_input;
@@ -144,7 +149,9 @@ void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView deriv
   if (contact_force_input_)
     rhs += TaskCoordinate(context).jacobian * EvalVectorInput(context, 1)[0];
   derivatives.head(d) = theta_dot;
-  derivatives.tail(d) = dyn.mass.llt().solve(rhs);
+  berul::JointMatrix mass = dyn.mass;
+  mass.diagonal() += context.get_numeric_parameter(actuator_inertia_);
+  derivatives.tail(d) = mass.llt().solve(rhs);
 }
 
 void BerulFinger::CalcQ(const Context& context, VectorView y) const {

@@ -25,10 +25,13 @@ struct BerulFingerParameters {
   Vector viscous;                              ///< b [N*m*s/rad] per dof (empty: zero)
   Vector coulomb;                              ///< Fc [N*m] per dof (empty: zero)
   Vector stiction;                             ///< Fs [N*m] per dof, >= Fc (empty: equal to Fc)
-  double stribeck_velocity = 0.1;              ///< vs [rad/s], > 0
-  double smoothing_velocity = 0.01;            ///< eps [rad/s], > 0
-  Vector theta0;      ///< initial generalised coordinates [rad] (empty: zero)
-  Vector theta_dot0;  ///< initial rates [rad/s] (empty: zero)
+  /// Reflected inertia of each actuator (motor rotor and lead screw seen through the push-rod)
+  /// [kg*m^2 per rad^2 of theta], per dof, >= 0 (empty: zero). Added to C^T M C.
+  Vector actuator_inertia;
+  double stribeck_velocity = 0.1;    ///< vs [rad/s], > 0
+  double smoothing_velocity = 0.01;  ///< eps [rad/s], > 0
+  Vector theta0;                     ///< initial generalised coordinates [rad] (empty: zero)
+  Vector theta_dot0;                 ///< initial rates [rad/s] (empty: zero)
   /// Declare the input "contact_force": a force on the fingertip along +r (out of the object).
   bool contact_force_input = false;
 };
@@ -42,7 +45,8 @@ class BerulFinger final : public LeafSystem {
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity [m/s^2], gravity_angle [rad], object_center [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
-  /// smoothing_velocity [rad/s]. Throws DiagramError for inconsistent sizes or values.
+  /// smoothing_velocity [rad/s], actuator_inertia [kg*m^2]. Throws DiagramError for inconsistent
+  /// sizes or values.
   explicit BerulFinger(const BerulFingerParameters& p);
 
   int num_links() const { return num_links_; }
@@ -69,7 +73,7 @@ class BerulFinger final : public LeafSystem {
   int num_links_, num_dofs_;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
-  int viscous_, coulomb_, stiction_, stribeck_, smoothing_;
+  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;
 };
 
 /// Index finger: two links (proximal 0.045 m, 25 g; middle+distal 0.025 m, 20 g) on two

@@ -162,6 +162,10 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
       DeclarePositiveParameter("abduction_inertia", p.abduction_inertia, "kg*m^2",
                                "inertia of the base and rotor turning with the abduction angle");
 
+  actuator_inertia_ = DeclareNumericParameter(
+      MakeParameterSpec("actuator_inertia", Vector(p.actuator_inertia), "kg*m^2", 0, 1,
+                        "reflected motor and lead-screw inertia on (push-rod, abduction)"));
+
   DeclareVectorInputPort("torque", 2);
   contact_force_input_ = p.contact_force_input;
   if (contact_force_input_) DeclareVectorInputPort("contact_force", 1);
@@ -210,8 +214,9 @@ void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView deriva
     rhs += TaskCoordinate(context).jacobian.head<2>() * EvalVectorInput(context, 1)[0];
   derivatives.head<2>() = theta_dot;
   // M is diagonal (see the header).
-  derivatives[2] = rhs[0] / dyn.mass(0, 0);
-  derivatives[3] = rhs[1] / dyn.mass(1, 1);
+  const ConstVectorView actuator = context.get_numeric_parameter(actuator_inertia_);
+  derivatives[2] = rhs[0] / (dyn.mass(0, 0) + actuator[0]);
+  derivatives[3] = rhs[1] / (dyn.mass(1, 1) + actuator[1]);
 }
 
 void BerulThumb::CalcQ(const Context& context, VectorView y) const {

@@ -60,7 +60,9 @@ struct BerulThumbParameters {
   Eigen::Vector2d stiction{0, 0};                   ///< Fs [N*m], >= Fc
   double stribeck_velocity = 0.1;                   ///< vs [rad/s], > 0
   double smoothing_velocity = 0.01;                 ///< eps [rad/s], > 0
-  double abduction_inertia = 2e-6;   ///< base + rotor inertia about the abduction axis [kg*m^2]
+  double abduction_inertia = 2e-6;  ///< base + rotor inertia about the abduction axis [kg*m^2]
+  /// Reflected actuator inertia on (theta_0, psi) [kg*m^2], >= 0, added to M's diagonal.
+  Eigen::Vector2d actuator_inertia{0, 0};
   Eigen::Vector2d theta0{0, 0};      ///< initial (theta_0, psi) [rad]
   Eigen::Vector2d theta_dot0{0, 0};  ///< initial rates [rad/s]
   /// Declare the input "contact_force": a force on the tip along +r (out of the object).
@@ -76,7 +78,7 @@ class BerulThumb final : public LeafSystem {
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity (3) [m/s^2], object_center (3) [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
-  /// smoothing_velocity [rad/s], abduction_inertia [kg*m^2].
+  /// smoothing_velocity [rad/s], abduction_inertia [kg*m^2], actuator_inertia (2) [kg*m^2].
   explicit BerulThumb(const BerulThumbParameters& p);
 
   int num_links() const { return num_links_; }
@@ -97,7 +99,7 @@ class BerulThumb final : public LeafSystem {
   int num_links_;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, center_;
-  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_;
+  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_, actuator_inertia_;
 };
 
 /// Thumb: three links (45, 35, 28 mm; 30, 20, 12 g -- chosen, the paper gives no values) flexed by

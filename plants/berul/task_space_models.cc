@@ -59,12 +59,18 @@ FingerTaskSpaceModel::FingerTaskSpaceModel(const BerulFingerParameters& p) {
                                             : berul::JointVector(p.link_angle_offset);
   center_ = p.object_center;
   num_dofs_ = static_cast<int>(p.coupling.cols());
+  if (p.actuator_inertia.size() != 0 && p.actuator_inertia.size() != num_dofs_)
+    Fail(kWho, "actuator_inertia must have one entry per dof (" + std::to_string(num_dofs_) + ")");
+  actuator_inertia_ = p.actuator_inertia.size() == 0
+                          ? berul::JointVector(berul::JointVector::Zero(num_dofs_))
+                          : berul::JointVector(p.actuator_inertia);
 }
 
 void FingerTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
                                    TaskSpaceTerms* terms) const {
   const berul::ReducedDynamics dyn = berul::ReduceDynamics(chain_, coupling_, offset_, q, qd);
   terms->mass = dyn.mass;
+  terms->mass.diagonal() += actuator_inertia_;
   terms->coriolis = dyn.coriolis;
   terms->gravity = dyn.gravity;
   const berul::JointVector links = offset_ + coupling_ * q;
@@ -106,6 +112,7 @@ ThumbTaskSpaceModel::ThumbTaskSpaceModel(const BerulThumbParameters& p) {
   model_.gravity = p.gravity;
   model_.abduction_inertia = p.abduction_inertia;
   center_ = p.object_center;
+  actuator_inertia_ = p.actuator_inertia;
 }
 
 void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
@@ -113,6 +120,7 @@ void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
   const Eigen::Vector2d theta(q[0], q[1]), theta_dot(qd[0], qd[1]);
   const berul::ThumbDynamics dyn = berul::ComputeThumbDynamics(model_, theta, theta_dot);
   terms->mass = dyn.mass;
+  terms->mass.diagonal() += actuator_inertia_;
   terms->coriolis = dyn.coriolis;
   terms->gravity = dyn.gravity;
   const Eigen::Vector3d tip = berul::ThumbTipPosition(model_, theta);

@@ -29,6 +29,7 @@ class FingerTaskSpaceModel final : public TaskSpaceModel {
   berul::CouplingMatrix coupling_;
   berul::JointVector offset_;
   Eigen::Vector2d center_;
+  berul::JointVector actuator_inertia_;
   int num_dofs_;
 };
 
@@ -44,6 +45,7 @@ class ThumbTaskSpaceModel final : public TaskSpaceModel {
  private:
   berul::ThumbModel model_;
   Eigen::Vector3d center_;
+  Eigen::Vector2d actuator_inertia_;
 };
 
 /// ISMC settings for the factory index finger, ring finger and thumb (K_s = 8, K_i = 18 of

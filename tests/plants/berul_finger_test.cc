@@ -237,3 +237,27 @@ TEST_CASE("a constant contact force along r does the work f * (r - r0) on a fric
     CHECK(moved > 1e-3);  // the force and gravity really moved the finger [m]
   }
 }
+
+TEST_CASE("a one-link finger with actuator inertia swings with the period of rod plus rotor") {
+  BerulFingerParameters p;
+  const double l = 0.05, m = 0.03, g = 9.81, amplitude = 0.01, rotor = 4e-5;
+  p.link_lengths = Vector::Constant(1, l);
+  p.link_masses = Vector::Constant(1, m);
+  p.coupling = Matrix::Identity(1, 1);
+  p.gravity = g;
+  p.gravity_angle = -pi / 2;
+  p.actuator_inertia = Vector::Constant(1, rotor);
+  p.theta0 = Vector::Constant(1, -pi / 2 + amplitude);
+  const BerulFinger finger(p);
+  auto context = finger.CreateDefaultContext();
+  context->FixInputPort(0, Vector::Zero(1));
+  Simulator sim(finger, std::move(context), Tight());
+  // I = m l^2 / 3 + rotor (1.6 times the rod's alone), restoring torque m g l / 2 per rad.
+  const double period = 2 * pi * std::sqrt((m * l * l / 3 + rotor) / (m * g * l / 2));
+  sim.AdvanceTo(period / 2);
+  CHECK(finger.get_output_port("q").Eval(sim.get_context())[0] ==
+        Approx(-pi / 2 - amplitude).margin(1e-5 * amplitude));
+  sim.AdvanceTo(2 * period);
+  CHECK(finger.get_output_port("q").Eval(sim.get_context())[0] ==
+        Approx(-pi / 2 + amplitude).margin(1e-4 * amplitude));
+}
