@@ -1,0 +1,130 @@
+// The assembly_stiffness_control diagrams (paper 000, Fig 3): they build and run; without
+// perturbation and test data every motor settles where the servo's static law puts it,
+// theta = theta_c + tau_c / K_theta (computed here by hand from the commands); and the strategy
+// step switches the joint stiffness the servos receive to the StiffnessSubsystem's solution.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "blocks/sources/dgama_source.h"
+#include "blocks/stiffness/stiffness_subsystem.h"
+#include "diagrams/registry.h"
+#include "diagrams/run.h"
+#include "framework/parameter_paths.h"
+#include "framework/simulator.h"
+#include "plants/assembly/finger_motor.h"
+
+using namespace handsim;
+
+namespace {
+
+std::string JointName(int j) { return std::to_string(j / 3 + 1) + "_" + std::to_string(j % 3 + 1); }
+
+Matrix Scalar(double v) { return Matrix::Constant(1, 1, v); }
+
+// The schedule's vectors have the size the test data gave them: fill them with one switch.
+void SetSchedule(const std::vector<ParameterInfo>& params, double switch_time, int first,
+                 int second, std::vector<ParameterAssignment>* out) {
+  const int n = FindParameter(params, "schedule.times").spec->size();
+  Matrix times = Matrix::Constant(n, 1, switch_time), steps = Matrix::Constant(n, 1, second);
+  times(0, 0) = 0;
+  steps(0, 0) = first;
+  out->push_back({"schedule.times", times});
+  out->push_back({"schedule.steps", steps});
+}
+
+double ServoStiffness(const Diagram& d, const Context& root, int j) {
+  const System& servo = d.GetSubsystemByName("servo_" + JointName(j));
+  return servo.get_input_port("stiffness").Eval(root.GetSubsystemContext(servo))[0];
+}
+
+}  // namespace
+
+TEST_CASE("assembly_stiffness_control builds and runs with the test data and perturbations") {
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control");
+  CHECK(entry.paper == "000");
+  const PreparedDiagram prepared(entry);
+  // The run is long enough to play the whole dGama table (10 ms a row).
+  const auto& table = prepared.model().GetSubsystem<DGamaSource>("dgama");
+  CHECK((table.num_samples() - 1) * 0.01 <= entry.duration);
+  CHECK(table.column_names().size() == 9);
+
+  RunRequest request = prepared.DefaultRequest();
+  request.t_final = 0.1;
+  const RunResult result = prepared.Run(request);
+  INFO(result.error);
+  REQUIRE(result.ok);
+  REQUIRE(result.log.rows() > 10);
+  for (const char* name : {"finger1.angle_1", "finger1.torque_2", "dGama_9",
+                           "grip_force_variation_3", "finger1.stiffness_1"}) {
+    for (double v : result.log.Column(name)) REQUIRE(std::isfinite(v));
+  }
+  // Registered in pairs, and compared by a study.
+  CHECK(BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation").paper == "000");
+  bool study = false;
+  for (const StudyEntry& s : BuiltinDiagrams().studies()) study |= s.name == "fig8_perturbation";
+  CHECK(study);
+}
+
+TEST_CASE("without perturbation and dGama each motor settles at theta_c + tau_c / K_theta") {
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation");
+  const std::unique_ptr<Diagram> diagram = entry.build();
+  const std::vector<ParameterInfo> params = ListParameters(*diagram);
+  auto context = diagram->CreateDefaultContext();
+
+  // Commands chosen here: a 10 degree signal, per joint an angle gain and a torque gain.
+  const double signal_deg = 10, u = signal_deg * M_PI / 180;
+  Matrix angle_gain(9, 1), torque_gain(9, 1);
+  for (int j = 0; j < 9; ++j) {
+    angle_gain(j, 0) = 0.2 * (j % 3) - 0.1 * (j / 3);  // [rad/rad]
+    torque_gain(j, 0) = 0.3 - 0.05 * j;                // [N*m/rad]
+  }
+  std::vector<ParameterAssignment> set = {{"dgama_scale.K", Scalar(0)},
+                                          {"generator.amplitude", Scalar(signal_deg)},
+                                          {"amplifier.angle_gain", angle_gain},
+                                          {"amplifier.torque_gain", torque_gain}};
+  const int step = 2;  // held throughout
+  SetSchedule(params, 0, step, step, &set);
+  ApplyParameters(params, set, context.get());
+
+  // Step 2 puts finger 1's second joint at the inverse model's lower bound, 0.05 N*m/rad: with
+  // the servo's damping of about 0.052 N*m*s/rad and the reflected inertia 1.02e-3 kg*m^2 its
+  // slow pole is at about -0.97 1/s, so 14 s bring a 0.7 rad transient below 1e-5 rad.
+  Simulator simulator(*diagram, std::move(context), entry.simulator);
+  simulator.AdvanceTo(14.0);
+  const Context& root = simulator.get_context();
+  const auto& stiffness = diagram->GetSubsystem<StiffnessSubsystem>("stiffness");
+  for (int j = 0; j < 9; ++j) {
+    const double k = stiffness.solution(step).joint_stiffness[j];
+    const double expected = angle_gain(j, 0) * u + torque_gain(j, 0) * u / k;
+    const System& motor = diagram->GetSubsystemByName("motor_" + JointName(j));
+    const double angle = motor.get_output_port("angle").Eval(root.GetSubsystemContext(motor))[0];
+    INFO("joint " << JointName(j) << ": K_theta " << k);
+    CHECK(angle == Approx(expected).margin(1e-5));
+  }
+}
+
+TEST_CASE("a change of strategy step gives the servos the joint stiffness solved for it") {
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation");
+  const std::unique_ptr<Diagram> diagram = entry.build();
+  const std::vector<ParameterInfo> params = ListParameters(*diagram);
+  auto context = diagram->CreateDefaultContext();
+  std::vector<ParameterAssignment> set;
+  SetSchedule(params, 0.05, 1, 3, &set);
+  ApplyParameters(params, set, context.get());
+  const auto& stiffness = diagram->GetSubsystem<StiffnessSubsystem>("stiffness");
+  // The two steps' solutions differ, so the check below sees the switch.
+  REQUIRE((stiffness.solution(1).joint_stiffness - stiffness.solution(3).joint_stiffness)
+              .cwiseAbs()
+              .maxCoeff() > 1e-3);
+
+  Simulator simulator(*diagram, std::move(context), entry.simulator);
+  for (const auto& [t, step] : {std::pair{0.04, 1}, std::pair{0.06, 3}}) {
+    simulator.AdvanceTo(t);
+    for (int j = 0; j < 9; ++j) {
+      INFO("t " << t << ", joint " << JointName(j));
+      CHECK(ServoStiffness(*diagram, simulator.get_context(), j) ==
+            Approx(stiffness.solution(step).joint_stiffness[j]).epsilon(1e-12));
+    }
+  }
+}
