@@ -21,4 +21,10 @@ target_link_libraries(ismc_grasp PRIVATE handsim_diagrams handsim_warnings)
 
 # plants/bullet: cost of one bolt/plate contact query and a Bullet bolt insertion's realtime factor.
 add_executable(bullet_contact bullet_contact.cc)
-target_link_libraries(bullet_contact PRIVATE handsim_plants handsim_warnings)
+target_link_libraries(bullet_contact PRIVATE handsim_diagrams handsim_warnings)
+
+# paper 000: the 500-run bolt_insertion Monte Carlo through the batch library (runs_per_second).
+if(TARGET handsim_batch)
+  add_executable(bolt_batch bolt_batch.cc)
+  target_link_libraries(bolt_batch PRIVATE handsim_batch handsim_warnings)
+endif()

@@ -6,10 +6,13 @@
 //  2. the pressing force over radial lines against paper 000's eq 20 (F_C for r >= a, the ellipse
 //     (F_C / a) sqrt(r (2a - r)) at the edge, 0 centred; a = the hole's diameter), computed here
 //     in a few lines, not by the analytic block: RMS and largest difference at the edge;
-//  3. the realtime factor of a short simulated insertion (cvode-bdf): a bolt held by a compliant
-//     hand (planar mass-spring-damper pulling it to the hole centre), pressed with F_C, turned
-//     from 0.6 rad to aligned over 0.3 s, friction from the contact wrench; it drops in once
-//     centred and aligned. Last line: realtime_factor=<simulated seconds per wall second>.
+//  3. a short simulated insertion (cvode-bdf): a bolt held by a compliant hand (planar
+//     mass-spring-damper pulling it to the hole centre), pressed with F_C, turned from 0.6 rad to
+//     aligned over 0.3 s, friction from the contact wrench; it drops in once centred and aligned;
+//  4. the registered diagram bolt_insertion_bullet (paper 000's strategy and compliant bolt with
+//     the Bullet force) run with its defaults through the registry, next to bolt_insertion: wall
+//     time, time to insertion. Last line: realtime_factor=<simulated seconds per wall second> of
+//     bolt_insertion_bullet.
 // Usage: bullet_contact [--csv <file>]   (the radial profiles, for plotting)
 #include <chrono>
 #include <cmath>
@@ -18,6 +21,8 @@
 #include <random>
 #include <string>
 
+#include "diagrams/registry.h"
+#include "diagrams/run.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 #include "plants/bullet/bullet_bolt_contact.h"
@@ -185,6 +190,27 @@ int main(int argc, char** argv) {
       "insertion: %.2f s simulated in %.3f s wall, %ld steps, %ld RHS evaluations; final "
       "tip height %.4g m; dropped in at t = %.3f s\n",
       duration, wall, st.steps, st.rhs_evaluations, height, inserted_at);
-  std::printf("realtime_factor=%.4g\n", duration / wall);
+
+  // 4. The registered diagrams.
+  double bullet_factor = 0;
+  for (const char* name : {"bolt_insertion", "bolt_insertion_bullet"}) {
+    const PreparedDiagram prepared(BuiltinDiagrams().Find(name));
+    const RunRequest request = prepared.DefaultRequest();
+    start = std::chrono::steady_clock::now();
+    const RunResult result = prepared.Run(request);
+    const double run_wall = Seconds(start);
+    double t_done = -1;
+    const std::vector<double> status = result.log.Column("status");
+    for (int r = 0; r < result.log.rows() && t_done < 0; ++r)
+      if (status[r] == 3) t_done = result.log.times[r];
+    std::printf(
+        "%s: %s, %.1f s simulated in %.2f s wall, %ld steps, %ld RHS evaluations; time to "
+        "insertion %.3f s (-1: not inserted)\n",
+        name, result.ok ? "ok" : result.error.c_str(), result.t_reached, run_wall,
+        result.statistics.steps, result.statistics.rhs_evaluations, t_done);
+    bullet_factor = result.t_reached / run_wall;
+  }
+  std::printf("short insertion (section 3): realtime factor %.4g\n", duration / wall);
+  std::printf("realtime_factor=%.4g\n", bullet_factor);
   return 0;
 }

@@ -3,16 +3,27 @@
 // on the holed surface (eq 17-20 with the groove) answers with its position, depth and force.
 // The hole lies at polar (2 cm, pi/6) from the bolt's start: the paper prints "r = 2" without a
 // unit; 2 cm is chosen (inside the default e_max of 2.5 cm, a few hole radii away).
+// bolt_insertion_bullet: the same loop with the environment force from Bullet (plants/bullet's
+// keyed bolt against the holed plate, default sizes: bolt radius 5 mm, hole radius 5.5 mm, key
+// 2 x 1 mm, slot 2.6 mm wide), the plate's hole centre at the same place. The pressed rigid bolt
+// feels F_c wherever the plate carries it and 0 once it drops through -- only when centred within
+// the clearance (0.5 mm, 0.55 mm measured) with its key facing the slot: there is no eq 20 edge
+// profile to detect and no chamfer to centre on. So the search squares are 1 mm apart (every
+// point of the disc is within 0.5 mm of the path) and the bolt starts with its key facing the
+// slot (a misaligned key rests on the plate: F_c everywhere, nothing to detect). The plant drops
+// the bolt when the Bullet force falls below half the pressing force.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "blocks/assembly/assembly_strategy.h"
 #include "blocks/math/demux.h"
+#include "blocks/math/sum.h"
 #include "blocks/stiffness/stiffness_subsystem.h"
 #include "diagrams/registry.h"
 #include "framework/diagram_builder.h"
 #include "plants/assembly/bolt_on_surface.h"
+#include "plants/bullet/bullet_bolt_contact.h"
 
 namespace handsim {
 
@@ -44,20 +55,44 @@ class HolePlacement final : public LeafSystem {
   int disc_radius_, area_fraction_, bearing_;
 };
 
-std::unique_ptr<Diagram> BuildBoltInsertion() {
+// Bullet's contact law for bolt_insertion_bullet: the analytic diagram's friction (mu 0.2,
+// regularised below 1 mm/s); the spring rate per pair of convex pieces as plants/bullet's default
+// (1e5 N/m: the flat plate's ~16 touching pieces sink the bolt by ~6 um under 10 N); no damping:
+// the pressed bolt has no vertical motion to damp, and with damping the sideways normals where
+// the bolt crosses the seams between the plate's pieces add c v (2 N at 4 cm/s) to the force,
+// dips the strategy takes for the hole's edge.
+CompliantContactParameters BulletContactLaw() {
+  CompliantContactParameters law;
+  law.stiffness = 1e5;
+  law.damping = 0;
+  law.friction = 0.2;
+  law.slip_speed = 1e-3;
+  return law;
+}
+
+std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   DiagramBuilder b;
   assembly::AssemblyStrategyOptions strategy_options;
   strategy_options.timeout = 38.0;  // the whole disc's square path takes about 23 s
   strategy_options.period = 2e-3;   // 500 Hz supervisor: half the integrator restarts of 1 kHz
+  // Bullet: 200 Hz, since every update restarts the integrator (~15 costly evaluations each);
+  // a command step is then 0.2 mm of search path, filtered by the compliant grasp.
+  if (bullet) strategy_options.period = 5e-3;
+  // Bullet: the 1 mm squares reach the default hole after ~28 s; the run stops soon after.
+  if (bullet) strategy_options.timeout = 31.0;
+  // Bullet: the bolt drops in only within the 0.5 mm clearance of the hole centre (see the top).
+  if (bullet) strategy_options.square_spacing = 1e-3;
   auto* strategy = b.AddNamedSystem<assembly::AssemblyStrategy>("strategy", strategy_options);
   auto* stiffness = b.AddNamedSystem<StiffnessSubsystem>("stiffness");
   auto* hole = b.AddNamedSystem<HolePlacement>("hole");
   assembly::BoltOnSurfaceOptions bolt_options;
   bolt_options.grasp_stiffness_input = true;
   bolt_options.hole_position_input = true;
+  bolt_options.environment_force_input = bullet;
   // The bolt starts with its keys 1 rad away from the hole's grooves, so that the rotation of
-  // step 3 is needed (the paper's groove "do not match" case).
-  bolt_options.contact.groove_angle = 1.0;
+  // step 3 is needed (the paper's groove "do not match" case). With Bullet the key faces the
+  // slot at rotation 0, and the plant's groove lock (once in) must agree.
+  bolt_options.contact.groove_angle = bullet ? 0.0 : 1.0;
   // Friction regularised below 1 mm/s (the default 0.1 mm/s makes the sliding bolt ten times
   // stiffer for the integrator, which restarts at every 1 ms strategy update, for no visible
   // difference at search speeds of centimetres per second).
@@ -75,6 +110,20 @@ std::unique_ptr<Diagram> BuildBoltInsertion() {
   b.Connect(*bolt, "depth", *strategy, "depth");
   b.Connect(*bolt, "position", *strategy, "position");
   b.Connect(*bolt, "position", *split, "u");
+  if (bullet) {
+    // The plant's outputs are state-only, so the contact block's feedthrough closes no loop.
+    auto* relative = b.AddNamedSystem<Sum>("relative_position", "+-", 2);
+    auto* contact = b.AddNamedSystem<BulletBoltContact>(
+        "contact", BoltPlateGeometry{}, BoltContactMode::kPressingForce, BulletContactLaw(),
+        strategy_options.pressing_force);
+    b.Connect(*bolt, "position", *relative, "u0");
+    b.Connect(*hole, "position", *relative, "u1");
+    b.Connect(*relative, "y", *contact, "position");
+    b.Connect(*bolt, "rotation", *contact, "rotation");
+    b.Connect(*bolt, "velocity", *contact, "velocity");
+    b.Connect(*contact, "force", *bolt, "environment_force");
+    b.Connect(*contact, "wrench", *bolt, "environment_wrench");
+  }
 
   b.ExportOutput(split->get_output_port("y0"), "x");
   b.ExportOutput(split->get_output_port("y1"), "y");
@@ -84,23 +133,44 @@ std::unique_ptr<Diagram> BuildBoltInsertion() {
   b.ExportOutput(bolt->get_output_port("depth"), "depth");
   b.ExportOutput(bolt->get_output_port("rotation"), "rotation");
   b.ExportOutput(strategy->get_output_port("force_command"), "force_command");
-  return b.Build("bolt_insertion");
+  return b.Build(bullet ? "bolt_insertion_bullet" : "bolt_insertion");
 }
 
-}  // namespace
+std::vector<KeyFigure> InsertionKeyFigures(const SignalLog& log, const std::string& bound_note) {
+  const std::vector<double> status = log.Column("status"), force = log.Column("contact_force");
+  const std::vector<double> command = log.Column("force_command");
+  double t_done = NAN, peak = 0, fc = 0;
+  for (int r = 0; r < log.rows(); ++r) {
+    if (std::isnan(t_done) && status[r] == 3) t_done = log.times[r];
+    peak = std::max(peak, force[r]);
+    fc = std::max(fc, command[r]);
+  }
+  const bool success = !std::isnan(t_done);
+  std::vector<KeyFigure> figures;
+  figures.push_back({"time to insertion", success ? t_done : -1, "s", "",
+                     success ? "status done (step 4) first logged" : "not inserted (-1)"});
+  figures.push_back({"success", success ? 1.0 : 0.0, "1", "", "1: required depth reached"});
+  figures.push_back(
+      {"peak contact force", peak, "N", "", "F_c = " + std::to_string(fc) + " N; " + bound_note});
+  return figures;
+}
 
-void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
+DiagramEntry BoltInsertionEntry(bool bullet) {
   DiagramEntry e;
-  e.name = "bolt_insertion";
+  e.name = bullet ? "bolt_insertion_bullet" : "bolt_insertion";
   e.description =
-      "paper 000 Fig 6: strategy, stiffness subsystem and compliant grooved bolt find and enter "
-      "a hole at polar (2 cm, pi/6)";
-  e.duration = 40.0;
+      bullet ? "paper 000 Fig 6 with the environment force from Bullet (keyed bolt against the "
+               "holed plate, GJK/EPA): the search finds and enters the hole at polar (2 cm, pi/6)"
+             : "paper 000 Fig 6: strategy, stiffness subsystem and compliant grooved bolt find and "
+               "enter a hole at polar (2 cm, pi/6)";
+  e.duration = bullet ? 32.0 : 40.0;
   e.log_period = 5e-3;
   e.simulator.integrator = "cvode-bdf";
-  e.simulator.rtol = 1e-6;
-  e.simulator.atol = 1e-9;
-  e.build = [] { return BuildBoltInsertion(); };
+  // Bullet: each evaluation is a height solve of a few contact queries (~100 us), so looser
+  // tolerances (0.1 um on positions of centimetres; the clearance is 0.5 mm).
+  e.simulator.rtol = bullet ? 1e-4 : 1e-6;
+  e.simulator.atol = bullet ? 1e-7 : 1e-9;
+  e.build = [bullet] { return BuildBoltInsertion(bullet); };
   e.units = {{"x", "m"},      {"y", "m"},     {"contact_force", "N"}, {"step", "1"},
              {"status", "1"}, {"depth", "m"}, {"rotation", "rad"},    {"force_command", "N"}};
   e.paper = "000";
@@ -111,26 +181,20 @@ void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
        {"contact_force", "force_command"},
        "N"},
   };
-  e.key_figures = [](const SignalLog& log) {
-    const std::vector<double> status = log.Column("status"), force = log.Column("contact_force");
-    const std::vector<double> command = log.Column("force_command");
-    double t_done = NAN, peak = 0, fc = 0;
-    for (int r = 0; r < log.rows(); ++r) {
-      if (std::isnan(t_done) && status[r] == 3) t_done = log.times[r];
-      peak = std::max(peak, force[r]);
-      fc = std::max(fc, command[r]);
-    }
-    const bool success = !std::isnan(t_done);
-    std::vector<KeyFigure> figures;
-    figures.push_back({"time to insertion", success ? t_done : -1, "s", "",
-                       success ? "status done (step 4) first logged" : "not inserted (-1)"});
-    figures.push_back({"success", success ? 1.0 : 0.0, "1", "", "1: required depth reached"});
-    figures.push_back({"peak contact force", peak, "N", "",
-                       "F_c = " + std::to_string(fc) +
-                           " N; eq 20 never exceeds F_c (the groove raises it back to F_c)"});
-    return figures;
+  const std::string bound_note =
+      bullet ? "the pressed bolt carries F_c (sideways normals on an edge add their damping)"
+             : "eq 20 never exceeds F_c (the groove raises it back to F_c)";
+  e.key_figures = [bound_note](const SignalLog& log) {
+    return InsertionKeyFigures(log, bound_note);
   };
-  registry->Add(e);
+  return e;
+}
+
+}  // namespace
+
+void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
+  registry->Add(BoltInsertionEntry(false));
+  registry->Add(BoltInsertionEntry(true));
 }
 
 }  // namespace handsim

@@ -7,7 +7,9 @@
 namespace handsim::assembly {
 
 BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
-    : grasp_input_(o.grasp_stiffness_input), hole_input_(o.hole_position_input) {
+    : grasp_input_(o.grasp_stiffness_input),
+      hole_input_(o.hole_position_input),
+      environment_input_(o.environment_force_input) {
   CheckHoleContactParameters(o.contact, "BoltOnSurface");
   const HoleContactParameters& c = o.contact;
   mass_ = DeclarePositiveParameter("mass", 0.1, "kg", "bolt and fingertips moving with it");
@@ -51,20 +53,32 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
                                "misalignment over which the groove force ramps", std::numbers::pi);
   slip_velocity_ = DeclarePositiveParameter("slip_velocity", c.slip_velocity, "m/s",
                                             "friction regularisation speed");
+  if (environment_input_)
+    drop_force_ratio_ = DeclarePositiveParameter(
+        "drop_force_ratio", 0.5, "1",
+        "the bolt drops in when the environment force falls below this fraction of F_cmd", 1.0);
 
   DeclareVectorInputPort("position_command", 2);
   DeclareVectorInputPort("rotation_command", 1);
   DeclareVectorInputPort("force_command", 1);
   if (grasp_input_) DeclareVectorInputPort("grasp_stiffness", 36);
   if (hole_input_) hole_port_ = DeclareVectorInputPort("hole_position", 2).index();
+  if (environment_input_) {
+    environment_force_port_ = DeclareVectorInputPort("environment_force", 1).index();
+    environment_wrench_port_ = DeclareVectorInputPort("environment_wrench", 6).index();
+  }
   DeclareContinuousState(6);
   DeclareVectorOutputPort("position", 2, &BoltOnSurface::CalcPosition, DependsOn::NoInputs());
   DeclareVectorOutputPort("velocity", 2, &BoltOnSurface::CalcVelocity, DependsOn::NoInputs());
   DeclareVectorOutputPort("rotation", 1, &BoltOnSurface::CalcRotation, DependsOn::NoInputs());
   DeclareVectorOutputPort("depth", 1, &BoltOnSurface::CalcDepth, DependsOn::NoInputs());
-  DeclareVectorOutputPort("force", 1, &BoltOnSurface::CalcForce,
-                          hole_input_ ? DependsOn::Inputs({"force_command", "hole_position"})
-                                      : DependsOn::Inputs({"force_command"}));
+  if (environment_input_)
+    DeclareVectorOutputPort("force", 1, &BoltOnSurface::CalcForce,
+                            DependsOn::Inputs({"environment_force"}));
+  else
+    DeclareVectorOutputPort("force", 1, &BoltOnSurface::CalcForce,
+                            hole_input_ ? DependsOn::Inputs({"force_command", "hole_position"})
+                                        : DependsOn::Inputs({"force_command"}));
 }
 
 Eigen::Vector2d BoltOnSurface::Hole(const Context& context) const {
@@ -89,6 +103,9 @@ HoleContactParameters BoltOnSurface::Contact(const Context& context, double pres
 
 double BoltOnSurface::SurfaceForce(const Context& context) const {
   const ConstVectorView s = context.get_continuous_state();
+  if (environment_input_)
+    return std::max(0.0, EvalVectorInput(context, environment_force_port_)[0]) *
+           (1 - SmoothStep(s[kDepth] / context.get_numeric_parameter_scalar(engagement_depth_)));
   const Eigen::Vector2d hole = Hole(context);
   const double f_cmd = std::max(0.0, EvalVectorInput(context, 2)[0]);
   const double engaged =
@@ -124,21 +141,34 @@ void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdo
   const double r = rel.norm();
   const double engaged = SmoothStep(s[kDepth] / param(engagement_depth_));
   const double delta = GrooveMisalignment(s[kRotation], p.groove_angle, p.groove_count);
-  const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
-
-  const Wrench friction =
-      ContactWrench(normal * (1 - engaged), p.friction_coefficient, v, p.slip_velocity);
-  const Eigen::Vector2d edge = -param(edge_slope_) * (f_cmd - normal) * (1 - engaged) * rel /
-                               std::max(r, 0.5 * p.centring_tolerance);
+  // The surface's planar action on the bolt (friction and the edge's push) and the drop gate:
+  // eq 20 with the groove, or the environment's inputs (see the header).
+  Eigen::Vector2d surface;
+  double gate;
+  if (environment_input_) {
+    const double normal = std::max(0.0, EvalVectorInput(context, environment_force_port_)[0]);
+    const ConstVectorView w = EvalVectorInput(context, environment_wrench_port_);
+    surface = Eigen::Vector2d(w[0], w[1]) * (1 - engaged);
+    const double unsupported =
+        f_cmd > 0 ? 1 - SmoothStep(normal / (param(drop_force_ratio_) * f_cmd)) : 0.0;
+    gate = std::max(unsupported, engaged);
+  } else {
+    const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
+    const Wrench friction =
+        ContactWrench(normal * (1 - engaged), p.friction_coefficient, v, p.slip_velocity);
+    const Eigen::Vector2d edge = -param(edge_slope_) * (f_cmd - normal) * (1 - engaged) * rel /
+                                 std::max(r, 0.5 * p.centring_tolerance);
+    surface = friction.head<2>() + edge;
+    const double centred = 1 - SmoothStep(r / p.centring_tolerance);
+    const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
+    gate = std::max(centred * aligned, engaged);
+  }
   const Eigen::Vector2d wall = -param(wall_stiffness_) * engaged * rel;
   const Eigen::Vector2d spring(kx * (cmd[0] - s[kX]), ky * (cmd[1] - s[kY]));
   const Eigen::Vector2d damper(2 * zeta * std::sqrt(kx * m) * v.x(),
                                2 * zeta * std::sqrt(ky * m) * v.y());
-  const Eigen::Vector2d a = (spring - damper + friction.head<2>() + edge + wall) / m;
+  const Eigen::Vector2d a = (spring - damper + surface + wall) / m;
 
-  const double centred = 1 - SmoothStep(r / p.centring_tolerance);
-  const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
-  const double gate = std::max(centred * aligned, engaged);
   const double z_rate =
       s[kDepth] < param(hole_depth_) ? gate * f_cmd / param(insertion_damping_) : 0.0;
 

@@ -19,6 +19,20 @@
 //        alignment_tolerance), delta the groove misalignment: the bolt drops in only when centred
 //        with its groove aligned, and once in it keeps going
 //   D_psi psi' = K_psi (psi_cmd - psi) - groove_lock_stiffness e delta
+//
+// Environment-input mode (BoltOnSurfaceOptions::environment_force_input): the surface's normal
+// force F_env and contact wrench W come from inputs (e.g. BulletBoltContact, fed with the
+// outputs "position" - hole, "rotation", "velocity"), and replace eq 20 and its friction and
+// edge push:
+//   F_N = max(0, F_env),  f_friction + f_edge = (1 - e) (W_x, W_y)   (the environment's own
+//        friction and sideways normals), f_wall as above
+//   gate = max(unsupported, e), unsupported = 1 - SmoothStep(F_N / (drop_force_ratio F_cmd))
+//        (0 when F_cmd <= 0): the bolt drops in when the surface no longer carries the pressing
+//        force -- the environment decides where the hole is and whether the key fits; once in,
+//        the plant's own wall and groove lock hold it (a pressing-mode environment has no
+//        notion of depth).
+// The plant's outputs position, velocity and rotation stay state-only, so an environment with
+// direct feedthrough from them closes no algebraic loop.
 #pragma once
 
 #include "blocks/assembly/environment_contact_force.h"
@@ -35,14 +49,20 @@ struct BoltOnSurfaceOptions {
   bool hole_position_input = false;
   HoleContactParameters contact;  ///< pressing_force is unused: force_command gives it
   Eigen::Vector2d hole_position = Eigen::Vector2d::Zero();  ///< [m]
+  /// true: inputs "environment_force" (1) [N] and "environment_wrench" (6) [N, N*m] give the
+  /// surface's normal force and contact wrench (see the top of this file) instead of eq 20, and
+  /// the parameter "drop_force_ratio" decides the drop into the hole.
+  bool environment_force_input = false;
 };
 
 /// Inputs: "position_command" (2) [m], "rotation_command" (1) [rad], "force_command" (1) [N]
 /// (negative is taken as 0), with grasp_stiffness_input "grasp_stiffness" (36), then with
-/// hole_position_input "hole_position" (2) [m].
+/// hole_position_input "hole_position" (2) [m], then with environment_force_input
+/// "environment_force" (1) [N] and "environment_wrench" (6) [N, N*m] (the surface's action on the
+/// bolt, [f_x, f_y, f_z, m_x, m_y, m_z], surface frame; only f_x, f_y are used).
 /// Outputs: "position" (2) [m], "velocity" (2) [m/s], "rotation" (1) [rad], "depth" (1) [m]
 /// (state only); "force" (1) [N]: the surface's normal force F_N (1 - e), which depends on
-/// force_command directly.
+/// force_command directly (on environment_force with environment_force_input).
 /// Parameters: "mass" [kg] (0, inf) 0.1; "damping_ratio" [1] [0, inf) 0.7; "stiffness" (2)
 /// [N/m] [0, inf) (2000, 2000); "rotational_stiffness" [N*m/rad] [0, inf) 0.05;
 /// "rotational_damping" [N*m*s/rad] (0, inf) 5e-4; "insertion_damping" [N*s/m] (0, inf) 200;
@@ -50,7 +70,9 @@ struct BoltOnSurfaceOptions {
 /// "wall_stiffness" [N/m] [0, inf) 1e4; "groove_lock_stiffness" [N*m/rad] [0, inf) 1;
 /// "engagement_depth" [m] (0, inf) 1e-3; and the hole's "hole_radius", "friction_coefficient",
 /// "centring_tolerance", "groove_count", "groove_angle", "alignment_tolerance", "slip_velocity"
-/// as in EnvironmentContactForce.
+/// as in EnvironmentContactForce (with environment_force_input only "friction_coefficient" and
+/// "slip_velocity" are unused there; the groove's "groove_angle" and "groove_count" still set
+/// the groove lock once in); with environment_force_input "drop_force_ratio" [1] (0, 1] 0.5.
 class BoltOnSurface final : public LeafSystem {
  public:
   /// Throws DiagramError for contact parameters outside their ranges.
@@ -70,8 +92,9 @@ class BoltOnSurface final : public LeafSystem {
   void CalcDepth(const Context& context, VectorView y) const;
   void CalcForce(const Context& context, VectorView y) const;
 
-  bool grasp_input_, hole_input_;
-  int hole_port_ = -1;
+  bool grasp_input_, hole_input_, environment_input_;
+  int hole_port_ = -1, environment_force_port_ = -1, environment_wrench_port_ = -1;
+  int drop_force_ratio_ = -1;
   int mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
       insertion_damping_, hole_position_, hole_depth_, edge_slope_, wall_stiffness_,
       groove_lock_stiffness_, engagement_depth_, hole_radius_, friction_coefficient_,

@@ -1,6 +1,8 @@
 // BoltOnSurface against closed forms: the steady lag of a bolt dragged over the surface
 // ((mu F + D v) / K), the Coulomb stopping distance of a free bolt, and the rule that the bolt
-// drops into the hole only when centred with its groove aligned (then at F / insertion_damping).
+// drops into the hole only when centred with its groove aligned (then at F / insertion_damping);
+// with the environment's force and wrench as inputs, the same closed forms with a constant
+// environment force, and the drop when that force falls below a fraction of the pressing force.
 #include "plants/assembly/bolt_on_surface.h"
 
 #include <catch2/catch.hpp>
@@ -169,4 +171,120 @@ TEST_CASE("with the grasp stiffness input the bolt uses G(0,0), G(1,1) and G(5,5
   CHECK(s[BoltOnSurface::kY] == Approx(2e-3).epsilon(1e-6));
   // Rotation: first order with time constant D / K = 5e-4 / 0.1 = 5 ms: settled.
   CHECK(s[BoltOnSurface::kRotation] == Approx(0.3).epsilon(1e-6));
+}
+
+namespace {
+
+// The plant with the environment inputs, hole far away, fixed commands and a constant
+// environment force and wrench.
+void FixEnvironment(const BoltOnSurface& plant, Context* c, double force,
+                    const Eigen::Vector2d& planar_wrench) {
+  Wrench w = Wrench::Zero();
+  w.head<2>() = planar_wrench;
+  w[2] = force;
+  c->FixInputPort(plant.get_input_port("environment_force").index(), Vector::Constant(1, force));
+  c->FixInputPort(plant.get_input_port("environment_wrench").index(), Vector(w));
+}
+
+}  // namespace
+
+TEST_CASE("with a constant environment friction force a free bolt slows as with eq 20's") {
+  // Both plants start at v0 along +x on the flat surface: the internal law's friction is
+  // mu F_cmd = 2 N against the motion (v >> v_eps), the external one a constant input of 2 N.
+  // While the bolt still moves, x(t) = v0 t - (mu F / m) t^2 / 2 for both.
+  const double v0 = 0.1, m = 0.1, f = 10, mu = 0.2, t = 4e-3;
+  for (const bool external : {false, true}) {
+    INFO((external ? "environment inputs" : "internal eq 20"));
+    BoltOnSurfaceOptions o;
+    o.hole_position = Eigen::Vector2d(1, 1);
+    o.environment_force_input = external;
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Context& c = sim.get_mutable_context();
+    c.SetNumericParameter(Param(plant, "stiffness"), Matrix::Zero(2, 1));
+    Fix(&c, Eigen::Vector2d::Zero(), 0, f);
+    if (external) FixEnvironment(plant, &c, f, Eigen::Vector2d(-mu * f, 0));
+    Vector x0 = Vector::Zero(6);
+    x0[BoltOnSurface::kVx] = v0;
+    c.SetContinuousState(x0);
+    sim.AdvanceTo(t);
+    const ConstVectorView s = sim.get_context().get_continuous_state();
+    const double a = mu * f / m;
+    CHECK(s[BoltOnSurface::kX] == Approx(v0 * t - 0.5 * a * t * t).epsilon(1e-6));
+    CHECK(s[BoltOnSurface::kVx] == Approx(v0 - a * t).epsilon(1e-6));
+    CHECK(s[BoltOnSurface::kDepth] == 0.0);
+    CHECK(plant.get_output_port("force").Eval(sim.get_context())[0] == Approx(f));
+  }
+}
+
+TEST_CASE("a bolt dragged against a constant environment friction lags by (mu F + D v) / K") {
+  BoltOnSurfaceOptions o;
+  o.hole_position = Eigen::Vector2d(1, 1);
+  o.environment_force_input = true;
+  const double v = 0.02, f = 10, mu = 0.2, k = 2000, m = 0.1, zeta = 0.5;
+  DiagramBuilder b;
+  auto* speed = b.AddSystem<Constant>(Vector(Eigen::Vector2d(v, 0)));
+  auto* ramp = b.AddSystem<Integrator>(2);
+  auto* plant = b.AddNamedSystem<BoltOnSurface>("bolt", o);
+  auto* zero = b.AddSystem<Constant>(0.0);
+  auto* force = b.AddSystem<Constant>(f);
+  Wrench w = Wrench::Zero();
+  w[0] = -mu * f;  // the friction of a bolt sliding along +x
+  w[2] = f;
+  auto* wrench = b.AddSystem<Constant>(Vector(w));
+  b.Connect(*speed, *ramp);
+  b.Connect(ramp->get_output_port(0), plant->get_input_port("position_command"));
+  b.Connect(zero->get_output_port(0), plant->get_input_port("rotation_command"));
+  b.Connect(force->get_output_port(0), plant->get_input_port("force_command"));
+  b.Connect(force->get_output_port(0), plant->get_input_port("environment_force"));
+  b.Connect(wrench->get_output_port(0), plant->get_input_port("environment_wrench"));
+  auto d = b.Build();
+  Simulator sim(*d, nullptr, Tight());
+  Context& pc = sim.get_mutable_context().GetMutableSubsystemContext(*plant);
+  pc.SetNumericParameter(Param(*plant, "damping_ratio"), zeta);
+  sim.AdvanceTo(0.5);
+  const Context& c = sim.get_context().GetSubsystemContext(*plant);
+  const double lag = v * 0.5 - plant->get_output_port("position").Eval(c)[0];
+  CHECK(lag == Approx((mu * f + 2 * zeta * std::sqrt(k * m) * v) / k).epsilon(1e-5));
+}
+
+TEST_CASE("with environment inputs the bolt drops in when the force falls below the ratio") {
+  BoltOnSurfaceOptions o;  // hole at the origin: the plant's own centring rule would let it in
+  o.environment_force_input = true;
+  const double f = 10, c_z = 200;
+  BoltOnSurface plant(o);
+  // The ports: state-only outputs for the environment, force from the environment input.
+  for (const char* name : {"position", "velocity", "rotation"}) {
+    const DependsOn& reads = plant.get_output_port(name).depends_on();
+    CHECK((!reads.all() && reads.names().empty()));
+  }
+  auto context = plant.CreateDefaultContext();
+  Fix(context.get(), Eigen::Vector2d::Zero(), 0, f);
+  Vector xdot = Vector::Zero(6);
+  // depth rate = (1 - SmoothStep(F_env / (0.5 F_cmd))) F_cmd / c_z on the surface (e = 0).
+  struct Case {
+    double environment_force, unsupported;
+  };
+  for (const Case& k : {Case{f, 0.0}, Case{0.6 * f, 0.0}, Case{0.25 * f, 0.5}, Case{0.0, 1.0}}) {
+    INFO("environment force " << k.environment_force);
+    FixEnvironment(plant, context.get(), k.environment_force, Eigen::Vector2d::Zero());
+    plant.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 6));
+    CHECK(xdot[BoltOnSurface::kDepth] == Approx(k.unsupported * f / c_z).margin(1e-15));
+    CHECK(plant.get_output_port("force").Eval(*context)[0] == Approx(k.environment_force));
+  }
+  SECTION("no force: in at F / insertion_damping, the force output fading with the depth") {
+    Simulator sim(plant, nullptr, Tight());
+    Fix(&sim.get_mutable_context(), Eigen::Vector2d::Zero(), 0, f);
+    FixEnvironment(plant, &sim.get_mutable_context(), 0.0, Eigen::Vector2d::Zero());
+    sim.AdvanceTo(0.01);
+    CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kDepth] ==
+          Approx(f / c_z * 0.01).epsilon(1e-6));
+  }
+  SECTION("full force at the hole centre: stays on the surface") {
+    Simulator sim(plant, nullptr, Tight());
+    Fix(&sim.get_mutable_context(), Eigen::Vector2d::Zero(), 0, f);
+    FixEnvironment(plant, &sim.get_mutable_context(), f, Eigen::Vector2d::Zero());
+    sim.AdvanceTo(0.1);
+    CHECK(sim.get_context().get_continuous_state()[BoltOnSurface::kDepth] == 0.0);
+  }
 }
