@@ -201,8 +201,9 @@ void RegisterIsmcFinger(DiagramRegistry* registry) {
                  "r should follow the virtual demand r_r (eq 20 with s = 0)"});
     k.push_back({"largest |s|", MaxAbs(log, "s"), "m/s", "",
                  "bounded by a multiple of delta (eq 7), from t = 0 (s(0) = 0)"});
+    // Row 0 is logged before the posture controller's first sample (its held output starts at 0).
     k.push_back({"final posture cost U", Final(log, "U"), "1", "",
-                 "U(0) = " + Fixed(log.Column("U").front())});
+                 "U after the first sample: " + Fixed(log.Column("U").at(1))});
     return k;
   };
   registry->Add(e);
@@ -323,9 +324,13 @@ void RegisterCases2And3(DiagramRegistry* registry) {
   c2.key_figures = [](const SignalLog& log) {
     std::vector<KeyFigure> k;
     for (const std::string d : {"thumb", "index"}) {
+      // Row 0 precedes the posture controller's first sample.
       const std::vector<double> U = log.Column(d + ".U");
-      k.push_back({d + ": posture cost U at the start and the end", U.back(), "1", "",
-                   "U(0) = " + Fixed(U.front()) + "; eq 17: U decreases"});
+      double rise = 0;  // the largest increase of U between logged samples
+      for (size_t i = 2; i < U.size(); ++i) rise = std::max(rise, U[i] - U[i - 1]);
+      k.push_back({d + ": posture cost U at the end", U.back(), "1", "",
+                   "after the first sample " + Fixed(U.at(1)) + "; largest rise between samples " +
+                       Fixed(rise, 5) + " (eq 17: U decreases while the task rests)"});
       k.push_back({d + ": RMS of r - r_r", Rms(log, d + ".r", d + ".r_r"), "m", "",
                    "the task keeps priority over the posture"});
     }

@@ -19,8 +19,9 @@ LinkDirections Directions(const JointVector& q) {
   double phi = 0;
   for (int j = 0; j < q.size(); ++j) {
     phi += q[j];
-    d.u[j] = Eigen::Vector2d(std::cos(phi), std::sin(phi));
-    d.du[j] = Eigen::Vector2d(-std::sin(phi), std::cos(phi));
+    const double c = std::cos(phi), s = std::sin(phi);
+    d.u[j] = Eigen::Vector2d(c, s);
+    d.du[j] = Eigen::Vector2d(-s, c);
   }
   return d;
 }
@@ -52,6 +53,54 @@ PlanarJacobian CenterJacobianDerivative(const PlanarChain& chain, const LinkDire
   for (int k = 0; k <= i; ++k)
     for (int j = std::max(k, s); j <= i; ++j) dJ.col(k) -= Lever(chain, i, j) * d.u[j];
   return dJ;
+}
+
+// The dynamics terms from precomputed directions: one set of sin/cos per evaluation instead of
+// one per term (the trigonometry was a third of bench/ismc_grasp's time).
+JointMatrix MassMatrixOf(const PlanarChain& chain, const LinkDirections& d) {
+  const int n = chain.num_links();
+  JointMatrix M = JointMatrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
+    M.noalias() += chain.masses[i] * Jv.transpose() * Jv;
+    // Jw_i is 1 for joints 0..i: the rotational term fills the leading (i+1) x (i+1) block.
+    M.topLeftCorner(i + 1, i + 1).array() += RodInertia(chain, i);
+  }
+  return M;
+}
+
+JointMatrix MassMatrixDerivativeOf(const PlanarChain& chain, const LinkDirections& d, int s) {
+  const int n = chain.num_links();
+  JointMatrix dM = JointMatrix::Zero(n, n);
+  // The rotational terms are constant; only the translational ones depend on q.
+  for (int i = s; i < n; ++i) {  // link i does not depend on q_s for s > i
+    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
+    const PlanarJacobian dJv = CenterJacobianDerivative(chain, d, i, s);
+    const JointMatrix product = dJv.transpose() * Jv;
+    dM += chain.masses[i] * (product + product.transpose());
+  }
+  return dM;
+}
+
+JointMatrix CoriolisMatrixOf(const PlanarChain& chain, const LinkDirections& d,
+                             const JointVector& qd) {
+  const int n = chain.num_links();
+  std::array<JointMatrix, kMaxLinks> dM;
+  for (int s = 0; s < n; ++s) dM[s] = MassMatrixDerivativeOf(chain, d, s);
+  JointMatrix V = JointMatrix::Zero(n, n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int s = 0; s < n; ++s)
+        V(k, j) += 0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * qd[s];
+  return V;
+}
+
+JointVector GravityTorqueOf(const PlanarChain& chain, const LinkDirections& d) {
+  const int n = chain.num_links();
+  JointVector G = JointVector::Zero(n);
+  for (int i = 0; i < n; ++i)
+    G.noalias() -= chain.masses[i] * CenterJacobian(chain, d, i).transpose() * chain.gravity;
+  return G;
 }
 
 }  // namespace
@@ -88,51 +137,19 @@ PlanarJacobian LinkCenterJacobian(const PlanarChain& chain, const JointVector& q
 }
 
 JointMatrix MassMatrix(const PlanarChain& chain, const JointVector& q) {
-  const int n = chain.num_links();
-  const LinkDirections d = Directions(q);
-  JointMatrix M = JointMatrix::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
-    M.noalias() += chain.masses[i] * Jv.transpose() * Jv;
-    // Jw_i is 1 for joints 0..i: the rotational term fills the leading (i+1) x (i+1) block.
-    M.topLeftCorner(i + 1, i + 1).array() += RodInertia(chain, i);
-  }
-  return M;
+  return MassMatrixOf(chain, Directions(q));
 }
 
 JointMatrix MassMatrixDerivative(const PlanarChain& chain, const JointVector& q, int s) {
-  const int n = chain.num_links();
-  const LinkDirections d = Directions(q);
-  JointMatrix dM = JointMatrix::Zero(n, n);
-  // The rotational terms are constant; only the translational ones depend on q.
-  for (int i = s; i < n; ++i) {  // link i does not depend on q_s for s > i
-    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
-    const PlanarJacobian dJv = CenterJacobianDerivative(chain, d, i, s);
-    const JointMatrix product = dJv.transpose() * Jv;
-    dM += chain.masses[i] * (product + product.transpose());
-  }
-  return dM;
+  return MassMatrixDerivativeOf(chain, Directions(q), s);
 }
 
 JointMatrix CoriolisMatrix(const PlanarChain& chain, const JointVector& q, const JointVector& qd) {
-  const int n = chain.num_links();
-  std::array<JointMatrix, kMaxLinks> dM;
-  for (int s = 0; s < n; ++s) dM[s] = MassMatrixDerivative(chain, q, s);
-  JointMatrix V = JointMatrix::Zero(n, n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int s = 0; s < n; ++s)
-        V(k, j) += 0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * qd[s];
-  return V;
+  return CoriolisMatrixOf(chain, Directions(q), qd);
 }
 
 JointVector GravityTorque(const PlanarChain& chain, const JointVector& q) {
-  const int n = chain.num_links();
-  const LinkDirections d = Directions(q);
-  JointVector G = JointVector::Zero(n);
-  for (int i = 0; i < n; ++i)
-    G.noalias() -= chain.masses[i] * CenterJacobian(chain, d, i).transpose() * chain.gravity;
-  return G;
+  return GravityTorqueOf(chain, Directions(q));
 }
 
 double PotentialEnergy(const PlanarChain& chain, const JointVector& q) {
@@ -193,10 +210,11 @@ ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& c
                                const JointVector& theta_dot) {
   const JointVector q = offset + coupling * theta;
   const JointVector qd = coupling * theta_dot;
+  const LinkDirections d = Directions(q);
   ReducedDynamics out;
-  out.mass = coupling.transpose() * MassMatrix(chain, q) * coupling;
-  out.coriolis = coupling.transpose() * (CoriolisMatrix(chain, q, qd) * qd);
-  out.gravity = coupling.transpose() * GravityTorque(chain, q);
+  out.mass = coupling.transpose() * MassMatrixOf(chain, d) * coupling;
+  out.coriolis = coupling.transpose() * (CoriolisMatrixOf(chain, d, qd) * qd);
+  out.gravity = coupling.transpose() * GravityTorqueOf(chain, d);
   return out;
 }
 
