@@ -34,6 +34,7 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   s.xd = Vector::Zero(plan->num_xd);
   s.parameters = Vector::Zero(plan->num_parameters);
   s.outputs = Vector::Zero(plan->num_output_doubles);
+  s.port_versions.assign(plan->output_nodes.size(), 0);
   s.fixed = Vector::Zero(plan->num_fixed_doubles);
   s.fixed_set.assign(plan->root->num_input_ports(), 0);
   for (const AbstractValue* m : plan->abstract_output_models)
@@ -188,8 +189,8 @@ const PortSource& Context::InputSource(int index) const {
   return src;
 }
 
-void Context::EnsureOutputs() const {
-  if (storage_->outputs_version != storage_->version) ComputeOutputs(*storage_);
+void Context::EnsureOutput(const PortSource& src) const {
+  if (storage_->port_versions[src.node] != storage_->version) ComputeOutput(*storage_, src.node);
 }
 
 ConstVectorView Context::EvalVectorInputSlow(int index) const {
@@ -199,7 +200,7 @@ ConstVectorView Context::EvalVectorInputSlow(int index) const {
                        "' is abstract; use EvalAbstractInput");
   if (src.kind == PortSource::kFixed)
     return ConstVectorView(storage_->fixed.data() + src.offset, src.size);
-  EnsureOutputs();
+  EnsureOutput(src);
   return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
 }
 
@@ -209,7 +210,7 @@ const AbstractValue& Context::EvalAbstractInput(int index) const {
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
                        "' is a vector port; use EvalVectorInput");
   if (src.kind == PortSource::kFixed) return *storage_->fixed_abstract[src.abstract];
-  EnsureOutputs();
+  EnsureOutput(src);
   return *storage_->abstract_outputs[src.abstract];
 }
 
@@ -221,7 +222,7 @@ ConstVectorView Context::EvalVectorOutput(int index) const {
   if (!src.vector)
     throw DiagramError("output port '" + system().get_output_port(index).FullName() +
                        "' is abstract");
-  EnsureOutputs();
+  EnsureOutput(src);
   return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
 }
 
@@ -233,7 +234,7 @@ const AbstractValue& Context::EvalAbstractOutput(int index) const {
   if (src.vector)
     throw DiagramError("output port '" + system().get_output_port(index).FullName() +
                        "' is a vector port");
-  EnsureOutputs();
+  EnsureOutput(src);
   return *storage_->abstract_outputs[src.abstract];
 }
 

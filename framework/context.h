@@ -37,7 +37,9 @@ struct ContextStorage {
   std::vector<std::unique_ptr<AbstractValue>> records;
   std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
   std::uint64_t version = 1;          ///< bumped by every change of time, state or parameters
-  std::uint64_t outputs_version = 0;  ///< the version the output cache was computed for
+  std::uint64_t outputs_version = 0;  ///< the version the whole output cache was computed for
+  /// Per leaf output (PortSource::node): the version its cached value was computed for.
+  std::vector<std::uint64_t> port_versions;
   /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
   /// setters (not by the integrator): tells the Simulator to restart its integrator.
   std::uint64_t external_changes = 0;
@@ -130,7 +132,7 @@ class Context {
     if (index >= 0 && index < num_inputs_) {
       const PortSource& src = inputs_[index];
       if (src.kind == PortSource::kOutput && src.vector &&
-          storage_->outputs_version == storage_->version)
+          storage_->port_versions[src.node] == storage_->version)
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
     }
     return EvalVectorInputSlow(index);
@@ -163,7 +165,7 @@ class Context {
   AbstractValue& abstract_state(int index) const;
   AbstractValue& record(int index) const;
   const PortSource& InputSource(int index) const;
-  void EnsureOutputs() const;
+  void EnsureOutput(const PortSource& src) const;
 
   ConstVectorView EvalVectorInputSlow(int index) const;
   [[noreturn]] ConstVectorView BadParameter(int index) const;

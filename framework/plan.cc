@@ -211,9 +211,11 @@ class Compiler {
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
       const NodeInfo& n = nodes_[*it];
       const PortSource& src = plan_->entries[n.entry].outputs[n.port];
-      plan_->eval_order.push_back(
-          {n.entry, n.port, src.vector ? src.offset : src.abstract, src.size, src.vector});
+      plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
+                                   src.size, src.vector, static_cast<int>(*it)});
     }
+    plan_->output_nodes.resize(nodes_.size());
+    for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
   }
 
   // Marks every leaf whose discrete state the derivatives or witness guards can see: the leaf
@@ -361,44 +363,36 @@ std::string FirstNonFinite(const ConstVectorView& v, int* index) {
 
 std::shared_ptr<const Plan> Plan::Compile(const System& root) { return Compiler(root).Run(); }
 
-void ComputeOutputs(ContextStorage& s) {
+void ComputeOutput(ContextStorage& s, int node) {
   const Plan& plan = *s.plan;
-  s.outputs_version = s.version;  // inputs read during the pass are the values just computed
-  try {
-    for (const EvalStep& step : plan.eval_order) {
-      const Context& view = *s.views[step.entry];
-      const LeafSystem& leaf = *plan.entries[step.entry].leaf;
-      if (step.vector) {
-        leaf.vector_output_calc(step.port)(view,
-                                           VectorView(s.outputs.data() + step.offset, step.size));
-      } else {
-        leaf.abstract_output_calc(step.port)(view, s.abstract_outputs[step.offset].get());
-      }
-    }
-  } catch (...) {
-    s.outputs_version = 0;
-    throw;
+  const EvalStep& step = plan.output_nodes[node];
+  const Context& view = *s.views[step.entry];
+  const LeafSystem& leaf = *plan.entries[step.entry].leaf;
+  if (!step.vector) {
+    leaf.abstract_output_calc(step.port)(view, s.abstract_outputs[step.offset].get());
+    s.port_versions[node] = s.version;
+    return;
   }
-  if (!s.outputs.allFinite()) {
-    s.outputs_version = 0;
-    for (const EvalStep& step : plan.eval_order) {
-      if (!step.vector) continue;
-      int i = -1;
-      std::string value =
-          FirstNonFinite(ConstVectorView(s.outputs.data() + step.offset, step.size), &i);
-      if (i >= 0) {
-        std::ostringstream msg;
-        msg << "output port '"
-            << plan.entries[step.entry].system->get_output_port(step.port).FullName() << "' [" << i
-            << "] is " << value << " at t = " << s.time;
-        throw SimulationError(msg.str());
-      }
-    }
+  const VectorView y(s.outputs.data() + step.offset, step.size);
+  leaf.vector_output_calc(step.port)(view, y);
+  if (!y.allFinite()) {
+    int i = -1;
+    const std::string value = FirstNonFinite(ConstVectorView(y.data(), y.size()), &i);
+    std::ostringstream msg;
+    msg << "output port '" << plan.entries[step.entry].system->get_output_port(step.port).FullName()
+        << "' [" << i << "] is " << value << " at t = " << s.time;
+    throw SimulationError(msg.str());
   }
+  s.port_versions[node] = s.version;
+}
+
+void ComputeOutputs(ContextStorage& s) {
+  for (const EvalStep& step : s.plan->eval_order)
+    if (s.port_versions[step.node] != s.version) ComputeOutput(s, step.node);
+  s.outputs_version = s.version;
 }
 
 void ComputeTimeDerivatives(ContextStorage& s) {
-  if (s.outputs_version != s.version) ComputeOutputs(s);
   const Plan& plan = *s.plan;
   for (int e : plan.derivative_entries) {
     const SubsystemEntry& entry = plan.entries[e];

@@ -45,12 +45,14 @@ struct EvalStep {
   int offset;  ///< vector output: first double; abstract: index of the value
   int size;
   bool vector;
+  int node;  ///< PortSource::node of this output
 };
 
 struct Plan {
   const System* root = nullptr;
   std::vector<SubsystemEntry> entries;
   std::vector<EvalStep> eval_order;     ///< every leaf output, inputs before their readers
+  std::vector<EvalStep> output_nodes;   ///< the same steps indexed by PortSource::node
   std::vector<int> derivative_entries;  ///< leaves with continuous state
   /// Discrete state that the derivatives or witness guards can read (their own leaf's, or
   /// through outputs). Only a change there restarts the integrator.
@@ -72,9 +74,15 @@ struct Plan {
   static std::shared_ptr<const Plan> Compile(const System& root);
 };
 
-/// Computes every output of the root in evaluation order and marks the cache valid.
+/// Computes one leaf output (PortSource::node `node`) for the storage's current version, pulling
+/// the inputs it reads (each cached per port, so only what is read is computed). Throws
+/// SimulationError naming the port if a vector output is not finite.
+void ComputeOutput(ContextStorage& storage, int node);
+/// Computes every output of the root not yet current, in evaluation order, and marks the whole
+/// cache valid.
 void ComputeOutputs(ContextStorage& storage);
-/// Computes the derivatives of every leaf into storage.xcdot_active.
+/// Computes the derivatives of every leaf into storage.xcdot_active; the outputs they read are
+/// computed on demand (an output nothing upstream of a derivative reads is not computed).
 void ComputeTimeDerivatives(ContextStorage& storage);
 
 }  // namespace handsim

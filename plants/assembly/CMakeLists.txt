@@ -1,1 +1,1 @@
-target_sources(handsim_plants PRIVATE finger_motor.cc bolt_on_surface.cc)
+target_sources(handsim_plants PRIVATE finger_motor.cc bolt_on_surface.cc three_finger_hand.cc)

@@ -103,11 +103,16 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
 }
 
 berul::PlanarChain BerulFinger::GetChain(const Context& context) const {
+  berul::PlanarChain chain = GetKinematicChain(context);
+  chain.gravity = berul::GravityVector(context.get_numeric_parameter_scalar(gravity_),
+                                       context.get_numeric_parameter_scalar(gravity_angle_));
+  return chain;
+}
+
+berul::PlanarChain BerulFinger::GetKinematicChain(const Context& context) const {
   berul::PlanarChain chain;
   chain.lengths = context.get_numeric_parameter(lengths_);
   chain.masses = context.get_numeric_parameter(masses_);
-  chain.gravity = berul::GravityVector(context.get_numeric_parameter_scalar(gravity_),
-                                       context.get_numeric_parameter_scalar(gravity_angle_));
   return chain;
 }
 
@@ -167,22 +172,22 @@ void BerulFinger::CalcLinkAngles(const Context& context, VectorView y) const {
 }
 
 void BerulFinger::CalcFingertip(const Context& context, VectorView y) const {
-  y = berul::FingertipPosition(GetChain(context), GetLinkAngles(context));
+  y = berul::FingertipPosition(GetKinematicChain(context), GetLinkAngles(context));
 }
 
 void BerulFinger::CalcRadius(const Context& context, VectorView y) const {
-  const berul::PlanarChain chain = GetChain(context);
+  const berul::PlanarChain chain = GetKinematicChain(context);
   const berul::JointVector q = GetLinkAngles(context);
   const Eigen::Vector2d center = context.get_numeric_parameter(center_);
   y[0] = (berul::FingertipPosition(chain, q) - center).norm();
 }
 
 berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
-  const berul::PlanarChain chain = GetChain(context);
+  const berul::PlanarChain chain = GetKinematicChain(context);
   const berul::JointVector q = GetLinkAngles(context);
   const Eigen::Vector2d center = context.get_numeric_parameter(center_);
-  berul::TaskRadius task = berul::CylindricalRadius(berul::FingertipPosition(chain, q),
-                                                    berul::FingertipJacobian(chain, q), center);
+  const berul::PlanarFingertip tip = berul::Fingertip(chain, q);
+  berul::TaskRadius task = berul::CylindricalRadius(tip.position, tip.jacobian, center);
   // dr/dtheta = dr/dq * C.
   task.jacobian = GetCoupling(context).transpose() * task.jacobian;
   return task;

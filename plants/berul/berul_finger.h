@@ -55,6 +55,8 @@ class BerulFinger final : public LeafSystem {
 
   /// The model as set in `context` (parameters may differ from the constructor's).
   berul::PlanarChain GetChain(const Context& context) const;
+  /// The chain without gravity (no trigonometry): for kinematics.
+  berul::PlanarChain GetKinematicChain(const Context& context) const;
   berul::CouplingMatrix GetCoupling(const Context& context) const;
   berul::JointVector GetLinkAngleOffset(const Context& context) const;
   berul::FrictionParameters GetFriction(const Context& context, int dof) const;

@@ -16,9 +16,6 @@ double RodInertia(const PlanarChain& c, int i) {
   return c.masses[i] * c.lengths[i] * c.lengths[i] / 12.0;
 }
 
-// Absolute angle of link i: the sum of the joint angles up to it.
-double AbsoluteAngle(const JointVector& q, int i) { return q.head(i + 1).sum(); }
-
 // A point (x, y) of the chain plane, turned by psi about the base x axis.
 Eigen::Vector3d Turn(const Eigen::Vector2d& p, double psi) {
   return Eigen::Vector3d(p.x(), p.y() * std::cos(psi), p.y() * std::sin(psi));
@@ -26,55 +23,63 @@ Eigen::Vector3d Turn(const Eigen::Vector2d& p, double psi) {
 
 }  // namespace
 
-Eigen::Matrix2d ThumbMassMatrixDerivative(const ThumbModel& model, const Eigen::Vector2d& theta) {
+namespace {
+
+// M(theta) = diag(M_00, M_11) and dM/dtheta_0 from one pass over the links (M does not depend
+// on psi): M_00 = sum m_i |w_i|^2 + I_i Phi_i^2 and M_11 = I_abd + sum m_i y_i^2 + I_i sin^2
+// phi_i, with w_i = dp_i/dtheta_0 and Phi_i = dphi_i/dtheta_0.
+struct ThumbMass {
+  Eigen::Vector2d diagonal, derivative;
+};
+
+ThumbMass ThumbMassOf(const ThumbModel& model,
+                      const std::array<CoupledLinkMotion, kMaxLinks>& links) {
   const PlanarChain& chain = model.chain;
-  const JointVector q = LinkAngles(model, theta[0]);
-  const JointVector& c = model.coupling;
-  Eigen::Matrix2d dM = Eigen::Matrix2d::Zero();
-  // d(c^T M c)/dtheta_0 = sum_s c_s c^T (dM/dq_s) c.
-  for (int s = 0; s < chain.num_links(); ++s)
-    dM(0, 0) += c[s] * c.dot(MassMatrixDerivative(chain, q, s) * c);
-  // d/dtheta_0 of sum m_i y_i^2 + I_i sin^2 phi_i.
+  ThumbMass out{Eigen::Vector2d(0, model.abduction_inertia), Eigen::Vector2d::Zero()};
   for (int i = 0; i < chain.num_links(); ++i) {
-    const double y = LinkCenter(chain, q, i).y();
-    const double dy = (LinkCenterJacobian(chain, q, i) * c).y();
-    const double phi = AbsoluteAngle(q, i), dphi = c.head(i + 1).sum();
-    dM(1, 1) += 2 * chain.masses[i] * y * dy +
-                2 * RodInertia(chain, i) * std::sin(phi) * std::cos(phi) * dphi;
+    const CoupledLinkMotion& l = links[i];
+    const double m = chain.masses[i], I = RodInertia(chain, i);
+    const double y = l.position.y(), s = std::sin(l.angle), c = std::cos(l.angle);
+    out.diagonal[0] += m * l.tangent.squaredNorm() + I * l.angle_rate * l.angle_rate;
+    out.diagonal[1] += m * y * y + I * s * s;
+    out.derivative[0] += 2 * m * l.tangent.dot(l.curvature);
+    out.derivative[1] += 2 * m * y * l.tangent.y() + 2 * I * s * c * l.angle_rate;
   }
-  return dM;
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix2d ThumbMassMatrixDerivative(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  const ThumbMass mass = ThumbMassOf(
+      model, CoupledChainMotion(model.chain, LinkAngles(model, theta[0]), model.coupling));
+  return mass.derivative.asDiagonal();
 }
 
 ThumbDynamics ComputeThumbDynamics(const ThumbModel& model, const Eigen::Vector2d& theta,
                                    const Eigen::Vector2d& theta_dot) {
   const PlanarChain& chain = model.chain;
-  const JointVector q = LinkAngles(model, theta[0]);
-  const JointVector& c = model.coupling;
-  const double psi = theta[1];
+  const std::array<CoupledLinkMotion, kMaxLinks> links =
+      CoupledChainMotion(chain, LinkAngles(model, theta[0]), model.coupling);
+  const ThumbMass mass = ThumbMassOf(model, links);
+  const double psi = theta[1], cos_psi = std::cos(psi), sin_psi = std::sin(psi);
   ThumbDynamics out;
-  out.mass.setZero();
-  out.mass(0, 0) = c.dot(MassMatrix(chain, q) * c);
-  out.mass(1, 1) = model.abduction_inertia;
+  out.mass = mass.diagonal.asDiagonal();
   out.gravity.setZero();
   for (int i = 0; i < chain.num_links(); ++i) {
-    const Eigen::Vector2d p = LinkCenter(chain, q, i);
-    const Eigen::Vector2d w = LinkCenterJacobian(chain, q, i) * c;  // dp_i / dtheta_0
-    const double phi = AbsoluteAngle(q, i);
-    out.mass(1, 1) +=
-        chain.masses[i] * p.y() * p.y() + RodInertia(chain, i) * std::sin(phi) * std::sin(phi);
-    // U = -sum m_i g . P_i: G = dU/dtheta.
-    out.gravity[0] -= chain.masses[i] * model.gravity.dot(Turn(w, psi));
-    out.gravity[1] -= chain.masses[i] * model.gravity.dot(Eigen::Vector3d(0, -p.y() * std::sin(psi),
-                                                                          p.y() * std::cos(psi)));
+    const Eigen::Vector2d& p = links[i].position;
+    const Eigen::Vector2d& w = links[i].tangent;  // dp_i / dtheta_0
+    // U = -sum m_i g . P_i, P_i = (x, y cos psi, y sin psi): G = dU/dtheta.
+    out.gravity[0] -= chain.masses[i] *
+                      model.gravity.dot(Eigen::Vector3d(w.x(), w.y() * cos_psi, w.y() * sin_psi));
+    out.gravity[1] -=
+        chain.masses[i] * model.gravity.dot(Eigen::Vector3d(0, -p.y() * sin_psi, p.y() * cos_psi));
   }
-  // Christoffel symbols; M depends on theta_0 only, so dM/dtheta_1 = 0.
-  const Eigen::Matrix2d dM[2] = {ThumbMassMatrixDerivative(model, theta), Eigen::Matrix2d::Zero()};
-  out.coriolis.setZero();
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int s = 0; s < 2; ++s)
-        out.coriolis[k] +=
-            0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * theta_dot[s] * theta_dot[j];
+  // Christoffel symbols of a diagonal M that depends on theta_0 only:
+  // V theta' = (M_00'/2 theta_0'^2 - M_11'/2 psi'^2, M_11' theta_0' psi').
+  const double d00 = mass.derivative[0], d11 = mass.derivative[1];
+  const double t0 = theta_dot[0], t1 = theta_dot[1];
+  out.coriolis = Eigen::Vector2d(0.5 * d00 * t0 * t0 - 0.5 * d11 * t1 * t1, d11 * t0 * t1);
   return out;
 }
 
@@ -99,14 +104,18 @@ Eigen::Vector3d ThumbTipPosition(const ThumbModel& model, const Eigen::Vector2d&
 }
 
 SpatialJacobian ThumbTipJacobian(const ThumbModel& model, const Eigen::Vector2d& theta) {
-  const JointVector q = LinkAngles(model, theta[0]);
-  const Eigen::Vector2d p = FingertipPosition(model.chain, q);
-  const Eigen::Vector2d w = FingertipJacobian(model.chain, q) * model.coupling;
-  const double psi = theta[1];
-  SpatialJacobian J(3, 2);
-  J.col(0) = Turn(w, psi);
-  J.col(1) = Eigen::Vector3d(0, -p.y() * std::sin(psi), p.y() * std::cos(psi));
-  return J;
+  return ThumbTipKinematics(model, theta).jacobian;
+}
+
+ThumbTip ThumbTipKinematics(const ThumbModel& model, const Eigen::Vector2d& theta) {
+  const PlanarFingertip tip = Fingertip(model.chain, LinkAngles(model, theta[0]));
+  const Eigen::Vector2d& p = tip.position;
+  const Eigen::Vector2d w = tip.jacobian * model.coupling;
+  const double c = std::cos(theta[1]), s = std::sin(theta[1]);
+  ThumbTip out{Eigen::Vector3d(p.x(), p.y() * c, p.y() * s), SpatialJacobian(3, 2)};
+  out.jacobian.col(0) = Eigen::Vector3d(w.x(), w.y() * c, w.y() * s);
+  out.jacobian.col(1) = Eigen::Vector3d(0, -p.y() * s, p.y() * c);
+  return out;
 }
 
 }  // namespace berul
@@ -246,9 +255,8 @@ void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
 berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
   const berul::ThumbModel model = GetModel(context);
   const Eigen::Vector2d theta = context.get_continuous_state().head<2>();
-  return berul::SphericalRadius(berul::ThumbTipPosition(model, theta),
-                                berul::ThumbTipJacobian(model, theta),
-                                context.get_numeric_parameter(center_));
+  const berul::ThumbTip tip = berul::ThumbTipKinematics(model, theta);
+  return berul::SphericalRadius(tip.position, tip.jacobian, context.get_numeric_parameter(center_));
 }
 
 void BerulThumb::CalcRadiusRate(const Context& context, VectorView y) const {

@@ -45,6 +45,12 @@ double ThumbKineticEnergy(const ThumbModel& model, const Eigen::Vector2d& theta,
 Eigen::Vector3d ThumbLinkCenter(const ThumbModel& model, const Eigen::Vector2d& theta, int i);
 Eigen::Vector3d ThumbTipPosition(const ThumbModel& model, const Eigen::Vector2d& theta);
 SpatialJacobian ThumbTipJacobian(const ThumbModel& model, const Eigen::Vector2d& theta);
+/// Both at once, from one sin/cos per link.
+struct ThumbTip {
+  Eigen::Vector3d position;
+  SpatialJacobian jacobian;
+};
+ThumbTip ThumbTipKinematics(const ThumbModel& model, const Eigen::Vector2d& theta);
 
 }  // namespace berul
 

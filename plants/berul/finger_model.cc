@@ -1,5 +1,6 @@
 #include "plants/berul/finger_model.h"
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -179,6 +180,20 @@ PlanarJacobian FingertipJacobian(const PlanarChain& chain, const JointVector& q)
   return J;
 }
 
+PlanarFingertip Fingertip(const PlanarChain& chain, const JointVector& q) {
+  const int n = chain.num_links();
+  const LinkDirections d = Directions(q);
+  PlanarFingertip out{Eigen::Vector2d::Zero(), PlanarJacobian::Zero(2, n)};
+  // Column k sums the links from k to the tip: accumulate from the tip backwards.
+  Eigen::Vector2d tail = Eigen::Vector2d::Zero();
+  for (int j = n - 1; j >= 0; --j) {
+    out.position += chain.lengths[j] * d.u[j];
+    tail += chain.lengths[j] * d.du[j];
+    out.jacobian.col(j) = tail;
+  }
+  return out;
+}
+
 TaskRadius CylindricalRadius(const Eigen::Vector2d& tip, const PlanarJacobian& tip_jacobian,
                              const Eigen::Vector2d& center) {
   TaskRadius out;
@@ -211,10 +226,60 @@ ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& c
   const JointVector q = offset + coupling * theta;
   const JointVector qd = coupling * theta_dot;
   const LinkDirections d = Directions(q);
+  const int n = chain.num_links();
+  // Absolute angular rates phi_j' = sum_{k <= j} qd_k.
+  std::array<double, kMaxLinks> phi_rate{};
+  double rate = 0;
+  for (int j = 0; j < n; ++j) phi_rate[j] = (rate += qd[j]);
+  JointMatrix mass = JointMatrix::Zero(n, n);
+  JointVector bias = JointVector::Zero(n), gravity = JointVector::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
+    mass.noalias() += chain.masses[i] * Jv.transpose() * Jv;
+    mass.topLeftCorner(i + 1, i + 1).array() += RodInertia(chain, i);
+    // V(q, qd) qd = sum_i m_i Jv_i^T (dJv_i/dt qd): the centre's acceleration at zero joint
+    // acceleration, -sum_{j <= i} a_ij u_j phi_j'^2 (the links' rotational inertia adds no
+    // velocity terms in the plane). Equal to the Christoffel form of CoriolisMatrix (tested),
+    // without its n derivatives of M.
+    Eigen::Vector2d centripetal = Eigen::Vector2d::Zero();
+    for (int j = 0; j <= i; ++j)
+      centripetal -= Lever(chain, i, j) * phi_rate[j] * phi_rate[j] * d.u[j];
+    bias.noalias() += chain.masses[i] * Jv.transpose() * centripetal;
+    gravity.noalias() -= chain.masses[i] * Jv.transpose() * chain.gravity;
+  }
   ReducedDynamics out;
-  out.mass = coupling.transpose() * MassMatrixOf(chain, d) * coupling;
-  out.coriolis = coupling.transpose() * (CoriolisMatrixOf(chain, d, qd) * qd);
-  out.gravity = coupling.transpose() * GravityTorqueOf(chain, d);
+  out.mass = coupling.transpose() * mass * coupling;
+  out.coriolis = coupling.transpose() * bias;
+  out.gravity = coupling.transpose() * gravity;
+  return out;
+}
+
+std::array<CoupledLinkMotion, kMaxLinks> CoupledChainMotion(const PlanarChain& chain,
+                                                            const JointVector& q,
+                                                            const JointVector& coupling) {
+  const LinkDirections d = Directions(q);
+  const int n = chain.num_links();
+  std::array<double, kMaxLinks> angle{}, angle_rate{};
+  double phi = 0, rate = 0;
+  for (int j = 0; j < n; ++j) {
+    angle[j] = (phi += q[j]);
+    angle_rate[j] = (rate += coupling[j]);
+  }
+  std::array<CoupledLinkMotion, kMaxLinks> out{};
+  for (int i = 0; i < n; ++i) {
+    CoupledLinkMotion& m = out[i];
+    m.position.setZero();
+    m.tangent.setZero();
+    m.curvature.setZero();
+    for (int j = 0; j <= i; ++j) {
+      const double a = Lever(chain, i, j);
+      m.position += a * d.u[j];
+      m.tangent += a * angle_rate[j] * d.du[j];
+      m.curvature -= a * angle_rate[j] * angle_rate[j] * d.u[j];
+    }
+    m.angle = angle[i];
+    m.angle_rate = angle_rate[i];
+  }
   return out;
 }
 

@@ -60,6 +60,12 @@ double KineticEnergy(const PlanarChain& chain, const JointVector& q, const Joint
 /// The end of the last link, and its Jacobian (2 x n).
 Eigen::Vector2d FingertipPosition(const PlanarChain& chain, const JointVector& q);
 PlanarJacobian FingertipJacobian(const PlanarChain& chain, const JointVector& q);
+/// Both at once, from one sin/cos per link (what a task coordinate needs).
+struct PlanarFingertip {
+  Eigen::Vector2d position;
+  PlanarJacobian jacobian;
+};
+PlanarFingertip Fingertip(const PlanarChain& chain, const JointVector& q);
 
 /// The radial task coordinate of eq 2 and its row Jacobian J = dr/dq (stored as a column).
 struct TaskRadius {
@@ -100,5 +106,20 @@ struct ReducedDynamics {
 ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& coupling,
                                const JointVector& offset, const JointVector& theta,
                                const JointVector& theta_dot);
+
+/// The centre of one link while the chain moves along a coupled path q(s) = q + coupling s (one
+/// push-rod coordinate s, at s = 0): what a single-actuator chain's dynamics need, from one
+/// sin/cos per link.
+struct CoupledLinkMotion {
+  Eigen::Vector2d position;   ///< p_i [m]
+  Eigen::Vector2d tangent;    ///< dp_i/ds [m per unit of s]
+  Eigen::Vector2d curvature;  ///< d^2 p_i/ds^2
+  double angle = 0;           ///< absolute link angle phi_i [rad]
+  double angle_rate = 0;      ///< dphi_i/ds
+};
+/// Every link of `chain` (entries past num_links() are zero).
+std::array<CoupledLinkMotion, kMaxLinks> CoupledChainMotion(const PlanarChain& chain,
+                                                            const JointVector& q,
+                                                            const JointVector& coupling);
 
 }  // namespace handsim::berul

@@ -75,8 +75,9 @@ void FingerTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
   terms->gravity = dyn.gravity;
   const berul::JointVector links = offset_ + coupling_ * q;
   const berul::JointVector links_dot = coupling_ * qd;
-  const Eigen::Vector2d tip = berul::FingertipPosition(chain_, links);
-  const berul::PlanarJacobian tip_jacobian = berul::FingertipJacobian(chain_, links);
+  const berul::PlanarFingertip fingertip = berul::Fingertip(chain_, links);
+  const Eigen::Vector2d& tip = fingertip.position;
+  const berul::PlanarJacobian& tip_jacobian = fingertip.jacobian;
   const Eigen::Vector2d e = tip - center_;
   terms->r = e.norm();
   if (!(terms->r > 0)) {  // at the axis r has no direction
@@ -123,8 +124,9 @@ void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
   terms->mass.diagonal() += actuator_inertia_;
   terms->coriolis = dyn.coriolis;
   terms->gravity = dyn.gravity;
-  const Eigen::Vector3d tip = berul::ThumbTipPosition(model_, theta);
-  const berul::SpatialJacobian tip_jacobian = berul::ThumbTipJacobian(model_, theta);
+  const berul::ThumbTip thumb_tip = berul::ThumbTipKinematics(model_, theta);
+  const Eigen::Vector3d& tip = thumb_tip.position;
+  const berul::SpatialJacobian& tip_jacobian = thumb_tip.jacobian;
   const Eigen::Vector3d e = tip - center_;
   terms->r = e.norm();
   if (!(terms->r > 0)) {
@@ -140,8 +142,9 @@ void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
   //   P''_0 = (a_x, a_y c - 2 y' s psi' - y c psi'^2, a_y s + 2 y' c psi' - y s psi'^2).
   const berul::JointVector links = model_.offset + model_.coupling * theta[0];
   const berul::JointVector links_dot = model_.coupling * theta_dot[0];
-  const Eigen::Vector2d planar_tip = berul::FingertipPosition(model_.chain, links);
-  const Eigen::Vector2d planar_tip_dot = berul::FingertipJacobian(model_.chain, links) * links_dot;
+  const berul::PlanarFingertip planar = berul::Fingertip(model_.chain, links);
+  const Eigen::Vector2d& planar_tip = planar.position;
+  const Eigen::Vector2d planar_tip_dot = planar.jacobian * links_dot;
   const Eigen::Vector2d a = TipVelocityProductAcceleration(model_.chain, links, links_dot);
   const double c = std::cos(theta[1]), s = std::sin(theta[1]), psi_dot = theta_dot[1];
   const double y = planar_tip.y(), y_dot = planar_tip_dot.y();

@@ -284,3 +284,23 @@ TEST_CASE(
   const double dm = (m_red(theta[0] + h) - m_red(theta[0] - h)) / (2 * h);
   CHECK(red.coriolis[0] == Approx(0.5 * dm * theta_dot[0] * theta_dot[0]).epsilon(1e-6));
 }
+
+TEST_CASE("the reduced Coriolis vector equals V qd from Christoffel symbols of FD mass matrices") {
+  // ReduceDynamics sums m_i Jv_i^T (Jv_i' qd) over the links; Lagrange's V qd, built here from
+  // finite differences of M alone, must agree for every chain length.
+  for (int n = 1; n <= kMaxLinks; ++n) {
+    const PlanarChain c = Chain(n);
+    const JointVector q = Config(n, 0.9), qd = Config(n, 2.3) * 4.0;
+    JointMatrix dM[kMaxLinks];
+    for (int s = 0; s < n; ++s) dM[s] = FiniteDifferenceDM(c, q, s);
+    JointVector bias_fd = JointVector::Zero(n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int s = 0; s < n; ++s)
+          bias_fd[k] += 0.5 * (dM[s](k, j) + dM[j](k, s) - dM[k](j, s)) * qd[s] * qd[j];
+    const CouplingMatrix identity = CouplingMatrix::Identity(n, n);
+    const ReducedDynamics red = ReduceDynamics(c, identity, JointVector::Zero(n), q, qd);
+    CHECK((red.coriolis - bias_fd).norm() <= 1e-7 * (bias_fd.norm() + 1e-9));
+    CHECK((red.mass - MassMatrix(c, q)).norm() <= 1e-14);
+  }
+}
