@@ -1,7 +1,8 @@
 // bench/bolt_batch: the cost of paper 000's Monte Carlo of bolt_insertion through the batch
 // library, as `handsim batch` runs it: 500 hole positions uniform over the disc of radius
 // e_max = 25 mm (hole.area_fraction and hole.bearing drawn uniformly, as in
-// examples/batch/bolt_insertion_emax_25mm.yaml), 40 s simulated each, on 2 worker threads, into a
+// examples/batch/bolt_insertion_emax_25mm.yaml), each simulated until the strategy is done or
+// has failed (the diagram's stop condition; at most 40 s), on 2 worker threads, into a
 // fresh temporary out directory (nothing resumed). It measures the wall time of RunBatch -- the
 // diagram's preparation, every run, the metrics and the summary -- and prints the batch's
 // results, read back from its summary.csv: the success rate (final step 4: required depth

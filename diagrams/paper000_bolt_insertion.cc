@@ -165,6 +165,9 @@ DiagramEntry BoltInsertionEntry(bool bullet) {
              : "paper 000 Fig 6: strategy, stiffness subsystem and compliant grooved bolt find and "
                "enter a hole at polar (2 cm, pi/6)";
   e.duration = bullet ? 32.0 : 40.0;
+  // Done or failed: nothing changes after that but the log's length.
+  e.stop = {"status", static_cast<double>(assembly::StrategyStatus::kDone),
+            "the strategy is done or has failed (status >= 3)"};
   e.log_period = 5e-3;
   e.simulator.integrator = "cvode-bdf";
   // Bullet: each evaluation is a height solve of a few contact queries (~100 us), so looser

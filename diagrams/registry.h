@@ -33,6 +33,15 @@ struct FigureSpec {
   std::string unit;                  ///< y-axis unit
 };
 
+/// Ends a run before its duration once its task is over: the run stops at the first integrator
+/// step or event after which the exported output `output` (size 1) is >= `at_least`; its log
+/// ends there. Batch sweeps and studies then pay only for the time each run needs.
+struct StopCondition {
+  std::string output;  ///< an exported output; empty means run for the whole duration
+  double at_least = 0;
+  std::string description;  ///< what it means, for --help and reports ("the strategy is done")
+};
+
 struct DiagramEntry {
   std::string name;         ///< "mass_spring_pid"
   std::string description;  ///< one line
@@ -49,6 +58,8 @@ struct DiagramEntry {
   std::function<std::vector<KeyFigure>(const SignalLog&)> key_figures;
   /// Plots of several signals each; when empty, each logged signal gets a plot of its own.
   std::vector<FigureSpec> figures;
+  /// Optional early end of a run (RunRequest::use_stop_condition turns it off).
+  StopCondition stop;
 };
 
 /// A comparison across several runs (a trend a paper states, or an experiment it argues but does

@@ -21,6 +21,14 @@ PreparedDiagram::PreparedDiagram(const DiagramEntry& entry) : entry_(entry) {
   root_ = builder.Build(entry_.name + "_run");
   // Paths are relative to the model: "plant.mass", not "mass_spring_pid.plant.mass".
   parameters_ = ListParameters(*model_);
+  if (!entry_.stop.output.empty()) {
+    for (int i = 0; i < model_->num_output_ports(); ++i)
+      if (model_->get_output_port(i).name() == entry_.stop.output) stop_output_ = i;
+    if (stop_output_ < 0 || !model_->get_output_port(stop_output_).is_vector() ||
+        model_->get_output_port(stop_output_).size() != 1)
+      throw DiagramError("diagram '" + entry_.name + "': the stop condition's output '" +
+                         entry_.stop.output + "' is not an exported output of size 1");
+  }
 }
 
 RunRequest PreparedDiagram::DefaultRequest() const {
@@ -40,7 +48,15 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
     result.parameter_values.push_back(c.get_numeric_parameter_matrix(p.index));
   }
   const double t_final = request.t_final > 0 ? request.t_final : entry_.duration;
+  const Context* model_context = &context->GetSubsystemContext(*model_);
   Simulator simulator(*root_, std::move(context), request.simulator);
+  if (stop_output_ >= 0 && request.use_stop_condition) {
+    const OutputPort& port = model_->get_output_port(stop_output_);
+    const double at_least = entry_.stop.at_least;
+    simulator.set_monitor([&port, model_context, at_least](const Context&) {
+      return port.Eval(*model_context)[0] >= at_least;
+    });
+  }
   try {
     simulator.AdvanceTo(t_final);
     result.ok = true;
@@ -49,6 +65,9 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   }
   result.statistics = simulator.statistics();
   result.t_reached = simulator.get_context().get_time();
+  result.stopped = simulator.reached_termination();
+  // The stop falls between log times in general: the last row is the state it stopped in.
+  if (result.stopped) logger_->LogNow(simulator.get_context());
   result.log = logger_->GetLog(simulator.get_context());
   return result;
 }

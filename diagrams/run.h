@@ -17,6 +17,8 @@ struct RunRequest {
   std::vector<ParameterAssignment> parameters;  ///< applied all or nothing
   double t_final = 0;                           ///< [s]; <= 0 uses the entry's duration
   SimulatorConfig simulator;
+  /// false: ignore the entry's stop condition and simulate to t_final.
+  bool use_stop_condition = true;
 };
 
 struct RunResult {
@@ -25,6 +27,7 @@ struct RunResult {
   SignalLog log;      ///< what was logged up to the end or the failure
   SimulatorStatistics statistics;
   double t_reached = 0;
+  bool stopped = false;                   ///< ended before t_final by the entry's stop condition
   std::vector<ParameterInfo> parameters;  ///< every parameter, for reporting values used
   std::vector<Matrix> parameter_values;   ///< the value of each, as used
 };
@@ -50,6 +53,7 @@ class PreparedDiagram {
   const Diagram* model_ = nullptr;
   const Logger* logger_ = nullptr;
   std::vector<ParameterInfo> parameters_;
+  int stop_output_ = -1;  ///< the model's output port of the stop condition, or -1
 };
 
 }  // namespace handsim

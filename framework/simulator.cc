@@ -31,8 +31,9 @@ class WallClock {
 
 class Simulator::Impl {
  public:
-  Impl(Context& context, const SimulatorConfig& config)
-      : s_(context.storage()), plan_(*s_.plan), config_(config) {
+  Impl(Context& context, const SimulatorConfig& config,
+       const std::function<bool(const Context&)>* monitor)
+      : s_(context.storage()), plan_(*s_.plan), config_(config), monitor_(monitor) {
     hooks_.storage = &s_;
     next_k_.assign(plan_.periodic_events.size(), 0);
     next_time_.assign(plan_.periodic_events.size(), kInfinity);
@@ -81,28 +82,34 @@ class Simulator::Impl {
   void AdvanceTo(double t_final) {
     if (!initialized_) Initialize();
     steps_this_advance_ = 0;
+    terminated_ = false;
     if (std::isnan(t_final) || t_final < s_.time)
       throw DiagramError("AdvanceTo(" + std::to_string(t_final) +
                          "): the simulation is already at t = " + std::to_string(s_.time));
+    if (MonitorSaysStop()) return;
     for (;;) {
       // Updates due at t_final itself wait for the next call, so that AdvanceTo(t1) then
       // AdvanceTo(t2) is the same as AdvanceTo(t2).
       if (s_.time >= t_final || SameTime(s_.time, t_final)) break;
       HandleUpdatesDueNow();
+      if (MonitorSaysStop()) break;
       const double t_next = std::min(t_final, NextTime(/*publish=*/false));
       if (integrator_) {
         Integrate(t_next);
+        if (terminated_) break;
       } else {
         const double t = std::min(t_next, NextTime(/*publish=*/true));
         s_.time = t;
         s_.Invalidate();
         PublishDueAt(t);
         PublishPerStep();
+        if (MonitorSaysStop()) break;
       }
     }
   }
 
   bool has_integrator() const { return integrator_ != nullptr; }
+  bool terminated() const { return terminated_; }
 
   SimulatorStatistics Statistics() const {
     SimulatorStatistics s = stats_;
@@ -178,7 +185,13 @@ class Simulator::Impl {
       PublishDueAt(s_.time);
       PublishPerStep();
       if (outcome == OdeSolver::kRoot) HandleWitnesses();
+      if (MonitorSaysStop()) return;
     }
+  }
+
+  bool MonitorSaysStop() {
+    if (*monitor_ && (*monitor_)(*s_.views[0])) terminated_ = true;
+    return terminated_;
   }
 
   [[noreturn]] void Fail(const std::string& why) const {
@@ -317,6 +330,8 @@ class Simulator::Impl {
   bool needs_restart_ = false;
   long steps_this_advance_ = 0;
   bool initialized_ = false;
+  const std::function<bool(const Context&)>* monitor_;  ///< the Simulator's, may be empty
+  bool terminated_ = false;
 };
 
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context, SimulatorConfig config)
@@ -324,7 +339,7 @@ Simulator::Simulator(const System& system, std::unique_ptr<Context> context, Sim
   if (!context_) context_ = system_.CreateDefaultContext();
   if (&context_->system() != &system_ || !context_->is_root())
     throw DiagramError("Simulator: the context does not belong to system '" + system_.name() + "'");
-  impl_ = std::make_unique<Impl>(*context_, config_);
+  impl_ = std::make_unique<Impl>(*context_, config_, &monitor_);
 }
 
 Simulator::~Simulator() = default;
@@ -332,7 +347,7 @@ Simulator::~Simulator() = default;
 void Simulator::set_config(const SimulatorConfig& config) {
   if (has_integrator()) throw DiagramError("Simulator::set_config after Initialize");
   config_ = config;
-  impl_ = std::make_unique<Impl>(*context_, config_);
+  impl_ = std::make_unique<Impl>(*context_, config_, &monitor_);
 }
 
 void Simulator::Initialize() {
@@ -351,5 +366,11 @@ const SimulatorStatistics& Simulator::statistics() const {
 }
 
 bool Simulator::has_integrator() const { return impl_->has_integrator(); }
+
+void Simulator::set_monitor(std::function<bool(const Context&)> monitor) {
+  monitor_ = std::move(monitor);
+}
+
+bool Simulator::reached_termination() const { return impl_->terminated(); }
 
 }  // namespace handsim

@@ -4,6 +4,7 @@
 // an event that changed the state. A system with no continuous state needs no integrator.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,7 +57,16 @@ class Simulator {
   /// Runs initialization events and the first publish; AdvanceTo calls it if needed.
   void Initialize();
   /// Advances to time `t` exactly. Updates due at `t` itself run at the start of the next call.
+  /// With a monitor (set_monitor) it returns earlier, at the first time the monitor says stop.
   void AdvanceTo(double t);
+  /// A stop condition, checked after every integrator step and after the updates of every event
+  /// time: when it returns true, AdvanceTo returns at the current time and reached_termination()
+  /// is true (later AdvanceTo calls return at once while it still says stop). Use it to end a run
+  /// when its task is done instead of simulating to a fixed time. It must not change the
+  /// context; an exception from it propagates out of AdvanceTo. An empty function removes it.
+  void set_monitor(std::function<bool(const Context&)> monitor);
+  /// True when the last AdvanceTo returned because the monitor said stop.
+  bool reached_termination() const;
 
   const Context& get_context() const { return *context_; }
   /// Changing the state here between AdvanceTo calls is allowed: the integrator restarts.
@@ -74,6 +84,7 @@ class Simulator {
   std::unique_ptr<Context> context_;
   SimulatorConfig config_;
   std::unique_ptr<Impl> impl_;
+  std::function<bool(const Context&)> monitor_;
   mutable SimulatorStatistics statistics_;
 };
 

@@ -73,6 +73,10 @@ void Logger::WriteCsv(const Context& context, const std::string& path) const {
   GetLog(context).WriteCsv(path);
 }
 
+void Logger::LogNow(const Context& context) const {
+  Log((&context.system() == this) ? context : context.GetSubsystemContext(*this));
+}
+
 // Appends one row; allocates only when the log outgrows its capacity (see Reserve).
 void Logger::Log(const Context& context) const {
   SignalLog& log = context.get_mutable_record<SignalLog>(record_);

@@ -32,6 +32,11 @@ class Logger final : public LeafSystem {
   void Clear(Context* context) const;
   /// Preallocates `rows` rows in the log of `context` so that logging them allocates nothing.
   void Reserve(Context* context, int rows) const;
+  /// Appends a row for the current time of `context` (the logger's own context, or any context
+  /// containing it): the final state of a run that ended between two log times (e.g. stopped by
+  /// Simulator::set_monitor). At a time already logged it is a second row, the state after the
+  /// updates of that time (a periodic log shows the state before them).
+  void LogNow(const Context& context) const;
   /// Writes the log of `context` to `path` (see SignalLog::WriteCsv).
   void WriteCsv(const Context& context, const std::string& path) const;
 

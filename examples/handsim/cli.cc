@@ -120,6 +120,7 @@ struct RunOptions {
   double fixed_step = 0;
   std::string out_dir;
   bool no_plots = false;
+  bool full_duration = false;
   // The options given on the command line, which override the run config.
   CLI::Option* t_final_option = nullptr;
   CLI::Option* integrator_option = nullptr;
@@ -159,6 +160,7 @@ RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
   if (Given(o.atol_option)) sim.atol = o.atol;
   if (Given(o.max_step_option)) sim.max_step = o.max_step;
   if (Given(o.fixed_step_option)) sim.fixed_step = o.fixed_step;
+  request.use_stop_condition = !o.full_duration;
 
   const auto& names = IntegratorNames();
   if (std::find(names.begin(), names.end(), sim.integrator) == names.end()) {
@@ -211,6 +213,8 @@ std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
   j["fixed_step"] = sim.fixed_step;
   j["t_final"] = request.t_final;
   j["t_reached"] = result.t_reached;
+  j["stopped"] = result.stopped;
+  j["stop_condition"] = result.stopped ? prepared.entry().stop.description : "";
   j["ok"] = result.ok;
   j["error"] = result.error;
   const SimulatorStatistics& s = result.statistics;
@@ -261,8 +265,9 @@ int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
   summary.precision(3);
   summary << prepared.entry().name << ": " << (result.ok ? "ok" : "FAILED") << ", "
           << result.log.rows() << " rows, " << result.statistics.steps
-          << " steps, t = " << Display(result.t_reached) << " s, " << std::fixed << wall_time * 1e3
-          << " ms wall, output in " << o.out_dir << '\n';
+          << " steps, t = " << Display(result.t_reached) << " s"
+          << (result.stopped ? " (stopped: " + prepared.entry().stop.description + ")" : "") << ", "
+          << std::fixed << wall_time * 1e3 << " ms wall, output in " << o.out_dir << '\n';
   out << summary.str();
   return result.ok ? kExitOk : kExitFailure;
 }
@@ -345,6 +350,9 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
                                                   "euler [s]");
   run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
   run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
+  run->add_flag("--full-duration", run_options.full_duration,
+                "Simulate to t_final even when the diagram's stop condition (e.g. bolt_insertion: "
+                "the strategy is done) ends the run earlier");
 
   std::string reproduce_out, reproduce_only;
   CLI::App* reproduce = app.add_subcommand(

@@ -72,3 +72,38 @@ TEST_CASE("one prepared diagram gives identical results from several threads") {
     CHECK(r.statistics.steps == serial.statistics.steps);
   }
 }
+
+TEST_CASE("a stop condition ends the run once its output reaches the threshold") {
+  // mass_spring_pid with a stop at position >= 0.05 m: the set-point 0.05 - 0.05 cos(pi t)
+  // brings it there shortly after t = 0.5 s; the run must end there, with that state logged.
+  DiagramEntry entry = BuiltinDiagrams().Find("mass_spring_pid");
+  entry.stop = {"position", 0.05, "halfway"};
+  entry.simulator.max_step = 1e-3;  // the monitor is checked after every step: at most 1 ms late
+  const PreparedDiagram prepared(entry);
+  const RunResult stopped = prepared.Run(prepared.DefaultRequest());
+  REQUIRE(stopped.ok);
+  CHECK(stopped.stopped);
+  CHECK(stopped.t_reached < 1.0);
+  CHECK(stopped.log.Column("position").back() >= 0.05);
+  // The same run without it: the stop is within one step (1 ms) after the first logged time the
+  // position reaches 0.05 m, and everything before it is unchanged.
+  RunRequest full_request = prepared.DefaultRequest();
+  full_request.use_stop_condition = false;
+  const RunResult full = prepared.Run(full_request);
+  REQUIRE(full.ok);
+  CHECK_FALSE(full.stopped);
+  CHECK(full.t_reached == Approx(entry.duration));
+  const std::vector<double> x = full.log.Column("position");
+  int first = 0;
+  while (x[first] < 0.05) ++first;
+  CHECK(stopped.t_reached <= full.log.times[first] + 1e-3 + 1e-12);
+  CHECK(stopped.t_reached > full.log.times[first - 1]);
+  const int shared = stopped.log.rows() - 1;  // all but the final row, at the stop time
+  const std::size_t n = shared * stopped.log.columns.size();
+  CHECK(std::equal(stopped.log.values.begin(), stopped.log.values.begin() + n,
+                   full.log.values.begin()));
+
+  DiagramEntry wrong = entry;
+  wrong.stop.output = "positon";
+  CHECK_THROWS_WITH(PreparedDiagram(wrong), Contains("'positon' is not an exported output"));
+}

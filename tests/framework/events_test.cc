@@ -184,3 +184,50 @@ TEST_CASE("changing the state between AdvanceTo calls restarts the integrator fr
   CHECK(sim.get_context().get_continuous_state()[0] == Approx(std::sin(1.0)).epsilon(1e-8));
   CHECK(sim.statistics().integrator_restarts == 1);
 }
+
+TEST_CASE("a monitor ends AdvanceTo at the event that makes it true and keeps the state there") {
+  const double h0 = 1.0, e = 0.8, g = 9.81;
+  testing::BouncingBall ball(h0, e, g);
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(ball, nullptr, config);
+  // Stop at the third impact: t3 = t1 + 2 e v1/g + 2 e^2 v1/g.
+  sim.set_monitor([&](const Context& c) { return ball.impacts(c).size() >= 3; });
+  sim.AdvanceTo(100.0);
+  const double t1 = std::sqrt(2 * h0 / g), v1 = g * t1;
+  const double t3 = t1 + 2 * e * v1 / g + 2 * e * e * v1 / g;
+  CHECK(sim.reached_termination());
+  CHECK(sim.get_context().get_time() == Approx(t3).margin(1e-6));
+  CHECK(ball.impacts(sim.get_context()).size() == 3);
+  // While it still says stop, a later call returns at once.
+  sim.AdvanceTo(200.0);
+  CHECK(sim.get_context().get_time() == Approx(t3).margin(1e-6));
+  // Without it the run goes on to the requested time.
+  sim.set_monitor({});
+  sim.AdvanceTo(3.0);
+  CHECK_FALSE(sim.reached_termination());
+  CHECK(sim.get_context().get_time() == 3.0);
+}
+
+TEST_CASE("a monitor stops a discrete system right after the update that satisfies it") {
+  // A 0.1 s zero-order hold of t (an integrated constant): its held value first reaches 0.25
+  // at the sample t = 0.3 (values 0, 0.1, 0.2, 0.3), between integrator steps of 0.01 s.
+  DiagramBuilder b;
+  auto* ramp = b.AddSystem<Integrator>(1);
+  auto* one = b.AddSystem<Constant>(1.0);
+  auto* hold = b.AddSystem<ZeroOrderHold>(0.1, 1);
+  b.Connect(*one, *ramp);
+  b.Connect(*ramp, *hold);
+  b.ExportOutput(hold->get_output_port(0), "held");
+  auto diagram = b.Build();
+  SimulatorConfig config;
+  config.integrator = "rk4";
+  config.fixed_step = 0.01;
+  Simulator sim(*diagram, nullptr, config);
+  sim.set_monitor([&](const Context& c) { return diagram->get_output_port(0).Eval(c)[0] >= 0.25; });
+  sim.AdvanceTo(1.0);
+  CHECK(sim.reached_termination());
+  CHECK(sim.get_context().get_time() == Approx(0.3).margin(1e-12));
+  CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(0.3).margin(1e-12));
+}
