@@ -102,7 +102,10 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   auto* split = b.AddNamedSystem<Demux>("split", std::vector<int>{1, 1});
 
   b.Connect(*strategy, "step", *stiffness, "step");
-  b.Connect(*stiffness, "grasp_stiffness", *bolt, "grasp_stiffness");
+  // The hand holds the bolt with what its joint stiffnesses realise (eq 11), not with the
+  // desired setting: step 2 reaches less contrast between Ox and Oy than asked, and step 3's
+  // compliance centre cannot be put at the bolt tip (see StiffnessSubsystem's tests).
+  b.Connect(*stiffness, "realised_grasp_stiffness", *bolt, "grasp_stiffness");
   b.Connect(*strategy, "position_command", *bolt, "position_command");
   b.Connect(*strategy, "rotation_command", *bolt, "rotation_command");
   b.Connect(*strategy, "force_command", *bolt, "force_command");
