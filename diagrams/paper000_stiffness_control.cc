@@ -22,6 +22,7 @@
 #include "blocks/math/gain.h"
 #include "blocks/math/mux.h"
 #include "blocks/math/sum.h"
+#include "blocks/sources/constant.h"
 #include "blocks/sources/dgama_source.h"
 #include "blocks/sources/signal_generator.h"
 #include "blocks/stiffness/grasp_stiffness.h"
@@ -30,6 +31,7 @@
 #include "diagrams/run.h"
 #include "framework/diagram_builder.h"
 #include "plants/assembly/finger_motor.h"
+#include "plants/assembly/three_finger_hand.h"
 
 namespace handsim {
 
@@ -263,6 +265,26 @@ std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
   b.Connect(*dgama_scale, "y", *dgama_split, "u");
   b.Connect(*grip, "dGama", *grip_split, "u");
 
+  // The hand: joint angle = open pose + motor angle, the open pose chosen so that the closing
+  // command (angle_gain_j u) ends exactly in the grasp configuration of ThreeFingerBoltGrasp
+  // (fingertips on the bolt); the kinematics turn the motors' angles into fingertip positions.
+  auto* joint_mux = b.AddNamedSystem<Mux>("joint_angles", ones);
+  Vector open_pose(kJoints);
+  const assembly::HandJointVector grasp_pose =
+      assembly::ThreeFingerHandKinematics::GraspJointAngles();
+  for (int j = 0; j < kJoints; ++j) open_pose[j] = grasp_pose[j] - amp.angle_gain[j] * u;
+  auto* open = b.AddNamedSystem<Constant>("open_pose", open_pose, "rad");
+  auto* pose = b.AddNamedSystem<Sum>("hand_pose", "++", kJoints);
+  auto* hand_plant = b.AddNamedSystem<assembly::ThreeFingerHand>("hand");
+  auto* tip_split = b.AddNamedSystem<Demux>("fingertip_split", ones);
+  b.Connect(*open, "y", *pose, "u0");
+  b.Connect(*joint_mux, "y", *pose, "u1");
+  b.Connect(*pose, "y", *hand_plant, "joint_angles");
+  b.Connect(*hand_plant, "fingertip_positions", *tip_split, "u");
+  for (int a = 0; a < 3; ++a)
+    b.ExportOutput(tip_split->get_output_port("y" + std::to_string(a)),
+                   std::string("finger1.fingertip_") + "xyz"[a]);
+
   auto* perturbation_mux = b.AddNamedSystem<Mux>("perturbation_mux", ones);
   auto* perturbation_hold = b.AddNamedSystem<ZeroOrderHold>(
       "perturbation_hold", kPerturbationPeriod, kJoints, kPerturbationPeriod / 2);
@@ -290,6 +312,7 @@ std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
     b.Connect(*perturbation_split, y, *motor, "external_torque");
     b.Connect(*motor, "angle", *servo, "angle");
     b.Connect(*motor, "speed", *servo, "speed");
+    b.Connect(motor->get_output_port("angle"), joint_mux->get_input_port("u" + y.substr(1)));
     if (j < kJointsPerFinger) {
       const std::string k = std::to_string(j + 1);
       b.ExportOutput(motor->get_output_port("angle"), "finger1.angle_" + k);
@@ -374,6 +397,7 @@ void AddEntry(DiagramRegistry* registry, bool with_perturbation, double duration
   for (int j = 1; j <= kJoints; ++j) e.units["dGama_" + std::to_string(j)] = "N*m";
   for (int i = 1; i <= kFingers; ++i) e.units["grip_force_variation_" + std::to_string(i)] = "N";
   e.units["step"] = "1";
+  for (const char* axis : {"x", "y", "z"}) e.units[std::string("finger1.fingertip_") + axis] = "m";
   const std::string which = with_perturbation ? ", with perturbation" : ", no perturbation";
   e.figures = {
       {"motor_torques_finger1",
@@ -388,6 +412,10 @@ void AddEntry(DiagramRegistry* registry, bool with_perturbation, double duration
        "Fig 7: grasping force variation per finger (eq 13, from the test data)",
        {"grip_force_variation_1", "grip_force_variation_2", "grip_force_variation_3"},
        "N"},
+      {"fingertip_finger1",
+       "finger 1's fingertip in the bolt frame C (hand kinematics of the motor angles)" + which,
+       {"finger1.fingertip_x", "finger1.fingertip_y", "finger1.fingertip_z"},
+       "m"},
       {"dgama_finger1",
        "dGama test data of finger 1 (eq 14)",
        {"dGama_1", "dGama_2", "dGama_3"},

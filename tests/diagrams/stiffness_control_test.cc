@@ -7,6 +7,7 @@
 #include <string>
 
 #include "blocks/sources/dgama_source.h"
+#include "blocks/stiffness/grasp_stiffness.h"
 #include "blocks/stiffness/stiffness_subsystem.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
@@ -127,4 +128,37 @@ TEST_CASE("a change of strategy step gives the servos the joint stiffness solved
             Approx(stiffness.solution(step).joint_stiffness[j]).epsilon(1e-12));
     }
   }
+}
+
+TEST_CASE("the hand's fingertip follows the motor angles about the grasp configuration") {
+  // With every motor at its commanded closing angle the hand is in ThreeFingerBoltGrasp's
+  // configuration: finger 1 (azimuth 90 deg) touches the bolt at (0, 10 mm, 0) in C. A motor
+  // deviation dq from the command moves the tip by R_CD J_D dq to first order, J_D the grasp
+  // model's own Jacobian (blocks/stiffness, built independently of the hand plant).
+  const PreparedDiagram prepared(BuiltinDiagrams().Find("assembly_stiffness_control"));
+  RunRequest request = prepared.DefaultRequest();
+  request.t_final = 1.0;
+  const RunResult result = prepared.Run(request);
+  REQUIRE(result.ok);
+  const stiffness::FingerStiffnessModel finger = stiffness::ThreeFingerBoltGrasp().fingers[0];
+  const Eigen::Vector3d contact = finger.fingertip_in_object.position;
+  CHECK(contact.isApprox(Eigen::Vector3d(0, 0.010, 0), 1e-12));
+  int checked = 0;
+  for (int r = 0; r < result.log.rows(); ++r) {
+    Eigen::Vector3d dq, tip;
+    for (int k = 0; k < 3; ++k) {
+      const std::string s = std::to_string(k + 1);
+      dq[k] = result.log.Column("finger1.angle_" + s)[r] -
+              result.log.Column("finger1.angle_command_" + s)[r];
+      tip[k] = result.log.Column(std::string("finger1.fingertip_") + "xyz"[k])[r];
+    }
+    if (dq.norm() > 0.1) continue;  // the first-order prediction only near the grasp
+    const Eigen::Vector3d predicted =
+        contact + finger.fingertip_in_object.rotation * (finger.jacobian.topRows<3>() * dq);
+    // Second order: |d^2 tip/dq^2| <= (l1 + l2 + l3) = 0.1 m per rad^2.
+    INFO("t = " << result.log.times[r] << ", dq = " << dq.transpose());
+    CHECK((tip - predicted).norm() <= 0.1 * dq.squaredNorm() + 1e-12);
+    ++checked;
+  }
+  CHECK(checked >= 20);
 }
