@@ -13,8 +13,10 @@
 // slot (a misaligned key rests on the plate: F_c everywhere, nothing to detect). The plant drops
 // the bolt when the Bullet force falls below half the pressing force.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include "blocks/assembly/assembly_strategy.h"
 #include "blocks/math/demux.h"
@@ -197,49 +199,64 @@ DiagramEntry BoltInsertionEntry(bool bullet) {
   return e;
 }
 
-// The Monte Carlo of the issue as a study the report can show: for each e_max, holes spread
+// The Monte Carlo of the issue as a study the report can show: for each e_max, 500 holes spread
 // uniformly over the disc of radius e_max by a golden-angle spiral (r = e_max sqrt((i + 1/2) / N),
 // bearing i * 2.39996 rad: deterministic and evenly covering, where random draws would need
-// many more runs for the same coverage). The full 500-run random batches are
+// many more runs for the same coverage). Each run stops when the strategy is done (the entry's
+// stop condition); the runs are shared by the machine's cores. The random 500-run batches are
 // examples/batch/bolt_insertion_emax_*.yaml (handsim batch).
 StudyEntry MonteCarloStudy() {
   StudyEntry study;
   study.name = "bolt_insertion_monte_carlo";
   study.paper = "000";
   study.description =
-      "bolt_insertion for 100 hole positions spread uniformly over the disc of radius e_max, for "
+      "bolt_insertion for 500 hole positions spread uniformly over the disc of radius e_max, for "
       "e_max = 10, 25 and 40 mm: success rate and time to insertion (the strategy's timeout grows "
       "with the search path)";
   study.run = [] {
-    constexpr int kHoles = 100;
+    constexpr int kHoles = 500;
     const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
     const PreparedDiagram prepared(BoltInsertionEntry(false));
+    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
     std::vector<KeyFigure> k;
     for (const auto& [e_max, timeout] : {std::pair{0.010, 12.0}, {0.025, 38.0}, {0.040, 60.0}}) {
+      // Time to insertion of each hole, or NaN when it was not inserted.
+      std::vector<double> times(kHoles, NAN);
+      std::atomic<int> next{0};
+      auto work = [&, e_max = e_max, timeout = timeout] {
+        for (int i = next++; i < kHoles; i = next++) {
+          RunRequest request = prepared.DefaultRequest();
+          request.t_final = timeout + 2;
+          request.parameters = {
+              {"hole.disc_radius", Matrix::Constant(1, 1, e_max)},
+              {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / kHoles)},
+              {"hole.bearing",
+               Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))},
+              {"strategy.e_max", Matrix::Constant(1, 1, e_max)},
+              {"strategy.timeout", Matrix::Constant(1, 1, timeout)},
+          };
+          const RunResult result = prepared.Run(request);
+          if (!result.ok) continue;
+          const std::vector<double> step = result.log.Column("step");
+          for (int r = 0; r < result.log.rows(); ++r)
+            if (step[r] > 3.5) {
+              times[i] = result.log.times[r];
+              break;
+            }
+        }
+      };
+      std::vector<std::thread> pool;
+      for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
       int inserted = 0;
       double total_time = 0, worst_time = 0;
-      for (int i = 0; i < kHoles; ++i) {
-        RunRequest request = prepared.DefaultRequest();
-        request.t_final = timeout + 2;
-        request.parameters = {
-            {"hole.disc_radius", Matrix::Constant(1, 1, e_max)},
-            {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / kHoles)},
-            {"hole.bearing",
-             Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))},
-            {"strategy.e_max", Matrix::Constant(1, 1, e_max)},
-            {"strategy.timeout", Matrix::Constant(1, 1, timeout)},
-        };
-        const RunResult result = prepared.Run(request);
-        if (!result.ok) continue;
-        const std::vector<double> step = result.log.Column("step");
-        for (int r = 0; r < result.log.rows(); ++r)
-          if (step[r] > 3.5) {
-            ++inserted;
-            total_time += result.log.times[r];
-            worst_time = std::max(worst_time, result.log.times[r]);
-            break;
-          }
-      }
+      for (double t : times)
+        if (!std::isnan(t)) {
+          ++inserted;
+          total_time += t;
+          worst_time = std::max(worst_time, t);
+        }
       const std::string label =
           "e_max " + std::to_string(static_cast<int>(e_max * 1e3 + 0.5)) + " mm";
       k.push_back({label + ": success rate", static_cast<double>(inserted) / kHoles, "1", "",

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -68,9 +69,6 @@ double UnitStepResponse(double K_s, double K_i, double t) {
 }
 
 // ---- the experiments' settings ----
-ReferenceModelGains PaperGains(double K_i, double K_s, double G_f_paper) {
-  return VirtualReferenceModel::FromPaperGains(K_s, K_i, G_f_paper);
-}
 
 // Case 3's reference model (K_s 8, K_i 18: omega_n 4.24 rad/s, zeta 0.94), also used for the
 // grasps (the paper does not say which it used there).
@@ -151,6 +149,20 @@ SimulatorConfig LoopSimulator() {
   return c;
 }
 
+// What every paper-003 entry shares: the paper, the loops' integrator and a 2 ms log.
+DiagramEntry LoopEntry(std::string name, std::string description, double duration,
+                       std::function<std::unique_ptr<Diagram>()> build) {
+  DiagramEntry e;
+  e.name = std::move(name);
+  e.paper = "003";
+  e.description = std::move(description);
+  e.duration = duration;
+  e.simulator = LoopSimulator();
+  e.log_period = 2e-3;
+  e.build = std::move(build);
+  return e;
+}
+
 // ---- ismc_finger: Fig 4 on the index finger pressing the rubber ball ----
 FingerLoopOptions IsmcFingerOptions() {
   FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kIndex);
@@ -179,16 +191,11 @@ double PredictedStaticForce(const FingerLoopOptions& o) {
 }
 
 void RegisterIsmcFinger(DiagramRegistry* registry) {
-  DiagramEntry e;
-  e.name = "ismc_finger";
-  e.paper = "003";
-  e.description =
+  DiagramEntry e = LoopEntry(
+      "ismc_finger",
       "Fig 4: the index finger under ISMC task control (eq 3-8) and posture control (eq 10-13) at "
-      "1 kHz closes on the hard rubber ball; the virtual reference model (eq 19) makes it yield";
-  e.duration = 5.0;
-  e.simulator = LoopSimulator();
-  e.log_period = 2e-3;
-  e.build = [] { return BuildFingerLoop(IsmcFingerOptions(), "ismc_finger"); };
+      "1 kHz closes on the hard rubber ball; the virtual reference model (eq 19) makes it yield",
+      5.0, [] { return BuildFingerLoop(IsmcFingerOptions(), "ismc_finger"); });
   e.units = LoopUnits("");
   e.figures = LoopFigures("", "", true, true);
   e.key_figures = [](const SignalLog& log) {
@@ -218,7 +225,7 @@ struct Case1Set {
 
 FingerLoopOptions Case1Options(const Case1Set& set) {
   FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kRing);
-  o.gains = PaperGains(set.K_i, set.K_s, 2.28);
+  o.gains = VirtualReferenceModel::FromPaperGains(set.K_s, set.K_i, 2.28);
   o.bursts.force = 0.025 * kNewtonsPerVolt;  // capped at 0.025 V = 0.108 N
   o.bursts.width = 1.5;
   o.bursts.period = 6.0;
@@ -233,16 +240,12 @@ void RegisterCase1(DiagramRegistry* registry) {
       {"c", 25, 4, "omega_n 5 rad/s, zeta 0.4: stiff and fast (Fig 8 f)"},
   };
   for (const Case1Set& set : sets) {
-    DiagramEntry e;
-    e.name = std::string("ismc_case1") + set.suffix;
-    e.paper = "003";
-    e.description = std::string("case 1: 0.108 N pushes on the ring finger's pad, r_d fixed, ") +
-                    "K_i " + Fixed(set.K_i, 0) + ", K_s " + Fixed(set.K_s, 0) +
-                    ", G_f 2.28 (paper units): " + set.note;
-    e.duration = 7.0;
-    e.simulator = LoopSimulator();
-    e.log_period = 2e-3;
-    e.build = [set] { return BuildFingerLoop(Case1Options(set), "ismc_case1"); };
+    DiagramEntry e =
+        LoopEntry(std::string("ismc_case1") + set.suffix,
+                  std::string("case 1: 0.108 N pushes on the ring finger's pad, r_d fixed, ") +
+                      "K_i " + Fixed(set.K_i, 0) + ", K_s " + Fixed(set.K_s, 0) +
+                      ", G_f 2.28 (paper units): " + set.note,
+                  7.0, [set] { return BuildFingerLoop(Case1Options(set), "ismc_case1"); });
     e.units = LoopUnits("");
     e.figures = LoopFigures("", "", false, true);
     e.key_figures = [set](const SignalLog& log) {
@@ -306,16 +309,11 @@ std::vector<FingerLoopOptions> Case3Loops(bool ismc = true, double mass_scale = 
 }
 
 void RegisterCases2And3(DiagramRegistry* registry) {
-  DiagramEntry c2;
-  c2.name = "berul_case2_posture";
-  c2.paper = "003";
-  c2.description =
+  DiagramEntry c2 = LoopEntry(
+      "berul_case2_posture",
       "case 2: thumb and index finger close on a 6 cm ball while the posture controller (eq 11-13, "
-      "the paper's gains) pulls the redundant joints towards the nominal posture";
-  c2.duration = 6.0;
-  c2.simulator = LoopSimulator();
-  c2.log_period = 2e-3;
-  c2.build = [] { return BuildHand(Case2Loops(), "berul_case2_posture"); };
+      "the paper's gains) pulls the redundant joints towards the nominal posture",
+      6.0, [] { return BuildHand(Case2Loops(), "berul_case2_posture"); });
   for (const char* d : {"thumb.", "index."}) {
     c2.units.merge(LoopUnits(d));
     const auto f = LoopFigures(d, std::string(d) + " ", true, true);
@@ -338,16 +336,11 @@ void RegisterCases2And3(DiagramRegistry* registry) {
   };
   registry->Add(c2);
 
-  DiagramEntry c3;
-  c3.name = "berul_case3_tracking";
-  c3.paper = "003";
-  c3.description =
+  DiagramEntry c3 = LoopEntry(
+      "berul_case3_tracking",
       "case 3 (Fig 10): thumb, index and ring finger track a 2 cm close-and-open demand at 0.2 Hz "
-      "without an object, with stiction, K_s 8, K_i 18 (omega_n 4.24 rad/s, zeta 0.94)";
-  c3.duration = 10.0;
-  c3.simulator = LoopSimulator();
-  c3.log_period = 2e-3;
-  c3.build = [] { return BuildHand(Case3Loops(), "berul_case3_tracking"); };
+      "without an object, with stiction, K_s 8, K_i 18 (omega_n 4.24 rad/s, zeta 0.94)",
+      10.0, [] { return BuildHand(Case3Loops(), "berul_case3_tracking"); });
   for (BerulDigit d : kDigits) {
     const std::string p = std::string(DigitName(d)) + ".";
     c3.units.merge(LoopUnits(p));
@@ -414,18 +407,14 @@ double PaperUnitsGf(double G_f_si) { return G_f_si * kNewtonsPerVolt; }
 
 void RegisterGrasps(DiagramRegistry* registry) {
   for (const GraspCase& c : kGraspCases) {
-    DiagramEntry e;
-    e.name = c.name;
-    e.paper = "003";
-    e.description =
+    DiagramEntry e = LoopEntry(
+        c.name,
         std::string("case ") + (c.object == RubberBallParameters ? "4" : "5") +
-        ": thumb, index and ring finger close on the " + c.object_name +
-        "; the tuner (Fig 5) lowers G_f from 10 (paper units) until f_s passes F_L2 = " +
-        Fixed(c.F_L2_volts, 2) + " V (" + c.table + ")";
-    e.duration = 12.0;
-    e.simulator = LoopSimulator();
+            ": thumb, index and ring finger close on the " + c.object_name +
+            "; the tuner (Fig 5) lowers G_f from 10 (paper units) until f_s passes F_L2 = " +
+            Fixed(c.F_L2_volts, 2) + " V (" + c.table + ")",
+        12.0, [c] { return BuildHand(GraspLoops(c), c.name); });
     e.log_period = 5e-3;
-    e.build = [c] { return BuildHand(GraspLoops(c), c.name); };
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".";
       e.units.merge(LoopUnits(p));
@@ -498,12 +487,9 @@ void RegisterStudies(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     double rms[2][3];
     for (int with_ismc = 0; with_ismc < 2; ++with_ismc) {
-      DiagramEntry e;
-      e.name = with_ismc ? "case3_ismc" : "case3_feedback_linearisation";
-      e.duration = 10.0;
-      e.simulator = LoopSimulator();
-      e.log_period = 2e-3;
-      e.build = [with_ismc] { return BuildHand(Case3Loops(with_ismc == 1, 0.7, 1.0), "case3"); };
+      const DiagramEntry e = LoopEntry(
+          with_ismc ? "case3_ismc" : "case3_feedback_linearisation", "", 10.0,
+          [with_ismc] { return BuildHand(Case3Loops(with_ismc == 1, 0.7, 1.0), "case3"); });
       const PreparedDiagram prepared(e);
       const RunResult result = prepared.Run(prepared.DefaultRequest());
       if (!result.ok) throw SimulationError(e.name + ": " + result.error);

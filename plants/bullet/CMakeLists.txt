@@ -1,7 +1,7 @@
 # plants/bullet: Bullet-backed contact geometry for continuous-time plants, a discrete-time
 # rigid-body world, and the grooved bolt and keyed plate of paper 000.
 target_sources(handsim_plants PRIVATE shape.cc bolt_plate_geometry.cc bullet_internal.cc
-                                      contact_geometry.cc compliant_contact.cc
+                                      contact_geometry.cc compliant_contact.cc compliant_contact_system.cc
                                       bullet_contact_force.cc bullet_bolt_contact.cc
                                       rigid_body_world.cc)
 

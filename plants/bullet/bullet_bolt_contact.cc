@@ -157,16 +157,7 @@ BulletBoltContact::BulletBoltContact(const BoltPlateGeometry& geometry, BoltCont
     pressing_force_ = DeclareNumericParameter("pressing_force", pressing_force, "N", 0, 1e6,
                                               "force pressing the bolt onto the plate");
   }
-  stiffness_ = DeclareNumericParameter(
-      MakeParameterSpec("stiffness", Matrix::Constant(1, 1, law.stiffness), "N/m", 0, 1e12,
-                        "contact spring rate per pair of convex pieces", true));
-  damping_ = DeclareNumericParameter("damping", law.damping, "N*s/m", 0, 1e9,
-                                     "contact damping on the penetration rate");
-  friction_ = DeclareNumericParameter("friction_coefficient", law.friction, "1", 0, 10,
-                                      "Coulomb friction coefficient");
-  slip_speed_ = DeclareNumericParameter(MakeParameterSpec(
-      "slip_velocity", Matrix::Constant(1, 1, law.slip_speed), "m/s", 0, 10,
-      "friction regularisation: below this slip speed friction acts as a viscous damper", true));
+  DeclareContactLawParameters(law);
   memo_ = DeclareRecord<Memo>(Memo());
 }
 
@@ -179,11 +170,7 @@ BoltContactResult BulletBoltContact::Evaluate(const Context& context) const {
   s.rotation = EvalVectorInput(context, rotation_)[0];
   s.vx = velocity[0];
   s.vy = velocity[1];
-  CompliantContactParameters law;
-  law.stiffness = context.get_numeric_parameter_scalar(stiffness_);
-  law.damping = context.get_numeric_parameter_scalar(damping_);
-  law.friction = context.get_numeric_parameter_scalar(friction_);
-  law.slip_speed = context.get_numeric_parameter_scalar(slip_speed_);
+  const CompliantContactParameters law = GetLaw(context);
   if (mode_ == BoltContactMode::kHeightInput) {
     s.height = EvalVectorInput(context, height_)[0];
     s.height_rate = EvalVectorInput(context, height_rate_)[0];
@@ -207,10 +194,11 @@ const BoltContactResult& BulletBoltContact::Solve(const Context& context) const 
   } else {
     key[7] = context.get_numeric_parameter_scalar(pressing_force_);
   }
-  key[8] = context.get_numeric_parameter_scalar(stiffness_);
-  key[9] = context.get_numeric_parameter_scalar(damping_);
-  key[10] = context.get_numeric_parameter_scalar(friction_);
-  key[11] = context.get_numeric_parameter_scalar(slip_speed_);
+  const CompliantContactParameters law = GetLaw(context);
+  key[8] = law.stiffness;
+  key[9] = law.damping;
+  key[10] = law.friction;
+  key[11] = law.slip_speed;
   Memo& memo = context.get_mutable_record<Memo>(memo_);
   if (memo.valid && std::memcmp(memo.key, key, sizeof(key)) == 0) return memo.result;
   memo.result = Evaluate(context);

@@ -25,7 +25,7 @@
 
 #include "framework/leaf_system.h"
 #include "plants/bullet/bolt_plate_geometry.h"
-#include "plants/bullet/compliant_contact.h"
+#include "plants/bullet/compliant_contact_system.h"
 #include "plants/bullet/contact_geometry.h"
 
 namespace handsim {
@@ -87,7 +87,7 @@ Matrix BoltForceMap(const BoltPlateContact& model, const Vector& xs, const Vecto
 
 enum class BoltContactMode { kPressingForce, kHeightInput };
 
-class BulletBoltContact final : public LeafSystem {
+class BulletBoltContact final : public CompliantContactSystem {
  public:
   /// Inputs "position" (2) [m], "rotation" (1) [rad], "velocity" (2) [m/s] (the bolt tip centre
   /// relative to the hole centre, plate frame); height mode adds "height" (1) [m] and
@@ -125,7 +125,7 @@ class BulletBoltContact final : public LeafSystem {
   std::shared_ptr<const BoltPlateContact> model_;
   BoltContactMode mode_;
   int position_ = -1, rotation_ = -1, velocity_ = -1, height_ = -1, height_rate_ = -1;
-  int pressing_force_ = -1, stiffness_, damping_, friction_, slip_speed_;
+  int pressing_force_ = -1;
   int memo_;
 };
 

@@ -38,25 +38,7 @@ BulletContactForce::BulletContactForce(std::vector<ContactBody> bodies,
         bodies[moving_[i]].name + "_wrench", 6,
         [this, i](const Context& context, VectorView y) { CalcWrench(i, context, y); });
   }
-  stiffness_ = DeclareNumericParameter(
-      MakeParameterSpec("stiffness", Matrix::Constant(1, 1, law.stiffness), "N/m", 0, 1e12,
-                        "contact spring rate per pair of convex pieces", true));
-  damping_ = DeclareNumericParameter("damping", law.damping, "N*s/m", 0, 1e9,
-                                     "contact damping on the penetration rate");
-  friction_ = DeclareNumericParameter("friction_coefficient", law.friction, "1", 0, 10,
-                                      "Coulomb friction coefficient");
-  slip_speed_ = DeclareNumericParameter(MakeParameterSpec(
-      "slip_velocity", Matrix::Constant(1, 1, law.slip_speed), "m/s", 0, 10,
-      "friction regularisation: below this slip speed friction acts as a viscous damper", true));
-}
-
-CompliantContactParameters BulletContactForce::GetLaw(const Context& context) const {
-  CompliantContactParameters p;
-  p.stiffness = context.get_numeric_parameter_scalar(stiffness_);
-  p.damping = context.get_numeric_parameter_scalar(damping_);
-  p.friction = context.get_numeric_parameter_scalar(friction_);
-  p.slip_speed = context.get_numeric_parameter_scalar(slip_speed_);
-  return p;
+  DeclareContactLawParameters(law);
 }
 
 void BulletContactForce::CalcWrench(int moving, const Context& context, VectorView wrench) const {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "framework/leaf_system.h"
-#include "plants/bullet/compliant_contact.h"
+#include "plants/bullet/compliant_contact_system.h"
 #include "plants/bullet/contact_geometry.h"
 
 namespace handsim {
@@ -23,7 +23,7 @@ struct ContactBody {
   Pose pose;           ///< world pose of a fixed body
 };
 
-class BulletContactForce final : public LeafSystem {
+class BulletContactForce final : public CompliantContactSystem {
  public:
   /// For each moving body <n> (in the order given): inputs "<n>_pose" (7) [m, unit quaternion
   /// w x y z], world frame, and "<n>_twist" (6) [m/s, rad/s]: the velocity of the body-frame
@@ -38,8 +38,6 @@ class BulletContactForce final : public LeafSystem {
 
   const ContactGeometry& geometry() const { return *geometry_; }
   int num_moving_bodies() const { return static_cast<int>(moving_.size()); }
-  /// The law's parameters as set in `context`.
-  CompliantContactParameters GetLaw(const Context& context) const;
 
  private:
   void CalcWrench(int moving, const Context& context, VectorView wrench) const;
@@ -49,7 +47,6 @@ class BulletContactForce final : public LeafSystem {
   std::vector<int> pose_port_;  ///< per geometry body: its pose input, -1 for a fixed body
   std::vector<int> twist_port_;
   std::vector<Pose> fixed_pose_;  ///< per geometry body
-  int stiffness_, damping_, friction_, slip_speed_;
 };
 
 }  // namespace handsim
