@@ -35,6 +35,8 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   s.parameters = Vector::Zero(plan->num_parameters);
   s.outputs = Vector::Zero(plan->num_output_doubles);
   s.port_versions.assign(plan->output_nodes.size(), 0);
+  s.sampled_nodes.assign(plan->output_nodes.size(), 0);
+  for (const EvalStep& step : plan->output_nodes) s.sampled_nodes[step.node] = step.sampled;
   s.fixed = Vector::Zero(plan->num_fixed_doubles);
   s.fixed_set.assign(plan->root->num_input_ports(), 0);
   for (const AbstractValue* m : plan->abstract_output_models)
@@ -190,7 +192,7 @@ const PortSource& Context::InputSource(int index) const {
 }
 
 void Context::EnsureOutput(const PortSource& src) const {
-  if (storage_->port_versions[src.node] != storage_->version) ComputeOutput(*storage_, src.node);
+  if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
 }
 
 ConstVectorView Context::EvalVectorInputSlow(int index) const {

@@ -46,10 +46,23 @@ struct ContextStorage {
   std::vector<Context*> views;                            ///< one per subsystem entry, root first
   std::vector<std::unique_ptr<Context>> subsystem_views;  ///< owns views[1..]
 
-  void Invalidate() { ++version; }
+  /// The version at the last change of discrete or abstract state, parameters or fixed inputs:
+  /// a sampled output (EvalStep::sampled) computed since then is still current.
+  std::uint64_t sampled_epoch = 1;
+
+  /// Something may have changed: every cached output is stale.
+  void Invalidate() { sampled_epoch = ++version; }
+  /// Only the time or the continuous state changed: sampled outputs stay current.
+  void TimeOrContinuousStateChanged() { ++version; }
   void Changed() {
-    ++version;
+    Invalidate();
     ++external_changes;
+  }
+  /// Per leaf output: 1 if it is sampled (EvalStep::sampled), a copy of the plan's flag.
+  std::vector<char> sampled_nodes;
+  bool OutputCurrent(int node) const {
+    const std::uint64_t v = port_versions[node];
+    return v == version || (v >= sampled_epoch && sampled_nodes[node]);
   }
 };
 
@@ -131,8 +144,7 @@ class Context {
     // The hot path: an input driven by a vector output whose cached value is current.
     if (index >= 0 && index < num_inputs_) {
       const PortSource& src = inputs_[index];
-      if (src.kind == PortSource::kOutput && src.vector &&
-          storage_->port_versions[src.node] == storage_->version)
+      if (src.kind == PortSource::kOutput && src.vector && storage_->OutputCurrent(src.node))
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
     }
     return EvalVectorInputSlow(index);

@@ -208,11 +208,20 @@ class Compiler {
     } catch (const boost::not_a_dag&) {
       throw DiagramError(DescribeLoop(graph));
     }
+    // Inputs come before their readers, so each node's inputs are classified before it.
+    std::vector<char> sampled_node(nodes_.size(), 0);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
       const NodeInfo& n = nodes_[*it];
       const PortSource& src = plan_->entries[n.entry].outputs[n.port];
+      const LeafSystem& leaf = *plan_->entries[n.entry].leaf;
+      bool sampled = leaf.get_output_port(n.port).depends_on().sampled();
+      for (int j : feedthrough_[*it]) {
+        const PortSource& in = plan_->entries[n.entry].inputs[j];
+        if (in.kind == PortSource::kOutput && !sampled_node[in.node]) sampled = false;
+      }
+      sampled_node[*it] = sampled;
       plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
-                                   src.size, src.vector, static_cast<int>(*it)});
+                                   src.size, src.vector, static_cast<int>(*it), sampled});
     }
     plan_->output_nodes.resize(nodes_.size());
     for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
@@ -388,7 +397,7 @@ void ComputeOutput(ContextStorage& s, int node) {
 
 void ComputeOutputs(ContextStorage& s) {
   for (const EvalStep& step : s.plan->eval_order)
-    if (s.port_versions[step.node] != s.version) ComputeOutput(s, step.node);
+    if (!s.OutputCurrent(step.node)) ComputeOutput(s, step.node);
   s.outputs_version = s.version;
 }
 

@@ -46,6 +46,9 @@ struct EvalStep {
   int size;
   bool vector;
   int node;  ///< PortSource::node of this output
+  /// Declared DependsOn::Sampled() and fed only by sampled outputs or fixed inputs: its value
+  /// changes only when the discrete or abstract state, a parameter or a fixed input does.
+  bool sampled;
 };
 
 struct Plan {

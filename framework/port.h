@@ -29,11 +29,24 @@ class DependsOn {
   }
   bool all() const { return all_; }
   const std::vector<std::string>& names() const { return names_; }
+  /// Declares that the output's calculation reads neither the time nor the continuous state
+  /// (only discrete and abstract state, parameters and the inputs above): when its inputs are
+  /// sampled too, its value changes only at events, and the engine keeps it across the
+  /// integrator's right-hand-side evaluations instead of recomputing it at each. A wrong
+  /// declaration gives stale values: declare it only for such calculations (a zero-order hold,
+  /// a discrete controller's output, a gain).
+  DependsOn Sampled() const {
+    DependsOn d = *this;
+    d.sampled_ = true;
+    return d;
+  }
+  bool sampled() const { return sampled_; }
 
  private:
   DependsOn(bool all, std::vector<std::string> names) : all_(all), names_(std::move(names)) {}
   bool all_;
   std::vector<std::string> names_;
+  bool sampled_ = false;
 };
 
 class PortBase {

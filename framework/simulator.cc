@@ -100,7 +100,7 @@ class Simulator::Impl {
       } else {
         const double t = std::min(t_next, NextTime(/*publish=*/true));
         s_.time = t;
-        s_.Invalidate();
+        s_.TimeOrContinuousStateChanged();
         PublishDueAt(t);
         PublishPerStep();
         if (MonitorSaysStop()) break;
@@ -180,7 +180,7 @@ class Simulator::Impl {
       }
       if (outcome == OdeSolver::kFailed) Fail(integrator_->last_error());
       s_.time = (outcome == OdeSolver::kStopTime) ? t_next : t;
-      s_.Invalidate();
+      s_.TimeOrContinuousStateChanged();
       PublishInside(t_prev, s_.time);
       PublishDueAt(s_.time);
       PublishPerStep();
@@ -289,18 +289,18 @@ class Simulator::Impl {
       const double saved_time = s_.time;
       s_.xc_active = N_VGetArrayPointer(scratch_);
       s_.time = tp;
-      s_.Invalidate();
+      s_.TimeOrContinuousStateChanged();
       try {
         PublishDueAt(tp);
       } catch (...) {
         s_.xc_active = s_.xc.data();
         s_.time = saved_time;
-        s_.Invalidate();
+        s_.TimeOrContinuousStateChanged();
         throw;
       }
       s_.xc_active = s_.xc.data();
       s_.time = saved_time;
-      s_.Invalidate();
+      s_.TimeOrContinuousStateChanged();
     }
   }
 

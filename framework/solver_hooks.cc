@@ -11,12 +11,13 @@ class ActiveState {
     s_.time = t;
     s_.xc_active = N_VGetArrayPointer(y);
     s_.xcdot_active = ydot;
-    s_.Invalidate();
+    s_.TimeOrContinuousStateChanged();
   }
   ~ActiveState() {
     s_.xc_active = s_.xc.data();
     s_.xcdot_active = nullptr;
-    s_.Invalidate();  // the cache was computed from the solver's vector, not the Context's
+    // The cache was computed from the solver's vector, not the Context's.
+    s_.TimeOrContinuousStateChanged();
   }
 
  private:

@@ -180,13 +180,15 @@ AssemblyStrategy::AssemblyStrategy(const AssemblyStrategyOptions& o) : period_(o
   DeclareDiscreteState(initial);
   DeclarePeriodicDiscreteUpdateEvent(period_, 0.0, &AssemblyStrategy::Update);
 
-  DeclareVectorOutputPort("step", 1, &AssemblyStrategy::CalcStep, DependsOn::NoInputs());
+  DeclareVectorOutputPort("step", 1, &AssemblyStrategy::CalcStep, DependsOn::NoInputs().Sampled());
   DeclareVectorOutputPort("position_command", 2, &AssemblyStrategy::CalcPosition,
-                          DependsOn::NoInputs());
+                          DependsOn::NoInputs().Sampled());
   DeclareVectorOutputPort("rotation_command", 1, &AssemblyStrategy::CalcRotation,
-                          DependsOn::NoInputs());
-  DeclareVectorOutputPort("force_command", 1, &AssemblyStrategy::CalcForce, DependsOn::NoInputs());
-  DeclareVectorOutputPort("status", 1, &AssemblyStrategy::CalcStatus, DependsOn::NoInputs());
+                          DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("force_command", 1, &AssemblyStrategy::CalcForce,
+                          DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("status", 1, &AssemblyStrategy::CalcStatus,
+                          DependsOn::NoInputs().Sampled());
 }
 
 void AssemblyStrategy::Update(const Context& context, DiscreteValues* next_values) const {

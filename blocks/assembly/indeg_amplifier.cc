@@ -49,8 +49,10 @@ IndegAmplifier::IndegAmplifier(const IndegAmplifierOptions& o)
       {"angle_offset", PerChannel(o.angle_offset, channels_, "angle_offset"), "rad", -kInfinity,
        kInfinity, "angle command at zero signal"});
   DeclareVectorInputPort("signal", o.signal_size);
-  DeclareVectorOutputPort("torque", channels_, &IndegAmplifier::CalcTorque);
-  DeclareVectorOutputPort("angle", channels_, &IndegAmplifier::CalcAngle);
+  DeclareVectorOutputPort("torque", channels_, &IndegAmplifier::CalcTorque,
+                          DependsOn::AllInputs().Sampled());
+  DeclareVectorOutputPort("angle", channels_, &IndegAmplifier::CalcAngle,
+                          DependsOn::AllInputs().Sampled());
 }
 
 void IndegAmplifier::Amplify(const Context& context, int gain, int offset, VectorView y) const {

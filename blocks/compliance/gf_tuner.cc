@@ -33,8 +33,8 @@ GfTuner::GfTuner(const GfTunerSettings& s) : period_(s.period), n_(s.samples_abo
   decay_ = DeclareNumericParameter(std::move(decay));
   DeclareVectorInputPort("f_s", 1);
   DeclareDiscreteState(Eigen::Vector3d(s.initial_G_f, 0, 0));
-  DeclareVectorOutputPort("G_f", 1, &GfTuner::CalcGf, DependsOn::NoInputs());
-  DeclareVectorOutputPort("frozen", 1, &GfTuner::CalcFrozen, DependsOn::NoInputs());
+  DeclareVectorOutputPort("G_f", 1, &GfTuner::CalcGf, DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("frozen", 1, &GfTuner::CalcFrozen, DependsOn::NoInputs().Sampled());
   DeclareInitializationDiscreteUpdateEvent(&GfTuner::Initialize);
   DeclarePeriodicDiscreteUpdateEvent(s.period, 0.0, &GfTuner::Update);
 }

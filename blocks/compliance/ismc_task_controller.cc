@@ -64,12 +64,13 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
   if (s.G_f_input) g_f_input_ = DeclareVectorInputPort("G_f", 1).index();
 
   DeclareDiscreteState(Vector::Zero(n + 9));
-  DeclareVectorOutputPort("torque", n, &IsmcTaskController::CalcTorque, DependsOn::NoInputs());
+  DeclareVectorOutputPort("torque", n, &IsmcTaskController::CalcTorque,
+                          DependsOn::NoInputs().Sampled());
   const char* names[] = {"s", "F_0", "F_1", "r", "r_dot"};
   for (int entry = kS; entry <= kRDot; ++entry)
     DeclareVectorOutputPort(
         names[entry], 1, [this, entry](const Context& c, VectorView y) { CalcEntry(c, entry, y); },
-        DependsOn::NoInputs());
+        DependsOn::NoInputs().Sampled());
   DeclarePeriodicDiscreteUpdateEvent(period_, 0.0, &IsmcTaskController::Update);
 }
 

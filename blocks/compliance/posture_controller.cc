@@ -88,9 +88,11 @@ PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model
   DeclareVectorInputPort("q", n);
   DeclareVectorInputPort("qd", n);
   DeclareDiscreteState(Vector::Zero(2 * n + 1));
-  DeclareVectorOutputPort("torque", n, &PostureController::CalcTorque, DependsOn::NoInputs());
-  DeclareVectorOutputPort("U", 1, &PostureController::CalcU, DependsOn::NoInputs());
-  DeclareVectorOutputPort("s_hat", n, &PostureController::CalcSHat, DependsOn::NoInputs());
+  DeclareVectorOutputPort("torque", n, &PostureController::CalcTorque,
+                          DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("U", 1, &PostureController::CalcU, DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("s_hat", n, &PostureController::CalcSHat,
+                          DependsOn::NoInputs().Sampled());
   DeclarePeriodicDiscreteUpdateEvent(period_, 0.0, &PostureController::Update);
 }
 

@@ -56,7 +56,7 @@ void VirtualReferenceModel::DoCalcTimeDerivatives(const Context& context,
   const double k_s = context.get_numeric_parameter_scalar(k_s_);
   const double k_i = context.get_numeric_parameter_scalar(k_i_);
   const double g_f = g_f_input_ >= 0 ? EvalVectorInput(context, g_f_input_)[0]
-                                      : context.get_numeric_parameter_scalar(g_f_);
+                                     : context.get_numeric_parameter_scalar(g_f_);
   const ConstVectorView x = context.get_continuous_state();
   const double r_d = EvalVectorInput(context, 0)[0];
   const double f_s = EvalVectorInput(context, 1)[0];

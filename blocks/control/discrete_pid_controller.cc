@@ -22,7 +22,8 @@ DiscretePidController::DiscretePidController(const PidGains& gains, double perio
   p_.u_max = DeclareNumericParameter(std::move(specs[5]));
   DeclareVectorInputPort("error", 1);
   DeclareDiscreteState(4);
-  DeclareVectorOutputPort("u", 1, &DiscretePidController::CalcOutput, DependsOn::NoInputs());
+  DeclareVectorOutputPort("u", 1, &DiscretePidController::CalcOutput,
+                          DependsOn::NoInputs().Sampled());
   DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &DiscretePidController::Update);
 }
 

@@ -5,7 +5,7 @@ namespace handsim {
 ZeroOrderHold::ZeroOrderHold(double period, int size, double offset) : period_(period) {
   DeclareVectorInputPort("u", size);
   DeclareDiscreteState(size);
-  DeclareVectorOutputPort("y", size, &ZeroOrderHold::CalcOutput, DependsOn::NoInputs());
+  DeclareVectorOutputPort("y", size, &ZeroOrderHold::CalcOutput, DependsOn::NoInputs().Sampled());
   DeclarePeriodicDiscreteUpdateEvent(period, offset, &ZeroOrderHold::Latch);
 }
 

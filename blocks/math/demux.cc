@@ -17,10 +17,12 @@ Demux::Demux(const std::vector<int>& output_sizes) {
   int start = 0;
   for (std::size_t i = 0; i < output_sizes.size(); ++i) {
     const int size = output_sizes[i];
-    DeclareVectorOutputPort("y" + std::to_string(i), size,
-                            [this, start, size](const Context& context, VectorView y) {
-                              y = EvalVectorInput(context, 0).segment(start, size);
-                            });
+    DeclareVectorOutputPort(
+        "y" + std::to_string(i), size,
+        [this, start, size](const Context& context, VectorView y) {
+          y = EvalVectorInput(context, 0).segment(start, size);
+        },
+        DependsOn::AllInputs().Sampled());
     start += size;
   }
 }

@@ -14,7 +14,7 @@ Mux::Mux(const std::vector<int>& input_sizes) {
     DeclareVectorInputPort("u" + std::to_string(i), input_sizes[i]);
     total += input_sizes[i];
   }
-  DeclareVectorOutputPort("y", total, &Mux::CalcOutput);
+  DeclareVectorOutputPort("y", total, &Mux::CalcOutput, DependsOn::AllInputs().Sampled());
 }
 
 void Mux::CalcOutput(const Context& context, VectorView y) const {

@@ -14,7 +14,7 @@ Product::Product(std::string_view ops, int size) {
     divides_.push_back(ops[i] == '/' ? 1 : 0);
     DeclareVectorInputPort("u" + std::to_string(i), size);
   }
-  DeclareVectorOutputPort("y", size, &Product::CalcOutput);
+  DeclareVectorOutputPort("y", size, &Product::CalcOutput, DependsOn::AllInputs().Sampled());
 }
 
 Product::Product(int num_inputs, int size)

@@ -36,7 +36,7 @@ Saturation::Saturation(double lower, double upper, int size, std::string unit)
   upper_ = DeclareNumericParameter("upper", upper, unit, -kInfinity, kInfinity,
                                    "largest output, for every element");
   DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &Saturation::CalcOutput);
+  DeclareVectorOutputPort("y", size, &Saturation::CalcOutput, DependsOn::AllInputs().Sampled());
 }
 
 Saturation::Saturation(const Vector& lower, const Vector& upper, std::string unit)
@@ -48,7 +48,7 @@ Saturation::Saturation(const Vector& lower, const Vector& upper, std::string uni
       {"upper", upper, unit, -kInfinity, kInfinity, "largest output, per element"});
   const int size = static_cast<int>(lower.size());
   DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &Saturation::CalcOutput);
+  DeclareVectorOutputPort("y", size, &Saturation::CalcOutput, DependsOn::AllInputs().Sampled());
 }
 
 void Saturation::CalcOutput(const Context& context, VectorView y) const {

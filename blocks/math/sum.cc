@@ -29,7 +29,7 @@ Sum::Sum(const std::vector<int>& signs, int size) {
     signs_.push_back(signs[i]);
     DeclareVectorInputPort("u" + std::to_string(i), size);
   }
-  DeclareVectorOutputPort("y", size, &Sum::CalcOutput);
+  DeclareVectorOutputPort("y", size, &Sum::CalcOutput, DependsOn::AllInputs().Sampled());
 }
 
 void Sum::CalcOutput(const Context& context, VectorView y) const {

@@ -6,7 +6,7 @@ Constant::Constant(const Vector& value, std::string unit) {
   value_ = DeclareNumericParameter(
       {"value", value, std::move(unit), -kInfinity, kInfinity, "the constant output"});
   DeclareVectorOutputPort("y", static_cast<int>(value.size()), &Constant::CalcOutput,
-                          DependsOn::NoInputs());
+                          DependsOn::NoInputs().Sampled());
 }
 
 void Constant::CalcOutput(const Context& context, VectorView y) const {

@@ -129,11 +129,12 @@ StiffnessSubsystem::StiffnessSubsystem(const stiffness::HandStiffnessModel& mode
   DeclareDiscreteState(Vector::Constant(1, settings_.initial_step));
   DeclarePeriodicDiscreteUpdateEvent(settings_.period, 0.0, &StiffnessSubsystem::Update);
   DeclareVectorOutputPort("grasp_stiffness", 36, &StiffnessSubsystem::CalcGraspStiffness,
-                          DependsOn::NoInputs());
+                          DependsOn::NoInputs().Sampled());
   DeclareVectorOutputPort("joint_stiffness", model_.num_joints(),
-                          &StiffnessSubsystem::CalcJointStiffness, DependsOn::NoInputs());
+                          &StiffnessSubsystem::CalcJointStiffness, DependsOn::NoInputs().Sampled());
   DeclareVectorOutputPort("realised_grasp_stiffness", 36,
-                          &StiffnessSubsystem::CalcRealisedGraspStiffness, DependsOn::NoInputs());
+                          &StiffnessSubsystem::CalcRealisedGraspStiffness,
+                          DependsOn::NoInputs().Sampled());
 }
 
 const stiffness::InverseStiffnessResult& StiffnessSubsystem::solution(int step) const {

@@ -36,7 +36,7 @@ PressureSensor::PressureSensor(const PressureSensorParameters& p)
                                   "selects the noise sequence; the fraction is ignored");
   DeclareVectorInputPort("force", 1);
   DeclareDiscreteState(1);
-  DeclareVectorOutputPort("volts", 1, &PressureSensor::CalcVolts, DependsOn::NoInputs());
+  DeclareVectorOutputPort("volts", 1, &PressureSensor::CalcVolts, DependsOn::NoInputs().Sampled());
   DeclarePeriodicDiscreteUpdateEvent(sample_period_, 0.0, &PressureSensor::Sample);
 }
 

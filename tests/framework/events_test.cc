@@ -1,6 +1,7 @@
 // Events against analytic answers: witness-located impacts of a bouncing ball, periodic updates
 // at exactly k*T, a 1 kHz discrete controller on a continuous plant against the exact
 // discretisation, and integrator restarts only when an event changed something.
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -230,4 +231,77 @@ TEST_CASE("a monitor stops a discrete system right after the update that satisfi
   CHECK(sim.reached_termination());
   CHECK(sim.get_context().get_time() == Approx(0.3).margin(1e-12));
   CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(0.3).margin(1e-12));
+}
+
+namespace {
+
+// Doubles its input and counts its calculations (a test-only counter, shared by all contexts).
+class CountingDoubler final : public LeafSystem {
+ public:
+  explicit CountingDoubler(bool sampled) {
+    DeclareVectorInputPort("u", 1);
+    DeclareVectorOutputPort("y", 1, &CountingDoubler::Calc,
+                            sampled ? DependsOn::AllInputs().Sampled() : DependsOn::AllInputs());
+  }
+  static inline std::atomic<long> calls{0};
+
+ private:
+  void Calc(const Context& c, VectorView y) const {
+    ++calls;
+    y[0] = 2 * EvalVectorInput(c, 0)[0];
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a sampled output is computed once per event, not at every derivative evaluation") {
+  // t -> ZOH (0.1 s) -> doubler -> integrator: x(1) = sum over the ten holds of 0.1 * 2 * 0.1 k
+  // = 0.02 * (0 + 1 + ... + 9) = 0.9, exact for any step that lands on the samples.
+  for (const bool sampled : {true, false}) {
+    INFO("sampled " << sampled);
+    DiagramBuilder b;
+    auto* clock = b.AddSystem<Integrator>(1);
+    auto* one = b.AddSystem<Constant>(1.0);
+    auto* hold = b.AddSystem<ZeroOrderHold>(0.1, 1);
+    auto* doubler = b.AddSystem<CountingDoubler>(sampled);
+    auto* area = b.AddSystem<Integrator>(1);
+    b.Connect(*one, *clock);
+    b.Connect(*clock, *hold);
+    b.Connect(*hold, *doubler);
+    b.Connect(*doubler, *area);
+    b.ExportOutput(area->get_output_port(0), "area");
+    auto diagram = b.Build();
+    SimulatorConfig config;
+    config.integrator = "rk4";
+    config.fixed_step = 1e-3;
+    Simulator sim(*diagram, nullptr, config);
+    CountingDoubler::calls = 0;
+    sim.AdvanceTo(1.0);
+    CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(0.9).margin(1e-12));
+    const long rhs = sim.statistics().rhs_evaluations;
+    REQUIRE(rhs > 4000);
+    if (sampled)
+      CHECK(CountingDoubler::calls <= 12);  // once per hold sample (and at the start)
+    else
+      CHECK(CountingDoubler::calls >= rhs);
+  }
+}
+
+TEST_CASE("a parameter change reaches a sampled output at once") {
+  // Constant -> Gain (both sampled) -> Integrator: the slope changes with the gain.
+  DiagramBuilder b;
+  auto* one = b.AddSystem<Constant>(1.0);
+  auto* gain = b.AddSystem<Gain>(3.0);
+  auto* x = b.AddSystem<Integrator>(1);
+  b.Connect(*one, *gain);
+  b.Connect(*gain, *x);
+  b.ExportOutput(x->get_output_port(0), "x");
+  auto diagram = b.Build();
+  Simulator sim(*diagram);
+  sim.AdvanceTo(1.0);
+  CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(3.0).epsilon(1e-9));
+  Context& gain_context = sim.get_mutable_context().GetMutableSubsystemContext(*gain);
+  gain_context.SetNumericParameter(0, -1.0);
+  sim.AdvanceTo(2.0);
+  CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(2.0).epsilon(1e-9));
 }
