@@ -100,6 +100,10 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   DeclareVectorOutputPort("fingertip", 2, &BerulFinger::CalcFingertip, DependsOn::NoInputs());
   DeclareVectorOutputPort("r", 1, &BerulFinger::CalcRadius, DependsOn::NoInputs());
   DeclareVectorOutputPort("r_dot", 1, &BerulFinger::CalcRadiusRate, DependsOn::NoInputs());
+  task_coordinate_port_ =
+      DeclareVectorOutputPort("task_coordinate", 1 + num_dofs_, &BerulFinger::CalcTaskCoordinate,
+                              DependsOn::NoInputs())
+          .index();
 }
 
 berul::PlanarChain BerulFinger::GetChain(const Context& context) const {
@@ -152,7 +156,7 @@ void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView deriv
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
   if (contact_force_input_)
-    rhs += TaskCoordinate(context).jacobian * EvalVectorInput(context, 1)[0];
+    rhs += context.EvalVectorOutput(task_coordinate_port_).tail(d) * EvalVectorInput(context, 1)[0];
   derivatives.head(d) = theta_dot;
   berul::JointMatrix mass = dyn.mass;
   mass.diagonal() += context.get_numeric_parameter(actuator_inertia_);
@@ -176,10 +180,13 @@ void BerulFinger::CalcFingertip(const Context& context, VectorView y) const {
 }
 
 void BerulFinger::CalcRadius(const Context& context, VectorView y) const {
-  const berul::PlanarChain chain = GetKinematicChain(context);
-  const berul::JointVector q = GetLinkAngles(context);
-  const Eigen::Vector2d center = context.get_numeric_parameter(center_);
-  y[0] = (berul::FingertipPosition(chain, q) - center).norm();
+  y[0] = context.EvalVectorOutput(task_coordinate_port_)[0];
+}
+
+void BerulFinger::CalcTaskCoordinate(const Context& context, VectorView y) const {
+  const berul::TaskRadius task = TaskCoordinate(context);
+  y[0] = task.r;
+  y.tail(num_dofs_) = task.jacobian;
 }
 
 berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
@@ -194,7 +201,9 @@ berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
 }
 
 void BerulFinger::CalcRadiusRate(const Context& context, VectorView y) const {
-  y[0] = TaskCoordinate(context).jacobian.dot(context.get_continuous_state().tail(num_dofs_));
+  y[0] = context.EvalVectorOutput(task_coordinate_port_)
+             .tail(num_dofs_)
+             .dot(context.get_continuous_state().tail(num_dofs_));
 }
 
 // Human-scale values. The paper gives neither link masses nor friction: these are chosen. Link

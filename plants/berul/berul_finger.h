@@ -41,7 +41,9 @@ class BerulFinger final : public LeafSystem {
   /// Input "torque" (n_dof) [N*m] and, with contact_force_input, "contact_force" (1) [N]: the
   /// force of an object on the fingertip along +r, which adds J^T f to the torques (J = dr/dtheta).
   /// Outputs (state only) "q" (n_dof) [rad], "qd" (n_dof) [rad/s], "link_angles" (n_links) [rad],
-  /// "fingertip" (2) [m] in the finger-base frame, "r" (1) [m], "r_dot" (1) [m/s].
+  /// "fingertip" (2) [m] in the finger-base frame, "r" (1) [m], "r_dot" (1) [m/s],
+  /// "task_coordinate" (1 + n_dof): r [m] then J = dr/dtheta [m/rad] (computed once per state
+  /// and shared by r, r_dot and the contact force's J^T f).
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity [m/s^2], gravity_angle [rad], object_center [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -71,8 +73,9 @@ class BerulFinger final : public LeafSystem {
   void CalcRadiusRate(const Context& context, VectorView y) const;
   /// r and J = dr/dtheta (through the coupling) at the context's state.
   berul::TaskRadius TaskCoordinate(const Context& context) const;
+  void CalcTaskCoordinate(const Context& context, VectorView y) const;
 
-  int num_links_, num_dofs_;
+  int num_links_, num_dofs_, task_coordinate_port_ = -1;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;

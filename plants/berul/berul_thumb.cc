@@ -39,7 +39,7 @@ ThumbMass ThumbMassOf(const ThumbModel& model,
   for (int i = 0; i < chain.num_links(); ++i) {
     const CoupledLinkMotion& l = links[i];
     const double m = chain.masses[i], I = RodInertia(chain, i);
-    const double y = l.position.y(), s = std::sin(l.angle), c = std::cos(l.angle);
+    const double y = l.position.y(), s = l.direction.y(), c = l.direction.x();
     out.diagonal[0] += m * l.tangent.squaredNorm() + I * l.angle_rate * l.angle_rate;
     out.diagonal[1] += m * y * y + I * s * s;
     out.derivative[0] += 2 * m * l.tangent.dot(l.curvature);
@@ -187,6 +187,10 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
   DeclareVectorOutputPort("fingertip", 3, &BerulThumb::CalcFingertip, DependsOn::NoInputs());
   DeclareVectorOutputPort("r", 1, &BerulThumb::CalcRadius, DependsOn::NoInputs());
   DeclareVectorOutputPort("r_dot", 1, &BerulThumb::CalcRadiusRate, DependsOn::NoInputs());
+  task_coordinate_port_ =
+      DeclareVectorOutputPort("task_coordinate", 3, &BerulThumb::CalcTaskCoordinate,
+                              DependsOn::NoInputs())
+          .index();
 }
 
 berul::ThumbModel BerulThumb::GetModel(const Context& context) const {
@@ -220,7 +224,8 @@ void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView deriva
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
   if (contact_force_input_)
-    rhs += TaskCoordinate(context).jacobian.head<2>() * EvalVectorInput(context, 1)[0];
+    rhs +=
+        context.EvalVectorOutput(task_coordinate_port_).tail<2>() * EvalVectorInput(context, 1)[0];
   derivatives.head<2>() = theta_dot;
   // M is diagonal (see the header).
   const ConstVectorView actuator = context.get_numeric_parameter(actuator_inertia_);
@@ -246,10 +251,13 @@ void BerulThumb::CalcFingertip(const Context& context, VectorView y) const {
 }
 
 void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
-  const Eigen::Vector3d center = context.get_numeric_parameter(center_);
-  y[0] = (berul::ThumbTipPosition(GetModel(context), context.get_continuous_state().head<2>()) -
-          center)
-             .norm();
+  y[0] = context.EvalVectorOutput(task_coordinate_port_)[0];
+}
+
+void BerulThumb::CalcTaskCoordinate(const Context& context, VectorView y) const {
+  const berul::TaskRadius task = TaskCoordinate(context);
+  y[0] = task.r;
+  y.tail<2>() = task.jacobian.head<2>();
 }
 
 berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
@@ -260,7 +268,9 @@ berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
 }
 
 void BerulThumb::CalcRadiusRate(const Context& context, VectorView y) const {
-  y[0] = TaskCoordinate(context).jacobian.head<2>().dot(context.get_continuous_state().tail<2>());
+  y[0] = context.EvalVectorOutput(task_coordinate_port_)
+             .tail<2>()
+             .dot(context.get_continuous_state().tail<2>());
 }
 
 // Human-scale, chosen (the paper gives no dimensions or masses for the thumb).

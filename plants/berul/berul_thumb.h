@@ -80,7 +80,8 @@ class BerulThumb final : public LeafSystem {
   /// Input "torque" (2) [N*m] on (push-rod, abduction) and, with contact_force_input,
   /// "contact_force" (1) [N] along +r (adds J^T f, J = dr/dtheta). Outputs (state only) "q" (2)
   /// [rad], "qd" (2) [rad/s], "link_angles" (n_links) [rad], "fingertip" (3) [m], "r" (1) [m],
-  /// "r_dot" (1) [m/s].
+  /// "r_dot" (1) [m/s], "task_coordinate" (3): r [m] then J = dr/dtheta (2) [m/rad] (computed
+  /// once per state and shared by r, r_dot and the contact force's J^T f).
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity (3) [m/s^2], object_center (3) [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -101,8 +102,9 @@ class BerulThumb final : public LeafSystem {
   void CalcRadius(const Context& context, VectorView y) const;
   void CalcRadiusRate(const Context& context, VectorView y) const;
   berul::TaskRadius TaskCoordinate(const Context& context) const;
+  void CalcTaskCoordinate(const Context& context, VectorView y) const;
 
-  int num_links_;
+  int num_links_, task_coordinate_port_ = -1;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_, actuator_inertia_;

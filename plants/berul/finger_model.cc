@@ -277,6 +277,7 @@ std::array<CoupledLinkMotion, kMaxLinks> CoupledChainMotion(const PlanarChain& c
       m.tangent += a * angle_rate[j] * d.du[j];
       m.curvature -= a * angle_rate[j] * angle_rate[j] * d.u[j];
     }
+    m.direction = d.u[i];
     m.angle = angle[i];
     m.angle_rate = angle_rate[i];
   }

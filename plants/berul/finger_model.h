@@ -114,6 +114,7 @@ struct CoupledLinkMotion {
   Eigen::Vector2d position;   ///< p_i [m]
   Eigen::Vector2d tangent;    ///< dp_i/ds [m per unit of s]
   Eigen::Vector2d curvature;  ///< d^2 p_i/ds^2
+  Eigen::Vector2d direction;  ///< (cos phi_i, sin phi_i)
   double angle = 0;           ///< absolute link angle phi_i [rad]
   double angle_rate = 0;      ///< dphi_i/ds
 };
