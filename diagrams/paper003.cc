@@ -74,11 +74,15 @@ double UnitStepResponse(double K_s, double K_i, double t) {
 // grasps (the paper does not say which it used there).
 const ReferenceModelGains kCase3Gains{8, 18, 0.5};
 
-// The grasp: the finger closes on the object along a 4 s half-cosine to r_d 2 cm inside the
+// The grasp: the finger closes on the object along an 8 s half-cosine to r_d 2 cm inside the
 // object's surface (chosen: deep enough that the initial G_f gives a force near the 0.04 V level,
-// slow enough that touching does not spike the force past F_L2).
+// slow enough that touching does not spike the force past F_L2 -- with 4 s the thumb's and the
+// index finger's touch transients reached 0.19 and 0.24 N and froze their tuners at the start
+// value for F_L2 = 0.04 V). The tuner lowers G_f while the finger still closes, as in the paper's
+// runs, so the force passes F_L2 during the approach; after the freeze the depth, not F_L2, sets
+// the final force (the report says so).
 constexpr double kGraspDepth = 0.02;      // [m] below the surface
-constexpr double kApproachTime = 4.0;     // [s]
+constexpr double kApproachTime = 8.0;     // [s]
 constexpr double kInitialGfPaper = 10.0;  // the tuned values (8.3-10) all start below 10
 
 FingerLoopOptions GraspOptions(BerulDigit digit, const GraspedObjectParameters& object,
@@ -413,7 +417,7 @@ void RegisterGrasps(DiagramRegistry* registry) {
             ": thumb, index and ring finger close on the " + c.object_name +
             "; the tuner (Fig 5) lowers G_f from 10 (paper units) until f_s passes F_L2 = " +
             Fixed(c.F_L2_volts, 2) + " V (" + c.table + ")",
-        12.0, [c] { return BuildHand(GraspLoops(c), c.name); });
+        16.0, [c] { return BuildHand(GraspLoops(c), c.name); });
     e.log_period = 5e-3;
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".";
