@@ -37,7 +37,6 @@ struct ContextStorage {
   std::vector<std::unique_ptr<AbstractValue>> records;
   std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
   std::uint64_t version = 1;          ///< bumped by every change of time, state or parameters
-  std::uint64_t outputs_version = 0;  ///< the version the whole output cache was computed for
   /// Per leaf output (PortSource::node): the version its cached value was computed for.
   std::vector<std::uint64_t> port_versions;
   /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own

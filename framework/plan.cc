@@ -395,12 +395,6 @@ void ComputeOutput(ContextStorage& s, int node) {
   s.port_versions[node] = s.version;
 }
 
-void ComputeOutputs(ContextStorage& s) {
-  for (const EvalStep& step : s.plan->eval_order)
-    if (!s.OutputCurrent(step.node)) ComputeOutput(s, step.node);
-  s.outputs_version = s.version;
-}
-
 void ComputeTimeDerivatives(ContextStorage& s) {
   const Plan& plan = *s.plan;
   for (int e : plan.derivative_entries) {

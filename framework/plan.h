@@ -81,9 +81,6 @@ struct Plan {
 /// the inputs it reads (each cached per port, so only what is read is computed). Throws
 /// SimulationError naming the port if a vector output is not finite.
 void ComputeOutput(ContextStorage& storage, int node);
-/// Computes every output of the root not yet current, in evaluation order, and marks the whole
-/// cache valid.
-void ComputeOutputs(ContextStorage& storage);
 /// Computes the derivatives of every leaf into storage.xcdot_active; the outputs they read are
 /// computed on demand (an output nothing upstream of a derivative reads is not computed).
 void ComputeTimeDerivatives(ContextStorage& storage);
