@@ -105,9 +105,14 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
 
   b.Connect(*strategy, "step", *stiffness, "step");
   // The hand holds the bolt with what its joint stiffnesses realise (eq 11), not with the
-  // desired setting: step 2 reaches less contrast between Ox and Oy than asked, and step 3's
-  // compliance centre cannot be put at the bolt tip (see StiffnessSubsystem's tests).
-  b.Connect(*stiffness, "realised_grasp_stiffness", *bolt, "grasp_stiffness");
+  // desired setting: step 2 reaches less contrast between Ox and Oy than asked (K_x 3178 vs
+  // 5000 N/m, K_y 1264 vs 500 N/m), and step 3's compliance centre cannot be put at the bolt tip
+  // (see StiffnessSubsystem's tests). Not yet with Bullet: its force dips where the bolt crosses
+  // the seams between the plate's convex pieces, and with the realised (stiffer) Oy the strategy
+  // took such a dip for the hole's edge at 8.6 s, centred on nothing for 20 s and timed out; it
+  // keeps the desired stiffness until the edge detection is made robust to seams.
+  b.Connect(*stiffness, bullet ? "grasp_stiffness" : "realised_grasp_stiffness", *bolt,
+            "grasp_stiffness");
   b.Connect(*strategy, "position_command", *bolt, "position_command");
   b.Connect(*strategy, "rotation_command", *bolt, "rotation_command");
   b.Connect(*strategy, "force_command", *bolt, "force_command");
