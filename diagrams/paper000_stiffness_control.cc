@@ -425,13 +425,6 @@ void AddEntry(DiagramRegistry* registry, bool with_perturbation, double duration
   registry->Add(e);
 }
 
-RunResult RunDefault(const std::string& name) {
-  const PreparedDiagram prepared(BuiltinDiagrams().Find(name));
-  RunResult result = prepared.Run(prepared.DefaultRequest());
-  if (!result.ok) throw SimulationError(name + ": " + result.error);
-  return result;
-}
-
 void AddPerturbationStudy(DiagramRegistry* registry) {
   StudyEntry study;
   study.name = "fig8_perturbation";
@@ -442,8 +435,9 @@ void AddPerturbationStudy(DiagramRegistry* registry) {
       "motor angles and torques of finger 1 sample by sample.";
   study.run = [] {
     // Looked up when the study runs: the registry being filled here is copied into place.
-    const RunResult with = RunDefault("assembly_stiffness_control");
-    const RunResult without = RunDefault("assembly_stiffness_control_no_perturbation");
+    const RunResult with = RunDefault(BuiltinDiagrams(), "assembly_stiffness_control");
+    const RunResult without =
+        RunDefault(BuiltinDiagrams(), "assembly_stiffness_control_no_perturbation");
     const int rows = std::min(with.log.rows(), without.log.rows());
     std::vector<KeyFigure> k;
     for (int j = 1; j <= kJointsPerFinger; ++j) {

@@ -444,13 +444,6 @@ void RegisterGrasps(DiagramRegistry* registry) {
 }
 
 // ---- studies ----
-RunResult RunEntry(const DiagramRegistry& registry, const std::string& name) {
-  const PreparedDiagram prepared(registry.Find(name));
-  RunResult result = prepared.Run(prepared.DefaultRequest());
-  if (!result.ok) throw SimulationError(name + ": " + result.error);
-  return result;
-}
-
 void RegisterStudies(DiagramRegistry* registry) {
   StudyEntry trends;
   trends.name = "gf_tuning_trends";
@@ -462,7 +455,7 @@ void RegisterStudies(DiagramRegistry* registry) {
   trends.run = [] {
     // Looked up when the study runs: the registry being filled here is copied into place.
     std::map<std::string, SignalLog> logs;
-    for (const GraspCase& c : kGraspCases) logs[c.name] = RunEntry(BuiltinDiagrams(), c.name).log;
+    for (const GraspCase& c : kGraspCases) logs[c.name] = RunDefault(BuiltinDiagrams(), c.name).log;
     std::vector<KeyFigure> k;
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".G_f";

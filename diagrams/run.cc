@@ -72,4 +72,11 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   return result;
 }
 
+RunResult RunDefault(const DiagramRegistry& registry, const std::string& name) {
+  const PreparedDiagram prepared(registry.Find(name));
+  RunResult result = prepared.Run(prepared.DefaultRequest());
+  if (!result.ok) throw SimulationError(name + ": " + result.error);
+  return result;
+}
+
 }  // namespace handsim

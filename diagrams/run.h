@@ -56,4 +56,8 @@ class PreparedDiagram {
   int stop_output_ = -1;  ///< the model's output port of the stop condition, or -1
 };
 
+/// Runs `registry`'s entry `name` once with its defaults; throws SimulationError naming the entry
+/// if the run fails (for studies, which compare successful runs only).
+RunResult RunDefault(const DiagramRegistry& registry, const std::string& name);
+
 }  // namespace handsim

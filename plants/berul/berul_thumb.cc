@@ -112,7 +112,7 @@ ThumbTip ThumbTipKinematics(const ThumbModel& model, const Eigen::Vector2d& thet
   const Eigen::Vector2d& p = tip.position;
   const Eigen::Vector2d w = tip.jacobian * model.coupling;
   const double c = std::cos(theta[1]), s = std::sin(theta[1]);
-  ThumbTip out{Eigen::Vector3d(p.x(), p.y() * c, p.y() * s), SpatialJacobian(3, 2)};
+  ThumbTip out{Eigen::Vector3d(p.x(), p.y() * c, p.y() * s), SpatialJacobian(3, 2), tip};
   out.jacobian.col(0) = Eigen::Vector3d(w.x(), w.y() * c, w.y() * s);
   out.jacobian.col(1) = Eigen::Vector3d(0, -p.y() * s, p.y() * c);
   return out;

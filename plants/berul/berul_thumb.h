@@ -49,6 +49,7 @@ SpatialJacobian ThumbTipJacobian(const ThumbModel& model, const Eigen::Vector2d&
 struct ThumbTip {
   Eigen::Vector3d position;
   SpatialJacobian jacobian;
+  PlanarFingertip planar;  ///< the tip in the chain plane, before the turn by psi
 };
 ThumbTip ThumbTipKinematics(const ThumbModel& model, const Eigen::Vector2d& theta);
 

@@ -142,7 +142,7 @@ void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
   //   P''_0 = (a_x, a_y c - 2 y' s psi' - y c psi'^2, a_y s + 2 y' c psi' - y s psi'^2).
   const berul::JointVector links = model_.offset + model_.coupling * theta[0];
   const berul::JointVector links_dot = model_.coupling * theta_dot[0];
-  const berul::PlanarFingertip planar = berul::Fingertip(model_.chain, links);
+  const berul::PlanarFingertip& planar = thumb_tip.planar;
   const Eigen::Vector2d& planar_tip = planar.position;
   const Eigen::Vector2d planar_tip_dot = planar.jacobian * links_dot;
   const Eigen::Vector2d a = TipVelocityProductAcceleration(model_.chain, links, links_dot);
@@ -198,12 +198,20 @@ IsmcSettings ThumbIsmcSettings() {
 // delta_SL = K_SL T = 2 rad/s so that the boundary-layer rate K_SL / delta_SL is 1 / T. K_v = 4
 // and the index finger's cost (w = 3, 3 1/rad^2, phi = 0.45, 1.5 rad) are the paper's.
 
-PostureSettings IndexFingerPostureSettings() {
+namespace {
+// The chosen gains above, shared by the index finger and the thumb.
+PostureSettings ChosenPostureGains() {
   PostureSettings s;
   s.K_dp = 5e-4;
   s.K_SL = 2000;
   s.K_v = 4;
   s.delta_SL = 2.0;
+  return s;
+}
+}  // namespace
+
+PostureSettings IndexFingerPostureSettings() {
+  PostureSettings s = ChosenPostureGains();
   s.weights = Eigen::Vector2d(3, 3);
   s.nominal = Eigen::Vector2d(0.45, 1.5);
   return s;
@@ -213,11 +221,7 @@ PostureSettings IndexFingerPostureSettings() {
 // (Fig 3, not given), so phi is chosen for this thumb: push-rod 0.4 rad, abduction 0.6 rad, which
 // turns the chain plane towards the default object centre (atan2(0.02, 0.03) = 0.59 rad).
 PostureSettings ThumbPostureSettings() {
-  PostureSettings s;
-  s.K_dp = 5e-4;
-  s.K_SL = 2000;
-  s.K_v = 4;
-  s.delta_SL = 2.0;
+  PostureSettings s = ChosenPostureGains();
   s.weights = Eigen::Vector2d(2, 2);
   s.nominal = Eigen::Vector2d(0.4, 0.6);
   return s;
