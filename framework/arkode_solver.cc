@@ -28,15 +28,26 @@ std::string FlagName(int flag) {
   return s;
 }
 
-ARKodeButcherTable FixedStepTable(const std::string& name) {
+// Classical fourth-order Runge-Kutta. ARKODE 6.4 takes the last stage of a table whose last
+// node is c_s = 1 as f(t_n+1, y_n+1) for the next step (first same as last); for this table the
+// last stage is f(t_n + h, y_n + h k3), so the next step must start from a fresh f(t_n, y_n):
+// the solver restarts before every step (RestartsEachStep). With root finding, where a restart
+// would resume from the interpolated state at a root, the table carries a fifth stage
+// f(t + h, y_new) of weight 0 instead, which makes the reuse exact at one more RHS per step.
+ARKodeButcherTable FixedStepTable(const std::string& name, bool first_same_as_last) {
   if (name == "euler") {
     double c[] = {0}, A[] = {0}, b[] = {1};
     return ARKodeButcherTable_Create(1, 1, 0, c, A, b, nullptr);
   }
-  // Classical fourth-order Runge-Kutta, written with a fifth, first-same-as-last stage
-  // f(t + h, y_new) of weight 0. ARKODE 6.4 reuses the last stage of a table with c_s = 1 as
-  // the first stage of the next step; for the plain 4-stage table that gives a wrong (third
-  // order) method, for this form it is exactly right. Same 4 RHS evaluations per step.
+  if (!first_same_as_last) {
+    double c[] = {0, 0.5, 0.5, 1};
+    double A[] = {0,   0,   0, 0,  //
+                  0.5, 0,   0, 0,  //
+                  0,   0.5, 0, 0,  //
+                  0,   0,   1, 0};
+    double b[] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+    return ARKodeButcherTable_Create(4, 4, 0, c, A, b, nullptr);
+  }
   double c[] = {0, 0.5, 0.5, 1, 1};
   double A[] = {0,       0,       0,       0,       0,  //
                 0.5,     0,       0,       0,       0,  //
@@ -65,7 +76,9 @@ class ArkodeSolver final : public OdeSolver {
       if (!(config.fixed_step > 0))
         throw DiagramError("integrator '" + config.integrator +
                            "' needs a fixed step > 0 (SimulatorConfig::fixed_step)");
-      table_ = FixedStepTable(config.integrator);
+      // Euler's single stage has c = 0: nothing is reused, no restarts are needed.
+      restart_each_step_ = config.integrator == "rk4" && root_directions.empty();
+      table_ = FixedStepTable(config.integrator, !restart_each_step_);
       Check(ERKStepSetTable(mem_, table_), "ERKStepSetTable");
       Check(ERKStepSetFixedStep(mem_, config.fixed_step), "ERKStepSetFixedStep");
     }
@@ -83,9 +96,18 @@ class ArkodeSolver final : public OdeSolver {
     if (table_ != nullptr) ARKodeButcherTable_Free(table_);
   }
 
-  void Restart(double t) override { Check(ERKStepReset(mem_, t, y_), "ERKStepReset"); }
+  void Restart(double t) override {
+    Check(ERKStepReset(mem_, t, y_), "ERKStepReset");
+    restarted_ = true;
+  }
 
   Outcome Step(double t_stop, double* t) override {
+    if (restart_each_step_ && !restarted_) {
+      double t_now = 0;
+      Check(ERKStepGetCurrentTime(mem_, &t_now), "ERKStepGetCurrentTime");
+      Restart(t_now);
+    }
+    restarted_ = false;
     int flag = ERKStepSetStopTime(mem_, t_stop);
     if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem_, t_stop, y_, t, ARK_ONE_STEP);
     switch (flag) {
@@ -130,6 +152,8 @@ class ArkodeSolver final : public OdeSolver {
   N_Vector y_;
   ARKodeButcherTable table_ = nullptr;
   std::vector<int> directions_;
+  bool restart_each_step_ = false;  ///< see FixedStepTable
+  bool restarted_ = true;           ///< no step since the last Restart (or creation)
 };
 
 }  // namespace

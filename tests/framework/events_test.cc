@@ -279,7 +279,7 @@ TEST_CASE("a sampled output is computed once per event, not at every derivative 
     sim.AdvanceTo(1.0);
     CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(0.9).margin(1e-12));
     const long rhs = sim.statistics().rhs_evaluations;
-    REQUIRE(rhs > 4000);
+    REQUIRE(rhs >= 4000);  // four stages per 1 ms step
     if (sampled)
       CHECK(CountingDoubler::calls <= 12);  // once per hold sample (and at the start)
     else

@@ -1,5 +1,6 @@
 // Each integrator against closed-form solutions: the harmonic oscillator, Robertson's stiff
 // problem (mass conservation and reference values), and first-order convergence of Euler.
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -55,6 +56,58 @@ TEST_CASE("rk4 converges at fourth order") {
   const double e1 = OscillatorError("rk4", 0, 2e-2);
   const double e2 = OscillatorError("rk4", 0, 1e-2);
   CHECK(e1 / e2 == Approx(16.0).epsilon(0.1));
+}
+
+namespace {
+// x'' = -omega^2 x, optionally with a witness that never fires (it switches the rk4 solver to
+// its root-finding form).
+class WatchedOscillator final : public LeafSystem {
+ public:
+  WatchedOscillator(double omega, bool watched) : omega_(omega) {
+    DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
+    if (watched)
+      DeclareWitnessFunction("never", WitnessDirection::kCrossing, &WatchedOscillator::Guard);
+  }
+  void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
+    const auto x = c.get_continuous_state();
+    d[0] = x[1];
+    d[1] = -omega_ * omega_ * x[0];
+  }
+
+ private:
+  double Guard(const Context& c) const { return 10.0 + c.get_continuous_state()[0]; }
+  double omega_;
+};
+}  // namespace
+
+TEST_CASE("rk4 is the classical method exactly, at four RHS evaluations per step") {
+  // For x' = A x one classical RK4 step multiplies x by R = I + hA + (hA)^2/2 + (hA)^3/6 +
+  // (hA)^4/24; 100 steps give R^100 x0. Any other 4th-order table, or a stale first stage,
+  // gives a different matrix.
+  const double omega = 3.0, h = 0.01;
+  Eigen::Matrix2d A;
+  A << 0, 1, -omega * omega, 0;
+  const Eigen::Matrix2d hA = h * A;
+  const Eigen::Matrix2d R =
+      Eigen::Matrix2d::Identity() + hA + hA * hA / 2 + hA * hA * hA / 6 + hA * hA * hA * hA / 24;
+  Eigen::Vector2d expected(1.0, 0.0);
+  for (int k = 0; k < 100; ++k) expected = R * expected;
+  for (const bool watched : {false, true}) {
+    INFO("with a witness: " << watched);
+    WatchedOscillator osc(omega, watched);
+    SimulatorConfig config;
+    config.integrator = "rk4";
+    config.fixed_step = h;
+    Simulator sim(osc, nullptr, config);
+    sim.AdvanceTo(100 * h);
+    const auto x = sim.get_context().get_continuous_state();
+    CHECK(x[0] == Approx(expected[0]).margin(1e-13));
+    CHECK(x[1] == Approx(expected[1]).margin(1e-12));
+    CHECK(sim.statistics().steps == 100);
+    // Without witnesses each step evaluates its four stages; with them the table's weightless
+    // fifth stage f(t + h, y_new) is evaluated too (and reused as the next first stage).
+    CHECK(sim.statistics().rhs_evaluations == (watched ? 401 : 400));
+  }
 }
 
 TEST_CASE("Robertson: cvode-bdf solves the stiff problem in few steps and conserves mass") {
