@@ -77,6 +77,8 @@ Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_
   const SubsystemEntry& e = storage_->plan->entries[entry_];
   inputs_ = e.inputs.data();
   num_inputs_ = static_cast<int>(e.inputs.size());
+  outputs_ = e.outputs.data();
+  num_outputs_ = static_cast<int>(e.outputs.size());
   xc_ = e.xc;
   parameter_offset_ = e.parameter_offset.data();
   parameter_size_ = e.parameter_size.data();
@@ -216,16 +218,12 @@ const AbstractValue& Context::EvalAbstractInput(int index) const {
   return *storage_->abstract_outputs[src.abstract];
 }
 
-ConstVectorView Context::EvalVectorOutput(int index) const {
+void Context::EvalVectorOutputSlow(int index) const {
   const SubsystemEntry& e = entry();
   if (index < 0 || index >= static_cast<int>(e.outputs.size()))
     throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
-  const PortSource& src = e.outputs[index];
-  if (!src.vector)
-    throw DiagramError("output port '" + system().get_output_port(index).FullName() +
-                       "' is abstract");
-  EnsureOutput(src);
-  return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+  throw DiagramError("output port '" + system().get_output_port(index).FullName() +
+                     "' is abstract");
 }
 
 const AbstractValue& Context::EvalAbstractOutput(int index) const {

@@ -36,7 +36,7 @@ struct ContextStorage {
   std::vector<std::unique_ptr<AbstractValue>> abstract_states;
   std::vector<std::unique_ptr<AbstractValue>> records;
   std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
-  std::uint64_t version = 1;          ///< bumped by every change of time, state or parameters
+  std::uint64_t version = 1;  ///< bumped by every change of time, state or parameters
   /// Per leaf output (PortSource::node): the version its cached value was computed for.
   std::vector<std::uint64_t> port_versions;
   /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
@@ -64,6 +64,10 @@ struct ContextStorage {
     return v == version || (v >= sampled_epoch && sampled_nodes[node]);
   }
 };
+
+/// Computes one leaf output (PortSource::node `node`) for the storage's current version (defined
+/// with the Plan, in plan.cc).
+void ComputeOutput(ContextStorage& storage, int node);
 
 /// The next discrete state of one leaf, written by its discrete-update handlers.
 class DiscreteValues {
@@ -140,16 +144,27 @@ class Context {
 
   // ---- Ports ----
   ConstVectorView EvalVectorInput(int index) const {
-    // The hot path: an input driven by a vector output whose cached value is current.
+    // The hot path: an input driven by a vector output, computed if its cache is stale.
     if (index >= 0 && index < num_inputs_) {
       const PortSource& src = inputs_[index];
-      if (src.kind == PortSource::kOutput && src.vector && storage_->OutputCurrent(src.node))
+      if (src.kind == PortSource::kOutput && src.vector) {
+        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+      }
     }
     return EvalVectorInputSlow(index);
   }
   const AbstractValue& EvalAbstractInput(int index) const;
-  ConstVectorView EvalVectorOutput(int index) const;
+  ConstVectorView EvalVectorOutput(int index) const {
+    if (index >= 0 && index < num_outputs_) {
+      const PortSource& src = outputs_[index];
+      if (src.vector) {
+        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+        return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+      }
+    }
+    EvalVectorOutputSlow(index);
+  }
   const AbstractValue& EvalAbstractOutput(int index) const;
   /// Gives a value to an input of the root system (which nothing else drives).
   void FixInputPort(int index, const Vector& value);
@@ -179,12 +194,15 @@ class Context {
   void EnsureOutput(const PortSource& src) const;
 
   ConstVectorView EvalVectorInputSlow(int index) const;
+  [[noreturn]] void EvalVectorOutputSlow(int index) const;
   [[noreturn]] ConstVectorView BadParameter(int index) const;
 
   ContextStorage* storage_;
   int entry_;
   const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
   int num_inputs_ = 0;
+  const PortSource* outputs_ = nullptr;  ///< this system's outputs, for the fast path
+  int num_outputs_ = 0;
   Range xc_;                               ///< this system's continuous state
   const int* parameter_offset_ = nullptr;  ///< leaf: where each parameter starts
   const int* parameter_size_ = nullptr;

@@ -221,7 +221,8 @@ class Compiler {
       }
       sampled_node[*it] = sampled;
       plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
-                                   src.size, src.vector, static_cast<int>(*it), sampled});
+                                   src.size, src.vector, static_cast<int>(*it), sampled,
+                                   src.vector ? &leaf.vector_output_calc(n.port) : nullptr});
     }
     plan_->output_nodes.resize(nodes_.size());
     for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
@@ -372,26 +373,33 @@ std::string FirstNonFinite(const ConstVectorView& v, int* index) {
 
 std::shared_ptr<const Plan> Plan::Compile(const System& root) { return Compiler(root).Run(); }
 
+namespace {
+[[noreturn]] void ReportNonFinite(const ContextStorage& s, const EvalStep& step) {
+  const ConstVectorView y(s.outputs.data() + step.offset, step.size);
+  int i = -1;
+  const std::string value = FirstNonFinite(y, &i);
+  std::ostringstream msg;
+  msg << "output port '"
+      << s.plan->entries[step.entry].system->get_output_port(step.port).FullName() << "' [" << i
+      << "] is " << value << " at t = " << s.time;
+  throw SimulationError(msg.str());
+}
+}  // namespace
+
 void ComputeOutput(ContextStorage& s, int node) {
-  const Plan& plan = *s.plan;
-  const EvalStep& step = plan.output_nodes[node];
+  const EvalStep& step = s.plan->output_nodes[node];
   const Context& view = *s.views[step.entry];
-  const LeafSystem& leaf = *plan.entries[step.entry].leaf;
   if (!step.vector) {
-    leaf.abstract_output_calc(step.port)(view, s.abstract_outputs[step.offset].get());
+    s.plan->entries[step.entry].leaf->abstract_output_calc(step.port)(
+        view, s.abstract_outputs[step.offset].get());
     s.port_versions[node] = s.version;
     return;
   }
-  const VectorView y(s.outputs.data() + step.offset, step.size);
-  leaf.vector_output_calc(step.port)(view, y);
-  if (!y.allFinite()) {
-    int i = -1;
-    const std::string value = FirstNonFinite(ConstVectorView(y.data(), y.size()), &i);
-    std::ostringstream msg;
-    msg << "output port '" << plan.entries[step.entry].system->get_output_port(step.port).FullName()
-        << "' [" << i << "] is " << value << " at t = " << s.time;
-    throw SimulationError(msg.str());
-  }
+  double* y = s.outputs.data() + step.offset;
+  (*step.vector_calc)(view, VectorView(y, step.size));
+  for (int i = 0; i < step.size; ++i)
+    if (!std::isfinite(y[i])) [[unlikely]]
+      ReportNonFinite(s, step);
   s.port_versions[node] = s.version;
 }
 
