@@ -9,6 +9,7 @@ add_library(handsim_framework
   ode_solver.cc
   parameter_paths.cc
   plan.cc
+  serial_vector_kernels.cc
   simulator.cc
   solver_hooks.cc
   system.cc

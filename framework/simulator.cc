@@ -7,6 +7,7 @@
 
 #include "framework/ode_solver.h"
 #include "framework/plan.h"
+#include "framework/serial_vector_kernels.h"
 
 namespace handsim {
 
@@ -139,6 +140,7 @@ class Simulator::Impl {
     if (SUNContext_Create(nullptr, &sunctx_) != 0)
       throw SimulationError("SUNContext_Create failed");
     y_ = N_VMake_Serial(plan_.num_xc, s_.xc.data(), sunctx_);
+    UseFastSerialKernels(y_);  // before the solver clones its work vectors from y_
     scratch_ = N_VNew_Serial(plan_.num_xc, sunctx_);
     std::vector<int> directions;
     for (const WitnessEntry& w : plan_.witnesses) {

@@ -33,30 +33,40 @@ double SmoothRamp::Tau(const Context& context, bool* inside) const {
   return std::clamp(tau, 0.0, 1.0);
 }
 
+// Outside the ramp the value is a constant and the derivatives are zero: no trigonometry there
+// (a loop that ramps its demand in spends most of its run after the ramp).
 void SmoothRamp::CalcValue(const Context& context, VectorView y) const {
   bool inside = false;
   const double tau = Tau(context, &inside);
   const double a = context.get_numeric_parameter_scalar(start_);
   const double b = context.get_numeric_parameter_scalar(end_);
-  y[0] = a + (b - a) * (1 - std::cos(kPi * tau)) / 2;
+  y[0] = inside ? a + (b - a) * (1 - std::cos(kPi * tau)) / 2 : (tau > 0 ? b : a);
 }
 
 void SmoothRamp::CalcRate(const Context& context, VectorView y) const {
   bool inside = false;
   const double tau = Tau(context, &inside);
+  if (!inside) {
+    y[0] = 0.0;
+    return;
+  }
   const double span =
       context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
   const double T = context.get_numeric_parameter_scalar(duration_);
-  y[0] = inside ? span * kPi / (2 * T) * std::sin(kPi * tau) : 0.0;
+  y[0] = span * kPi / (2 * T) * std::sin(kPi * tau);
 }
 
 void SmoothRamp::CalcAcceleration(const Context& context, VectorView y) const {
   bool inside = false;
   const double tau = Tau(context, &inside);
+  if (!inside) {
+    y[0] = 0.0;
+    return;
+  }
   const double span =
       context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
   const double T = context.get_numeric_parameter_scalar(duration_);
-  y[0] = inside ? span * kPi * kPi / (2 * T * T) * std::cos(kPi * tau) : 0.0;
+  y[0] = span * kPi * kPi / (2 * T * T) * std::cos(kPi * tau);
 }
 
 }  // namespace handsim

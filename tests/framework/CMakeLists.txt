@@ -4,7 +4,9 @@ handsim_add_tests(framework_tests
   events_test.cc
   integrators_test.cc
   parameter_paths_test.cc
+  serial_vector_kernels_test.cc
 )
+target_link_libraries(framework_tests PRIVATE SUNDIALS::nvecserial_shared)
 # Counts heap allocations with a replaced global operator new: its own executable, and not under
 # the sanitizers, whose allocator the replacement would fight.
 if(NOT HANDSIM_SANITIZE)

@@ -1,0 +1,148 @@
+#include "framework/serial_vector_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handsim {
+
+namespace {
+
+// The contiguous data and length of a serial vector.
+inline double* Data(N_Vector v) { return NV_DATA_S(v); }
+inline sunindextype Length(N_Vector v) { return NV_LENGTH_S(v); }
+
+void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+  const double *xd = Data(x), *yd = Data(y);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
+void Const(double c, N_Vector z) {
+  double* zd = Data(z);
+  std::fill(zd, zd + Length(z), c);
+}
+
+void Prod(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = Data(x), *yd = Data(y);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
+}
+
+void Div(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = Data(x), *yd = Data(y);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
+}
+
+void Scale(double c, N_Vector x, N_Vector z) {
+  const double* xd = Data(x);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+void Abs(N_Vector x, N_Vector z) {
+  const double* xd = Data(x);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
+}
+
+void Inv(N_Vector x, N_Vector z) {
+  const double* xd = Data(x);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
+}
+
+void AddConst(N_Vector x, double b, N_Vector z) {
+  const double* xd = Data(x);
+  double* zd = Data(z);
+  const sunindextype n = Length(x);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
+}
+
+double WSqrSum(N_Vector x, N_Vector w) {
+  const double *xd = Data(x), *wd = Data(w);
+  const sunindextype n = Length(x);
+  double sum = 0;
+  for (sunindextype i = 0; i < n; ++i) {
+    const double p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+
+double WrmsNorm(N_Vector x, N_Vector w) {
+  return std::sqrt(WSqrSum(x, w) / static_cast<double>(Length(x)));
+}
+
+double MaxNorm(N_Vector x) {
+  const double* xd = Data(x);
+  const sunindextype n = Length(x);
+  double m = 0;
+  for (sunindextype i = 0; i < n; ++i) m = std::max(m, std::abs(xd[i]));
+  return m;
+}
+
+double Min(N_Vector x) {
+  const double* xd = Data(x);
+  const sunindextype n = Length(x);
+  double m = xd[0];
+  for (sunindextype i = 1; i < n; ++i) m = std::min(m, xd[i]);
+  return m;
+}
+
+// z = sum_i c_i X_i. Element by element, every input is read before z[j] is written, so z may
+// be one of the X_i (the integrators pass z = X_0).
+int LinearCombination(int nvec, double* c, N_Vector* X, N_Vector z) {
+  if (nvec < 1) return -1;
+  double* zd = Data(z);
+  const sunindextype n = Length(z);
+  for (sunindextype j = 0; j < n; ++j) {
+    double sum = c[0] * Data(X[0])[j];
+    for (int i = 1; i < nvec; ++i) sum += c[i] * Data(X[i])[j];
+    zd[j] = sum;
+  }
+  return 0;
+}
+
+// Z_i = a_i x + Y_i.
+int ScaleAddMulti(int nvec, double* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  if (nvec < 1) return -1;
+  const double* xd = Data(x);
+  const sunindextype n = Length(x);
+  for (int i = 0; i < nvec; ++i) {
+    const double* yd = Data(Y[i]);
+    double* zd = Data(Z[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a[i] * xd[j] + yd[j];
+  }
+  return 0;
+}
+
+}  // namespace
+
+void UseFastSerialKernels(N_Vector v) {
+  N_Vector_Ops ops = v->ops;
+  ops->nvlinearsum = LinearSum;
+  ops->nvconst = Const;
+  ops->nvprod = Prod;
+  ops->nvdiv = Div;
+  ops->nvscale = Scale;
+  ops->nvabs = Abs;
+  ops->nvinv = Inv;
+  ops->nvaddconst = AddConst;
+  ops->nvwrmsnorm = WrmsNorm;
+  ops->nvwsqrsumlocal = WSqrSum;
+  ops->nvmaxnorm = MaxNorm;
+  ops->nvmaxnormlocal = MaxNorm;
+  ops->nvmin = Min;
+  ops->nvminlocal = Min;
+  ops->nvlinearcombination = LinearCombination;
+  ops->nvscaleaddmulti = ScaleAddMulti;
+}
+
+}  // namespace handsim
