@@ -35,8 +35,11 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   s.parameters = Vector::Zero(plan->num_parameters);
   s.outputs = Vector::Zero(plan->num_output_doubles);
   s.port_versions.assign(plan->output_nodes.size(), 0);
-  s.sampled_nodes.assign(plan->output_nodes.size(), 0);
-  for (const EvalStep& step : plan->output_nodes) s.sampled_nodes[step.node] = step.sampled;
+  s.node_flags.assign(plan->output_nodes.size(), 0);
+  for (const EvalStep& step : plan->output_nodes)
+    s.node_flags[step.node] =
+        static_cast<char>((step.sampled ? ContextStorage::kSampledNode : 0) |
+                          (step.continuous_only ? ContextStorage::kContinuousOnlyNode : 0));
   s.fixed = Vector::Zero(plan->num_fixed_doubles);
   s.fixed_set.assign(plan->root->num_input_ports(), 0);
   for (const AbstractValue* m : plan->abstract_output_models)

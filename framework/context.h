@@ -48,20 +48,31 @@ struct ContextStorage {
   /// The version at the last change of discrete or abstract state, parameters or fixed inputs:
   /// a sampled output (EvalStep::sampled) computed since then is still current.
   std::uint64_t sampled_epoch = 1;
+  /// The version at the last change of time, continuous state, parameters or fixed inputs: an
+  /// output that cannot see discrete or abstract state (EvalStep::continuous_only) computed since
+  /// then is still current.
+  std::uint64_t continuous_epoch = 1;
 
   /// Something may have changed: every cached output is stale.
-  void Invalidate() { sampled_epoch = ++version; }
+  void Invalidate() { sampled_epoch = continuous_epoch = ++version; }
   /// Only the time or the continuous state changed: sampled outputs stay current.
-  void TimeOrContinuousStateChanged() { ++version; }
+  void TimeOrContinuousStateChanged() { continuous_epoch = ++version; }
+  /// Only the discrete state changed (the Simulator's commit of discrete updates): outputs that
+  /// cannot see it stay current.
+  void DiscreteStateChanged() { sampled_epoch = ++version; }
   void Changed() {
     Invalidate();
     ++external_changes;
   }
-  /// Per leaf output: 1 if it is sampled (EvalStep::sampled), a copy of the plan's flag.
-  std::vector<char> sampled_nodes;
+  /// Per leaf output: kSampledNode and kContinuousOnlyNode bits, copies of the plan's flags.
+  static constexpr char kSampledNode = 1, kContinuousOnlyNode = 2;
+  std::vector<char> node_flags;
   bool OutputCurrent(int node) const {
     const std::uint64_t v = port_versions[node];
-    return v == version || (v >= sampled_epoch && sampled_nodes[node]);
+    if (v == version) return true;
+    const char flags = node_flags[node];
+    return ((flags & kSampledNode) && v >= sampled_epoch) ||
+           ((flags & kContinuousOnlyNode) && v >= continuous_epoch);
   }
 };
 

@@ -49,6 +49,9 @@ struct EvalStep {
   /// Declared DependsOn::Sampled() and fed only by sampled outputs or fixed inputs: its value
   /// changes only when the discrete or abstract state, a parameter or a fixed input does.
   bool sampled;
+  /// Of a leaf without discrete or abstract state, and fed only by such outputs or fixed inputs:
+  /// its value cannot change when only the discrete state does.
+  bool continuous_only;
   /// Vector output: the leaf's calc, resolved once (the hot path calls it for every compute).
   const VectorOutputCalc* vector_calc = nullptr;
 };

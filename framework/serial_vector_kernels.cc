@@ -96,16 +96,28 @@ double Min(N_Vector x) {
   return m;
 }
 
-// z = sum_i c_i X_i. Element by element, every input is read before z[j] is written, so z may
-// be one of the X_i (the integrators pass z = X_0).
+// z = sum_i c_i X_i, summed in the order i = 0, 1, ... as the library does. z may be X_0 (the
+// integrators pass that); if it is another X_i, every input is read before an element is written.
 int LinearCombination(int nvec, double* c, N_Vector* X, N_Vector z) {
   if (nvec < 1) return -1;
   double* zd = Data(z);
   const sunindextype n = Length(z);
-  for (sunindextype j = 0; j < n; ++j) {
-    double sum = c[0] * Data(X[0])[j];
-    for (int i = 1; i < nvec; ++i) sum += c[i] * Data(X[i])[j];
-    zd[j] = sum;
+  bool aliased = false;
+  for (int i = 1; i < nvec; ++i) aliased = aliased || Data(X[i]) == zd;
+  if (aliased) {
+    for (sunindextype j = 0; j < n; ++j) {
+      double sum = c[0] * Data(X[0])[j];
+      for (int i = 1; i < nvec; ++i) sum += c[i] * Data(X[i])[j];
+      zd[j] = sum;
+    }
+    return 0;
+  }
+  const double* x0 = Data(X[0]);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const double* xi = Data(X[i]);
+    const double ci = c[i];
+    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
   }
   return 0;
 }

@@ -251,7 +251,7 @@ class Simulator::Impl {
       if (s_.xd_next.segment(r.offset, r.size) != s_.xd.segment(r.offset, r.size))
         needs_restart_ = true;  // the derivatives or a witness can see this change
     s_.xd.swap(s_.xd_next);
-    s_.Invalidate();
+    s_.DiscreteStateChanged();
   }
 
   void RunUnrestricted(const EventEntry& e) { RunUnrestricted(e.entry, e.spec.handler); }

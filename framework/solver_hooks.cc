@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "framework/ode_solver.h"
 #include "framework/plan.h"
 
@@ -5,23 +7,30 @@ namespace handsim {
 
 namespace {
 // Points the Context at the solver's vectors and puts it back afterwards, whatever happens.
+// When the solver asks at the Context's own time and state (the first stage of a step, where the
+// Simulator has just run the updates), the cached outputs stay current: a one-step solver's
+// first stage then reuses what the update events computed.
 class ActiveState {
  public:
   ActiveState(ContextStorage& s, double t, N_Vector y, double* ydot) : s_(s) {
+    const double* x = N_VGetArrayPointer(y);
+    const Eigen::Index n = s_.xc.size();
+    same_ = t == s_.time && std::equal(x, x + n, s_.xc.data());
     s_.time = t;
-    s_.xc_active = N_VGetArrayPointer(y);
+    s_.xc_active = const_cast<double*>(x);
     s_.xcdot_active = ydot;
-    s_.TimeOrContinuousStateChanged();
+    if (!same_) s_.TimeOrContinuousStateChanged();
   }
   ~ActiveState() {
     s_.xc_active = s_.xc.data();
     s_.xcdot_active = nullptr;
     // The cache was computed from the solver's vector, not the Context's.
-    s_.TimeOrContinuousStateChanged();
+    if (!same_) s_.TimeOrContinuousStateChanged();
   }
 
  private:
   ContextStorage& s_;
+  bool same_ = false;
 };
 }  // namespace
 

@@ -287,6 +287,37 @@ TEST_CASE("a sampled output is computed once per event, not at every derivative 
   }
 }
 
+TEST_CASE("an output that cannot see the discrete state is computed once per state") {
+  // t -> doubler (stateless) -> ZOH (0.1 s) and -> integrator. rk4 with 10 ms steps takes 100
+  // steps of 4 stages to t = 1. Each of the ten samples reads the doubler at (t_k, x_k); the
+  // discrete update that follows does not change what the doubler sees, so the next step's first
+  // stage, at the same time and state, reuses the sampled value: 400 calculations in all, not
+  // 410. x(1) = integral of 2 t = 1 and the last sample holds 2 * 0.9.
+  DiagramBuilder b;
+  auto* one = b.AddSystem<Constant>(1.0);
+  auto* clock = b.AddSystem<Integrator>(1);
+  auto* doubler = b.AddSystem<CountingDoubler>(false);
+  auto* hold = b.AddSystem<ZeroOrderHold>(0.1, 1);
+  auto* area = b.AddSystem<Integrator>(1);
+  b.Connect(*one, *clock);
+  b.Connect(*clock, *doubler);
+  b.Connect(*doubler, *hold);
+  b.Connect(*doubler, *area);
+  b.ExportOutput(area->get_output_port(0), "area");
+  b.ExportOutput(hold->get_output_port(0), "held");
+  auto diagram = b.Build();
+  SimulatorConfig config;
+  config.integrator = "rk4";
+  config.fixed_step = 0.01;
+  Simulator sim(*diagram, nullptr, config);
+  CountingDoubler::calls = 0;
+  sim.AdvanceTo(1.0);
+  CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(1.0).margin(1e-12));
+  CHECK(diagram->get_output_port(1).Eval(sim.get_context())[0] == Approx(1.8).margin(1e-12));
+  CHECK(sim.statistics().rhs_evaluations == 400);
+  CHECK(CountingDoubler::calls == 400);
+}
+
 TEST_CASE("a parameter change reaches a sampled output at once") {
   // Constant -> Gain (both sampled) -> Integrator: the slope changes with the gain.
   DiagramBuilder b;
