@@ -39,7 +39,8 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   for (const EvalStep& step : plan->output_nodes)
     s.node_flags[step.node] =
         static_cast<char>((step.sampled ? ContextStorage::kSampledNode : 0) |
-                          (step.continuous_only ? ContextStorage::kContinuousOnlyNode : 0));
+                          (step.continuous_only ? ContextStorage::kContinuousOnlyNode : 0) |
+                          (step.time_only ? ContextStorage::kTimeOnlyNode : 0));
   s.fixed = Vector::Zero(plan->num_fixed_doubles);
   s.fixed_set.assign(plan->root->num_input_ports(), 0);
   for (const AbstractValue* m : plan->abstract_output_models)

@@ -52,11 +52,16 @@ struct ContextStorage {
   /// output that cannot see discrete or abstract state (EvalStep::continuous_only) computed since
   /// then is still current.
   std::uint64_t continuous_epoch = 1;
+  /// The version at the last change of time, parameters or fixed inputs: an output that sees no
+  /// state at all (EvalStep::time_only) computed since then is still current.
+  std::uint64_t time_epoch = 1;
 
   /// Something may have changed: every cached output is stale.
-  void Invalidate() { sampled_epoch = continuous_epoch = ++version; }
-  /// Only the time or the continuous state changed: sampled outputs stay current.
-  void TimeOrContinuousStateChanged() { continuous_epoch = ++version; }
+  void Invalidate() { sampled_epoch = continuous_epoch = time_epoch = ++version; }
+  /// The time and the continuous state may have changed: sampled outputs stay current.
+  void TimeOrContinuousStateChanged() { continuous_epoch = time_epoch = ++version; }
+  /// Only the continuous state changed, not the time: time-only outputs stay current too.
+  void ContinuousStateChanged() { continuous_epoch = ++version; }
   /// Only the discrete state changed (the Simulator's commit of discrete updates): outputs that
   /// cannot see it stay current.
   void DiscreteStateChanged() { sampled_epoch = ++version; }
@@ -64,15 +69,16 @@ struct ContextStorage {
     Invalidate();
     ++external_changes;
   }
-  /// Per leaf output: kSampledNode and kContinuousOnlyNode bits, copies of the plan's flags.
-  static constexpr char kSampledNode = 1, kContinuousOnlyNode = 2;
+  /// Per leaf output: which of the epochs above it may outlive (copies of the plan's flags).
+  static constexpr char kSampledNode = 1, kContinuousOnlyNode = 2, kTimeOnlyNode = 4;
   std::vector<char> node_flags;
   bool OutputCurrent(int node) const {
     const std::uint64_t v = port_versions[node];
     if (v == version) return true;
     const char flags = node_flags[node];
     return ((flags & kSampledNode) && v >= sampled_epoch) ||
-           ((flags & kContinuousOnlyNode) && v >= continuous_epoch);
+           ((flags & kContinuousOnlyNode) && v >= continuous_epoch) ||
+           ((flags & kTimeOnlyNode) && v >= time_epoch);
   }
 };
 

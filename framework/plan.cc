@@ -209,7 +209,8 @@ class Compiler {
       throw DiagramError(DescribeLoop(graph));
     }
     // Inputs come before their readers, so each node's inputs are classified before it.
-    std::vector<char> sampled_node(nodes_.size(), 0), continuous_node(nodes_.size(), 0);
+    std::vector<char> sampled_node(nodes_.size(), 0), continuous_node(nodes_.size(), 0),
+        time_node(nodes_.size(), 0);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
       const NodeInfo& n = nodes_[*it];
       const PortSource& src = plan_->entries[n.entry].outputs[n.port];
@@ -218,17 +219,20 @@ class Compiler {
       // A leaf's calc sees only its own state: without discrete or abstract state, only its
       // inputs could bring a discrete change in.
       bool continuous_only = leaf.num_discrete_groups() == 0 && leaf.num_abstract_states() == 0;
+      bool time_only = continuous_only && leaf.num_continuous_states() == 0;
       for (int j : feedthrough_[*it]) {
         const PortSource& in = plan_->entries[n.entry].inputs[j];
         if (in.kind != PortSource::kOutput) continue;
         if (!sampled_node[in.node]) sampled = false;
         if (!continuous_node[in.node]) continuous_only = false;
+        if (!time_node[in.node]) time_only = false;
       }
       sampled_node[*it] = sampled;
       continuous_node[*it] = continuous_only;
+      time_node[*it] = time_only;
       plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
                                    src.size, src.vector, static_cast<int>(*it), sampled,
-                                   continuous_only,
+                                   continuous_only, time_only,
                                    src.vector ? &leaf.vector_output_calc(n.port) : nullptr});
     }
     plan_->output_nodes.resize(nodes_.size());

@@ -52,6 +52,9 @@ struct EvalStep {
   /// Of a leaf without discrete or abstract state, and fed only by such outputs or fixed inputs:
   /// its value cannot change when only the discrete state does.
   bool continuous_only;
+  /// Of a leaf without any state, and fed only by such outputs or fixed inputs: a function of
+  /// the time and the parameters.
+  bool time_only;
   /// Vector output: the leaf's calc, resolved once (the hot path calls it for every compute).
   const VectorOutputCalc* vector_calc = nullptr;
 };

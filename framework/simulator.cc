@@ -181,8 +181,15 @@ class Simulator::Impl {
         std::rethrow_exception(e);
       }
       if (outcome == OdeSolver::kFailed) Fail(integrator_->last_error());
-      s_.time = (outcome == OdeSolver::kStopTime) ? t_next : t;
-      s_.TimeOrContinuousStateChanged();
+      const double t_new = (outcome == OdeSolver::kStopTime) ? t_next : t;
+      // The solver's last stage may have been at exactly this time (a Runge-Kutta step's c = 1):
+      // then the time-only outputs it computed stay current.
+      if (t_new == s_.time) {
+        s_.ContinuousStateChanged();
+      } else {
+        s_.time = t_new;
+        s_.TimeOrContinuousStateChanged();
+      }
       PublishInside(t_prev, s_.time);
       PublishDueAt(s_.time);
       PublishPerStep();

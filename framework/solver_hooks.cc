@@ -15,17 +15,21 @@ class ActiveState {
   ActiveState(ContextStorage& s, double t, N_Vector y, double* ydot) : s_(s) {
     const double* x = N_VGetArrayPointer(y);
     const Eigen::Index n = s_.xc.size();
-    same_ = t == s_.time && std::equal(x, x + n, s_.xc.data());
+    const bool same_time = t == s_.time;
+    same_ = same_time && std::equal(x, x + n, s_.xc.data());
     s_.time = t;
     s_.xc_active = const_cast<double*>(x);
     s_.xcdot_active = ydot;
-    if (!same_) s_.TimeOrContinuousStateChanged();
+    if (!same_time)
+      s_.TimeOrContinuousStateChanged();
+    else if (!same_)
+      s_.ContinuousStateChanged();
   }
   ~ActiveState() {
     s_.xc_active = s_.xc.data();
     s_.xcdot_active = nullptr;
-    // The cache was computed from the solver's vector, not the Context's.
-    if (!same_) s_.TimeOrContinuousStateChanged();
+    // The cache was computed from the solver's vector, not the Context's; the time stays.
+    if (!same_) s_.ContinuousStateChanged();
   }
 
  private:

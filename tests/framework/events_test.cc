@@ -318,6 +318,43 @@ TEST_CASE("an output that cannot see the discrete state is computed once per sta
   CHECK(CountingDoubler::calls == 400);
 }
 
+namespace {
+// y = t, counting its calculations: a leaf without state or inputs.
+class CountingClock final : public LeafSystem {
+ public:
+  CountingClock() { DeclareVectorOutputPort("t", 1, &CountingClock::Calc, DependsOn::NoInputs()); }
+  static inline std::atomic<long> calls{0};
+
+ private:
+  void Calc(const Context& c, VectorView y) const {
+    ++calls;
+    y[0] = c.get_time();
+  }
+};
+}  // namespace
+
+TEST_CASE("an output that sees no state is computed once per time") {
+  // clock -> integrator: x(1) = 1/2 (exact for rk4). The four stages of a step are at t,
+  // t + h/2 (twice, at two states) and t + h, which the next step starts from: two new times
+  // per step, so 100 steps need about 200 calculations of the clock, not 400.
+  DiagramBuilder b;
+  auto* clock = b.AddSystem<CountingClock>();
+  auto* area = b.AddSystem<Integrator>(1);
+  b.Connect(*clock, *area);
+  b.ExportOutput(area->get_output_port(0), "area");
+  auto diagram = b.Build();
+  SimulatorConfig config;
+  config.integrator = "rk4";
+  config.fixed_step = 0.01;
+  Simulator sim(*diagram, nullptr, config);
+  CountingClock::calls = 0;
+  sim.AdvanceTo(1.0);
+  CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(0.5).margin(1e-12));
+  CHECK(sim.statistics().rhs_evaluations == 400);
+  CHECK(CountingClock::calls >= 200);
+  CHECK(CountingClock::calls <= 202);
+}
+
 TEST_CASE("a parameter change reaches a sampled output at once") {
   // Constant -> Gain (both sampled) -> Integrator: the slope changes with the gain.
   DiagramBuilder b;
