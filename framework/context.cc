@@ -230,16 +230,12 @@ void Context::EvalVectorOutputSlow(int index) const {
                      "' is abstract");
 }
 
-const AbstractValue& Context::EvalAbstractOutput(int index) const {
+void Context::EvalAbstractOutputSlow(int index) const {
   const SubsystemEntry& e = entry();
   if (index < 0 || index >= static_cast<int>(e.outputs.size()))
     throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
-  const PortSource& src = e.outputs[index];
-  if (src.vector)
-    throw DiagramError("output port '" + system().get_output_port(index).FullName() +
-                       "' is a vector port");
-  EnsureOutput(src);
-  return *storage_->abstract_outputs[src.abstract];
+  throw DiagramError("output port '" + system().get_output_port(index).FullName() +
+                     "' is a vector port");
 }
 
 void Context::FixInputPort(int index, const Vector& value) {

@@ -182,7 +182,16 @@ class Context {
     }
     EvalVectorOutputSlow(index);
   }
-  const AbstractValue& EvalAbstractOutput(int index) const;
+  const AbstractValue& EvalAbstractOutput(int index) const {
+    if (index >= 0 && index < num_outputs_) {
+      const PortSource& src = outputs_[index];
+      if (!src.vector) {
+        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+        return *storage_->abstract_outputs[src.abstract];
+      }
+    }
+    EvalAbstractOutputSlow(index);
+  }
   /// Gives a value to an input of the root system (which nothing else drives).
   void FixInputPort(int index, const Vector& value);
   void FixInputPort(int index, const AbstractValue& value);
@@ -212,6 +221,7 @@ class Context {
 
   ConstVectorView EvalVectorInputSlow(int index) const;
   [[noreturn]] void EvalVectorOutputSlow(int index) const;
+  [[noreturn]] void EvalAbstractOutputSlow(int index) const;
   [[noreturn]] ConstVectorView BadParameter(int index) const;
 
   ContextStorage* storage_;

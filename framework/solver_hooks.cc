@@ -7,8 +7,9 @@ namespace handsim {
 
 namespace {
 // Points the Context at the solver's vectors and puts it back afterwards, whatever happens.
-// When the solver asks at the Context's own time and state (the first stage of a step, where the
-// Simulator has just run the updates), the cached outputs stay current: a one-step solver's
+// When the solver asks at the Context's own time and state, in a vector of its own (the first
+// stage of an ARKODE step, where the Simulator has just run the updates), the cached outputs stay
+// current: a one-step solver's
 // first stage then reuses what the update events computed.
 class ActiveState {
  public:
@@ -16,7 +17,9 @@ class ActiveState {
     const double* x = N_VGetArrayPointer(y);
     const Eigen::Index n = s_.xc.size();
     const bool same_time = t == s_.time;
-    same_ = same_time && std::equal(x, x + n, s_.xc.data());
+    // CVODE iterates in the Context's own vector (its yout): contents compared with themselves
+    // prove nothing, so only a separate vector with equal values counts as the same state.
+    same_ = same_time && x != s_.xc.data() && std::equal(x, x + n, s_.xc.data());
     s_.time = t;
     s_.xc_active = const_cast<double*>(x);
     s_.xcdot_active = ydot;

@@ -318,6 +318,35 @@ TEST_CASE("an output that cannot see the discrete state is computed once per sta
   CHECK(CountingDoubler::calls == 400);
 }
 
+TEST_CASE("every integrator sees a stateless block fresh at every state it evaluates") {
+  // x' = -2 x through the doubler: x(1) = exp(-2), and the doubler is computed at least once
+  // per RHS evaluation. CVODE evaluates the RHS in the Context's own vector, changed in place
+  // between calls: a cache kept across those calls would be reused stale.
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "arkode-erk", "rk4"}) {
+    INFO(name);
+    DiagramBuilder b;
+    auto* x = b.AddSystem<Integrator>(Vector::Constant(1, 1.0));
+    auto* doubler = b.AddSystem<CountingDoubler>(false);
+    auto* negate = b.AddSystem<Gain>(-1.0);
+    b.Connect(*x, *doubler);
+    b.Connect(*doubler, *negate);
+    b.Connect(*negate, *x);
+    b.ExportOutput(x->get_output_port(0), "x");
+    auto diagram = b.Build();
+    SimulatorConfig config;
+    config.integrator = name;
+    config.rtol = 1e-8;
+    config.atol = 1e-10;
+    config.fixed_step = 1e-3;
+    Simulator sim(*diagram, nullptr, config);
+    CountingDoubler::calls = 0;
+    sim.AdvanceTo(1.0);
+    CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] ==
+          Approx(std::exp(-2.0)).epsilon(1e-5));
+    CHECK(CountingDoubler::calls >= sim.statistics().rhs_evaluations);
+  }
+}
+
 namespace {
 // y = t, counting its calculations: a leaf without state or inputs.
 class CountingClock final : public LeafSystem {
