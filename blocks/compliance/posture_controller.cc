@@ -40,14 +40,18 @@ NullSpaceProjections ComputeNullSpaceProjections(const DofMatrix& mass, const Do
     out.B.setZero();
     return out;
   }
-  out.B.noalias() -= jacobian * (jacobian.transpose() / jj);
-  const Eigen::LLT<DofMatrix> llt(mass);
-  if (llt.info() != Eigen::Success) return out;
-  const DofVector m_inv_j = llt.solve(jacobian);
-  const double w = jacobian.dot(m_inv_j);  // 1 / M_bar
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out.B(i, j) -= jacobian[i] * (jacobian[j] / jj);
+  double m_inv_j[kMaxTaskDofs];
+  if (!SolvePositiveDefinite(n, mass.data(), static_cast<int>(mass.rows()), 1.0, jacobian.data(),
+                             m_inv_j))
+    return out;
+  double w = 0;  // J^T M^-1 J = 1 / M_bar
+  for (int i = 0; i < n; ++i) w += jacobian[i] * m_inv_j[i];
   if (!(w > 0) || !std::isfinite(w)) return out;
   // N^T = I - J M_bar J^T M^-1 = I - J (M^-1 J)^T / w, M symmetric.
-  out.N_transpose.noalias() -= jacobian * (m_inv_j.transpose() / w);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out.N_transpose(i, j) -= jacobian[i] * (m_inv_j[j] / w);
   return out;
 }
 

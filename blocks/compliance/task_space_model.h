@@ -49,6 +49,39 @@ struct TaskSpaceDynamics {
   double g_bar = 0;        ///< G_bar [N]
 };
 
+/// Solves (scale M) x = b for a symmetric positive definite M of size n <= kMaxTaskDofs (its lower
+/// triangle read; column-major, leading dimension `ld`) by Cholesky in plain loops: the
+/// arithmetic of Eigen's LLT without its dynamic-size bookkeeping (the controllers' matrices are
+/// 1x1 to 4x4). Returns false where a pivot is not > 0 (not positive definite, or NaN); x is
+/// then unspecified.
+inline bool SolvePositiveDefinite(int n, const double* M, int ld, double scale, const double* b,
+                                  double* x) {
+  double L[kMaxTaskDofs][kMaxTaskDofs];
+  for (int k = 0; k < n; ++k) {
+    double pivot = scale * M[k + k * ld];
+    for (int j = 0; j < k; ++j) pivot -= L[k][j] * L[k][j];
+    if (!(pivot > 0)) return false;
+    L[k][k] = std::sqrt(pivot);
+    for (int i = k + 1; i < n; ++i) {
+      double v = scale * M[i + k * ld];
+      for (int j = 0; j < k; ++j) v -= L[i][j] * L[k][j];
+      L[i][k] = v / L[k][k];
+    }
+  }
+  double y[kMaxTaskDofs];
+  for (int i = 0; i < n; ++i) {
+    double v = b[i];
+    for (int j = 0; j < i; ++j) v -= L[i][j] * y[j];
+    y[i] = v / L[i][i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double v = y[i];
+    for (int j = i + 1; j < n; ++j) v -= L[j][i] * x[j];
+    x[i] = v / L[i][i];
+  }
+  return true;
+}
+
 /// Projects `terms` after scaling M, V qd and G by `mass_scale` (a uniform mass error scales all
 /// three; J and Jdot qd are kinematic and stay). Allocation-free.
 inline TaskSpaceDynamics ProjectToTaskSpace(const TaskSpaceTerms& terms, double mass_scale = 1.0) {
@@ -56,16 +89,24 @@ inline TaskSpaceDynamics ProjectToTaskSpace(const TaskSpaceTerms& terms, double 
   const int n = static_cast<int>(terms.jacobian.size());
   out.m_inv_j = DofVector::Zero(n);
   out.j_bar = DofVector::Zero(n);
-  const Eigen::LLT<DofMatrix> llt(mass_scale * terms.mass);
-  if (llt.info() != Eigen::Success) return out;
-  out.m_inv_j = llt.solve(terms.jacobian);
-  const double w = terms.jacobian.dot(out.m_inv_j);  // J^T M^-1 J = 1 / M_bar
+  double m_inv_j[kMaxTaskDofs];
+  if (!SolvePositiveDefinite(n, terms.mass.data(), static_cast<int>(terms.mass.rows()), mass_scale,
+                             terms.jacobian.data(), m_inv_j))
+    return out;
+  double w = 0;  // J^T M^-1 J = 1 / M_bar
+  for (int i = 0; i < n; ++i) w += terms.jacobian[i] * m_inv_j[i];
+  for (int i = 0; i < n; ++i) out.m_inv_j[i] = m_inv_j[i];
   if (!(w > 0) || !std::isfinite(w)) return out;
   out.valid = true;
   out.m_bar = 1.0 / w;
-  out.j_bar = out.m_bar * out.m_inv_j;
-  out.v_bar_r_dot = mass_scale * out.j_bar.dot(terms.coriolis) - out.m_bar * terms.jacobian_dot_qd;
-  out.g_bar = mass_scale * out.j_bar.dot(terms.gravity);
+  double coriolis = 0, gravity = 0;
+  for (int i = 0; i < n; ++i) {
+    out.j_bar[i] = out.m_bar * m_inv_j[i];
+    coriolis += out.j_bar[i] * terms.coriolis[i];
+    gravity += out.j_bar[i] * terms.gravity[i];
+  }
+  out.v_bar_r_dot = mass_scale * coriolis - out.m_bar * terms.jacobian_dot_qd;
+  out.g_bar = mass_scale * gravity;
   return out;
 }
 

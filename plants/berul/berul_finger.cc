@@ -1,8 +1,11 @@
 #include "plants/berul/berul_finger.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
+
+#include "blocks/compliance/task_space_model.h"
 
 namespace handsim {
 namespace {
@@ -104,12 +107,36 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
       DeclareVectorOutputPort("task_coordinate", 1 + num_dofs_, &BerulFinger::CalcTaskCoordinate,
                               DependsOn::NoInputs())
           .index();
+  rigid_body_terms_port_ =
+      DeclareAbstractOutputPort("rigid_body_terms", berul::CoupledChainState{},
+                                &BerulFinger::CalcRigidBodyTerms, DependsOn::NoInputs())
+          .index();
+  default_gravity_ = p.gravity;
+  default_gravity_angle_ = p.gravity_angle;
+  default_gravity_vector_ = berul::GravityVector(p.gravity, p.gravity_angle);
+}
+
+Eigen::Vector2d BerulFinger::Gravity(const Context& context) const {
+  const double g = context.get_numeric_parameter_scalar(gravity_);
+  const double angle = context.get_numeric_parameter_scalar(gravity_angle_);
+  if (g == default_gravity_ && angle == default_gravity_angle_) return default_gravity_vector_;
+  return berul::GravityVector(g, angle);
+}
+
+void BerulFinger::CalcRigidBodyTerms(const Context& context,
+                                     berul::CoupledChainState* terms) const {
+  const double* x = context.get_continuous_state().data();
+  berul::EvaluateCoupledChain(GetChainView(context), Gravity(context), x, x + num_dofs_, true,
+                              terms);
+}
+
+const berul::CoupledChainState& BerulFinger::RigidBodyTerms(const Context& context) const {
+  return context.EvalAbstractOutput(rigid_body_terms_port_).get<berul::CoupledChainState>();
 }
 
 berul::PlanarChain BerulFinger::GetChain(const Context& context) const {
   berul::PlanarChain chain = GetKinematicChain(context);
-  chain.gravity = berul::GravityVector(context.get_numeric_parameter_scalar(gravity_),
-                                       context.get_numeric_parameter_scalar(gravity_angle_));
+  chain.gravity = Gravity(context);
   return chain;
 }
 
@@ -139,28 +166,66 @@ berul::FrictionParameters BerulFinger::GetFriction(const Context& context, int d
 }
 
 berul::JointVector BerulFinger::GetLinkAngles(const Context& context) const {
-  const berul::JointVector theta = context.get_continuous_state().head(num_dofs_);
-  return GetLinkAngleOffset(context) + GetCoupling(context) * theta;
+  const double* theta = context.get_continuous_state().data();
+  const ConstVectorView offset = context.get_numeric_parameter(offset_);
+  const double* coupling = context.get_numeric_parameter(coupling_).data();
+  berul::JointVector q(num_links_);
+  for (int j = 0; j < num_links_; ++j) {
+    double sum = 0;
+    for (int c = 0; c < num_dofs_; ++c) sum += coupling[j + c * num_links_] * theta[c];
+    q[j] = offset[j] + sum;
+  }
+  return q;
+}
+
+berul::CoupledChainView BerulFinger::GetChainView(const Context& context) const {
+  berul::CoupledChainView v;
+  v.num_links = num_links_;
+  v.num_dofs = num_dofs_;
+  v.lengths = context.get_numeric_parameter(lengths_).data();
+  v.masses = context.get_numeric_parameter(masses_).data();
+  v.coupling = context.get_numeric_parameter(coupling_).data();  // column-major n_links x n_dof
+  v.offset = context.get_numeric_parameter(offset_).data();
+  return v;
 }
 
 void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const int d = num_dofs_;
   const ConstVectorView x = context.get_continuous_state();
-  const berul::JointVector theta = x.head(d);
-  const berul::JointVector theta_dot = x.tail(d);
-  const berul::ReducedDynamics dyn = berul::ReduceDynamics(
-      GetChain(context), GetCoupling(context), GetLinkAngleOffset(context), theta, theta_dot);
-  berul::JointVector rhs = EvalVectorInput(context, 0);
-  rhs -= dyn.coriolis + dyn.gravity;
-  for (int i = 0; i < d; ++i)
-    rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
+  const double* theta_dot = x.data() + d;
+  // Computed once per state, with task_coordinate (which the contact force needs) from the same
+  // sin/cos.
+  const berul::CoupledChainState& s = RigidBodyTerms(context);
+  const ConstVectorView torque = EvalVectorInput(context, 0);
+  double rhs[berul::kMaxLinks];
+  for (int i = 0; i < d; ++i) rhs[i] = torque[i] - (s.coriolis[i] + s.gravity[i]);
+  const ConstVectorView viscous = context.get_numeric_parameter(viscous_);
+  const ConstVectorView coulomb = context.get_numeric_parameter(coulomb_);
+  const ConstVectorView stiction = context.get_numeric_parameter(stiction_);
+  berul::FrictionParameters friction;
+  friction.stribeck_velocity = context.get_numeric_parameter_scalar(stribeck_);
+  friction.smoothing_velocity = context.get_numeric_parameter_scalar(smoothing_);
+  for (int i = 0; i < d; ++i) {
+    friction.viscous = viscous[i];
+    friction.coulomb = coulomb[i];
+    friction.stiction = stiction[i];
+    rhs[i] -= berul::FrictionTorque(friction, theta_dot[i]);
+  }
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
-  if (contact_force_input_)
-    rhs += context.EvalVectorOutput(task_coordinate_port_).tail(d) * EvalVectorInput(context, 1)[0];
-  derivatives.head(d) = theta_dot;
-  berul::JointMatrix mass = dyn.mass;
-  mass.diagonal() += context.get_numeric_parameter(actuator_inertia_);
-  derivatives.tail(d) = mass.llt().solve(rhs);
+  if (contact_force_input_) {
+    const ConstVectorView task = context.EvalVectorOutput(task_coordinate_port_);
+    const double force = EvalVectorInput(context, 1)[0];
+    for (int i = 0; i < d; ++i) rhs[i] += task[1 + i] * force;
+  }
+  Eigen::Matrix<double, berul::kMaxLinks, berul::kMaxLinks> mass = s.mass;
+  const ConstVectorView actuator_inertia = context.get_numeric_parameter(actuator_inertia_);
+  for (int i = 0; i < d; ++i) mass(i, i) += actuator_inertia[i];
+  for (int i = 0; i < d; ++i) derivatives[i] = theta_dot[i];
+  // C^T M C + actuator inertia is positive definite (C has full column rank, checked); were it
+  // not, NaN makes the integrator stop with the state.
+  static_assert(kMaxTaskDofs >= berul::kMaxLinks);
+  if (!SolvePositiveDefinite(d, mass.data(), berul::kMaxLinks, 1.0, rhs, derivatives.data() + d))
+    derivatives.tail(d).setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
 void BerulFinger::CalcQ(const Context& context, VectorView y) const {
@@ -176,7 +241,7 @@ void BerulFinger::CalcLinkAngles(const Context& context, VectorView y) const {
 }
 
 void BerulFinger::CalcFingertip(const Context& context, VectorView y) const {
-  y = berul::FingertipPosition(GetKinematicChain(context), GetLinkAngles(context));
+  y = RigidBodyTerms(context).tip;
 }
 
 void BerulFinger::CalcRadius(const Context& context, VectorView y) const {
@@ -190,14 +255,9 @@ void BerulFinger::CalcTaskCoordinate(const Context& context, VectorView y) const
 }
 
 berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
-  const berul::PlanarChain chain = GetKinematicChain(context);
-  const berul::JointVector q = GetLinkAngles(context);
-  const Eigen::Vector2d center = context.get_numeric_parameter(center_);
-  const berul::PlanarFingertip tip = berul::Fingertip(chain, q);
-  berul::TaskRadius task = berul::CylindricalRadius(tip.position, tip.jacobian, center);
-  // dr/dtheta = dr/dq * C.
-  task.jacobian = GetCoupling(context).transpose() * task.jacobian;
-  return task;
+  const ConstVectorView center = context.get_numeric_parameter(center_);
+  // dr/dtheta = (d tip/dtheta)^T (tip - center) / r.
+  return berul::CylindricalRadius(RigidBodyTerms(context), Eigen::Vector2d(center[0], center[1]));
 }
 
 void BerulFinger::CalcRadiusRate(const Context& context, VectorView y) const {

@@ -43,7 +43,9 @@ class BerulFinger final : public LeafSystem {
   /// Outputs (state only) "q" (n_dof) [rad], "qd" (n_dof) [rad/s], "link_angles" (n_links) [rad],
   /// "fingertip" (2) [m] in the finger-base frame, "r" (1) [m], "r_dot" (1) [m/s],
   /// "task_coordinate" (1 + n_dof): r [m] then J = dr/dtheta [m/rad] (computed once per state
-  /// and shared by r, r_dot and the contact force's J^T f).
+  /// and shared by r, r_dot and the contact force's J^T f), and the abstract "rigid_body_terms"
+  /// (berul::CoupledChainState): C^T M C, C^T V qd, C^T G and the fingertip kinematics, from one
+  /// sin/cos per link once per state, shared by the derivatives, task_coordinate and fingertip.
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity [m/s^2], gravity_angle [rad], object_center [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -63,6 +65,9 @@ class BerulFinger final : public LeafSystem {
   berul::JointVector GetLinkAngleOffset(const Context& context) const;
   berul::FrictionParameters GetFriction(const Context& context, int dof) const;
   berul::JointVector GetLinkAngles(const Context& context) const;
+  /// Lengths, masses, coupling and offset read in place from the context's parameters (no
+  /// copies; valid while `context` lives).
+  berul::CoupledChainView GetChainView(const Context& context) const;
 
  private:
   void CalcQ(const Context& context, VectorView y) const;
@@ -74,8 +79,15 @@ class BerulFinger final : public LeafSystem {
   /// r and J = dr/dtheta (through the coupling) at the context's state.
   berul::TaskRadius TaskCoordinate(const Context& context) const;
   void CalcTaskCoordinate(const Context& context, VectorView y) const;
+  void CalcRigidBodyTerms(const Context& context, berul::CoupledChainState* terms) const;
+  const berul::CoupledChainState& RigidBodyTerms(const Context& context) const;
+  /// The in-plane gravity vector for the context's gravity and gravity_angle (without
+  /// trigonometry when they are the constructor's, the common case).
+  Eigen::Vector2d Gravity(const Context& context) const;
 
-  int num_links_, num_dofs_, task_coordinate_port_ = -1;
+  int num_links_, num_dofs_, task_coordinate_port_ = -1, rigid_body_terms_port_ = -1;
+  double default_gravity_, default_gravity_angle_;
+  Eigen::Vector2d default_gravity_vector_;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;

@@ -12,10 +12,6 @@ JointVector LinkAngles(const ThumbModel& m, double theta0) {
   return m.offset + m.coupling * theta0;
 }
 
-double RodInertia(const PlanarChain& c, int i) {
-  return c.masses[i] * c.lengths[i] * c.lengths[i] / 12.0;
-}
-
 // A point (x, y) of the chain plane, turned by psi about the base x axis.
 Eigen::Vector3d Turn(const Eigen::Vector2d& p, double psi) {
   return Eigen::Vector3d(p.x(), p.y() * std::cos(psi), p.y() * std::sin(psi));
@@ -23,64 +19,132 @@ Eigen::Vector3d Turn(const Eigen::Vector2d& p, double psi) {
 
 }  // namespace
 
+ThumbView ViewOf(const ThumbModel& model) {
+  ThumbView v;
+  v.chain.num_links = model.chain.num_links();
+  v.chain.num_dofs = 1;
+  v.chain.lengths = model.chain.lengths.data();
+  v.chain.masses = model.chain.masses.data();
+  v.chain.coupling = model.coupling.data();
+  v.chain.offset =
+      model.offset.size() == model.chain.lengths.size() ? model.offset.data() : nullptr;
+  v.gravity = model.gravity;
+  v.abduction_inertia = model.abduction_inertia;
+  return v;
+}
+
 namespace {
 
-// M(theta) = diag(M_00, M_11) and dM/dtheta_0 from one pass over the links (M does not depend
-// on psi): M_00 = sum m_i |w_i|^2 + I_i Phi_i^2 and M_11 = I_abd + sum m_i y_i^2 + I_i sin^2
-// phi_i, with w_i = dp_i/dtheta_0 and Phi_i = dphi_i/dtheta_0.
-struct ThumbMass {
-  Eigen::Vector2d diagonal, derivative;
-};
-
-ThumbMass ThumbMassOf(const ThumbModel& model,
-                      const std::array<CoupledLinkMotion, kMaxLinks>& links) {
-  const PlanarChain& chain = model.chain;
-  ThumbMass out{Eigen::Vector2d(0, model.abduction_inertia), Eigen::Vector2d::Zero()};
-  for (int i = 0; i < chain.num_links(); ++i) {
-    const CoupledLinkMotion& l = links[i];
-    const double m = chain.masses[i], I = RodInertia(chain, i);
-    const double y = l.position.y(), s = l.direction.y(), c = l.direction.x();
-    out.diagonal[0] += m * l.tangent.squaredNorm() + I * l.angle_rate * l.angle_rate;
-    out.diagonal[1] += m * y * y + I * s * s;
-    out.derivative[0] += 2 * m * l.tangent.dot(l.curvature);
-    out.derivative[1] += 2 * m * y * l.tangent.y() + 2 * I * s * c * l.angle_rate;
+// EvaluateThumb for N links known at compile time (the loops unroll; see EvaluateCoupledChain).
+template <int N, bool kDynamics>
+void EvaluateThumbFixed(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                        const Eigen::Vector2d& theta_dot, ThumbState* out) {
+  const CoupledChainView& chain = thumb.chain;
+  const double cp = std::cos(theta[1]), sp = std::sin(theta[1]);
+  out->cos_psi = cp;
+  out->sin_psi = sp;
+  // Link angles q = offset + c theta_0, absolute phi_j, Phi_j = d phi_j / d theta_0.
+  double cos_phi[N], sin_phi[N], Phi[N];
+  double phi = 0, Phi_sum = 0;
+  for (int j = 0; j < N; ++j) {
+    double q = chain.coupling[j] * theta[0];
+    if (chain.offset != nullptr) q = chain.offset[j] + q;
+    phi += q;
+    Phi[j] = (Phi_sum += chain.coupling[j]);
+    const double c = std::cos(phi), s = std::sin(phi);
+    cos_phi[j] = c;
+    sin_phi[j] = s;
   }
-  return out;
+  // From the base, with the sums over the links before link i (as EvaluateCoupledChain): the
+  // joint point P, dP/dtheta_0 and d^2P/dtheta_0^2; the centre of link i adds half of link i.
+  // M = diag(M_00, M_11) (see the header): M_00 = sum m_i |w_i|^2 + I_i Phi_i^2 and
+  // M_11 = I_abd + sum m_i y_i^2 + I_i sin^2 phi_i, w_i = dp_i/dtheta_0, y_i the centre's height.
+  Eigen::Vector2d joint = Eigen::Vector2d::Zero(), tangent = Eigen::Vector2d::Zero();
+  Eigen::Vector2d curvature = Eigen::Vector2d::Zero();
+  double M00 = 0, M11 = thumb.abduction_inertia, dM00 = 0, dM11 = 0, G0 = 0, G1 = 0;
+  const Eigen::Vector3d& g = thumb.gravity;
+  for (int i = 0; i < N; ++i) {
+    const double c = cos_phi[i], s = sin_phi[i], l = chain.lengths[i];
+    const Eigen::Vector2d u(c, s), du(-s, c);
+    if constexpr (kDynamics) {
+      const double h = 0.5 * l, m = chain.masses[i], inertia = m * l * l / 12.0;
+      const Eigen::Vector2d w = tangent + (h * Phi[i]) * du;
+      const Eigen::Vector2d k = curvature - (h * Phi[i] * Phi[i]) * u;
+      const double y = joint.y() + h * s;
+      M00 += m * w.squaredNorm() + inertia * Phi[i] * Phi[i];
+      M11 += m * y * y + inertia * s * s;
+      dM00 += 2 * m * w.dot(k);
+      dM11 += 2 * m * y * w.y() + 2 * inertia * s * c * Phi[i];
+      // U = -sum m_i g . P_i, P_i = (x, y cos psi, y sin psi): G = dU/dtheta.
+      G0 -= m * (g.x() * w.x() + g.y() * (w.y() * cp) + g.z() * (w.y() * sp));
+      G1 -= m * (g.y() * (-y * sp) + g.z() * (y * cp));
+    }
+    joint += l * u;
+    tangent += (l * Phi[i]) * du;
+    curvature -= (l * Phi[i] * Phi[i]) * u;
+  }
+  out->planar_tip = joint;
+  out->planar_tip_tangent = tangent;
+  out->planar_tip_curvature = curvature;
+  out->tip = Eigen::Vector3d(joint.x(), joint.y() * cp, joint.y() * sp);
+  out->tip_jacobian.col(0) = Eigen::Vector3d(tangent.x(), tangent.y() * cp, tangent.y() * sp);
+  out->tip_jacobian.col(1) = Eigen::Vector3d(0, -joint.y() * sp, joint.y() * cp);
+  if constexpr (kDynamics) {
+    out->dynamics.mass << M00, 0, 0, M11;
+    out->dynamics.gravity = Eigen::Vector2d(G0, G1);
+    // Christoffel symbols of a diagonal M that depends on theta_0 only:
+    // V theta' = (M_00'/2 theta_0'^2 - M_11'/2 psi'^2, M_11' theta_0' psi').
+    const double t0 = theta_dot[0], t1 = theta_dot[1];
+    out->dynamics.coriolis =
+        Eigen::Vector2d(0.5 * dM00 * t0 * t0 - 0.5 * dM11 * t1 * t1, dM11 * t0 * t1);
+    out->mass_derivative = Eigen::Vector2d(dM00, dM11);
+  }
+}
+
+template <bool kDynamics>
+void EvaluateThumbAny(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                      const Eigen::Vector2d& theta_dot, ThumbState* out) {
+  static_assert(kMaxLinks == 4, "one instantiation per link count below");
+  switch (thumb.chain.num_links) {
+    case 1:
+      return EvaluateThumbFixed<1, kDynamics>(thumb, theta, theta_dot, out);
+    case 2:
+      return EvaluateThumbFixed<2, kDynamics>(thumb, theta, theta_dot, out);
+    case 3:
+      return EvaluateThumbFixed<3, kDynamics>(thumb, theta, theta_dot, out);
+    case 4:
+      return EvaluateThumbFixed<4, kDynamics>(thumb, theta, theta_dot, out);
+    default:
+      throw DiagramError("EvaluateThumb: the thumb needs 1 to " + std::to_string(kMaxLinks) +
+                         " links, got " + std::to_string(thumb.chain.num_links));
+  }
 }
 
 }  // namespace
 
+void EvaluateThumb(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                   const Eigen::Vector2d& theta_dot, bool with_dynamics, ThumbState* out) {
+  if (with_dynamics)
+    EvaluateThumbAny<true>(thumb, theta, theta_dot, out);
+  else
+    EvaluateThumbAny<false>(thumb, theta, theta_dot, out);
+}
+
+ThumbState EvaluateThumb(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                         const Eigen::Vector2d& theta_dot, bool with_dynamics) {
+  ThumbState out;
+  EvaluateThumb(thumb, theta, theta_dot, with_dynamics, &out);
+  return out;
+}
+
 Eigen::Matrix2d ThumbMassMatrixDerivative(const ThumbModel& model, const Eigen::Vector2d& theta) {
-  const ThumbMass mass = ThumbMassOf(
-      model, CoupledChainMotion(model.chain, LinkAngles(model, theta[0]), model.coupling));
-  return mass.derivative.asDiagonal();
+  return EvaluateThumb(ViewOf(model), theta, Eigen::Vector2d::Zero(), true)
+      .mass_derivative.asDiagonal();
 }
 
 ThumbDynamics ComputeThumbDynamics(const ThumbModel& model, const Eigen::Vector2d& theta,
                                    const Eigen::Vector2d& theta_dot) {
-  const PlanarChain& chain = model.chain;
-  const std::array<CoupledLinkMotion, kMaxLinks> links =
-      CoupledChainMotion(chain, LinkAngles(model, theta[0]), model.coupling);
-  const ThumbMass mass = ThumbMassOf(model, links);
-  const double psi = theta[1], cos_psi = std::cos(psi), sin_psi = std::sin(psi);
-  ThumbDynamics out;
-  out.mass = mass.diagonal.asDiagonal();
-  out.gravity.setZero();
-  for (int i = 0; i < chain.num_links(); ++i) {
-    const Eigen::Vector2d& p = links[i].position;
-    const Eigen::Vector2d& w = links[i].tangent;  // dp_i / dtheta_0
-    // U = -sum m_i g . P_i, P_i = (x, y cos psi, y sin psi): G = dU/dtheta.
-    out.gravity[0] -= chain.masses[i] *
-                      model.gravity.dot(Eigen::Vector3d(w.x(), w.y() * cos_psi, w.y() * sin_psi));
-    out.gravity[1] -=
-        chain.masses[i] * model.gravity.dot(Eigen::Vector3d(0, -p.y() * sin_psi, p.y() * cos_psi));
-  }
-  // Christoffel symbols of a diagonal M that depends on theta_0 only:
-  // V theta' = (M_00'/2 theta_0'^2 - M_11'/2 psi'^2, M_11' theta_0' psi').
-  const double d00 = mass.derivative[0], d11 = mass.derivative[1];
-  const double t0 = theta_dot[0], t1 = theta_dot[1];
-  out.coriolis = Eigen::Vector2d(0.5 * d00 * t0 * t0 - 0.5 * d11 * t1 * t1, d11 * t0 * t1);
-  return out;
+  return EvaluateThumb(ViewOf(model), theta, theta_dot, true).dynamics;
 }
 
 double ThumbPotentialEnergy(const ThumbModel& model, const Eigen::Vector2d& theta) {
@@ -191,6 +255,19 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
       DeclareVectorOutputPort("task_coordinate", 3, &BerulThumb::CalcTaskCoordinate,
                               DependsOn::NoInputs())
           .index();
+  rigid_body_terms_port_ =
+      DeclareAbstractOutputPort("rigid_body_terms", berul::ThumbState{},
+                                &BerulThumb::CalcRigidBodyTerms, DependsOn::NoInputs())
+          .index();
+}
+
+void BerulThumb::CalcRigidBodyTerms(const Context& context, berul::ThumbState* terms) const {
+  const ConstVectorView x = context.get_continuous_state();
+  berul::EvaluateThumb(GetModelView(context), x.head<2>(), x.tail<2>(), true, terms);
+}
+
+const berul::ThumbState& BerulThumb::RigidBodyTerms(const Context& context) const {
+  return context.EvalAbstractOutput(rigid_body_terms_port_).get<berul::ThumbState>();
 }
 
 berul::ThumbModel BerulThumb::GetModel(const Context& context) const {
@@ -202,6 +279,19 @@ berul::ThumbModel BerulThumb::GetModel(const Context& context) const {
   m.gravity = context.get_numeric_parameter(gravity_);
   m.abduction_inertia = context.get_numeric_parameter_scalar(abduction_inertia_);
   return m;
+}
+
+berul::ThumbView BerulThumb::GetModelView(const Context& context) const {
+  berul::ThumbView v;
+  v.chain.num_links = num_links_;
+  v.chain.num_dofs = 1;
+  v.chain.lengths = context.get_numeric_parameter(lengths_).data();
+  v.chain.masses = context.get_numeric_parameter(masses_).data();
+  v.chain.coupling = context.get_numeric_parameter(coupling_).data();
+  v.chain.offset = context.get_numeric_parameter(offset_).data();
+  v.gravity = context.get_numeric_parameter(gravity_);
+  v.abduction_inertia = context.get_numeric_parameter_scalar(abduction_inertia_);
+  return v;
 }
 
 berul::FrictionParameters BerulThumb::GetFriction(const Context& context, int dof) const {
@@ -216,8 +306,10 @@ berul::FrictionParameters BerulThumb::GetFriction(const Context& context, int do
 
 void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const ConstVectorView x = context.get_continuous_state();
-  const Eigen::Vector2d theta = x.head<2>(), theta_dot = x.tail<2>();
-  const berul::ThumbDynamics dyn = berul::ComputeThumbDynamics(GetModel(context), theta, theta_dot);
+  const Eigen::Vector2d theta_dot = x.tail<2>();
+  // Computed once per state, with task_coordinate (which the contact force needs) from the same
+  // sin/cos.
+  const berul::ThumbDynamics& dyn = RigidBodyTerms(context).dynamics;
   Eigen::Vector2d rhs = EvalVectorInput(context, 0);
   rhs -= dyn.coriolis + dyn.gravity;
   for (int i = 0; i < 2; ++i)
@@ -242,12 +334,14 @@ void BerulThumb::CalcQd(const Context& context, VectorView y) const {
 }
 
 void BerulThumb::CalcLinkAngles(const Context& context, VectorView y) const {
-  const berul::ThumbModel m = GetModel(context);
-  y = m.offset + m.coupling * context.get_continuous_state()[0];
+  const ConstVectorView offset = context.get_numeric_parameter(offset_);
+  const ConstVectorView coupling = context.get_numeric_parameter(coupling_);
+  const double theta0 = context.get_continuous_state()[0];
+  for (int j = 0; j < num_links_; ++j) y[j] = offset[j] + coupling[j] * theta0;
 }
 
 void BerulThumb::CalcFingertip(const Context& context, VectorView y) const {
-  y = berul::ThumbTipPosition(GetModel(context), context.get_continuous_state().head<2>());
+  y = RigidBodyTerms(context).tip;
 }
 
 void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
@@ -261,10 +355,14 @@ void BerulThumb::CalcTaskCoordinate(const Context& context, VectorView y) const 
 }
 
 berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
-  const berul::ThumbModel model = GetModel(context);
-  const Eigen::Vector2d theta = context.get_continuous_state().head<2>();
-  const berul::ThumbTip tip = berul::ThumbTipKinematics(model, theta);
-  return berul::SphericalRadius(tip.position, tip.jacobian, context.get_numeric_parameter(center_));
+  const berul::ThumbState& tip = RigidBodyTerms(context);
+  const ConstVectorView center = context.get_numeric_parameter(center_);
+  berul::TaskRadius out;
+  const Eigen::Vector3d e = tip.tip - Eigen::Vector3d(center[0], center[1], center[2]);
+  out.r = e.norm();
+  out.jacobian = berul::JointVector::Zero(2);
+  if (out.r > 0) out.jacobian.noalias() = tip.tip_jacobian.transpose() * (e / out.r);
+  return out;
 }
 
 void BerulThumb::CalcRadiusRate(const Context& context, VectorView y) const {

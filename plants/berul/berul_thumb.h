@@ -53,6 +53,35 @@ struct ThumbTip {
 };
 ThumbTip ThumbTipKinematics(const ThumbModel& model, const Eigen::Vector2d& theta);
 
+/// The thumb read in place (no parameter copies): its chain with num_dofs = 1 (the push-rod).
+struct ThumbView {
+  CoupledChainView chain;
+  Eigen::Vector3d gravity{0, 0, -9.81};  ///< [m/s^2], base frame
+  double abduction_inertia = 0;          ///< [kg*m^2]
+};
+/// The view of a model (pointers into it: it must outlive the view).
+ThumbView ViewOf(const ThumbModel& model);
+
+/// The thumb at one state, from one sin/cos per link and one of psi: the tip kinematics and
+/// (optionally) the dynamics of ComputeThumbDynamics.
+struct ThumbState {
+  double cos_psi = 1, sin_psi = 0;
+  /// The tip in the chain plane (before the turn by psi) [m], its d/dtheta_0 and d^2/dtheta_0^2.
+  Eigen::Vector2d planar_tip = Eigen::Vector2d::Zero();
+  Eigen::Vector2d planar_tip_tangent = Eigen::Vector2d::Zero();
+  Eigen::Vector2d planar_tip_curvature = Eigen::Vector2d::Zero();
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();  ///< in the base frame [m]
+  Eigen::Matrix<double, 3, 2> tip_jacobian = Eigen::Matrix<double, 3, 2>::Zero();  ///< d tip/dtheta
+  /// With dynamics only: M, V theta', G and d(M_00, M_11)/dtheta_0.
+  ThumbDynamics dynamics{Eigen::Matrix2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  Eigen::Vector2d mass_derivative = Eigen::Vector2d::Zero();
+};
+ThumbState EvaluateThumb(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                         const Eigen::Vector2d& theta_dot, bool with_dynamics);
+/// The same into `out` (without dynamics those fields are left as they were).
+void EvaluateThumb(const ThumbView& thumb, const Eigen::Vector2d& theta,
+                   const Eigen::Vector2d& theta_dot, bool with_dynamics, ThumbState* out);
+
 }  // namespace berul
 
 struct BerulThumbParameters {
@@ -82,7 +111,9 @@ class BerulThumb final : public LeafSystem {
   /// "contact_force" (1) [N] along +r (adds J^T f, J = dr/dtheta). Outputs (state only) "q" (2)
   /// [rad], "qd" (2) [rad/s], "link_angles" (n_links) [rad], "fingertip" (3) [m], "r" (1) [m],
   /// "r_dot" (1) [m/s], "task_coordinate" (3): r [m] then J = dr/dtheta (2) [m/rad] (computed
-  /// once per state and shared by r, r_dot and the contact force's J^T f).
+  /// once per state and shared by r, r_dot and the contact force's J^T f), and the abstract
+  /// "rigid_body_terms" (berul::ThumbState): M, V theta', G and the tip kinematics from one
+  /// sin/cos per link once per state, shared by the derivatives, task_coordinate and fingertip.
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
   /// gravity (3) [m/s^2], object_center (3) [m], viscous_friction [N*m*s/rad],
   /// coulomb_friction [N*m], stiction_friction [N*m], stribeck_velocity [rad/s],
@@ -93,6 +124,8 @@ class BerulThumb final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   /// The model as set in `context`.
   berul::ThumbModel GetModel(const Context& context) const;
+  /// The same read in place from the context's parameters (valid while `context` lives).
+  berul::ThumbView GetModelView(const Context& context) const;
   berul::FrictionParameters GetFriction(const Context& context, int dof) const;
 
  private:
@@ -104,8 +137,10 @@ class BerulThumb final : public LeafSystem {
   void CalcRadiusRate(const Context& context, VectorView y) const;
   berul::TaskRadius TaskCoordinate(const Context& context) const;
   void CalcTaskCoordinate(const Context& context, VectorView y) const;
+  void CalcRigidBodyTerms(const Context& context, berul::ThumbState* terms) const;
+  const berul::ThumbState& RigidBodyTerms(const Context& context) const;
 
-  int num_links_, task_coordinate_port_ = -1;
+  int num_links_, task_coordinate_port_ = -1, rigid_body_terms_port_ = -1;
   bool contact_force_input_;
   int lengths_, masses_, coupling_, offset_, gravity_, center_;
   int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_, actuator_inertia_;

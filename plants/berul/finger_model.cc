@@ -223,34 +223,169 @@ double FrictionTorque(const FrictionParameters& p, double velocity) {
 ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& coupling,
                                const JointVector& offset, const JointVector& theta,
                                const JointVector& theta_dot) {
-  const JointVector q = offset + coupling * theta;
-  const JointVector qd = coupling * theta_dot;
-  const LinkDirections d = Directions(q);
-  const int n = chain.num_links();
-  // Absolute angular rates phi_j' = sum_{k <= j} qd_k.
-  std::array<double, kMaxLinks> phi_rate{};
-  double rate = 0;
-  for (int j = 0; j < n; ++j) phi_rate[j] = (rate += qd[j]);
-  JointMatrix mass = JointMatrix::Zero(n, n);
-  JointVector bias = JointVector::Zero(n), gravity = JointVector::Zero(n);
-  for (int i = 0; i < n; ++i) {
-    const PlanarJacobian Jv = CenterJacobian(chain, d, i);
-    mass.noalias() += chain.masses[i] * Jv.transpose() * Jv;
-    mass.topLeftCorner(i + 1, i + 1).array() += RodInertia(chain, i);
-    // V(q, qd) qd = sum_i m_i Jv_i^T (dJv_i/dt qd): the centre's acceleration at zero joint
-    // acceleration, -sum_{j <= i} a_ij u_j phi_j'^2 (the links' rotational inertia adds no
-    // velocity terms in the plane). Equal to the Christoffel form of CoriolisMatrix (tested),
-    // without its n derivatives of M.
-    Eigen::Vector2d centripetal = Eigen::Vector2d::Zero();
-    for (int j = 0; j <= i; ++j)
-      centripetal -= Lever(chain, i, j) * phi_rate[j] * phi_rate[j] * d.u[j];
-    bias.noalias() += chain.masses[i] * Jv.transpose() * centripetal;
-    gravity.noalias() -= chain.masses[i] * Jv.transpose() * chain.gravity;
-  }
+  const CoupledChainView view = ViewOf(chain, coupling, offset);
+  const CoupledChainState s =
+      EvaluateCoupledChain(view, chain.gravity, theta.data(), theta_dot.data(), true);
+  const int d = view.num_dofs;
   ReducedDynamics out;
-  out.mass = coupling.transpose() * mass * coupling;
-  out.coriolis = coupling.transpose() * bias;
-  out.gravity = coupling.transpose() * gravity;
+  out.mass = s.mass.topLeftCorner(d, d);
+  out.coriolis = s.coriolis.head(d);
+  out.gravity = s.gravity.head(d);
+  return out;
+}
+
+CoupledChainView ViewOf(const PlanarChain& chain, const CouplingMatrix& coupling,
+                        const JointVector& offset) {
+  CoupledChainView v;
+  v.num_links = chain.num_links();
+  v.num_dofs = static_cast<int>(coupling.cols());
+  v.lengths = chain.lengths.data();
+  v.masses = chain.masses.size() == chain.lengths.size() ? chain.masses.data() : nullptr;
+  v.coupling = coupling.data();  // a plain matrix: column-major, leading dimension rows()
+  v.offset = offset.size() == chain.lengths.size() ? offset.data() : nullptr;
+  return v;
+}
+
+namespace {
+
+// EvaluateCoupledChain for N links and D dofs known at compile time: the loops unroll and the
+// 2-vectors stay in registers (the dynamic-size version spent most of its time on bookkeeping).
+template <int N, int D, bool kDynamics>
+void EvaluateFixed(const CoupledChainView& chain, const Eigen::Vector2d& gravity,
+                   const double* theta, const double* theta_dot, CoupledChainState* out) {
+  // Link angles q = offset + C theta, absolute angles phi_j = q_0 + ... + q_j, their rates and
+  // Phi_jc = d phi_j / d theta_c (the running sums of C's rows). One sin/cos per link, shared by
+  // everything below.
+  double cos_phi[N], sin_phi[N], rate[N], Phi[N][D];
+  double phi = 0, phi_rate = 0;
+  for (int j = 0; j < N; ++j) {
+    double q = 0, qd = 0;
+    for (int c = 0; c < D; ++c) {
+      const double C = chain.coupling[j + c * N];
+      q += C * theta[c];
+      if (theta_dot != nullptr) qd += C * theta_dot[c];
+      Phi[j][c] = (j > 0 ? Phi[j - 1][c] : 0.0) + C;
+    }
+    if (chain.offset != nullptr) q = chain.offset[j] + q;
+    phi += q;
+    phi_rate += qd;
+    const double c = std::cos(phi), s = std::sin(phi);
+    cos_phi[j] = c;
+    sin_phi[j] = s;
+    rate[j] = phi_rate;
+  }
+  // Walk from the base with the sums over the links before link i: the joint point
+  // P = sum l_j u_j, its tangents dP/dtheta_c = sum l_j Phi_jc u'_j and the velocity-product sum
+  // sum l_j phi_j'^2 u_j (u_j = (cos, sin) phi_j, u'_j = (-sin, cos) phi_j). The centre of link i
+  // adds half of link i to each.
+  Eigen::Vector2d joint = Eigen::Vector2d::Zero(), centripetal = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tangent[D];
+  for (int c = 0; c < D; ++c) tangent[c].setZero();
+  double mass[D][D] = {}, coriolis[D] = {}, gravity_torque[D] = {};
+  for (int i = 0; i < N; ++i) {
+    const Eigen::Vector2d u(cos_phi[i], sin_phi[i]), du(-sin_phi[i], cos_phi[i]);
+    const double l = chain.lengths[i], w2 = rate[i] * rate[i];
+    if constexpr (kDynamics) {
+      const double h = 0.5 * l, m = chain.masses[i], inertia = m * l * l / 12.0;
+      Eigen::Vector2d center_tangent[D];
+      for (int c = 0; c < D; ++c) center_tangent[c] = tangent[c] + (h * Phi[i][c]) * du;
+      // The centre's acceleration at theta'' = 0; the rods' spin adds no velocity terms in the
+      // plane. Its virtual work along T_ic is the reduced V qd (Coriolis/centrifugal).
+      const Eigen::Vector2d center_acceleration = -(centripetal + (h * w2) * u);
+      for (int a = 0; a < D; ++a) {
+        coriolis[a] += m * center_tangent[a].dot(center_acceleration);
+        gravity_torque[a] -= m * center_tangent[a].dot(gravity);
+        for (int b = 0; b <= a; ++b)
+          mass[a][b] +=
+              m * center_tangent[a].dot(center_tangent[b]) + inertia * Phi[i][a] * Phi[i][b];
+      }
+    }
+    joint += l * u;
+    for (int c = 0; c < D; ++c) tangent[c] += (l * Phi[i][c]) * du;
+    centripetal += (l * w2) * u;
+  }
+  out->num_dofs = D;
+  if constexpr (kDynamics) {
+    for (int a = 0; a < D; ++a) {
+      out->coriolis[a] = coriolis[a];
+      out->gravity[a] = gravity_torque[a];
+      for (int b = 0; b <= a; ++b) out->mass(a, b) = out->mass(b, a) = mass[a][b];
+    }
+  }
+  out->tip = joint;
+  out->tip_velocity.setZero();
+  for (int c = 0; c < D; ++c) {
+    out->tip_jacobian.col(c) = tangent[c];
+    if (theta_dot != nullptr) out->tip_velocity += theta_dot[c] * tangent[c];
+  }
+  out->tip_velocity_product = -centripetal;
+}
+
+template <bool kDynamics>
+void Evaluate(const CoupledChainView& chain, const Eigen::Vector2d& gravity, const double* theta,
+              const double* theta_dot, CoupledChainState* out) {
+  static_assert(kMaxLinks == 4, "one instantiation per (links, dofs) below");
+  const int n = chain.num_links, d = chain.num_dofs;
+  const auto fixed = [&](auto f) { f(chain, gravity, theta, theta_dot, out); };
+  switch (n * 8 + d) {
+    case 1 * 8 + 1:
+      return fixed(EvaluateFixed<1, 1, kDynamics>);
+    case 2 * 8 + 1:
+      return fixed(EvaluateFixed<2, 1, kDynamics>);
+    case 2 * 8 + 2:
+      return fixed(EvaluateFixed<2, 2, kDynamics>);
+    case 3 * 8 + 1:
+      return fixed(EvaluateFixed<3, 1, kDynamics>);
+    case 3 * 8 + 2:
+      return fixed(EvaluateFixed<3, 2, kDynamics>);
+    case 3 * 8 + 3:
+      return fixed(EvaluateFixed<3, 3, kDynamics>);
+    case 4 * 8 + 1:
+      return fixed(EvaluateFixed<4, 1, kDynamics>);
+    case 4 * 8 + 2:
+      return fixed(EvaluateFixed<4, 2, kDynamics>);
+    case 4 * 8 + 3:
+      return fixed(EvaluateFixed<4, 3, kDynamics>);
+    case 4 * 8 + 4:
+      return fixed(EvaluateFixed<4, 4, kDynamics>);
+    default:
+      throw DiagramError("EvaluateCoupledChain: a chain needs 1 to " + std::to_string(kMaxLinks) +
+                         " links and 1 to n_links dofs, got " + std::to_string(n) + " and " +
+                         std::to_string(d));
+  }
+}
+
+}  // namespace
+
+void EvaluateCoupledChain(const CoupledChainView& chain, const Eigen::Vector2d& gravity,
+                          const double* theta, const double* theta_dot, bool with_dynamics,
+                          CoupledChainState* out) {
+  if (with_dynamics)
+    Evaluate<true>(chain, gravity, theta, theta_dot, out);
+  else
+    Evaluate<false>(chain, gravity, theta, theta_dot, out);
+}
+
+CoupledChainState EvaluateCoupledChain(const CoupledChainView& chain,
+                                       const Eigen::Vector2d& gravity, const double* theta,
+                                       const double* theta_dot, bool with_dynamics) {
+  CoupledChainState out;
+  EvaluateCoupledChain(chain, gravity, theta, theta_dot, with_dynamics, &out);
+  return out;
+}
+
+TaskRadius CylindricalRadius(const CoupledChainState& state, const Eigen::Vector2d& center) {
+  TaskRadius out;
+  const int d = state.num_dofs;
+  const Eigen::Vector2d e = state.tip - center;
+  out.r = e.norm();
+  out.jacobian.resize(d);
+  if (!(out.r > 0)) {
+    out.jacobian.setZero();
+    return out;
+  }
+  const Eigen::Vector2d u = e / out.r;
+  for (int c = 0; c < d; ++c) out.jacobian[c] = state.tip_jacobian.col(c).dot(u);
   return out;
 }
 

@@ -107,6 +107,58 @@ ReducedDynamics ReduceDynamics(const PlanarChain& chain, const CouplingMatrix& c
                                const JointVector& offset, const JointVector& theta,
                                const JointVector& theta_dot);
 
+/// A chain whose link angles follow num_dofs coordinates theta linearly, q = offset + C theta, read
+/// in place from wherever its numbers live (a Context's parameters, a model's members): the
+/// per-state evaluation below then copies no parameter vector. The pointers must outlive the view.
+struct CoupledChainView {
+  int num_links = 0;
+  int num_dofs = 0;
+  const double* lengths = nullptr;   ///< l_i [m], num_links
+  const double* masses = nullptr;    ///< m_i [kg], num_links (only read for the dynamics)
+  const double* coupling = nullptr;  ///< C [1], num_links x num_dofs, column-major
+  const double* offset = nullptr;    ///< link angles at theta = 0 [rad], num_links; null: zero
+};
+/// The view of a PlanarChain with a coupling and offset (C column-major, num_links rows).
+CoupledChainView ViewOf(const PlanarChain& chain, const CouplingMatrix& coupling,
+                        const JointVector& offset);
+
+/// One coupled chain at one state, from one sin/cos per link: the tip kinematics and (optionally)
+/// the reduced dynamics of ReduceDynamics. Fixed-size storage; only the leading num_dofs entries
+/// (columns, rows) are meaningful.
+struct CoupledChainState {
+  int num_dofs = 0;
+  Eigen::Vector2d tip = Eigen::Vector2d::Zero();  ///< fingertip [m]
+  /// d tip / d theta, 2 x num_dofs.
+  Eigen::Matrix<double, 2, kMaxLinks> tip_jacobian = Eigen::Matrix<double, 2, kMaxLinks>::Zero();
+  Eigen::Vector2d tip_velocity = Eigen::Vector2d::Zero();  ///< d tip / dt (0 without theta_dot)
+  /// The velocity-product part of the tip acceleration (tip'' at theta'' = 0):
+  /// -sum_j l_j phi_j'^2 u_j (0 without theta_dot).
+  Eigen::Vector2d tip_velocity_product = Eigen::Vector2d::Zero();
+  /// C^T M C (with dynamics).
+  Eigen::Matrix<double, kMaxLinks, kMaxLinks> mass =
+      Eigen::Matrix<double, kMaxLinks, kMaxLinks>::Zero();
+  /// C^T V(q, qd) qd (with dynamics).
+  Eigen::Matrix<double, kMaxLinks, 1> coriolis = Eigen::Matrix<double, kMaxLinks, 1>::Zero();
+  /// C^T G(q) (with dynamics).
+  Eigen::Matrix<double, kMaxLinks, 1> gravity = Eigen::Matrix<double, kMaxLinks, 1>::Zero();
+};
+/// `theta` has num_dofs entries; `theta_dot` too, or is null (rates taken as zero). The dynamics
+/// (mass, coriolis, gravity; they need the masses) are computed only if `with_dynamics`.
+/// Built link by link on the centres' Jacobians along theta, T_ic = d p_ci / d theta_c:
+/// M_cd = sum_i m_i T_ic . T_id + I_i Phi_ic Phi_id (Phi_ic = d phi_i / d theta_c), bias and
+/// gravity as in ReduceDynamics; O(n_links n_dof^2).
+CoupledChainState EvaluateCoupledChain(const CoupledChainView& chain,
+                                       const Eigen::Vector2d& gravity, const double* theta,
+                                       const double* theta_dot, bool with_dynamics);
+/// The same into `out` (for a cache that holds one; without dynamics those fields are left as
+/// they were).
+void EvaluateCoupledChain(const CoupledChainView& chain, const Eigen::Vector2d& gravity,
+                          const double* theta, const double* theta_dot, bool with_dynamics,
+                          CoupledChainState* out);
+/// The cylindrical r = |tip - center| of an evaluated chain and dr/dtheta (num_dofs); J = 0 at
+/// r = 0 (as CylindricalRadius).
+TaskRadius CylindricalRadius(const CoupledChainState& state, const Eigen::Vector2d& center);
+
 /// The centre of one link while the chain moves along a coupled path q(s) = q + coupling s (one
 /// push-rod coordinate s, at s = 0): what a single-actuator chain's dynamics need, from one
 /// sin/cos per link.

@@ -14,12 +14,21 @@ void Require(bool ok, const char* field, const char* allowed, double value) {
   throw DiagramError(msg.str());
 }
 
+// x^n for x > 0; the exponents of the factory objects (linear, Hertz) without std::pow, which
+// was most of the contact law's time. x * sqrt(x) is within an ulp or so of pow(x, 1.5).
+double Power(double x, double n) {
+  if (n == 1.0) return x;
+  if (n == 1.5) return x * std::sqrt(x);
+  if (n == 2.0) return x * x;
+  return std::pow(x, n);
+}
+
 }  // namespace
 
 double ContactForce(const GraspedObjectParameters& p, double delta, double delta_dot) {
   if (!(delta > 0)) return 0.0;
   const double elastic =
-      p.stiffness * p.reference_penetration * std::pow(delta / p.reference_penetration, p.exponent);
+      p.stiffness * p.reference_penetration * Power(delta / p.reference_penetration, p.exponent);
   // Hunt-Crossley: damping scales with the elastic force, so it vanishes at first touch; the
   // clamp keeps a fast-withdrawing finger from being pulled in (a contact only pushes).
   return std::max(0.0, elastic * (1.0 + p.damping * delta_dot));

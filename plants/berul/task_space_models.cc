@@ -10,26 +10,13 @@ namespace {
   throw DiagramError(std::string(who) + ": " + what);
 }
 
-// The velocity-product part of a planar chain's tip acceleration, p'' = J_p q'' + a:
-// p = sum_j l_j u(phi_j) gives a = -sum_j l_j u(phi_j) phi_j'^2 (phi_j the absolute link angles).
-Eigen::Vector2d TipVelocityProductAcceleration(const berul::PlanarChain& chain,
-                                               const berul::JointVector& links,
-                                               const berul::JointVector& links_dot) {
-  Eigen::Vector2d a = Eigen::Vector2d::Zero();
-  double phi = 0, phi_dot = 0;
-  for (int j = 0; j < chain.num_links(); ++j) {
-    phi += links[j];
-    phi_dot += links_dot[j];
-    a -= chain.lengths[j] * phi_dot * phi_dot * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-  }
-  return a;
-}
-
 // r = |e| with e = p - c: r' = u . p' and r'' = u . p'' + (|p'|^2 - (u . p')^2) / r, u = e / r.
 // The part without q'' is (dJ/dt) qd.
-double RadiusJacobianDotTimesRate(const Eigen::Ref<const Eigen::VectorXd>& u, double r,
-                                  const Eigen::Ref<const Eigen::VectorXd>& tip_dot,
-                                  const Eigen::Ref<const Eigen::VectorXd>& tip_velocity_product) {
+// Fixed-size (2 or 3) vectors: no dynamic-size bookkeeping.
+template <int N>
+double RadiusJacobianDotTimesRate(const Eigen::Matrix<double, N, 1>& u, double r,
+                                  const Eigen::Matrix<double, N, 1>& tip_dot,
+                                  const Eigen::Matrix<double, N, 1>& tip_velocity_product) {
   const double radial_speed = u.dot(tip_dot);
   return u.dot(tip_velocity_product) + (tip_dot.squaredNorm() - radial_speed * radial_speed) / r;
 }
@@ -68,29 +55,27 @@ FingerTaskSpaceModel::FingerTaskSpaceModel(const BerulFingerParameters& p) {
 
 void FingerTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
                                    TaskSpaceTerms* terms) const {
-  const berul::ReducedDynamics dyn = berul::ReduceDynamics(chain_, coupling_, offset_, q, qd);
-  terms->mass = dyn.mass;
+  const int d = num_dofs_;
+  // Dynamics, tip and its rates from one sin/cos per link.
+  const berul::CoupledChainState s = berul::EvaluateCoupledChain(
+      berul::ViewOf(chain_, coupling_, offset_), chain_.gravity, q.data(), qd.data(), true);
+  terms->mass = s.mass.topLeftCorner(d, d);
   terms->mass.diagonal() += actuator_inertia_;
-  terms->coriolis = dyn.coriolis;
-  terms->gravity = dyn.gravity;
-  const berul::JointVector links = offset_ + coupling_ * q;
-  const berul::JointVector links_dot = coupling_ * qd;
-  const berul::PlanarFingertip fingertip = berul::Fingertip(chain_, links);
-  const Eigen::Vector2d& tip = fingertip.position;
-  const berul::PlanarJacobian& tip_jacobian = fingertip.jacobian;
-  const Eigen::Vector2d e = tip - center_;
+  terms->coriolis = s.coriolis.head(d);
+  terms->gravity = s.gravity.head(d);
+  const Eigen::Vector2d e = s.tip - center_;
   terms->r = e.norm();
   if (!(terms->r > 0)) {  // at the axis r has no direction
-    terms->jacobian = DofVector::Zero(num_dofs_);
+    terms->jacobian = DofVector::Zero(d);
     terms->jacobian_dot_qd = 0;
     return;
   }
   const Eigen::Vector2d u = e / terms->r;
-  // dr/dtheta = C^T dr/dq.
-  terms->jacobian = coupling_.transpose() * (tip_jacobian.transpose() * u);
-  const Eigen::Vector2d tip_dot = tip_jacobian * links_dot;
-  terms->jacobian_dot_qd = RadiusJacobianDotTimesRate(
-      u, terms->r, tip_dot, TipVelocityProductAcceleration(chain_, links, links_dot));
+  // dr/dtheta = (d tip / dtheta)^T u.
+  terms->jacobian.resize(d);
+  for (int c = 0; c < d; ++c) terms->jacobian[c] = s.tip_jacobian.col(c).dot(u);
+  terms->jacobian_dot_qd =
+      RadiusJacobianDotTimesRate(u, terms->r, s.tip_velocity, s.tip_velocity_product);
 }
 
 ThumbTaskSpaceModel::ThumbTaskSpaceModel(const BerulThumbParameters& p) {
@@ -119,15 +104,14 @@ ThumbTaskSpaceModel::ThumbTaskSpaceModel(const BerulThumbParameters& p) {
 void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
                                   TaskSpaceTerms* terms) const {
   const Eigen::Vector2d theta(q[0], q[1]), theta_dot(qd[0], qd[1]);
-  const berul::ThumbDynamics dyn = berul::ComputeThumbDynamics(model_, theta, theta_dot);
+  // Dynamics and tip kinematics from one sin/cos per link (and one of psi).
+  const berul::ThumbState s = berul::EvaluateThumb(berul::ViewOf(model_), theta, theta_dot, true);
+  const berul::ThumbDynamics& dyn = s.dynamics;
   terms->mass = dyn.mass;
   terms->mass.diagonal() += actuator_inertia_;
   terms->coriolis = dyn.coriolis;
   terms->gravity = dyn.gravity;
-  const berul::ThumbTip thumb_tip = berul::ThumbTipKinematics(model_, theta);
-  const Eigen::Vector3d& tip = thumb_tip.position;
-  const berul::SpatialJacobian& tip_jacobian = thumb_tip.jacobian;
-  const Eigen::Vector3d e = tip - center_;
+  const Eigen::Vector3d e = s.tip - center_;
   terms->r = e.norm();
   if (!(terms->r > 0)) {
     terms->jacobian = DofVector::Zero(2);
@@ -135,23 +119,20 @@ void ThumbTaskSpaceModel::Compute(const DofVector& q, const DofVector& qd,
     return;
   }
   const Eigen::Vector3d u = e / terms->r;
-  terms->jacobian = tip_jacobian.transpose() * u;
+  terms->jacobian = s.tip_jacobian.transpose() * u;
 
   // The tip is the chain-plane point (x, y) turned by psi about x: P = (x, y cos psi, y sin psi).
-  // Its velocity-product acceleration (theta'' = 0), with (x'', y'')_0 = a of the planar chain:
+  // Its velocity-product acceleration (theta'' = 0), with (x'', y'')_0 = a of the planar chain,
+  // a = (d^2 p / dtheta_0^2) theta_0'^2:
   //   P''_0 = (a_x, a_y c - 2 y' s psi' - y c psi'^2, a_y s + 2 y' c psi' - y s psi'^2).
-  const berul::JointVector links = model_.offset + model_.coupling * theta[0];
-  const berul::JointVector links_dot = model_.coupling * theta_dot[0];
-  const berul::PlanarFingertip& planar = thumb_tip.planar;
-  const Eigen::Vector2d& planar_tip = planar.position;
-  const Eigen::Vector2d planar_tip_dot = planar.jacobian * links_dot;
-  const Eigen::Vector2d a = TipVelocityProductAcceleration(model_.chain, links, links_dot);
-  const double c = std::cos(theta[1]), s = std::sin(theta[1]), psi_dot = theta_dot[1];
-  const double y = planar_tip.y(), y_dot = planar_tip_dot.y();
+  const double theta0_dot = theta_dot[0], psi_dot = theta_dot[1];
+  const Eigen::Vector2d a = (theta0_dot * theta0_dot) * s.planar_tip_curvature;
+  const double c = s.cos_psi, sn = s.sin_psi;
+  const double y = s.planar_tip.y(), y_dot = s.planar_tip_tangent.y() * theta0_dot;
   const Eigen::Vector3d velocity_product(
-      a.x(), a.y() * c - 2 * y_dot * s * psi_dot - y * c * psi_dot * psi_dot,
-      a.y() * s + 2 * y_dot * c * psi_dot - y * s * psi_dot * psi_dot);
-  const Eigen::Vector3d tip_dot = tip_jacobian * theta_dot;
+      a.x(), a.y() * c - 2 * y_dot * sn * psi_dot - y * c * psi_dot * psi_dot,
+      a.y() * sn + 2 * y_dot * c * psi_dot - y * sn * psi_dot * psi_dot);
+  const Eigen::Vector3d tip_dot = s.tip_jacobian * theta_dot;
   terms->jacobian_dot_qd = RadiusJacobianDotTimesRate(u, terms->r, tip_dot, velocity_product);
 }
 
