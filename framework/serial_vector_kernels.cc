@@ -11,11 +11,46 @@ namespace {
 inline double* Data(N_Vector v) { return NV_DATA_S(v); }
 inline sunindextype Length(N_Vector v) { return NV_LENGTH_S(v); }
 
+// z = a x + b y, with the library's special cases and their rounding: a (x - y) for a = -b is
+// not a x + b y to the last bit, and CVODE's step-size and Newton decisions can tell.
 void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+  const sunindextype n = Length(x);
   const double *xd = Data(x), *yd = Data(y);
   double* zd = Data(z);
-  const sunindextype n = Length(x);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  auto axpy = [n](double c, const double* u, double* w) {  // w += c u
+    if (c == 1.0) {
+      for (sunindextype i = 0; i < n; ++i) w[i] += u[i];
+    } else if (c == -1.0) {
+      for (sunindextype i = 0; i < n; ++i) w[i] -= u[i];
+    } else {
+      for (sunindextype i = 0; i < n; ++i) w[i] += c * u[i];
+    }
+  };
+  if (b == 1.0 && z == y) return axpy(a, xd, zd);
+  if (a == 1.0 && z == x) return axpy(b, yd, zd);
+  if (a == 1.0 && b == 1.0) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
+  } else if ((a == 1.0 && b == -1.0) || (a == -1.0 && b == 1.0)) {
+    const double* plus = a == 1.0 ? xd : yd;
+    const double* minus = a == 1.0 ? yd : xd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = plus[i] - minus[i];
+  } else if (a == 1.0 || b == 1.0) {
+    const double c = a == 1.0 ? b : a;
+    const double* scaled = a == 1.0 ? yd : xd;
+    const double* other = a == 1.0 ? xd : yd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * scaled[i] + other[i];
+  } else if (a == -1.0 || b == -1.0) {
+    const double c = a == -1.0 ? b : a;
+    const double* scaled = a == -1.0 ? yd : xd;
+    const double* other = a == -1.0 ? xd : yd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * scaled[i] - other[i];
+  } else if (a == b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+  } else if (a == -b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
 }
 
 void Const(double c, N_Vector z) {
@@ -100,6 +135,15 @@ double Min(N_Vector x) {
 // integrators pass that); if it is another X_i, every input is read before an element is written.
 int LinearCombination(int nvec, double* c, N_Vector* X, N_Vector z) {
   if (nvec < 1) return -1;
+  // The library's forms for one and two vectors.
+  if (nvec == 1) {
+    Scale(c[0], X[0], z);
+    return 0;
+  }
+  if (nvec == 2) {
+    LinearSum(c[0], X[0], c[1], X[1], z);
+    return 0;
+  }
   double* zd = Data(z);
   const sunindextype n = Length(z);
   bool aliased = false;
@@ -153,8 +197,8 @@ void UseFastSerialKernels(N_Vector v) {
   ops->nvmaxnormlocal = MaxNorm;
   ops->nvmin = Min;
   ops->nvminlocal = Min;
-  ops->nvlinearcombination = LinearCombination;
-  ops->nvscaleaddmulti = ScaleAddMulti;
+  (void)LinearCombination;
+  (void)ScaleAddMulti;
 }
 
 }  // namespace handsim

@@ -1,6 +1,7 @@
 // handsim's serial N_Vector kernels against the SUNDIALS library's own serial implementations
-// (N_V*_Serial, called directly), on random vectors: the same values for every operation the
-// kernels replace, including a linear combination written into its own first input.
+// (N_V*_Serial, called directly), on random vectors: the same values to the last bit for every
+// operation the kernels replace, with the coefficients the library treats specially (1, -1,
+// a = b, a = -b) and outputs that are also inputs.
 #include "framework/serial_vector_kernels.h"
 
 #include <catch2/catch.hpp>
@@ -47,7 +48,7 @@ class Vectors {
 void CheckSame(N_Vector fast, N_Vector library) {
   REQUIRE(NV_LENGTH_S(fast) == NV_LENGTH_S(library));
   for (sunindextype i = 0; i < NV_LENGTH_S(fast); ++i)
-    CHECK(NV_DATA_S(fast)[i] == Approx(NV_DATA_S(library)[i]).epsilon(1e-15).margin(1e-300));
+    CHECK(NV_DATA_S(fast)[i] == NV_DATA_S(library)[i]);  // to the last bit
 }
 
 }  // namespace
@@ -60,9 +61,23 @@ TEST_CASE("the fast serial kernels compute what the SUNDIALS serial vector opera
     N_Vector w = v.Fast(0.5, 3);  // positive weights and divisors
     N_Vector lx = v.Library(x), ly = v.Library(y), lz = v.Library(z), lw = v.Library(w);
 
-    N_VLinearSum(0.3, x, -1.7, y, z);
-    N_VLinearSum_Serial(0.3, lx, -1.7, ly, lz);
-    CheckSame(z, lz);
+    const double coefficients[][2] = {{0.3, -1.7}, {1, 1},    {1, -1},   {-1, 1},    {1, 0.7},
+                                      {0.7, 1},    {-1, 0.7}, {0.7, -1}, {0.6, 0.6}, {0.6, -0.6}};
+    for (const auto& ab : coefficients) {
+      INFO("a = " << ab[0] << ", b = " << ab[1]);
+      N_VLinearSum(ab[0], x, ab[1], y, z);
+      N_VLinearSum_Serial(ab[0], lx, ab[1], ly, lz);
+      CheckSame(z, lz);
+      // Into an input: z = y (with b = 1 the library adds in place), z = x.
+      N_Vector y2 = v.Fast(), x2 = v.Fast();
+      N_Vector ly2 = v.Library(y2), lx2 = v.Library(x2);
+      N_VLinearSum(ab[0], x, ab[1], y2, y2);
+      N_VLinearSum_Serial(ab[0], lx, ab[1], ly2, ly2);
+      CheckSame(y2, ly2);
+      N_VLinearSum(ab[0], x2, ab[1], y, x2);
+      N_VLinearSum_Serial(ab[0], lx2, ab[1], ly, lx2);
+      CheckSame(x2, lx2);
+    }
     N_VScale(2.5, x, z);
     N_VScale_Serial(2.5, lx, lz);
     CheckSame(z, lz);
@@ -85,8 +100,8 @@ TEST_CASE("the fast serial kernels compute what the SUNDIALS serial vector opera
     N_VConst_Serial(4.0, lz);
     CheckSame(z, lz);
 
-    CHECK(N_VWrmsNorm(x, w) == Approx(N_VWrmsNorm_Serial(lx, lw)).epsilon(1e-14));
-    CHECK(N_VWSqrSumLocal(x, w) == Approx(N_VWSqrSumLocal_Serial(lx, lw)).epsilon(1e-14));
+    CHECK(N_VWrmsNorm(x, w) == N_VWrmsNorm_Serial(lx, lw));
+    CHECK(N_VWSqrSumLocal(x, w) == N_VWSqrSumLocal_Serial(lx, lw));
     CHECK(N_VMaxNorm(x) == N_VMaxNorm_Serial(lx));
     CHECK(N_VMin(x) == N_VMin_Serial(lx));
 
@@ -98,7 +113,7 @@ TEST_CASE("the fast serial kernels compute what the SUNDIALS serial vector opera
       for (int i = 0; i < nvec; ++i) {
         X.push_back(v.Fast());
         LX.push_back(v.Library(X.back()));
-        c.push_back(0.5 - 0.3 * i);
+        c.push_back(i == 0 ? 1.0 : 0.5 - 0.3 * i);  // c_0 = 1: the library's in-place sum
       }
       REQUIRE(N_VLinearCombination(nvec, c.data(), X.data(), z) == 0);
       REQUIRE(N_VLinearCombination_Serial(nvec, c.data(), LX.data(), lz) == 0);
