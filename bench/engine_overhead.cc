@@ -19,6 +19,7 @@
 #include "blocks/math/sum.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
+#include "framework/serial_vector_kernels.h"
 #include "framework/simulator.h"
 
 namespace {
@@ -138,6 +139,9 @@ Run RunHandWritten() {
   SUNContext_Create(nullptr, &ctx);
   const int n = 4 * kMasses;
   N_Vector y = N_VNew_Serial(n, ctx);
+  // The vector kernels the Simulator gives its solvers (Debian's are unoptimised): the ratio
+  // measures the block framework, not the vector arithmetic.
+  UseFastSerialKernels(y);
   N_VConst(0.0, y);
   const auto start = std::chrono::steady_clock::now();
   void* mem = CVodeCreate(CV_BDF, ctx);
