@@ -1,41 +1,18 @@
 // The one-pass evaluations of the BERUL fingers (EvaluateCoupledChain, EvaluateThumb) and the
 // closed-form Cholesky solve the controllers use, against the general Jacobian-based model of
-// finger_model.h, finite differences of energies and positions, and Eigen's LLT; the plants'
-// shared per-state terms against a parameter changed in the context; and no heap allocation in
-// a closed BERUL loop once it runs (counted with a replaced global operator new).
-#include <atomic>
+// finger_model.h, finite differences of energies and positions, and Eigen's LLT; and the plants'
+// shared per-state terms against a parameter changed in the context. (No heap allocation in a
+// closed BERUL loop: allocation/berul_allocation_test.cc.)
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "blocks/compliance/task_space_model.h"
-#include "blocks/math/sum.h"
-#include "blocks/sources/constant.h"
-#include "framework/diagram_builder.h"
-#include "framework/simulator.h"
+#include "plants/berul/berul_finger.h"
+#include "plants/berul/berul_thumb.h"
+#include "plants/berul/finger_model.h"
 #include "plants/berul/grasped_object.h"
 #include "plants/berul/task_space_models.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// GCC cannot see that these replacements pair malloc with free consistently.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 using namespace handsim;
 using namespace handsim::berul;
@@ -289,82 +266,4 @@ TEST_CASE("the finger's derivatives follow a gravity changed in the context") {
     CHECK(xdot[1] == 0.0);
     CHECK((xdot.tail<2>() - expected).norm() <= 1e-12 * expected.norm());
   }
-}
-
-namespace {
-
-// A BERUL finger or thumb on the rubber ball under its ISMC and posture controllers (as the
-// paper-003 loops, without sensor and tuner): every BERUL callback on the hot path.
-template <class Plant, class Params, class Model>
-std::unique_ptr<Diagram> GraspLoop(Params p, const IsmcSettings& ismc_settings,
-                                   const PostureSettings& posture_settings) {
-  p.contact_force_input = true;
-  DiagramBuilder b;
-  auto* plant = b.AddNamedSystem<Plant>("plant", p);
-  auto model = std::make_shared<Model>(p);
-  const int n = model->num_dofs();
-  const double r0 = plant->get_output_port("r").Eval(*plant->CreateDefaultContext())[0];
-  GraspedObjectParameters ball = RubberBallParameters();
-  ball.radius = r0 - ball.pad_radius - 0.002;  // touched after 2 mm
-  auto* object = b.AddNamedSystem<GraspedObject>("object", ball);
-  auto* demand = b.AddNamedSystem<Constant>("r_d", r0 - 0.005, "m");
-  auto* ismc = b.AddNamedSystem<IsmcTaskController>("ismc", model, ismc_settings);
-  auto* posture = b.AddNamedSystem<PostureController>("posture", model, posture_settings);
-  auto* sum = b.AddNamedSystem<Sum>("sum", "++", n);
-  b.Connect(*plant, "r", *object, "r");
-  b.Connect(*plant, "r_dot", *object, "r_dot");
-  b.Connect(*object, "force", *plant, "contact_force");
-  b.Connect(*object, "force", *ismc, "f_s");
-  b.Connect(*plant, "q", *ismc, "q");
-  b.Connect(*plant, "qd", *ismc, "qd");
-  b.Connect(*demand, "y", *ismc, "r_d");
-  b.Connect(*plant, "q", *posture, "q");
-  b.Connect(*plant, "qd", *posture, "qd");
-  b.Connect(ismc->get_output_port("torque"), sum->get_input_port(0));
-  b.Connect(posture->get_output_port("torque"), sum->get_input_port(1));
-  b.Connect(sum->get_output_port(0), plant->get_input_port("torque"));
-  return b.Build("grasp");
-}
-
-long AllocationsWhileRunning(const Diagram& diagram) {
-  SimulatorConfig config;
-  config.integrator = "rk4";
-  config.fixed_step = 1e-3;
-  Simulator sim(diagram, nullptr, config);
-  sim.AdvanceTo(0.01);
-  const long before = g_allocations.load();
-  sim.AdvanceTo(0.3);
-  CHECK(sim.statistics().discrete_updates >= 290);
-  return g_allocations.load() - before;
-}
-
-}  // namespace
-
-TEST_CASE("a BERUL grasp loop allocates no heap memory once it runs") {
-  const auto index = GraspLoop<BerulFinger, BerulFingerParameters, FingerTaskSpaceModel>(
-      IndexFingerParameters(), IndexFingerIsmcSettings(), IndexFingerPostureSettings());
-  CHECK(AllocationsWhileRunning(*index) == 0);
-  const auto thumb = GraspLoop<BerulThumb, BerulThumbParameters, ThumbTaskSpaceModel>(
-      ThumbParameters(), ThumbIsmcSettings(), ThumbPostureSettings());
-  CHECK(AllocationsWhileRunning(*thumb) == 0);
-  // The ring finger has one dof: ISMC alone (the posture controller needs a null space).
-  BerulFingerParameters ring = RingFingerParameters();
-  ring.contact_force_input = true;
-  DiagramBuilder b;
-  auto* plant = b.AddNamedSystem<BerulFinger>("plant", ring);
-  auto model = std::make_shared<FingerTaskSpaceModel>(ring);
-  const double r0 = plant->get_output_port("r").Eval(*plant->CreateDefaultContext())[0];
-  auto* object = b.AddNamedSystem<GraspedObject>("object", BalloonParameters());
-  auto* demand = b.AddNamedSystem<Constant>("r_d", r0 - 0.005, "m");
-  auto* ismc = b.AddNamedSystem<IsmcTaskController>("ismc", model, RingFingerIsmcSettings());
-  b.Connect(*plant, "r", *object, "r");
-  b.Connect(*plant, "r_dot", *object, "r_dot");
-  b.Connect(*object, "force", *plant, "contact_force");
-  b.Connect(*object, "force", *ismc, "f_s");
-  b.Connect(*plant, "q", *ismc, "q");
-  b.Connect(*plant, "qd", *ismc, "qd");
-  b.Connect(*demand, "y", *ismc, "r_d");
-  b.Connect(*ismc, "torque", *plant, "torque");
-  const auto ring_loop = b.Build("ring");
-  CHECK(AllocationsWhileRunning(*ring_loop) == 0);
 }
