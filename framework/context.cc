@@ -87,6 +87,10 @@ Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_
   parameter_offset_ = e.parameter_offset.data();
   parameter_size_ = e.parameter_size.data();
   num_parameters_ = static_cast<int>(e.parameter_offset.size());
+  if (e.leaf != nullptr) {
+    xd_groups_ = e.xd_groups.data();
+    num_xd_groups_ = static_cast<int>(e.xd_groups.size());
+  }
 }
 
 Context::~Context() = default;
@@ -119,7 +123,7 @@ int Context::num_discrete_groups() const {
   return e.leaf != nullptr ? static_cast<int>(e.xd_groups.size()) : (e.xd.size > 0 ? 1 : 0);
 }
 
-ConstVectorView Context::get_discrete_state(int group) const {
+ConstVectorView Context::GetDiscreteStateSlow(int group) const {
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr) {
     if (group != 0) throw DiagramError(Where(*this) + ": a diagram has one discrete group, 0");

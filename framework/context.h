@@ -57,14 +57,26 @@ struct ContextStorage {
   std::uint64_t time_epoch = 1;
 
   /// Something may have changed: every cached output is stale.
-  void Invalidate() { sampled_epoch = continuous_epoch = time_epoch = ++version; }
+  void Invalidate() {
+    sampled_epoch = continuous_epoch = time_epoch = ++version;
+    UpdateCurrentSince();
+  }
   /// The time and the continuous state may have changed: sampled outputs stay current.
-  void TimeOrContinuousStateChanged() { continuous_epoch = time_epoch = ++version; }
+  void TimeOrContinuousStateChanged() {
+    continuous_epoch = time_epoch = ++version;
+    UpdateCurrentSince();
+  }
   /// Only the continuous state changed, not the time: time-only outputs stay current too.
-  void ContinuousStateChanged() { continuous_epoch = ++version; }
+  void ContinuousStateChanged() {
+    continuous_epoch = ++version;
+    UpdateCurrentSince();
+  }
   /// Only the discrete state changed (the Simulator's commit of discrete updates): outputs that
   /// cannot see it stay current.
-  void DiscreteStateChanged() { sampled_epoch = ++version; }
+  void DiscreteStateChanged() {
+    sampled_epoch = ++version;
+    UpdateCurrentSince();
+  }
   void Changed() {
     Invalidate();
     ++external_changes;
@@ -72,13 +84,22 @@ struct ContextStorage {
   /// Per leaf output: which of the epochs above it may outlive (copies of the plan's flags).
   static constexpr char kSampledNode = 1, kContinuousOnlyNode = 2, kTimeOnlyNode = 4;
   std::vector<char> node_flags;
+  /// Per combination of the flags above: the oldest version a cached value with those flags may
+  /// have and still be current -- the least of the epochs it may outlive, or `version` for none.
+  /// Kept up to date by the four changes above (a few per step), so that the check below (many
+  /// per derivative evaluation) is one comparison.
+  std::uint64_t current_since[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+  void UpdateCurrentSince() {
+    for (int flags = 0; flags < 8; ++flags) {
+      std::uint64_t since = version;
+      if ((flags & kSampledNode) && sampled_epoch < since) since = sampled_epoch;
+      if ((flags & kContinuousOnlyNode) && continuous_epoch < since) since = continuous_epoch;
+      if ((flags & kTimeOnlyNode) && time_epoch < since) since = time_epoch;
+      current_since[flags] = since;
+    }
+  }
   bool OutputCurrent(int node) const {
-    const std::uint64_t v = port_versions[node];
-    if (v == version) return true;
-    const char flags = node_flags[node];
-    return ((flags & kSampledNode) && v >= sampled_epoch) ||
-           ((flags & kContinuousOnlyNode) && v >= continuous_epoch) ||
-           ((flags & kTimeOnlyNode) && v >= time_epoch);
+    return port_versions[node] >= current_since[static_cast<unsigned char>(node_flags[node])];
   }
 };
 
@@ -123,7 +144,13 @@ class Context {
 
   // ---- Discrete state: a leaf's declared groups; for a diagram, group 0 is the whole subtree ----
   int num_discrete_groups() const;
-  ConstVectorView get_discrete_state(int group = 0) const;
+  ConstVectorView get_discrete_state(int group = 0) const {
+    // The hot path: a leaf's own group (discrete-update handlers read it at every sample).
+    if (group >= 0 && group < num_xd_groups_)
+      return ConstVectorView(storage_->xd.data() + xd_groups_[group].offset,
+                             xd_groups_[group].size);
+    return GetDiscreteStateSlow(group);
+  }
   VectorView get_mutable_discrete_state(int group = 0);
 
   // ---- Abstract state and records (leaf only) ----
@@ -223,6 +250,7 @@ class Context {
   [[noreturn]] void EvalVectorOutputSlow(int index) const;
   [[noreturn]] void EvalAbstractOutputSlow(int index) const;
   [[noreturn]] ConstVectorView BadParameter(int index) const;
+  ConstVectorView GetDiscreteStateSlow(int group) const;
 
   ContextStorage* storage_;
   int entry_;
@@ -234,6 +262,8 @@ class Context {
   const int* parameter_offset_ = nullptr;  ///< leaf: where each parameter starts
   const int* parameter_size_ = nullptr;
   int num_parameters_ = 0;
+  const Range* xd_groups_ = nullptr;       ///< leaf: its discrete groups, for the fast path
+  int num_xd_groups_ = 0;                  ///< 0 for a diagram (its one group takes the slow path)
   std::unique_ptr<ContextStorage> owned_;  // root only
 
   friend std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan);

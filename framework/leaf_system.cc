@@ -34,6 +34,31 @@ const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size
   return port;
 }
 
+const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const OutputPort& whole,
+                                                       int start, int size) {
+  const std::string what = "system '" + path() + "': output slice '" + name + "'";
+  if (&whole.system() != this || whole.index() >= num_output_ports() ||
+      &get_output_port(whole.index()) != &whole)
+    throw DiagramError(what + " must view an output of this system, not '" + whole.FullName() +
+                       "'");
+  if (!whole.is_vector())
+    throw DiagramError(what + ": '" + whole.FullName() + "' is abstract; only a vector output " +
+                       "can be sliced");
+  if (start < 0 || size < 0 || start + size > whole.size())
+    throw DiagramError(what + ": elements [" + std::to_string(start) + ", " +
+                       std::to_string(start + size) + ") are outside '" + whole.FullName() +
+                       "', which has " + std::to_string(whole.size()));
+  int root = whole.index();
+  if (output_calcs_[root].slice_of >= 0) {
+    start += output_calcs_[root].slice_start;
+    root = output_calcs_[root].slice_of;
+  }
+  const OutputPort& port =
+      AddOutputPort(std::move(name), PortKind::kVector, size, typeid(Vector), whole.depends_on());
+  output_calcs_.push_back({nullptr, nullptr, nullptr, root, start});
+  return port;
+}
+
 const OutputPort& LeafSystem::DeclareAbstractOutputPortImpl(std::string name,
                                                             std::unique_ptr<AbstractValue> model,
                                                             AbstractOutputCalc calc,

@@ -78,6 +78,10 @@ class LeafSystem : public System {
   const AbstractValue& initial_record(int i) const { return *initial_records_.at(i); }
 
   const VectorOutputCalc& vector_output_calc(int port) const { return output_calcs_[port].vector; }
+  /// For an output declared by DeclareVectorOutputSlice: the output that computes it (never a
+  /// slice itself) and where in it the slice starts. -1 and 0 for every other output.
+  int output_slice_of(int port) const { return output_calcs_[port].slice_of; }
+  int output_slice_start(int port) const { return output_calcs_[port].slice_start; }
   const AbstractOutputCalc& abstract_output_calc(int port) const {
     return output_calcs_[port].abstract;
   }
@@ -115,6 +119,14 @@ class LeafSystem : public System {
         [self, calc](const Context& c, VectorView y) { (self->*calc)(c, y); },
         std::move(depends_on));
   }
+  /// Declares output `name` as elements [start, start + size) of the vector output `whole` of
+  /// this leaf (a view, like a bus selector): it has no callback of its own, and its readers get
+  /// `whole`'s cached value, computed once for all of them. For results of one calculation that
+  /// readers take apart (a trajectory's value and rates, a task coordinate and its Jacobian).
+  /// It depends on what `whole` depends on. Throws DiagramError for a `whole` that is not a
+  /// vector output of this leaf, or a range outside it.
+  const OutputPort& DeclareVectorOutputSlice(std::string name, const OutputPort& whole, int start,
+                                             int size);
   template <class S, class T>
   const OutputPort& DeclareAbstractOutputPort(std::string name, T model,
                                               void (S::*calc)(const Context&, T*) const,
@@ -224,6 +236,8 @@ class LeafSystem : public System {
     VectorOutputCalc vector;
     AbstractOutputCalc abstract;
     std::unique_ptr<AbstractValue> model;
+    int slice_of = -1;
+    int slice_start = 0;
   };
   const OutputPort& DeclareAbstractOutputPortImpl(std::string name,
                                                   std::unique_ptr<AbstractValue> model,

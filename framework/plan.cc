@@ -88,6 +88,13 @@ class Compiler {
       for (int p = 0; p < leaf.num_output_ports(); ++p) {
         const OutputPort& port = leaf.get_output_port(p);
         PortSource& src = e.outputs[p];
+        if (const int whole = leaf.output_slice_of(p); whole >= 0) {
+          // A view into its whole output (declared before it): same node, same cache.
+          src = e.outputs[whole];
+          src.offset += leaf.output_slice_start(p);
+          src.size = port.size();
+          continue;
+        }
         src.kind = PortSource::kOutput;
         src.node = static_cast<int>(nodes_.size());
         nodes_.push_back({index, p});
@@ -181,6 +188,7 @@ class Compiler {
       if (e.leaf == nullptr) continue;
       const LeafSystem& leaf = *e.leaf;
       for (int p = 0; p < leaf.num_output_ports(); ++p) {
+        if (leaf.output_slice_of(p) >= 0) continue;  // its whole output's node has the edges
         const DependsOn& deps = leaf.get_output_port(p).depends_on();
         std::vector<int> inputs;
         if (deps.all()) {

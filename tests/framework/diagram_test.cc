@@ -275,3 +275,76 @@ TEST_CASE("a non-finite output names the block and port that produced it") {
   CHECK_THROWS_AS(sim.AdvanceTo(1.0), SimulationError);
   CHECK_THROWS_WITH(sim.AdvanceTo(1.0), Contains("reciprocal.y"));
 }
+
+namespace {
+// Outputs (u, 2u, 3u) as "whole" and views of it; counts the whole's calculations.
+class CountingTriple final : public LeafSystem {
+ public:
+  CountingTriple() {
+    DeclareVectorInputPort("u", 1);
+    const OutputPort& whole = DeclareVectorOutputPort("whole", 3, &CountingTriple::Calc);
+    const OutputPort& tail = DeclareVectorOutputSlice("tail", whole, 1, 2);
+    DeclareVectorOutputSlice("third", tail, 1, 1);  // a slice of a slice
+  }
+  mutable std::atomic<int> calls{0};
+
+ private:
+  void Calc(const Context& c, VectorView y) const {
+    ++calls;
+    const double u = EvalVectorInput(c, 0)[0];
+    y << u, 2 * u, 3 * u;
+  }
+};
+}  // namespace
+
+TEST_CASE("an output slice reads its elements of the whole output, computed once for all") {
+  DiagramBuilder b;
+  auto* source = b.AddSystem<Constant>(1.5);
+  auto* triple = b.AddSystem<CountingTriple>();
+  auto* gain = b.AddSystem<Gain>(10.0);
+  b.Connect(*source, *triple);
+  b.Connect(triple->get_output_port("third"), gain->get_input_port(0));
+  b.ExportOutput(triple->get_output_port("whole"), "whole");
+  b.ExportOutput(triple->get_output_port("tail"), "tail");
+  b.ExportOutput(gain->get_output_port(0), "ten_times_third");
+  auto diagram = b.Build();
+  auto context = diagram->CreateDefaultContext();
+  // By hand: whole = (1.5, 3, 4.5), tail = (3, 4.5), third = 4.5, through the gain 45.
+  CHECK(diagram->get_output_port("ten_times_third").Eval(*context)[0] == 45.0);
+  const ConstVectorView tail = diagram->get_output_port("tail").Eval(*context);
+  REQUIRE(tail.size() == 2);
+  CHECK(tail[0] == 3.0);
+  CHECK(tail[1] == 4.5);
+  CHECK(diagram->get_output_port("whole").Eval(*context)[0] == 1.5);
+  CHECK(triple->calls == 1);
+  CHECK(triple->get_output_port("tail").size() == 2);
+}
+
+namespace {
+class BadSlices final : public LeafSystem {
+ public:
+  explicit BadSlices(int which) {
+    const OutputPort& whole = DeclareVectorOutputPort(
+        "whole", 2, [](const Context&, VectorView y) { y.setZero(); }, DependsOn::NoInputs());
+    const OutputPort& abstract =
+        DeclareAbstractOutputPort("abstract", 0, &BadSlices::CalcInt, DependsOn::NoInputs());
+    if (which == 0) DeclareVectorOutputSlice("past_end", whole, 1, 2);
+    if (which == 1) DeclareVectorOutputSlice("negative", whole, -1, 1);
+    if (which == 2) DeclareVectorOutputSlice("of_abstract", abstract, 0, 1);
+  }
+  void CalcInt(const Context&, int* v) const { *v = 0; }
+};
+class ForeignSlice final : public LeafSystem {
+ public:
+  explicit ForeignSlice(const OutputPort& other) { DeclareVectorOutputSlice("s", other, 0, 1); }
+};
+}  // namespace
+
+TEST_CASE("an output slice outside its whole, of an abstract output or of another system fails") {
+  CHECK_THROWS_WITH(BadSlices(0), Contains("elements [1, 3) are outside") && Contains("has 2"));
+  CHECK_THROWS_WITH(BadSlices(1), Contains("elements [-1, 0)"));
+  CHECK_THROWS_WITH(BadSlices(2), Contains("is abstract"));
+  const Constant other(1.0);
+  CHECK_THROWS_WITH(ForeignSlice(other.get_output_port(0)),
+                    Contains("must view an output of this system"));
+}
