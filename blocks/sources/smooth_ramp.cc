@@ -1,6 +1,5 @@
 #include "blocks/sources/smooth_ramp.h"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -21,52 +20,31 @@ SmoothRamp::SmoothRamp(const SmoothRampOptions& o, std::string unit) {
   start_time_ = DeclareNumericParameter("start_time", o.start_time, "s", 0, kInfinity,
                                         "when the ramp starts");
   duration_ = DeclarePositiveParameter("duration", o.duration, "s", "how long the ramp lasts");
-  DeclareVectorOutputPort("y", 1, &SmoothRamp::CalcValue, DependsOn::NoInputs());
-  DeclareVectorOutputPort("y_dot", 1, &SmoothRamp::CalcRate, DependsOn::NoInputs());
-  DeclareVectorOutputPort("y_ddot", 1, &SmoothRamp::CalcAcceleration, DependsOn::NoInputs());
-}
-
-double SmoothRamp::Tau(const Context& context, bool* inside) const {
-  const double tau = (context.get_time() - context.get_numeric_parameter_scalar(start_time_)) /
-                     context.get_numeric_parameter_scalar(duration_);
-  *inside = tau > 0 && tau < 1;
-  return std::clamp(tau, 0.0, 1.0);
+  const OutputPort& trajectory =
+      DeclareVectorOutputPort("trajectory", 3, &SmoothRamp::CalcTrajectory, DependsOn::NoInputs());
+  DeclareVectorOutputSlice("y", trajectory, 0, 1);
+  DeclareVectorOutputSlice("y_dot", trajectory, 1, 1);
+  DeclareVectorOutputSlice("y_ddot", trajectory, 2, 1);
 }
 
 // Outside the ramp the value is a constant and the derivatives are zero: no trigonometry there
 // (a loop that ramps its demand in spends most of its run after the ramp).
-void SmoothRamp::CalcValue(const Context& context, VectorView y) const {
-  bool inside = false;
-  const double tau = Tau(context, &inside);
+void SmoothRamp::CalcTrajectory(const Context& context, VectorView y) const {
   const double a = context.get_numeric_parameter_scalar(start_);
   const double b = context.get_numeric_parameter_scalar(end_);
-  y[0] = inside ? a + (b - a) * (1 - std::cos(kPi * tau)) / 2 : (tau > 0 ? b : a);
-}
-
-void SmoothRamp::CalcRate(const Context& context, VectorView y) const {
-  bool inside = false;
-  const double tau = Tau(context, &inside);
-  if (!inside) {
-    y[0] = 0.0;
+  const double T = context.get_numeric_parameter_scalar(duration_);
+  const double tau = (context.get_time() - context.get_numeric_parameter_scalar(start_time_)) / T;
+  if (!(tau > 0 && tau < 1)) {
+    y[0] = tau > 0 ? b : a;
+    y[1] = 0.0;
+    y[2] = 0.0;
     return;
   }
-  const double span =
-      context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
-  const double T = context.get_numeric_parameter_scalar(duration_);
-  y[0] = span * kPi / (2 * T) * std::sin(kPi * tau);
-}
-
-void SmoothRamp::CalcAcceleration(const Context& context, VectorView y) const {
-  bool inside = false;
-  const double tau = Tau(context, &inside);
-  if (!inside) {
-    y[0] = 0.0;
-    return;
-  }
-  const double span =
-      context.get_numeric_parameter_scalar(end_) - context.get_numeric_parameter_scalar(start_);
-  const double T = context.get_numeric_parameter_scalar(duration_);
-  y[0] = span * kPi * kPi / (2 * T * T) * std::cos(kPi * tau);
+  const double span = b - a;
+  const double c = std::cos(kPi * tau);
+  y[0] = a + span * (1 - c) / 2;
+  y[1] = span * kPi / (2 * T) * std::sin(kPi * tau);
+  y[2] = span * kPi * kPi / (2 * T * T) * c;
 }
 
 }  // namespace handsim

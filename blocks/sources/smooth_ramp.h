@@ -21,16 +21,13 @@ class SmoothRamp final : public LeafSystem {
  public:
   /// Outputs "y" [unit], "y_dot" [unit/s], "y_ddot" [unit/s^2]: with tau = (t - t0) / T in
   /// [0, 1], y = start + (end - start) (1 - cos(pi tau)) / 2 and its exact derivatives; constant
-  /// outside (the acceleration steps at both ends, the speed is continuous). Parameters "start",
-  /// "end" [unit], "start_time", "duration" [s].
+  /// outside (the acceleration steps at both ends, the speed is continuous). They are slices of
+  /// the output "trajectory" (3) = (y, y_dot, y_ddot), computed once for all three. Parameters
+  /// "start", "end" [unit], "start_time", "duration" [s].
   explicit SmoothRamp(const SmoothRampOptions& options, std::string unit = "1");
 
  private:
-  void CalcValue(const Context& context, VectorView y) const;
-  void CalcRate(const Context& context, VectorView y) const;
-  void CalcAcceleration(const Context& context, VectorView y) const;
-  // tau in [0, 1] and whether t is inside the ramp.
-  double Tau(const Context& context, bool* inside) const;
+  void CalcTrajectory(const Context& context, VectorView y) const;
 
   int start_, end_, start_time_, duration_;
 };

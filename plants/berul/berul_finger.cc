@@ -101,12 +101,13 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   DeclareVectorOutputPort("qd", d, &BerulFinger::CalcQd, DependsOn::NoInputs());
   DeclareVectorOutputPort("link_angles", n, &BerulFinger::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 2, &BerulFinger::CalcFingertip, DependsOn::NoInputs());
-  DeclareVectorOutputPort("r", 1, &BerulFinger::CalcRadius, DependsOn::NoInputs());
+  const OutputPort& task_coordinate = DeclareVectorOutputPort(
+      "task_coordinate", 1 + num_dofs_, &BerulFinger::CalcTaskCoordinate, DependsOn::NoInputs());
+  task_coordinate_port_ = task_coordinate.index();
+  // r is task_coordinate's first element: a slice, so that the contact force's read of r is
+  // one cached computation, not a copy of it.
+  DeclareVectorOutputSlice("r", task_coordinate, 0, 1);
   DeclareVectorOutputPort("r_dot", 1, &BerulFinger::CalcRadiusRate, DependsOn::NoInputs());
-  task_coordinate_port_ =
-      DeclareVectorOutputPort("task_coordinate", 1 + num_dofs_, &BerulFinger::CalcTaskCoordinate,
-                              DependsOn::NoInputs())
-          .index();
   rigid_body_terms_port_ =
       DeclareAbstractOutputPort("rigid_body_terms", berul::CoupledChainState{},
                                 &BerulFinger::CalcRigidBodyTerms, DependsOn::NoInputs())
@@ -242,10 +243,6 @@ void BerulFinger::CalcLinkAngles(const Context& context, VectorView y) const {
 
 void BerulFinger::CalcFingertip(const Context& context, VectorView y) const {
   y = RigidBodyTerms(context).tip;
-}
-
-void BerulFinger::CalcRadius(const Context& context, VectorView y) const {
-  y[0] = context.EvalVectorOutput(task_coordinate_port_)[0];
 }
 
 void BerulFinger::CalcTaskCoordinate(const Context& context, VectorView y) const {

@@ -249,12 +249,13 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
   DeclareVectorOutputPort("qd", 2, &BerulThumb::CalcQd, DependsOn::NoInputs());
   DeclareVectorOutputPort("link_angles", n, &BerulThumb::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 3, &BerulThumb::CalcFingertip, DependsOn::NoInputs());
-  DeclareVectorOutputPort("r", 1, &BerulThumb::CalcRadius, DependsOn::NoInputs());
+  const OutputPort& task_coordinate = DeclareVectorOutputPort(
+      "task_coordinate", 3, &BerulThumb::CalcTaskCoordinate, DependsOn::NoInputs());
+  task_coordinate_port_ = task_coordinate.index();
+  // r is task_coordinate's first element: a slice, so that the contact force's read of r is
+  // one cached computation, not a copy of it.
+  DeclareVectorOutputSlice("r", task_coordinate, 0, 1);
   DeclareVectorOutputPort("r_dot", 1, &BerulThumb::CalcRadiusRate, DependsOn::NoInputs());
-  task_coordinate_port_ =
-      DeclareVectorOutputPort("task_coordinate", 3, &BerulThumb::CalcTaskCoordinate,
-                              DependsOn::NoInputs())
-          .index();
   rigid_body_terms_port_ =
       DeclareAbstractOutputPort("rigid_body_terms", berul::ThumbState{},
                                 &BerulThumb::CalcRigidBodyTerms, DependsOn::NoInputs())
@@ -342,10 +343,6 @@ void BerulThumb::CalcLinkAngles(const Context& context, VectorView y) const {
 
 void BerulThumb::CalcFingertip(const Context& context, VectorView y) const {
   y = RigidBodyTerms(context).tip;
-}
-
-void BerulThumb::CalcRadius(const Context& context, VectorView y) const {
-  y[0] = context.EvalVectorOutput(task_coordinate_port_)[0];
 }
 
 void BerulThumb::CalcTaskCoordinate(const Context& context, VectorView y) const {
