@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "blocks/compliance/task_space_model_evaluator.h"
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
 #include "blocks/sources/constant.h"
@@ -252,14 +253,21 @@ std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::
   b.Connect(f_s, reference->get_input_port("f_s"));
   b.Connect(*g_f, reference->get_input_port("G_f"));
 
+  // ---- the controllers' model, evaluated once per sample for both of them ----
+  auto* model_terms = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", model);
+  b.Connect(*plant, "q", *model_terms, "q");
+  b.Connect(*plant, "qd", *model_terms, "qd");
+
   IsmcSettings ismc = o.ismc;
   ismc.gains = o.gains;
   ismc.period = kControlPeriod;
   ismc.demand_derivative_inputs = moving;
   ismc.G_f_input = true;
+  ismc.model_terms_input = true;
   auto* controller = b.AddNamedSystem<IsmcTaskController>("controller", model, ismc);
   b.Connect(*plant, "q", *controller, "q");
   b.Connect(*plant, "qd", *controller, "qd");
+  b.Connect(*model_terms, "terms", *controller, "model_terms");
   b.Connect(*r_d, controller->get_input_port("r_d"));
   if (moving) {
     b.Connect(*r_d_dot, controller->get_input_port("r_d_dot"));
@@ -276,9 +284,11 @@ std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::
     PostureSettings ps = o.posture_settings;
     ps.period = kControlPeriod;
     ps.mass_estimate_scale = o.ismc.mass_estimate_scale;
+    ps.model_terms_input = true;
     auto* posture_controller = b.AddNamedSystem<PostureController>("posture", model, ps);
     b.Connect(*plant, "q", *posture_controller, "q");
     b.Connect(*plant, "qd", *posture_controller, "qd");
+    b.Connect(*model_terms, "terms", *posture_controller, "model_terms");
     // Eq 11: the task torque plus the null-space posture torque.
     auto* total = b.AddNamedSystem<Sum>("torque", "++", n);
     b.Connect(*torque, total->get_input_port(0));

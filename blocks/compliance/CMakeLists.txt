@@ -1,2 +1,3 @@
 target_sources(handsim_blocks PRIVATE virtual_reference_model.cc gf_tuner.cc)
 target_sources(handsim_blocks PRIVATE ismc_task_controller.cc posture_controller.cc)
+target_sources(handsim_blocks PRIVATE task_space_model_evaluator.cc)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/compliance/task_space_model_evaluator.h"
+
 namespace handsim {
 namespace {
 
@@ -25,11 +27,7 @@ constexpr int kS = 0, kF0 = 1, kF1 = 2, kR = 3, kRDot = 4;
 IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> model,
                                        const IsmcSettings& s)
     : model_(std::move(model)), period_(s.period), with_derivatives_(s.demand_derivative_inputs) {
-  if (model_ == nullptr) Fail("the task-space model must not be null");
-  num_dofs_ = model_->num_dofs();
-  if (num_dofs_ < 1 || num_dofs_ > kMaxTaskDofs)
-    Fail("the model must have 1 to " + std::to_string(kMaxTaskDofs) + " dofs, got " +
-         std::to_string(num_dofs_));
+  num_dofs_ = CheckedNumDofs(model_.get(), kWho);
   Require(s.period > 0, "the sample period", "> 0 s", s.period);
   Require(s.gains.K_s > 0, "K_s", "> 0 1/s", s.gains.K_s);
   Require(s.gains.K_i > 0, "K_i", "> 0 1/s^2", s.gains.K_i);
@@ -62,6 +60,9 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
   }
   f_s_in_ = DeclareVectorInputPort("f_s", 1).index();
   if (s.G_f_input) g_f_input_ = DeclareVectorInputPort("G_f", 1).index();
+  // Last, so that the other inputs keep their indices.
+  if (s.model_terms_input)
+    terms_in_ = DeclareAbstractInputPort<TaskSpaceTerms>("model_terms").index();
 
   DeclareDiscreteState(Vector::Zero(n + 9));
   DeclareVectorOutputPort("torque", n, &IsmcTaskController::CalcTorque,
@@ -94,8 +95,9 @@ void IsmcTaskController::Update(const Context& context, DiscreteValues* next) co
   const double delta = context.get_numeric_parameter_scalar(delta_);
   const double scale = context.get_numeric_parameter_scalar(scale_);
 
-  TaskSpaceTerms terms;
-  model_->Compute(q, qd, &terms);
+  TaskSpaceTerms own_terms;
+  const TaskSpaceTerms& terms =
+      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, kWho);
   const TaskSpaceDynamics task = ProjectToTaskSpace(terms, scale);
 
   const double r = terms.r;

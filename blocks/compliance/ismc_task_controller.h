@@ -40,13 +40,20 @@ struct IsmcSettings {
   /// Inputs r_d_dot, r_d_ddot (else r_d is taken as piecewise constant: derivatives 0).
   bool demand_derivative_inputs = false;
   bool G_f_input = false;  ///< G_f from an input port "G_f" (the tuner) instead of the parameter
+  /// The model's terms from an input port "model_terms" (a TaskSpaceModelEvaluator shared with
+  /// the finger's PostureController: one evaluation per sample) instead of evaluating the model.
+  bool model_terms_input = false;
 };
 
 class IsmcTaskController final : public LeafSystem {
  public:
   /// Inputs, in this order: "q" (n) [rad], "qd" (n) [rad/s], "r_d" (1) [m], with
   /// demand_derivative_inputs "r_d_dot" (1) [m/s] and "r_d_ddot" (1) [m/s^2], "f_s" (1) [N]
-  /// (compressive contact force magnitude >= 0), with G_f_input "G_f" (1) [m/(N s^2)].
+  /// (compressive contact force magnitude >= 0), with G_f_input "G_f" (1) [m/(N s^2)], and last,
+  /// with model_terms_input, "model_terms" (abstract TaskSpaceTerms: the model at the sampled
+  /// (q, qd), from a TaskSpaceModelEvaluator; the model then only gives n, and the results are
+  /// bit-identical to evaluating it here; terms of another dof count throw DiagramError at the
+  /// sample).
   /// Outputs (held discrete state, no direct feedthrough): "torque" (n) [N m], "s" (1) [m/s],
   /// "F_0" (1) [N], "F_1" (1) [N], and "r" (1) [m] and "r_dot" (1) [m/s] as sampled.
   /// Parameters: "K_s" [1/s] (> 0), "K_i" [1/s^2] (> 0), "G_f" [m/(N s^2)] (>= 0; only without
@@ -79,6 +86,7 @@ class IsmcTaskController final : public LeafSystem {
   double period() const { return period_; }
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
   bool has_G_f_input() const { return g_f_input_ >= 0; }
+  bool has_model_terms_input() const { return terms_in_ >= 0; }
   const TaskSpaceModel& model() const { return *model_; }
 
   // Layout of the discrete state (group 0): the held outputs, then the controller's memory.
@@ -100,6 +108,7 @@ class IsmcTaskController final : public LeafSystem {
   bool with_derivatives_;
   // Input port indices (-1: not declared).
   int q_in_, qd_in_, r_d_in_, r_d_dot_in_ = -1, r_d_ddot_in_ = -1, f_s_in_, g_f_input_ = -1;
+  int terms_in_ = -1;  ///< "model_terms" (-1: the model is evaluated here)
   // Parameter indices (g_f_ is -1 with G_f_input).
   int k_s_, k_i_, g_f_ = -1, gamma_0_, delta_, scale_;
 };

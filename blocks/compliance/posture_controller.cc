@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/compliance/task_space_model_evaluator.h"
+
 namespace handsim {
 namespace {
 
@@ -58,12 +60,8 @@ NullSpaceProjections ComputeNullSpaceProjections(const DofMatrix& mass, const Do
 PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model,
                                      const PostureSettings& s)
     : model_(std::move(model)), period_(s.period) {
-  if (model_ == nullptr) Fail("the task-space model must not be null");
-  num_dofs_ = model_->num_dofs();
+  num_dofs_ = CheckedNumDofs(model_.get(), kWho);
   const int n = num_dofs_;
-  if (n < 1 || n > kMaxTaskDofs)
-    Fail("the model must have 1 to " + std::to_string(kMaxTaskDofs) + " dofs, got " +
-         std::to_string(n));
   RequirePositive(s.period, "the sample period", "s");
   RequirePositive(s.K_dp, "K_dp", "N*m*s/rad");
   RequirePositive(s.K_SL, "K_SL", "1/s^2");
@@ -91,6 +89,8 @@ PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model
 
   DeclareVectorInputPort("q", n);
   DeclareVectorInputPort("qd", n);
+  if (s.model_terms_input)
+    terms_in_ = DeclareAbstractInputPort<TaskSpaceTerms>("model_terms").index();
   DeclareDiscreteState(Vector::Zero(2 * n + 1));
   DeclareVectorOutputPort("torque", n, &PostureController::CalcTorque,
                           DependsOn::NoInputs().Sampled());
@@ -117,8 +117,9 @@ void PostureController::Update(const Context& context, DiscreteValues* next) con
   const double U = w.dot(offset.cwiseProduct(offset));
   const DofVector gradient = 2.0 * w.cwiseProduct(offset);  // (dU/dq)^T
 
-  TaskSpaceTerms terms;
-  model_->Compute(q, qd, &terms);
+  TaskSpaceTerms own_terms;
+  const TaskSpaceTerms& terms =
+      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, kWho);
   const DofMatrix mass_hat = scale * terms.mass;
   const NullSpaceProjections p = ComputeNullSpaceProjections(mass_hat, terms.jacobian);
   const DofVector s_hat = p.B * (qd + k_v * gradient);

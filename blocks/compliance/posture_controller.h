@@ -32,6 +32,9 @@ struct PostureSettings {
   Vector nominal;         ///< phi_i [rad], one per dof
   double mass_estimate_scale = 1.0;  ///< [1] > 0: M-hat = scale * model
   double period = 1e-3;              ///< [s] sample period, structural
+  /// The model's terms from an input port "model_terms" (a TaskSpaceModelEvaluator shared with
+  /// the finger's IsmcTaskController: one evaluation per sample) instead of evaluating the model.
+  bool model_terms_input = false;
 };
 
 /// The projections of eq 10 and 13 with J a column (the paper's J is a row):
@@ -47,8 +50,11 @@ NullSpaceProjections ComputeNullSpaceProjections(const DofMatrix& mass, const Do
 
 class PostureController final : public LeafSystem {
  public:
-  /// Inputs "q" (n) [rad], "qd" (n) [rad/s]; outputs (held discrete state, no direct
-  /// feedthrough) "torque" (n) [N m], "U" (1) [1] and "s_hat" (n) [rad/s] as sampled.
+  /// Inputs "q" (n) [rad], "qd" (n) [rad/s] and, with model_terms_input, "model_terms"
+  /// (abstract TaskSpaceTerms: the model at the sampled (q, qd), from a TaskSpaceModelEvaluator;
+  /// the model then only gives n, and the results are bit-identical to evaluating it here; terms
+  /// of another dof count throw DiagramError at the sample). Outputs (held discrete state, no
+  /// direct feedthrough) "torque" (n) [N m], "U" (1) [1] and "s_hat" (n) [rad/s] as sampled.
   /// Parameters "K_dp" [N*m*s/rad], "K_SL" [1/s^2], "K_v" [rad^2/s], "delta_SL" [rad/s] (all
   /// > 0), "weights" [1/rad^2] (n, >= 0), "nominal" [rad] (n), "mass_estimate_scale" [1] (> 0).
   /// `weights` and `nominal` must have n entries (empty: all zero). Throws DiagramError naming
@@ -63,6 +69,7 @@ class PostureController final : public LeafSystem {
 
   int num_dofs() const { return num_dofs_; }
   double period() const { return period_; }
+  bool has_model_terms_input() const { return terms_in_ >= 0; }
 
  private:
   void Update(const Context& context, DiscreteValues* next) const;
@@ -74,6 +81,7 @@ class PostureController final : public LeafSystem {
   int num_dofs_;
   double period_;
   int k_dp_, k_sl_, k_v_, delta_sl_, weights_, nominal_, scale_;
+  int terms_in_ = -1;  ///< the "model_terms" input (-1: the model is evaluated here)
 };
 
 }  // namespace handsim

@@ -1,15 +1,22 @@
 // Paper 003's compliance blocks: the virtual reference model (eq 19) against closed-form
 // second-order step and pulse responses, its (K_s, K_i, G_f) <-> (m_v, c_v, k_v, zeta, omega_n)
-// views against the paper's cases 1 and 3, and the G_f tuner (Fig 5) on hand-made force sequences.
+// views against the paper's cases 1 and 3, the G_f tuner (Fig 5) on hand-made force sequences,
+// and the TaskSpaceModelEvaluator shared by a finger's two controllers: model evaluations counted
+// by hand, outputs equal to the last bit to the controllers' own evaluation.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "blocks/compliance/gf_tuner.h"
+#include "blocks/compliance/ismc_task_controller.h"
+#include "blocks/compliance/posture_controller.h"
+#include "blocks/compliance/task_space_model_evaluator.h"
 #include "blocks/compliance/virtual_reference_model.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
+#include "point_mass_models.h"
 #include "time_signal.h"
 
 using namespace handsim;
@@ -313,8 +320,8 @@ TEST_CASE("with a G_f input the model uses the input's gain and ignores its G_f 
   auto* contact = b.AddNamedSystem<Constant>("f_s", force, "N");
   auto* gain = b.AddNamedSystem<Constant>("G_f", g_f, "m/(N*s^2)");
   // The parameter says 0.1: a model that read it would deflect 8 times less.
-  auto* model = b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, 0.1}, r_d, 0.0,
-                                      false, true);
+  auto* model =
+      b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, 0.1}, r_d, 0.0, false, true);
   CHECK(model->has_G_f_input());
   b.Connect(*demand, "y", *model, "r_d");
   b.Connect(*contact, "y", *model, "f_s");
@@ -327,4 +334,239 @@ TEST_CASE("with a G_f input the model uses the input's gain and ignores its G_f 
     const auto x = sim.get_context().GetSubsystemContext(*model).get_continuous_state();
     CHECK(std::abs((x[0] - r_d) - amplitude * UnitStepResponse(k_s, k_i, t)) <= 1e-6 * amplitude);
   }
+}
+
+// ---- TaskSpaceModelEvaluator: one model evaluation per sample for a finger's two controllers ----
+
+namespace {
+
+// A two-dof model with coupled, configuration-dependent terms (nothing cancels), which counts its
+// evaluations. r = 0.05 + 0.01 q0 + 0.02 q1 + 0.001 q0 q1, so J = (0.01 + 0.001 q1,
+// 0.02 + 0.001 q0) and Jdot qd = 0.002 qd0 qd1.
+class CountingModel final : public TaskSpaceModel {
+ public:
+  int num_dofs() const override { return 2; }
+  void Compute(const DofVector& q, const DofVector& qd, TaskSpaceTerms* t) const override {
+    ++calls;
+    Eigen::Matrix2d M;
+    M << 2e-3 + 5e-4 * std::cos(q[1]), 3e-4, 3e-4, 8e-4;
+    t->mass = M;
+    t->coriolis = Eigen::Vector2d(-4e-5 * std::sin(q[1]) * qd[0] * qd[1], 2e-5 * qd[0] * qd[0]);
+    t->gravity = Eigen::Vector2d(0.03 * std::cos(q[0]), 0.01 * std::cos(q[0] + q[1]));
+    t->r = 0.05 + 0.01 * q[0] + 0.02 * q[1] + 0.001 * q[0] * q[1];
+    t->jacobian = Eigen::Vector2d(0.01 + 0.001 * q[1], 0.02 + 0.001 * q[0]);
+    t->jacobian_dot_qd = 0.002 * qd[0] * qd[1];
+  }
+  mutable int calls = 0;  // test-only: a real model is stateless
+};
+
+using handsim_test::PointMassModel;
+
+// q = q0 + v t, qd = v: a state that changes between samples, so that nothing can be reused
+// from one sample to the next.
+class Drift final : public LeafSystem {
+ public:
+  Drift(const Vector& q0, const Vector& v) : v_(v) {
+    DeclareContinuousState(q0);
+    DeclareVectorOutputPort("q", static_cast<int>(q0.size()), &Drift::CalcQ, DependsOn::NoInputs());
+    DeclareVectorOutputPort("qd", static_cast<int>(q0.size()), &Drift::CalcQd,
+                            DependsOn::NoInputs());
+  }
+  void DoCalcTimeDerivatives(const Context&, VectorView d) const override { d = v_; }
+
+ private:
+  void CalcQ(const Context& c, VectorView y) const { y = c.get_continuous_state(); }
+  void CalcQd(const Context&, VectorView y) const { y = v_; }
+  Vector v_;
+};
+
+struct FingerControllers {
+  std::unique_ptr<Diagram> diagram;
+  const IsmcTaskController* ismc = nullptr;
+  const PostureController* posture = nullptr;
+};
+
+IsmcSettings CountingIsmcSettings(bool shared) {
+  IsmcSettings s;
+  s.gains = {8, 18, 0.5};
+  s.Gamma_0 = 0.3;
+  s.delta = 0.02;
+  s.mass_estimate_scale = 0.8;
+  s.model_terms_input = shared;
+  return s;
+}
+
+PostureSettings CountingPostureSettings(bool shared) {
+  PostureSettings s;
+  s.weights = Eigen::Vector2d(3, 3);
+  s.nominal = Eigen::Vector2d(0.45, 1.5);
+  s.mass_estimate_scale = 0.8;
+  s.model_terms_input = shared;
+  return s;
+}
+
+// An ISMC and a posture controller on one drifting two-dof finger, either sharing one
+// TaskSpaceModelEvaluator ("model") or each evaluating `model` itself.
+FingerControllers BuildControllers(const std::shared_ptr<const TaskSpaceModel>& model,
+                                   bool shared) {
+  DiagramBuilder b;
+  auto* plant = b.AddNamedSystem<Drift>("finger", Vector(Eigen::Vector2d(0.3, 0.9)),
+                                        Vector(Eigen::Vector2d(1.5, -2.0)));
+  auto* r_d = b.AddNamedSystem<Constant>("r_d", 0.06, "m");
+  auto* f_s = b.AddNamedSystem<Constant>("f_s", 0.2, "N");
+  FingerControllers out;
+  auto* ismc =
+      b.AddNamedSystem<IsmcTaskController>("controller", model, CountingIsmcSettings(shared));
+  auto* posture =
+      b.AddNamedSystem<PostureController>("posture", model, CountingPostureSettings(shared));
+  for (const LeafSystem* controller :
+       {static_cast<const LeafSystem*>(ismc), static_cast<const LeafSystem*>(posture)}) {
+    b.Connect(*plant, "q", *controller, "q");
+    b.Connect(*plant, "qd", *controller, "qd");
+  }
+  b.Connect(*r_d, "y", *ismc, "r_d");
+  b.Connect(*f_s, "y", *ismc, "f_s");
+  if (shared) {
+    auto* evaluator = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", model);
+    b.Connect(*plant, "q", *evaluator, "q");
+    b.Connect(*plant, "qd", *evaluator, "qd");
+    b.Connect(*evaluator, "terms", *ismc, "model_terms");
+    b.Connect(*evaluator, "terms", *posture, "model_terms");
+  }
+  out.ismc = ismc;
+  out.posture = posture;
+  out.diagram = b.Build();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("one evaluator computes the model once per sample for both controllers, not twice") {
+  constexpr int kSamples = 10;  // t = 0, 1, ..., 9 ms
+  for (const bool shared : {true, false}) {
+    INFO((shared ? "shared evaluator" : "each controller its own model"));
+    const auto model = std::make_shared<CountingModel>();
+    const FingerControllers loop = BuildControllers(model, shared);
+    Simulator sim(*loop.diagram);
+    sim.AdvanceTo((kSamples - 0.5) * 1e-3);
+    // By hand: one Compute per sample with the evaluator, one per controller per sample without.
+    CHECK(model->calls == (shared ? kSamples : 2 * kSamples));
+  }
+}
+
+TEST_CASE("the controllers reading the evaluator's terms give their own evaluation's outputs") {
+  // The same arithmetic on the same terms: equal to the last bit, at every sample of a finger
+  // whose configuration moves (M, J and Jdot qd change from sample to sample).
+  const auto model = std::make_shared<CountingModel>();
+  const FingerControllers shared = BuildControllers(model, true);
+  const FingerControllers own = BuildControllers(model, false);
+  REQUIRE(shared.ismc->get_input_port("model_terms").index() == 4);     // after q, qd, r_d, f_s
+  REQUIRE(shared.posture->get_input_port("model_terms").index() == 2);  // after q, qd
+  CHECK_FALSE(own.ismc->has_input_port("model_terms"));
+  Simulator a(*shared.diagram), b(*own.diagram);
+  auto ismc_out = [](const FingerControllers& f, const Simulator& sim, const char* port) {
+    return Vector(
+        f.ismc->get_output_port(port).Eval(sim.get_context().GetSubsystemContext(*f.ismc)));
+  };
+  auto posture_torque = [](const FingerControllers& f, const Simulator& sim) {
+    return Vector(f.posture->get_output_port("torque").Eval(
+        sim.get_context().GetSubsystemContext(*f.posture)));
+  };
+  for (int k = 0; k < 8; ++k) {
+    INFO("sample " << k);
+    a.AdvanceTo((k + 0.5) * 1e-3);
+    b.AdvanceTo((k + 0.5) * 1e-3);
+    const Vector torque = ismc_out(shared, a, "torque");
+    CHECK(torque.norm() > 0);  // not a trivial case
+    CHECK((torque.array() == ismc_out(own, b, "torque").array()).all());
+    for (const char* port : {"s", "F_0", "F_1", "r", "r_dot"})
+      CHECK(ismc_out(shared, a, port)[0] == ismc_out(own, b, port)[0]);
+    const Vector posture = posture_torque(shared, a);
+    CHECK(posture.norm() > 0);
+    CHECK((posture.array() == posture_torque(own, b).array()).all());
+  }
+}
+
+TEST_CASE("an ISMC reading the evaluator's terms gives the hand-computed point-mass torque") {
+  // As without the evaluator: q = 0.2, qd = 0.3, r = 0.1 + 0.5 q = 0.2, r_dot = 0.15; r_d = 0.18:
+  // e = 0.02, e_dot = 0.15; f* = -8 * 0.15 - 18 * 0.02 = -1.56; M_bar = m / a^2 = 0.2;
+  // G_bar = m g / a = 0.981; F_0 = 0.2 * -1.56 + 0.981 = 0.669; torque = a F_0 = 0.3345. At the
+  // second sample s = T (K_i e - G_f f_s) = 2.6e-4 and F_1 = -2.6e-4 / (2.6e-4 + 0.01).
+  const double m = 0.05, g = 9.81, a = 0.5, T = 1e-3;
+  const auto model = std::make_shared<PointMassModel>(m, g, 0.1, a);
+  IsmcSettings s;
+  s.gains = {8, 18, 0.5};
+  s.Gamma_0 = 1.0;
+  s.delta = 0.01;
+  s.model_terms_input = true;
+  DiagramBuilder b;
+  auto* q = b.AddNamedSystem<Constant>("q", 0.2, "rad");
+  auto* qd = b.AddNamedSystem<Constant>("qd", 0.3, "rad/s");
+  auto* r_d = b.AddNamedSystem<Constant>("r_d", 0.18, "m");
+  auto* f_s = b.AddNamedSystem<Constant>("f_s", 0.2, "N");
+  auto* evaluator = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", model);
+  auto* ismc = b.AddNamedSystem<IsmcTaskController>("controller", model, s);
+  b.Connect(*q, "y", *evaluator, "q");
+  b.Connect(*qd, "y", *evaluator, "qd");
+  b.Connect(*q, "y", *ismc, "q");
+  b.Connect(*qd, "y", *ismc, "qd");
+  b.Connect(*r_d, "y", *ismc, "r_d");
+  b.Connect(*f_s, "y", *ismc, "f_s");
+  b.Connect(*evaluator, "terms", *ismc, "model_terms");
+  auto d = b.Build();
+  Simulator sim(*d);
+  auto out = [&](const char* port) {
+    return ismc->get_output_port(port).Eval(sim.get_context().GetSubsystemContext(*ismc))[0];
+  };
+  sim.AdvanceTo(0.5 * T);
+  CHECK(out("F_0") == Approx(0.669).epsilon(1e-12));
+  CHECK(out("torque") == Approx(0.3345).epsilon(1e-12));
+  sim.AdvanceTo(1.5 * T);
+  const double f1 = -2.6e-4 / (2.6e-4 + 0.01);
+  CHECK(out("F_1") == Approx(f1).epsilon(1e-9));
+  CHECK(out("torque") == Approx(a * (0.669 + f1)).epsilon(1e-9));
+}
+
+TEST_CASE("the evaluator passes the model's terms through and refuses a null model") {
+  const auto model = std::make_shared<CountingModel>();
+  const TaskSpaceModelEvaluator evaluator(model);
+  CHECK(evaluator.num_dofs() == 2);
+  CHECK(evaluator.num_input_ports() == 2);
+  REQUIRE(evaluator.num_output_ports() == 1);
+  CHECK_FALSE(evaluator.get_output_port("terms").is_vector());
+  auto context = evaluator.CreateDefaultContext();
+  context->FixInputPort(0, Vector(Eigen::Vector2d(0.4, 1.2)));
+  context->FixInputPort(1, Vector(Eigen::Vector2d(-1.0, 3.0)));
+  const auto& terms = evaluator.get_output_port("terms").Eval<TaskSpaceTerms>(*context);
+  // r, J and Jdot qd by hand from the model's formulas.
+  CHECK(terms.r == Approx(0.05 + 0.004 + 0.024 + 0.00048).epsilon(1e-14));
+  CHECK(terms.jacobian[0] == Approx(0.0112).epsilon(1e-14));
+  CHECK(terms.jacobian[1] == Approx(0.0204).epsilon(1e-14));
+  CHECK(terms.jacobian_dot_qd == Approx(-0.006).epsilon(1e-14));
+  CHECK(terms.mass.rows() == 2);
+  CHECK_THROWS_WITH(TaskSpaceModelEvaluator(nullptr), Catch::Contains("TaskSpaceModelEvaluator"));
+  CHECK_THROWS_AS(TaskSpaceModelEvaluator(nullptr), DiagramError);
+}
+
+TEST_CASE("a controller given the terms of a model with another dof count refuses them") {
+  // A one-dof evaluator's terms on the "model_terms" input of a two-dof posture controller.
+  DiagramBuilder b;
+  auto* q1 = b.AddNamedSystem<Constant>("q1", 0.2, "rad");
+  auto* q2 = b.AddNamedSystem<Constant>("q2", Vector(Eigen::Vector2d(0.3, 0.9)), "rad");
+  auto* evaluator = b.AddNamedSystem<TaskSpaceModelEvaluator>(
+      "model", std::make_shared<PointMassModel>(0.05, 9.81, 0.1, 0.5));
+  auto* posture = b.AddNamedSystem<PostureController>("posture", std::make_shared<CountingModel>(),
+                                                      CountingPostureSettings(true));
+  b.Connect(*q1, "y", *evaluator, "q");
+  b.Connect(*q1, "y", *evaluator, "qd");
+  b.Connect(*q2, "y", *posture, "q");
+  b.Connect(*q2, "y", *posture, "qd");
+  b.Connect(*evaluator, "terms", *posture, "model_terms");
+  auto d = b.Build();
+  CHECK_THROWS_WITH(
+      [&] {
+        Simulator sim(*d);
+        sim.AdvanceTo(0.5e-3);
+      }(),
+      Catch::Contains("PostureController") && Catch::Contains("model_terms has 1 dofs"));
 }

@@ -13,29 +13,13 @@
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
+#include "point_mass_models.h"
 
 using namespace handsim;
 
 namespace {
 
-// A point mass m on a line, pulled by gravity g along -q, with the task coordinate
-// r = r0 + a q: J = a, Jdot = 0, M = m, V = 0, G = m g.
-class PointMassModel final : public TaskSpaceModel {
- public:
-  PointMassModel(double m, double g, double r0, double a) : m_(m), g_(g), r0_(r0), a_(a) {}
-  int num_dofs() const override { return 1; }
-  void Compute(const DofVector& q, const DofVector&, TaskSpaceTerms* t) const override {
-    t->mass = DofMatrix::Constant(1, 1, m_);
-    t->coriolis = DofVector::Zero(1);
-    t->gravity = DofVector::Constant(1, m_ * g_);
-    t->r = r0_ + a_ * q[0];
-    t->jacobian = DofVector::Constant(1, a_);
-    t->jacobian_dot_qd = 0;
-  }
-
- private:
-  double m_, g_, r0_, a_;
-};
+using handsim_test::PointMassModel;
 
 // A point mass in the plane, q = (x, y), task r = x: J = (1, 0), M = m I, no gravity.
 class PlanarPointModel final : public TaskSpaceModel {
