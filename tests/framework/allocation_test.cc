@@ -1,10 +1,8 @@
 // The hot path allocates nothing: once a simulation has taken its first step, AdvanceTo makes no
 // heap allocation. Counted with a replaced global operator new.
-#include <atomic>
 #include <catch2/catch.hpp>
-#include <cstdlib>
-#include <new>
 
+#include "../allocation_counter.h"
 #include "blocks/continuous/integrator.h"
 #include "blocks/discrete/zero_order_hold.h"
 #include "blocks/math/gain.h"
@@ -13,24 +11,7 @@
 #include "framework/simulator.h"
 #include "test_systems.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// GCC cannot see that these replacements pair malloc with free consistently.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+using handsim_test::g_allocations;
 
 using namespace handsim;
 

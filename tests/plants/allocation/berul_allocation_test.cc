@@ -1,11 +1,9 @@
 // No heap allocation in a closed BERUL loop (plant, object, ISMC and posture controllers) once it
 // runs, counted with a replaced global operator new: its own executable, and not under the
 // sanitizers, whose allocator the replacement would fight.
-#include <atomic>
 #include <catch2/catch.hpp>
-#include <cstdlib>
-#include <new>
 
+#include "../../allocation_counter.h"
 #include "blocks/compliance/ismc_task_controller.h"
 #include "blocks/compliance/posture_controller.h"
 #include "blocks/math/sum.h"
@@ -17,24 +15,7 @@
 #include "plants/berul/grasped_object.h"
 #include "plants/berul/task_space_models.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// GCC cannot see that these replacements pair malloc with free consistently.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+using handsim_test::g_allocations;
 
 using namespace handsim;
 
