@@ -84,6 +84,7 @@ Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_
   outputs_ = e.outputs.data();
   num_outputs_ = static_cast<int>(e.outputs.size());
   xc_ = e.xc;
+  parameter_base_ = storage_->parameters.data();
   parameter_offset_ = e.parameter_offset.data();
   parameter_size_ = e.parameter_size.data();
   num_parameters_ = static_cast<int>(e.parameter_offset.size());

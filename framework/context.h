@@ -146,7 +146,7 @@ class Context {
   int num_discrete_groups() const;
   ConstVectorView get_discrete_state(int group = 0) const {
     // The hot path: a leaf's own group (discrete-update handlers read it at every sample).
-    if (group >= 0 && group < num_xd_groups_)
+    if (static_cast<unsigned>(group) < static_cast<unsigned>(num_xd_groups_))
       return ConstVectorView(storage_->xd.data() + xd_groups_[group].offset,
                              xd_groups_[group].size);
     return GetDiscreteStateSlow(group);
@@ -172,9 +172,9 @@ class Context {
 
   // ---- Numeric parameters (leaf only) ----
   ConstVectorView get_numeric_parameter(int index) const {
-    if (index >= 0 && index < num_parameters_)
-      return ConstVectorView(storage_->parameters.data() + parameter_offset_[index],
-                             parameter_size_[index]);
+    // One unsigned comparison checks both bounds; blocks read parameters at every evaluation.
+    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_parameters_))
+      return ConstVectorView(parameter_base_ + parameter_offset_[index], parameter_size_[index]);
     return BadParameter(index);
   }
   double get_numeric_parameter_scalar(int index) const { return get_numeric_parameter(index)[0]; }
@@ -189,7 +189,7 @@ class Context {
   // ---- Ports ----
   ConstVectorView EvalVectorInput(int index) const {
     // The hot path: an input driven by a vector output, computed if its cache is stale.
-    if (index >= 0 && index < num_inputs_) {
+    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_inputs_)) {
       const PortSource& src = inputs_[index];
       if (src.kind == PortSource::kOutput && src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
@@ -200,7 +200,7 @@ class Context {
   }
   const AbstractValue& EvalAbstractInput(int index) const;
   ConstVectorView EvalVectorOutput(int index) const {
-    if (index >= 0 && index < num_outputs_) {
+    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_outputs_)) {
       const PortSource& src = outputs_[index];
       if (src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
@@ -210,7 +210,7 @@ class Context {
     EvalVectorOutputSlow(index);
   }
   const AbstractValue& EvalAbstractOutput(int index) const {
-    if (index >= 0 && index < num_outputs_) {
+    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_outputs_)) {
       const PortSource& src = outputs_[index];
       if (!src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
@@ -258,7 +258,10 @@ class Context {
   int num_inputs_ = 0;
   const PortSource* outputs_ = nullptr;  ///< this system's outputs, for the fast path
   int num_outputs_ = 0;
-  Range xc_;                               ///< this system's continuous state
+  Range xc_;  ///< this system's continuous state
+  /// storage_->parameters.data(): allocated once with the storage, never moved (SetFrom
+  /// assigns values of the same size).
+  const double* parameter_base_ = nullptr;
   const int* parameter_offset_ = nullptr;  ///< leaf: where each parameter starts
   const int* parameter_size_ = nullptr;
   int num_parameters_ = 0;
