@@ -102,12 +102,12 @@ BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   DeclareVectorOutputPort("link_angles", n, &BerulFinger::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 2, &BerulFinger::CalcFingertip, DependsOn::NoInputs());
   const OutputPort& task_coordinate = DeclareVectorOutputPort(
-      "task_coordinate", 1 + num_dofs_, &BerulFinger::CalcTaskCoordinate, DependsOn::NoInputs());
+      "task_coordinate", 2 + num_dofs_, &BerulFinger::CalcTaskCoordinate, DependsOn::NoInputs());
   task_coordinate_port_ = task_coordinate.index();
-  // r is task_coordinate's first element: a slice, so that the contact force's read of r is
-  // one cached computation, not a copy of it.
+  // r and r_dot are task_coordinate's first and last elements: slices, so that the contact
+  // force's reads of them are one cached computation, not copies of it.
   DeclareVectorOutputSlice("r", task_coordinate, 0, 1);
-  DeclareVectorOutputPort("r_dot", 1, &BerulFinger::CalcRadiusRate, DependsOn::NoInputs());
+  DeclareVectorOutputSlice("r_dot", task_coordinate, 1 + num_dofs_, 1);
   rigid_body_terms_port_ =
       DeclareAbstractOutputPort("rigid_body_terms", berul::CoupledChainState{},
                                 &BerulFinger::CalcRigidBodyTerms, DependsOn::NoInputs())
@@ -247,20 +247,16 @@ void BerulFinger::CalcFingertip(const Context& context, VectorView y) const {
 
 void BerulFinger::CalcTaskCoordinate(const Context& context, VectorView y) const {
   const berul::TaskRadius task = TaskCoordinate(context);
+  const int d = num_dofs_;
   y[0] = task.r;
-  y.tail(num_dofs_) = task.jacobian;
+  y.segment(1, d) = task.jacobian;
+  y[1 + d] = y.segment(1, d).dot(context.get_continuous_state().tail(d));  // r_dot = J qd
 }
 
 berul::TaskRadius BerulFinger::TaskCoordinate(const Context& context) const {
   const ConstVectorView center = context.get_numeric_parameter(center_);
   // dr/dtheta = (d tip/dtheta)^T (tip - center) / r.
   return berul::CylindricalRadius(RigidBodyTerms(context), Eigen::Vector2d(center[0], center[1]));
-}
-
-void BerulFinger::CalcRadiusRate(const Context& context, VectorView y) const {
-  y[0] = context.EvalVectorOutput(task_coordinate_port_)
-             .tail(num_dofs_)
-             .dot(context.get_continuous_state().tail(num_dofs_));
 }
 
 // Human-scale values. The paper gives neither link masses nor friction: these are chosen. Link

@@ -41,10 +41,10 @@ class BerulFinger final : public LeafSystem {
   /// Input "torque" (n_dof) [N*m] and, with contact_force_input, "contact_force" (1) [N]: the
   /// force of an object on the fingertip along +r, which adds J^T f to the torques (J = dr/dtheta).
   /// Outputs (state only) "q" (n_dof) [rad], "qd" (n_dof) [rad/s], "link_angles" (n_links) [rad],
-  /// "fingertip" (2) [m] in the finger-base frame, "task_coordinate" (1 + n_dof): r [m] then
-  /// J = dr/dtheta [m/rad] (computed once per state and shared by r, r_dot and the contact
-  /// force's J^T f), "r" (1) [m] (a slice of task_coordinate), "r_dot" (1) [m/s], and the
-  /// abstract "rigid_body_terms"
+  /// "fingertip" (2) [m] in the finger-base frame, "task_coordinate" (2 + n_dof): r [m], then
+  /// J = dr/dtheta [m/rad], then r_dot = J qd [m/s] (computed once per state and shared by the
+  /// contact force's r, r_dot and the plant's J^T f), "r" (1) [m] and "r_dot" (1) [m/s] (slices
+  /// of task_coordinate), and the abstract "rigid_body_terms"
   /// (berul::CoupledChainState): C^T M C, C^T V qd, C^T G and the fingertip kinematics, from one
   /// sin/cos per link once per state, shared by the derivatives, task_coordinate and fingertip.
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
@@ -75,7 +75,6 @@ class BerulFinger final : public LeafSystem {
   void CalcQd(const Context& context, VectorView y) const;
   void CalcLinkAngles(const Context& context, VectorView y) const;
   void CalcFingertip(const Context& context, VectorView y) const;
-  void CalcRadiusRate(const Context& context, VectorView y) const;
   /// r and J = dr/dtheta (through the coupling) at the context's state.
   berul::TaskRadius TaskCoordinate(const Context& context) const;
   void CalcTaskCoordinate(const Context& context, VectorView y) const;

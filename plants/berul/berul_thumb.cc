@@ -250,12 +250,12 @@ BerulThumb::BerulThumb(const BerulThumbParameters& p) {
   DeclareVectorOutputPort("link_angles", n, &BerulThumb::CalcLinkAngles, DependsOn::NoInputs());
   DeclareVectorOutputPort("fingertip", 3, &BerulThumb::CalcFingertip, DependsOn::NoInputs());
   const OutputPort& task_coordinate = DeclareVectorOutputPort(
-      "task_coordinate", 3, &BerulThumb::CalcTaskCoordinate, DependsOn::NoInputs());
+      "task_coordinate", 4, &BerulThumb::CalcTaskCoordinate, DependsOn::NoInputs());
   task_coordinate_port_ = task_coordinate.index();
-  // r is task_coordinate's first element: a slice, so that the contact force's read of r is
-  // one cached computation, not a copy of it.
+  // r and r_dot are task_coordinate's first and last elements: slices, so that the contact
+  // force's reads of them are one cached computation, not copies of it.
   DeclareVectorOutputSlice("r", task_coordinate, 0, 1);
-  DeclareVectorOutputPort("r_dot", 1, &BerulThumb::CalcRadiusRate, DependsOn::NoInputs());
+  DeclareVectorOutputSlice("r_dot", task_coordinate, 3, 1);
   rigid_body_terms_port_ =
       DeclareAbstractOutputPort("rigid_body_terms", berul::ThumbState{},
                                 &BerulThumb::CalcRigidBodyTerms, DependsOn::NoInputs())
@@ -317,8 +317,8 @@ void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView deriva
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
   if (contact_force_input_)
-    rhs +=
-        context.EvalVectorOutput(task_coordinate_port_).tail<2>() * EvalVectorInput(context, 1)[0];
+    rhs += context.EvalVectorOutput(task_coordinate_port_).segment<2>(1) *
+           EvalVectorInput(context, 1)[0];
   derivatives.head<2>() = theta_dot;
   // M is diagonal (see the header).
   const ConstVectorView actuator = context.get_numeric_parameter(actuator_inertia_);
@@ -348,7 +348,8 @@ void BerulThumb::CalcFingertip(const Context& context, VectorView y) const {
 void BerulThumb::CalcTaskCoordinate(const Context& context, VectorView y) const {
   const berul::TaskRadius task = TaskCoordinate(context);
   y[0] = task.r;
-  y.tail<2>() = task.jacobian.head<2>();
+  y.segment<2>(1) = task.jacobian.head<2>();
+  y[3] = y.segment<2>(1).dot(context.get_continuous_state().tail<2>());  // r_dot = J theta'
 }
 
 berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
@@ -360,12 +361,6 @@ berul::TaskRadius BerulThumb::TaskCoordinate(const Context& context) const {
   out.jacobian = berul::JointVector::Zero(2);
   if (out.r > 0) out.jacobian.noalias() = tip.tip_jacobian.transpose() * (e / out.r);
   return out;
-}
-
-void BerulThumb::CalcRadiusRate(const Context& context, VectorView y) const {
-  y[0] = context.EvalVectorOutput(task_coordinate_port_)
-             .tail<2>()
-             .dot(context.get_continuous_state().tail<2>());
 }
 
 // Human-scale, chosen (the paper gives no dimensions or masses for the thumb).

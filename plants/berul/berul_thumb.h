@@ -110,9 +110,9 @@ class BerulThumb final : public LeafSystem {
   /// Input "torque" (2) [N*m] on (push-rod, abduction) and, with contact_force_input,
   /// "contact_force" (1) [N] along +r (adds J^T f, J = dr/dtheta). Outputs (state only) "q" (2)
   /// [rad], "qd" (2) [rad/s], "link_angles" (n_links) [rad], "fingertip" (3) [m],
-  /// "task_coordinate" (3): r [m] then J = dr/dtheta (2) [m/rad] (computed once per state and
-  /// shared by r, r_dot and the contact force's J^T f), "r" (1) [m] (a slice of
-  /// task_coordinate), "r_dot" (1) [m/s], and the abstract
+  /// "task_coordinate" (4): r [m], then J = dr/dtheta (2) [m/rad], then r_dot = J theta' [m/s]
+  /// (computed once per state and shared by the contact force's r, r_dot and the plant's J^T f),
+  /// "r" (1) [m] and "r_dot" (1) [m/s] (slices of task_coordinate), and the abstract
   /// "rigid_body_terms" (berul::ThumbState): M, V theta', G and the tip kinematics from one
   /// sin/cos per link once per state, shared by the derivatives, task_coordinate and fingertip.
   /// Parameters: link_lengths [m], link_masses [kg], coupling [1], link_angle_offset [rad],
@@ -134,7 +134,6 @@ class BerulThumb final : public LeafSystem {
   void CalcQd(const Context& context, VectorView y) const;
   void CalcLinkAngles(const Context& context, VectorView y) const;
   void CalcFingertip(const Context& context, VectorView y) const;
-  void CalcRadiusRate(const Context& context, VectorView y) const;
   berul::TaskRadius TaskCoordinate(const Context& context) const;
   void CalcTaskCoordinate(const Context& context, VectorView y) const;
   void CalcRigidBodyTerms(const Context& context, berul::ThumbState* terms) const;
