@@ -2,7 +2,8 @@
 // controller, posture controller, pressure sensor and G_f tuner at 1 kHz, on the hard rubber
 // ball) simulated for 60 s with its registered integrator. Compares simulated time with wall
 // time: the last line is realtime_factor=<simulated s / wall s> (issue target >= 500, goal >=
-// 2000). Run on an idle machine; one run (it takes about a minute at the measured speed).
+// 2000). Run on an idle machine; one run (0.3 s at ~200x). Wall times vary on a shared machine:
+// callgrind instruction counts (README, Benchmarks) are the steadier measure.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
