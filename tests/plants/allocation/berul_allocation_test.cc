@@ -6,6 +6,7 @@
 #include "../../allocation_counter.h"
 #include "blocks/compliance/ismc_task_controller.h"
 #include "blocks/compliance/posture_controller.h"
+#include "blocks/compliance/task_space_model_evaluator.h"
 #include "blocks/math/sum.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
@@ -22,10 +23,11 @@ using namespace handsim;
 namespace {
 
 // A BERUL finger or thumb on the rubber ball under its ISMC and posture controllers (as the
-// paper-003 loops, without sensor and tuner): every BERUL callback on the hot path.
+// paper-003 loops, without sensor and tuner): every BERUL callback on the hot path. With
+// shared_model, both controllers read one TaskSpaceModelEvaluator, as in diagrams/.
 template <class Plant, class Params, class Model>
-std::unique_ptr<Diagram> GraspLoop(Params p, const IsmcSettings& ismc_settings,
-                                   const PostureSettings& posture_settings) {
+std::unique_ptr<Diagram> GraspLoop(Params p, IsmcSettings ismc_settings,
+                                   PostureSettings posture_settings, bool shared_model) {
   p.contact_force_input = true;
   DiagramBuilder b;
   auto* plant = b.AddNamedSystem<Plant>("plant", p);
@@ -36,8 +38,17 @@ std::unique_ptr<Diagram> GraspLoop(Params p, const IsmcSettings& ismc_settings,
   ball.radius = r0 - ball.pad_radius - 0.002;  // touched after 2 mm
   auto* object = b.AddNamedSystem<GraspedObject>("object", ball);
   auto* demand = b.AddNamedSystem<Constant>("r_d", r0 - 0.005, "m");
+  ismc_settings.model_terms_input = shared_model;
+  posture_settings.model_terms_input = shared_model;
   auto* ismc = b.AddNamedSystem<IsmcTaskController>("ismc", model, ismc_settings);
   auto* posture = b.AddNamedSystem<PostureController>("posture", model, posture_settings);
+  if (shared_model) {
+    auto* terms = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", model);
+    b.Connect(*plant, "q", *terms, "q");
+    b.Connect(*plant, "qd", *terms, "qd");
+    b.Connect(*terms, "terms", *ismc, "model_terms");
+    b.Connect(*terms, "terms", *posture, "model_terms");
+  }
   auto* sum = b.AddNamedSystem<Sum>("sum", "++", n);
   b.Connect(*plant, "r", *object, "r");
   b.Connect(*plant, "r_dot", *object, "r_dot");
@@ -69,12 +80,16 @@ long AllocationsWhileRunning(const Diagram& diagram) {
 }  // namespace
 
 TEST_CASE("a BERUL grasp loop allocates no heap memory once it runs") {
-  const auto index = GraspLoop<BerulFinger, BerulFingerParameters, FingerTaskSpaceModel>(
-      IndexFingerParameters(), IndexFingerIsmcSettings(), IndexFingerPostureSettings());
-  CHECK(AllocationsWhileRunning(*index) == 0);
-  const auto thumb = GraspLoop<BerulThumb, BerulThumbParameters, ThumbTaskSpaceModel>(
-      ThumbParameters(), ThumbIsmcSettings(), ThumbPostureSettings());
-  CHECK(AllocationsWhileRunning(*thumb) == 0);
+  for (const bool shared_model : {false, true}) {
+    INFO("shared model evaluation " << shared_model);
+    const auto index = GraspLoop<BerulFinger, BerulFingerParameters, FingerTaskSpaceModel>(
+        IndexFingerParameters(), IndexFingerIsmcSettings(), IndexFingerPostureSettings(),
+        shared_model);
+    CHECK(AllocationsWhileRunning(*index) == 0);
+    const auto thumb = GraspLoop<BerulThumb, BerulThumbParameters, ThumbTaskSpaceModel>(
+        ThumbParameters(), ThumbIsmcSettings(), ThumbPostureSettings(), shared_model);
+    CHECK(AllocationsWhileRunning(*thumb) == 0);
+  }
   // The ring finger has one dof: ISMC alone (the posture controller needs a null space).
   BerulFingerParameters ring = RingFingerParameters();
   ring.contact_force_input = true;
