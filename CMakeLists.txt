@@ -15,6 +15,7 @@ option(HANDSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(HANDSIM_BUILD_TESTS "Build the Catch2 tests" ON)
 option(HANDSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(HANDSIM_BUILD_EXAMPLES "Build the examples" ON)
+option(HANDSIM_BUILD_APPS "Build the handsim command (apps/handsim)" ON)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -37,6 +38,11 @@ add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(plants)
 add_subdirectory(diagrams)
+add_subdirectory(analysis)
+
+if(HANDSIM_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
 
 if(HANDSIM_BUILD_EXAMPLES)
   add_subdirectory(examples)

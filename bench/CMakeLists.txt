@@ -4,11 +4,8 @@ target_link_libraries(engine_overhead PRIVATE handsim_blocks handsim_warnings
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
-# The batch runner and the handsim command exist only when the examples are built.
-if(TARGET handsim_batch)
-  add_executable(batch_scaling batch_scaling.cc)
-  target_link_libraries(batch_scaling PRIVATE handsim_batch handsim_warnings)
-endif()
+add_executable(batch_scaling batch_scaling.cc)
+target_link_libraries(batch_scaling PRIVATE handsim_analysis handsim_warnings)
 if(TARGET handsim)
   add_executable(cli_overhead cli_overhead.cc)
   target_link_libraries(cli_overhead PRIVATE handsim_warnings)
@@ -24,7 +21,5 @@ add_executable(bullet_contact bullet_contact.cc)
 target_link_libraries(bullet_contact PRIVATE handsim_diagrams handsim_warnings)
 
 # paper 000: the 500-run bolt_insertion Monte Carlo through the batch library (runs_per_second).
-if(TARGET handsim_batch)
-  add_executable(bolt_batch bolt_batch.cc)
-  target_link_libraries(bolt_batch PRIVATE handsim_batch handsim_warnings)
-endif()
+add_executable(bolt_batch bolt_batch.cc)
+target_link_libraries(bolt_batch PRIVATE handsim_analysis handsim_warnings)

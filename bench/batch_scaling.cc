@@ -23,7 +23,7 @@
 #include <sstream>
 #include <string>
 
-#include "examples/handsim/batch/batch.h"
+#include "analysis/batch.h"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "examples/handsim/batch/batch.h"
+#include "analysis/batch.h"
 
 namespace {
 

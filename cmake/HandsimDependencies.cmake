@@ -7,7 +7,8 @@ find_package(Bullet 3.24 REQUIRED)  # used by plants/bullet
 if(HANDSIM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()
-# The handsim command (examples/handsim): command line, run configs and batch specs, run.json.
+# The handsim command (apps/handsim) and batches (analysis/): command line, run configs and batch
+# specs, run.json.
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "blocks/sinks/signal_log.h"
@@ -87,7 +88,23 @@ class DiagramRegistry {
   std::vector<StudyEntry> studies_;
 };
 
-/// The registry holding every diagram that ships with handsim.
+/// The registry holding every diagram that ships with handsim: every function named by a
+/// HANDSIM_REGISTER_DIAGRAMS line in a file under diagrams/, called in the order of the files'
+/// paths.
 const DiagramRegistry& BuiltinDiagrams();
+
+}  // namespace handsim
+
+/// Registers the diagrams and studies of one file: define `void Function(DiagramRegistry*)` in
+/// namespace handsim, then write `HANDSIM_REGISTER_DIAGRAMS(Function);` on a line of its own after
+/// it. The build scans the files under diagrams/ for these lines (cmake/HandsimCollectDiagrams.cmake)
+/// and calls each function from BuiltinDiagrams(), so adding a diagram edits no central list. The
+/// macro itself only checks the function's signature.
+#define HANDSIM_REGISTER_DIAGRAMS(function)                                                 \
+  static_assert(std::is_same_v<decltype(&::handsim::function),                             \
+                               void (*)(::handsim::DiagramRegistry*)>,                     \
+                "HANDSIM_REGISTER_DIAGRAMS needs a function void(DiagramRegistry*) in namespace handsim")
+
+namespace handsim {
 
 }  // namespace handsim

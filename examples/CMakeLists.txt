@@ -1,8 +1,4 @@
-# Example programs and the handsim command. examples/consumer is a separate project (built
+# Example programs. examples/consumer is a separate project (built
 # against the installed package by scripts/check), not part of this build.
 add_executable(mass_spring_pid mass_spring_pid.cc)
 target_link_libraries(mass_spring_pid PRIVATE handsim_diagrams handsim_warnings)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/handsim/CMakeLists.txt)
-  add_subdirectory(handsim)
-endif()

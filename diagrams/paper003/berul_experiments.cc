@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "diagrams/berul_finger_loop.h"
+#include "diagrams/paper003/berul_finger_loop.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "framework/diagram_builder.h"
@@ -517,5 +517,7 @@ void RegisterPaper003Diagrams(DiagramRegistry* registry) {
   RegisterGrasps(registry);
   RegisterStudies(registry);
 }
+
+HANDSIM_REGISTER_DIAGRAMS(RegisterPaper003Diagrams);
 
 }  // namespace handsim

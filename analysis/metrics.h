@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "blocks/sinks/signal_log.h"
-#include "examples/handsim/batch/spec.h"
+#include "analysis/spec.h"
 
 namespace handsim::batch {
 

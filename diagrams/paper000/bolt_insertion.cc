@@ -282,4 +282,6 @@ void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
   registry->AddStudy(MonteCarloStudy());
 }
 
+HANDSIM_REGISTER_DIAGRAMS(RegisterBoltInsertionDiagrams);
+
 }  // namespace handsim

@@ -14,9 +14,7 @@ target_link_libraries(handsim_cli
   PRIVATE CLI11::CLI11 yaml-cpp handsim_warnings)
 target_compile_definitions(handsim_cli PRIVATE HANDSIM_VERSION="${PROJECT_VERSION}")
 
-# handsim batch lives in its own folder.
-add_subdirectory(batch)
-target_link_libraries(handsim_cli PRIVATE handsim_batch)
+target_link_libraries(handsim_cli PRIVATE handsim_analysis)
 
 add_executable(handsim main.cc)
 target_link_libraries(handsim PRIVATE handsim_cli handsim_warnings)

@@ -1,4 +1,4 @@
-#include "examples/handsim/batch/metrics.h"
+#include "analysis/metrics.h"
 
 #include <algorithm>
 #include <cmath>

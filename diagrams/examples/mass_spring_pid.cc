@@ -106,4 +106,6 @@ void RegisterExampleDiagrams(DiagramRegistry* registry) {
   registry->Add(sampled);
 }
 
+HANDSIM_REGISTER_DIAGRAMS(RegisterExampleDiagrams);
+
 }  // namespace handsim

@@ -1,4 +1,4 @@
-#include "examples/handsim/batch/sampling.h"
+#include "analysis/sampling.h"
 
 #include <algorithm>
 #include <cmath>

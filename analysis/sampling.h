@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "examples/handsim/batch/spec.h"
+#include "analysis/spec.h"
 
 namespace handsim::batch {
 

@@ -1,5 +1,5 @@
 // RunBatch: spec -> prepared diagram -> journal -> thread pool (and MPI ranks) -> summary.csv.
-#include "examples/handsim/batch/batch.h"
+#include "analysis/batch.h"
 
 #include <signal.h>
 
@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "diagrams/run.h"
-#include "examples/handsim/batch/journal.h"
-#include "examples/handsim/batch/metrics.h"
-#include "examples/handsim/batch/progress.h"
-#include "examples/handsim/batch/sampling.h"
-#include "examples/handsim/batch/spec.h"
+#include "analysis/journal.h"
+#include "analysis/metrics.h"
+#include "analysis/progress.h"
+#include "analysis/sampling.h"
+#include "analysis/spec.h"
 
 #ifdef HANDSIM_WITH_MPI
 // Only the C API: the deprecated C++ bindings would need libmpi_cxx.

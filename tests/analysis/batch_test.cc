@@ -1,7 +1,7 @@
 // Tests of handsim batch: the spec reader's errors, the run numbering and sampling, the metrics
 // against hand-computed values, and whole batches -- determinism over thread counts, isolated
 // failures, resume after a kill or an interrupt, refusal of another spec's journal.
-#include "examples/handsim/batch/batch.h"
+#include "analysis/batch.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -22,10 +22,10 @@
 #include <thread>
 #include <vector>
 
-#include "examples/handsim/batch/journal.h"
-#include "examples/handsim/batch/metrics.h"
-#include "examples/handsim/batch/sampling.h"
-#include "examples/handsim/batch/spec.h"
+#include "analysis/journal.h"
+#include "analysis/metrics.h"
+#include "analysis/sampling.h"
+#include "analysis/spec.h"
 
 namespace handsim::batch {
 namespace {

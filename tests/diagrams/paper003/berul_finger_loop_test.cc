@@ -1,7 +1,7 @@
 // Paper 003's Fig 4 loop in closed loop on the BERUL plants: the static grasp force against the
 // equilibrium of the reference model and the object's law, the yield under a push against the
 // reference model's closed form, and the G_f tuner's trends with F_L2 and with the object.
-#include "diagrams/berul_finger_loop.h"
+#include "diagrams/paper003/berul_finger_loop.h"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-#include "examples/handsim/batch/progress.h"
+#include "analysis/progress.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "diagrams/berul_finger_loop.h"
+#include "diagrams/paper003/berul_finger_loop.h"
 
 #include <cmath>
 #include <numbers>

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "examples/handsim/batch/spec.h"
+#include "analysis/spec.h"
 
 namespace handsim::batch {
 

@@ -480,4 +480,6 @@ void RegisterStiffnessControlDiagrams(DiagramRegistry* registry) {
   AddPerturbationStudy(registry);
 }
 
+HANDSIM_REGISTER_DIAGRAMS(RegisterStiffnessControlDiagrams);
+
 }  // namespace handsim

@@ -1,4 +1,4 @@
-#include "examples/handsim/batch/spec.h"
+#include "analysis/spec.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-#include "examples/handsim/batch/journal.h"
+#include "analysis/journal.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "artifacts.h"
-#include "batch/batch.h"
+#include "analysis/batch.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "external_tools.h"

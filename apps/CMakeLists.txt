@@ -1,0 +1,2 @@
+# The product programs built on the libraries: today the handsim command.
+add_subdirectory(handsim)
