@@ -10,12 +10,9 @@
 namespace handsim::batch {
 
 /// The metric `kind` of column `column` of `log`; empty when it has no value (an empty log, or a
-/// first-crossing that never happens). `threshold` is for first-crossing only.
-///  final: the last sample; min, max, abs-max: over the samples;
-///  mean: trapezoid integral / time span; rms: sqrt(trapezoid integral of v^2 / time span)
-///  (with a single sample, or no time span, both are taken over the samples alone);
-///  first-crossing: the first time the signal goes from below `threshold` to at or above it,
-///  linearly interpolated between the two samples (a signal starting above must dip first).
+/// first-crossing that never happens). `threshold` is for first-crossing only. The definitions
+/// are blocks/sinks/signal_statistics.h's (mean and rms over time by the trapezoid rule), the
+/// same that the studies and the report use.
 std::optional<double> ComputeMetric(const SignalLog& log, int column, MetricKind kind,
                                     double threshold = 0);
 

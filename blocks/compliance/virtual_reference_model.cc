@@ -119,4 +119,18 @@ ReferenceModelGains VirtualReferenceModel::FromPaperGains(double K_s, double K_i
   return {K_s, K_i, G_f_paper * metres_per_paper_length_unit / sensor_newtons_per_volt};
 }
 
+double VirtualReferenceModel::UnitStepResponse(double K_s, double K_i, double t) {
+  const double w = NaturalFrequency(K_i), zeta = DampingRatio(K_s, K_i);
+  if (t <= 0) return 0;
+  if (zeta < 1) {
+    const double wd = w * std::sqrt(1 - zeta * zeta);
+    return 1 - std::exp(-zeta * w * t) *
+                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+  }
+  if (zeta == 1) return 1 - std::exp(-w * t) * (1 + w * t);
+  const double root = w * std::sqrt(zeta * zeta - 1);
+  const double p1 = -zeta * w + root, p2 = -zeta * w - root;
+  return 1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2);
+}
+
 }  // namespace handsim

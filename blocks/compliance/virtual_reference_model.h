@@ -59,6 +59,9 @@ class VirtualReferenceModel final : public LeafSystem {
   static double NaturalFrequency(double K_i);
   /// zeta = K_s / (2 sqrt(K_i)).
   static double DampingRatio(double K_s, double K_i);
+  /// The model's closed-form response to a unit step of G_f f_s / K_i from rest at t = 0: x(t)
+  /// of x'' + K_s x' + K_i x = K_i for t > 0 (0 for t <= 0), under-, critically or over-damped.
+  static double UnitStepResponse(double K_s, double K_i, double t);
   /// (K_s, K_i) from (zeta, omega_n): K_s = 2 zeta omega_n, K_i = omega_n^2; G_f is kept.
   static ReferenceModelGains FromDampingRatio(double zeta, double omega_n, double G_f);
   /// m_v = 1/G_f, c_v = K_s m_v, k_v = K_i m_v. Needs G_f > 0.

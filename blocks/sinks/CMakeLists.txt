@@ -1,1 +1,1 @@
-target_sources(handsim_blocks PRIVATE logger.cc signal_log.cc)
+target_sources(handsim_blocks PRIVATE logger.cc signal_log.cc signal_statistics.cc)

@@ -22,6 +22,7 @@
 #include "blocks/math/gain.h"
 #include "blocks/math/mux.h"
 #include "blocks/math/sum.h"
+#include "blocks/sinks/signal_statistics.h"
 #include "blocks/sources/constant.h"
 #include "blocks/sources/dgama_source.h"
 #include "blocks/sources/signal_generator.h"
@@ -333,38 +334,19 @@ std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
                                    : "assembly_stiffness_control_no_perturbation");
 }
 
-std::vector<double> Deviation(const SignalLog& log, const std::string& a, const std::string& b) {
-  std::vector<double> x = log.Column(a);
-  const std::vector<double> y = log.Column(b);
-  for (size_t r = 0; r < x.size(); ++r) x[r] -= y[r];
-  return x;
-}
-
-double Rms(const std::vector<double>& x) {
-  double sum = 0;
-  for (double v : x) sum += v * v;
-  return x.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(x.size()));
-}
-
-double MaxAbs(const std::vector<double>& x) {
-  double m = 0;
-  for (double v : x) m = std::max(m, std::abs(v));
-  return m;
-}
-
 std::vector<KeyFigure> EntryKeyFigures(const SignalLog& log) {
   std::vector<KeyFigure> k;
   for (int j = 1; j <= kJointsPerFinger; ++j) {
     const std::string s = std::to_string(j);
     k.push_back({"finger 1 joint " + s + ": RMS angle - angle command",
-                 Rms(Deviation(log, "finger1.angle_" + s, "finger1.angle_command_" + s)), "rad", "",
+                 Rms(LoggedDifference(log, "finger1.angle_" + s, "finger1.angle_command_" + s)), "rad", "",
                  "the deflection of the joint spring under its torque command and dGama"});
     k.push_back({"finger 1 joint " + s + ": peak |motor torque|",
-                 MaxAbs(log.Column("finger1.torque_" + s)), "N*m", "", "Fig 8 (couple)"});
+                 MaxAbsValue(LoggedSignal(log, "finger1.torque_" + s)), "N*m", "", "Fig 8 (couple)"});
   }
   double grip = 0;
   for (int i = 1; i <= kFingers; ++i)
-    grip = std::max(grip, MaxAbs(log.Column("grip_force_variation_" + std::to_string(i))));
+    grip = std::max(grip, MaxAbsValue(LoggedSignal(log, "grip_force_variation_" + std::to_string(i))));
   k.push_back({"peak |grip force variation|", grip, "N", "",
                "Fig 7: eq 13 from the test data's contact force"});
   return k;
@@ -438,22 +420,18 @@ void AddPerturbationStudy(DiagramRegistry* registry) {
     const RunResult with = RunDefault(BuiltinDiagrams(), "assembly_stiffness_control");
     const RunResult without =
         RunDefault(BuiltinDiagrams(), "assembly_stiffness_control_no_perturbation");
-    const int rows = std::min(with.log.rows(), without.log.rows());
     std::vector<KeyFigure> k;
     for (int j = 1; j <= kJointsPerFinger; ++j) {
       const std::string s = std::to_string(j);
-      std::vector<double> d_angle(rows), d_torque(rows);
-      const std::vector<double> a1 = with.log.Column("finger1.angle_" + s),
-                                a0 = without.log.Column("finger1.angle_" + s),
-                                t1 = with.log.Column("finger1.torque_" + s),
-                                t0 = without.log.Column("finger1.torque_" + s),
-                                kk = with.log.Column("finger1.stiffness_" + s);
-      double mean_compliance = 0;  // time average of 1 / K_theta [rad/(N*m)]
-      for (int r = 0; r < rows; ++r) {
-        d_angle[r] = a1[r] - a0[r];
-        d_torque[r] = t1[r] - t0[r];
-        mean_compliance += 1.0 / (kk[r] * rows);
-      }
+      // Same commands and log period in both runs: compare them sample by sample.
+      const SampledSignal d_angle = Difference(LoggedSignal(with.log, "finger1.angle_" + s),
+                                               LoggedSignal(without.log, "finger1.angle_" + s));
+      const SampledSignal d_torque =
+          Difference(LoggedSignal(with.log, "finger1.torque_" + s),
+                     LoggedSignal(without.log, "finger1.torque_" + s));
+      SampledSignal compliance = LoggedSignal(with.log, "finger1.stiffness_" + s);
+      for (double& v : compliance.values) v = 1.0 / v;
+      const double mean_compliance = TimeAverage(compliance);  // of 1 / K_theta [rad/(N*m)]
       // A perturbation held much longer than the joint's time constants would deflect the joint
       // spring statically, by sigma / K_theta; the joints filter the 20 ms samples, so the
       // measured change is expected below this estimate where K_theta is soft (slow joints).

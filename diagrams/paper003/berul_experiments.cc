@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/sinks/signal_statistics.h"
 #include "diagrams/paper003/berul_finger_loop.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
@@ -29,43 +30,6 @@ std::string Fixed(double x, int digits = 3) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, x);
   return buffer;
-}
-
-// ---- statistics of logged signals ----
-double Rms(const SignalLog& log, const std::string& a, const std::string& b, double t_from = 0) {
-  const std::vector<double> x = log.Column(a), y = log.Column(b);
-  double sum = 0;
-  int n = 0;
-  for (int r = 0; r < log.rows(); ++r) {
-    if (log.times[r] < t_from) continue;
-    sum += (x[r] - y[r]) * (x[r] - y[r]);
-    ++n;
-  }
-  return n ? std::sqrt(sum / n) : 0.0;
-}
-
-double MaxAbs(const SignalLog& log, const std::string& a, double t_from = 0) {
-  const std::vector<double> x = log.Column(a);
-  double m = 0;
-  for (int r = 0; r < log.rows(); ++r)
-    if (log.times[r] >= t_from) m = std::max(m, std::abs(x[r]));
-  return m;
-}
-
-double Final(const SignalLog& log, const std::string& a) { return log.Column(a).back(); }
-
-// Closed-form unit-step response of x'' + K_s x' + K_i x = K_i u from rest (zeta != 1).
-double UnitStepResponse(double K_s, double K_i, double t) {
-  if (t <= 0) return 0;
-  const double w = std::sqrt(K_i), zeta = K_s / (2 * w);
-  if (zeta < 1) {
-    const double wd = w * std::sqrt(1 - zeta * zeta);
-    return 1 - std::exp(-zeta * w * t) *
-                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
-  }
-  const double root = w * std::sqrt(zeta * zeta - 1);
-  const double p1 = -zeta * w + root, p2 = -zeta * w - root;
-  return 1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2);
 }
 
 // ---- the experiments' settings ----
@@ -206,14 +170,14 @@ void RegisterIsmcFinger(DiagramRegistry* registry) {
     const FingerLoopOptions o = IsmcFingerOptions();
     const double predicted = PredictedStaticForce(o);
     std::vector<KeyFigure> k;
-    k.push_back({"final contact force f_s", Final(log, "f_s"), "N", "",
+    k.push_back({"final contact force f_s", FinalValue(LoggedSignal(log, "f_s")), "N", "",
                  "static prediction K_i (r - r_d) = G_f F: " + Fixed(predicted, 4) + " N"});
-    k.push_back({"RMS of r - r_r after 0.5 s", Rms(log, "r", "r_r", 0.5), "m", "",
+    k.push_back({"RMS of r - r_r after 0.5 s", Rms(LoggedDifference(log, "r", "r_r", 0.5)), "m", "",
                  "r should follow the virtual demand r_r (eq 20 with s = 0)"});
-    k.push_back({"largest |s|", MaxAbs(log, "s"), "m/s", "",
+    k.push_back({"largest |s|", MaxAbsValue(LoggedSignal(log, "s")), "m/s", "",
                  "bounded by a multiple of delta (eq 7), from t = 0 (s(0) = 0)"});
     // Row 0 is logged before the posture controller's first sample (its held output starts at 0).
-    k.push_back({"final posture cost U", Final(log, "U"), "1", "",
+    k.push_back({"final posture cost U", FinalValue(LoggedSignal(log, "U")), "1", "",
                  "U after the first sample: " + Fixed(log.Column("U").at(1))});
     return k;
   };
@@ -261,7 +225,7 @@ void RegisterCase1(DiagramRegistry* registry) {
       double peak = 0, peak_time = 0;
       for (double t = 0; t <= 5.0; t += 1e-3) {
         const double y = o.gains.G_f * push / K_i *
-                         (UnitStepResponse(K_s, K_i, t) - UnitStepResponse(K_s, K_i, t - width));
+                         (VirtualReferenceModel::UnitStepResponse(K_s, K_i, t) - VirtualReferenceModel::UnitStepResponse(K_s, K_i, t - width));
         if (y > peak) peak = y, peak_time = t;
       }
       const std::vector<double> r = log.Column("r"), r_d = log.Column("r_d");
@@ -274,7 +238,7 @@ void RegisterCase1(DiagramRegistry* registry) {
                    "reference model, closed form: " + Fixed(1e3 * peak, 3) + " mm"});
       k.push_back({"time of the largest yield after the push starts", yield_time, "s", "",
                    "closed form: " + Fixed(peak_time, 3) + " s"});
-      k.push_back({"RMS of r - r_r", Rms(log, "r", "r_r"), "m", "",
+      k.push_back({"RMS of r - r_r", Rms(LoggedDifference(log, "r", "r_r")), "m", "",
                    "r follows r_r (Fig 8: r and r_r overlap)"});
       return k;
     };
@@ -333,7 +297,7 @@ void RegisterCases2And3(DiagramRegistry* registry) {
       k.push_back({d + ": posture cost U at the end", U.back(), "1", "",
                    "after the first sample " + Fixed(U.at(1)) + "; largest rise between samples " +
                        Fixed(rise, 5) + " (eq 17: U decreases while the task rests)"});
-      k.push_back({d + ": RMS of r - r_r", Rms(log, d + ".r", d + ".r_r"), "m", "",
+      k.push_back({d + ": RMS of r - r_r", Rms(LoggedDifference(log, d + ".r", d + ".r_r")), "m", "",
                    "the task keeps priority over the posture"});
     }
     return k;
@@ -355,7 +319,7 @@ void RegisterCases2And3(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     for (BerulDigit d : kDigits) {
       const std::string p = DigitName(d);
-      k.push_back({p + ": RMS tracking error r - r_d", Rms(log, p + ".r", p + ".r_d"), "m", "",
+      k.push_back({p + ": RMS tracking error r - r_d", Rms(LoggedDifference(log, p + ".r", p + ".r_d")), "m", "",
                    "Fig 10: r follows r_d while opening and closing (stroke 20 mm)"});
     }
     return k;
@@ -432,9 +396,9 @@ void RegisterGrasps(DiagramRegistry* registry) {
       for (int i = 0; i < 3; ++i) {
         const std::string p = DigitName(kDigits[i]);
         k.push_back({p + ": tuned G_f (paper units, f_s in V)",
-                     PaperUnitsGf(Final(log, p + ".G_f")), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
+                     PaperUnitsGf(FinalValue(LoggedSignal(log, p + ".G_f"))), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
                      c.table});
-        k.push_back({p + ": final f_s", Final(log, p + ".f_s"), "N", "",
+        k.push_back({p + ": final f_s", FinalValue(LoggedSignal(log, p + ".f_s")), "N", "",
                      "F_L2 = " + Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N"});
       }
       return k;
@@ -459,10 +423,10 @@ void RegisterStudies(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".G_f";
-      const double low = PaperUnitsGf(Final(logs["berul_grasp"], p));
-      const double high = PaperUnitsGf(Final(logs["berul_grasp_rubber_40mV"], p));
-      const double spongy = PaperUnitsGf(Final(logs["berul_grasp_spongy"], p));
-      const double balloon = PaperUnitsGf(Final(logs["berul_grasp_balloon"], p));
+      const double low = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp"], p)));
+      const double high = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], p)));
+      const double spongy = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_spongy"], p)));
+      const double balloon = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_balloon"], p)));
       k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
                    "m/(V*s^2)", "< 0", high < low ? "holds" : "does NOT hold"});
       k.push_back({std::string(DigitName(d)) + ": G_f(balloon) - G_f(spongy), 0.02 V",
@@ -492,7 +456,7 @@ void RegisterStudies(DiagramRegistry* registry) {
       if (!result.ok) throw SimulationError(e.name + ": " + result.error);
       for (int i = 0; i < 3; ++i) {
         const std::string p = DigitName(kDigits[i]);
-        rms[with_ismc][i] = Rms(result.log, p + ".r", p + ".r_d");
+        rms[with_ismc][i] = Rms(LoggedDifference(result.log, p + ".r", p + ".r_d"));
       }
     }
     for (int i = 0; i < 3; ++i) {

@@ -46,19 +46,8 @@ class PiecewiseConstant final : public LeafSystem {
   std::vector<double> values_;
 };
 
-// Closed-form unit-step response of x'' + 2 zeta w x' + w^2 x = w^2 u, from rest at t = 0.
 double UnitStepResponse(double K_s, double K_i, double t) {
-  if (t <= 0) return 0;
-  const double w = std::sqrt(K_i), zeta = K_s / (2 * w);
-  if (zeta < 1) {
-    const double wd = w * std::sqrt(1 - zeta * zeta);
-    return 1 - std::exp(-zeta * w * t) *
-                   (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
-  }
-  REQUIRE(zeta > 1);  // the critically damped case is not used here
-  const double root = w * std::sqrt(zeta * zeta - 1);
-  const double p1 = -zeta * w + root, p2 = -zeta * w - root;
-  return 1 + (p2 * std::exp(p1 * t) - p1 * std::exp(p2 * t)) / (p1 - p2);
+  return Vrm::UnitStepResponse(K_s, K_i, t);
 }
 
 SimulatorConfig TightConfig() {
@@ -69,6 +58,23 @@ SimulatorConfig TightConfig() {
 }
 
 }  // namespace
+
+TEST_CASE("the reference model's closed-form step response solves x'' + K_s x' + K_i x = K_i from rest") {
+  // Checked by central differences of the formula itself, for an under-, a critically and an
+  // over-damped model: the ODE's residual, x(0) = 0 and x'(0) = 0, and the final value 1.
+  const double h = 1e-4;
+  for (const auto& [K_s, K_i] : {std::pair{4.0, 5.0}, std::pair{4.0, 4.0}, std::pair{25.0, 5.0}}) {
+    auto x = [&](double t) { return Vrm::UnitStepResponse(K_s, K_i, t); };
+    for (double t : {0.05, 0.3, 1.0, 2.5}) {
+      const double xd = (x(t + h) - x(t - h)) / (2 * h);
+      const double xdd = (x(t + h) - 2 * x(t) + x(t - h)) / (h * h);
+      CHECK(std::abs(xdd + K_s * xd + K_i * x(t) - K_i) < 1e-5 * K_i);
+    }
+    CHECK(x(0) == 0);
+    CHECK(std::abs(x(h)) < 1e-6);                 // x(0) = 0 and x'(0) = 0: x(h) = O(h^2)
+    CHECK(x(200.0) == Approx(1.0).margin(1e-9));  // settles at the step's value
+  }
+}
 
 TEST_CASE("case 3's gains K_s = 8, K_i = 18 give omega_n = 4.24 rad/s and zeta = 0.94") {
   CHECK(Vrm::NaturalFrequency(18) == Approx(4.2426406871).epsilon(1e-9));
