@@ -100,18 +100,8 @@ Plan CheckAgainstDiagram(const BatchSpec& spec, const PreparedDiagram& prepared)
   }
   plan.base = prepared.DefaultRequest();
   if (spec.duration > 0) plan.base.t_final = spec.duration;
-  if (!spec.integrator.empty()) {
-    const std::vector<std::string>& names = IntegratorNames();
-    if (std::find(names.begin(), names.end(), spec.integrator) == names.end()) {
-      std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-      fail(spec.integrator_line,
-           "unknown integrator '" + spec.integrator + "' (allowed: " + list + ")");
-    }
-    plan.base.simulator.integrator = spec.integrator;
-  }
-  if (spec.rtol > 0) plan.base.simulator.rtol = spec.rtol;
-  if (spec.atol > 0) plan.base.simulator.atol = spec.atol;
+  for (const SimulatorSetting& setting : spec.simulator)  // checked when the spec was read
+    setting.field->Set(&plan.base.simulator, setting.text);
   return plan;
 }
 
@@ -302,10 +292,10 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
     try {
       std::filesystem::create_directories(out_dir);
       // The effective run settings too: a diagram whose defaults changed is another batch.
-      const std::string settings = "t_final=" + FormatNumber(plan.base.t_final) +
-                                   " integrator=" + plan.base.simulator.integrator +
-                                   " rtol=" + FormatNumber(plan.base.simulator.rtol) +
-                                   " atol=" + FormatNumber(plan.base.simulator.atol) + "\n";
+      std::string settings = "t_final=" + FormatNumber(plan.base.t_final);
+      for (const SimulatorConfigField& f : SimulatorConfigFields())
+        settings += " " + std::string(f.key) + "=" + f.Text(plan.base.simulator);
+      settings += "\n";
       journal =
           std::make_unique<Journal>(journal_path, HashText(spec.Normalized() + settings), runs);
     } catch (const JournalMismatch& e) {

@@ -206,9 +206,8 @@ std::vector<std::string> BatchSpec::parameter_paths() const {
 std::string BatchSpec::Normalized() const {
   std::string s = "handsim-batch-spec v1\ndiagram=" + diagram + "\n";
   Append(&s, "duration", duration);
-  s += "integrator=" + integrator + "\n";
-  Append(&s, "rtol", rtol);
-  Append(&s, "atol", atol);
+  for (const SimulatorSetting& setting : simulator)
+    s += std::string(setting.field->key) + "=" + setting.text + "\n";
   s += "seed=" + std::to_string(seed) + "\n";
   for (const GridParameter& g : grid) {
     s += "grid " + g.path + "\n";
@@ -270,6 +269,14 @@ std::string HashText(const std::string& text) {
   return buf;
 }
 
+// The keys a batch spec may have: its own and the simulator settings.
+std::set<std::string> SpecKeys() {
+  std::set<std::string> keys = {"diagram", "duration", "out", "seed", "save_signals", "grid",
+                                "monte_carlo", "metrics"};
+  for (const SimulatorConfigField& f : SimulatorConfigFields()) keys.emplace(f.key);
+  return keys;
+}
+
 BatchSpec ParseSpec(const std::string& text, const std::string& file) {
   const Reader r(file);
   YAML::Node root;
@@ -280,20 +287,25 @@ BatchSpec ParseSpec(const std::string& text, const std::string& file) {
   }
   if (!root.IsMap()) Fail(file, root.IsNull() ? 1 : LineOf(root), "a batch spec must be a map");
   r.CheckKeys(root, "the batch spec",
-              {"diagram", "duration", "integrator", "rtol", "atol", "out", "seed", "save_signals",
-               "grid", "monte_carlo", "metrics"});
+              SpecKeys());
   BatchSpec spec;
   spec.file = file;
   if (!root["diagram"]) Fail(file, LineOf(root), "the spec needs a diagram");
   spec.diagram = r.String(root["diagram"], "diagram");
   spec.diagram_line = LineOf(root["diagram"]);
   if (root["duration"]) spec.duration = r.Positive(root["duration"], "duration");
-  if (root["integrator"]) {
-    spec.integrator = r.String(root["integrator"], "integrator");
-    spec.integrator_line = LineOf(root["integrator"]);
+  for (const SimulatorConfigField& field : SimulatorConfigFields()) {
+    const YAML::Node node = root[std::string(field.key)];
+    if (!node) continue;
+    if (!node.IsScalar()) r.Fail(node, std::string(field.key) + " must be " + field.Range());
+    try {
+      SimulatorConfig checked;
+      field.Set(&checked, node.Scalar());
+    } catch (const DiagramError& e) {
+      r.Fail(node, e.what());
+    }
+    spec.simulator.push_back({&field, node.Scalar(), LineOf(node)});
   }
-  if (root["rtol"]) spec.rtol = r.Positive(root["rtol"], "rtol");
-  if (root["atol"]) spec.atol = r.Positive(root["atol"], "atol");
   if (root["out"]) spec.out = r.String(root["out"], "out");
   if (root["seed"]) spec.seed = r.Unsigned(root["seed"], "seed");
   if (root["save_signals"]) spec.save_signals = r.Bool(root["save_signals"], "save_signals");

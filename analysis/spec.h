@@ -7,8 +7,8 @@
 //   diagram: mass_spring_pid   # a registered diagram (handsim list)
 //   duration: 2.0              # simulated time per run [s]; default: the diagram's
 //   integrator: cvode-bdf      # cvode-bdf, cvode-adams, arkode-erk, rk4, euler; default: the
-//   rtol: 1e-6                 #   diagram's, as are the tolerances rtol and atol (> 0)
-//   atol: 1e-8
+//   rtol: 1e-6                 #   diagram's, as are the other simulator settings: atol,
+//   atol: 1e-8                 #   max_step, fixed_step, max_steps (framework/simulator_config.h)
 //   out: out/batch_msd         # output directory, relative to the current directory
 //   seed: 42                   # base seed of the Monte Carlo draws (unsigned integer; 0)
 //   save_signals: false        # true: each run's log in <out>/runs/<id>/signals.csv
@@ -36,6 +36,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "framework/simulator_config.h"
+#include "framework/types.h"
 
 namespace handsim::batch {
 
@@ -71,15 +74,20 @@ struct MetricSpec {
   int signal_line = 0;
 };
 
+struct SimulatorSetting {
+  const SimulatorConfigField* field = nullptr;
+  std::string text;  ///< the value as the spec writes it
+  int line = 0;
+};
+
 struct BatchSpec {
   std::string file;  ///< the spec's path, for messages
   std::string diagram;
   int diagram_line = 0;
   double duration = 0;     ///< <= 0: the diagram's
-  std::string integrator;  ///< empty: the diagram's
-  int integrator_line = 0;
-  double rtol = 0;  ///< <= 0: the diagram's
-  double atol = 0;
+  /// The simulator settings the spec gives (keys of SimulatorConfigFields: integrator, rtol,
+  /// atol, max_step, fixed_step, max_steps), each checked; the others are the diagram's.
+  std::vector<SimulatorSetting> simulator;
   std::string out;
   std::uint64_t seed = 0;
   bool save_signals = false;

@@ -11,6 +11,7 @@ add_library(handsim_framework
   plan.cc
   serial_vector_kernels.cc
   simulator.cc
+  simulator_config.cc
   solver_hooks.cc
   system.cc
 )

@@ -10,25 +10,10 @@
 #include <vector>
 
 #include "framework/context.h"
+#include "framework/simulator_config.h"
 #include "framework/system.h"
 
 namespace handsim {
-
-struct SimulatorConfig {
-  /// "cvode-bdf" (stiff, dense direct solver), "cvode-adams", "arkode-erk" (Dormand-Prince 5(4)),
-  /// "rk4" and "euler" (fixed step, for reference).
-  std::string integrator = "cvode-bdf";
-  double rtol = 1e-6;        ///< relative tolerance (adaptive integrators)
-  double atol = 1e-8;        ///< absolute tolerance (adaptive integrators)
-  double max_step = 0;       ///< largest step in s; 0 means no limit
-  double fixed_step = 1e-3;  ///< step of rk4 and euler, in s
-  /// Most integrator steps one AdvanceTo may take before it gives up with a SimulationError
-  /// (a simulation that grinds with ever smaller steps); 0 means no limit.
-  long max_steps = 0;
-};
-
-/// The integrator names SimulatorConfig::integrator accepts.
-const std::vector<std::string>& IntegratorNames();
 
 struct SimulatorStatistics {
   long steps = 0;                     ///< integrator steps taken

@@ -113,21 +113,14 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::string config;
   double t_final = 0;
-  std::string integrator;
-  double rtol = 0;
-  double atol = 0;
-  double max_step = 0;
-  double fixed_step = 0;
+  /// One text per SimulatorConfigFields() entry, with the option that sets it.
+  std::vector<std::string> simulator_texts = std::vector<std::string>(SimulatorConfigFields().size());
+  std::vector<CLI::Option*> simulator_options;
   std::string out_dir;
   bool no_plots = false;
   bool full_duration = false;
   // The options given on the command line, which override the run config.
   CLI::Option* t_final_option = nullptr;
-  CLI::Option* integrator_option = nullptr;
-  CLI::Option* rtol_option = nullptr;
-  CLI::Option* atol_option = nullptr;
-  CLI::Option* max_step_option = nullptr;
-  CLI::Option* fixed_step_option = nullptr;
 };
 
 bool Given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
@@ -149,31 +142,19 @@ RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
   request.parameters = MergeAssignments(std::move(settings.parameters), sets);
   SimulatorConfig& sim = request.simulator;
   if (settings.t_final) request.t_final = *settings.t_final;
-  if (settings.integrator) sim.integrator = *settings.integrator;
-  if (settings.rtol) sim.rtol = *settings.rtol;
-  if (settings.atol) sim.atol = *settings.atol;
-  if (settings.max_step) sim.max_step = *settings.max_step;
-  if (settings.fixed_step) sim.fixed_step = *settings.fixed_step;
+  for (const auto& [field, text] : settings.simulator) field->Set(&sim, text);
   if (Given(o.t_final_option)) request.t_final = o.t_final;
-  if (Given(o.integrator_option)) sim.integrator = o.integrator;
-  if (Given(o.rtol_option)) sim.rtol = o.rtol;
-  if (Given(o.atol_option)) sim.atol = o.atol;
-  if (Given(o.max_step_option)) sim.max_step = o.max_step;
-  if (Given(o.fixed_step_option)) sim.fixed_step = o.fixed_step;
-  request.use_stop_condition = !o.full_duration;
-
-  const auto& names = IntegratorNames();
-  if (std::find(names.begin(), names.end(), sim.integrator) == names.end()) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw UsageError("unknown integrator '" + sim.integrator + "'; one of: " + list);
+  const auto& fields = SimulatorConfigFields();
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (!Given(o.simulator_options[i])) continue;
+    try {
+      fields[i].Set(&sim, o.simulator_texts[i]);
+    } catch (const DiagramError& e) {
+      throw UsageError(e.what());
+    }
   }
+  request.use_stop_condition = !o.full_duration;
   CheckPositive("t_final", request.t_final);
-  CheckPositive("rtol", sim.rtol);
-  CheckPositive("atol", sim.atol);
-  CheckPositive("fixed_step", sim.fixed_step);
-  if (!(sim.max_step >= 0) || !std::isfinite(sim.max_step))
-    throw UsageError("max_step must be 0 (no limit) or positive, not " + ShortNumber(sim.max_step));
   for (const ParameterAssignment& a : request.parameters)
     CheckParameterValue(FindParameter(prepared.parameters(), a.path), a.value);
   return request;
@@ -206,11 +187,19 @@ std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
   }
   j["parameters"] = std::move(parameters);
   const SimulatorConfig& sim = request.simulator;
-  j["integrator"] = sim.integrator;
-  j["rtol"] = sim.rtol;
-  j["atol"] = sim.atol;
-  j["max_step"] = sim.max_step;
-  j["fixed_step"] = sim.fixed_step;
+  for (const SimulatorConfigField& f : SimulatorConfigFields()) {
+    switch (f.kind) {
+      case SimulatorConfigField::Kind::kName:
+        j[std::string(f.key)] = sim.*f.name;
+        break;
+      case SimulatorConfigField::Kind::kReal:
+        j[std::string(f.key)] = sim.*f.real;
+        break;
+      case SimulatorConfigField::Kind::kCount:
+        j[std::string(f.key)] = sim.*f.count;
+        break;
+    }
+  }
   j["t_final"] = request.t_final;
   j["t_reached"] = result.t_reached;
   j["stopped"] = result.stopped;
@@ -281,12 +270,6 @@ std::string DiagramNames() {
   return names;
 }
 
-std::string IntegratorList() {
-  std::string names;
-  for (const std::string& n : IntegratorNames()) names += (names.empty() ? "" : ", ") + n;
-  return names;
-}
-
 }  // namespace
 
 const char* Version() { return HANDSIM_VERSION; }
@@ -332,22 +315,22 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
                   "Set a parameter: path=value, where value is a number (2.5, 1e-3), a vector "
                   "\"[1, 2, 3]\" or a matrix \"[[1, 2], [3, 4]]\"; repeatable; overrides --config")
       ->allow_extra_args(false);
-  run->add_option("--config", run_options.config,
-                  "YAML run config with keys parameters (map path -> value), t_final, integrator, "
-                  "rtol, atol, max_step, fixed_step");
+  std::string config_keys = "parameters (map path -> value), t_final";
+  for (const SimulatorConfigField& f : SimulatorConfigFields())
+    config_keys += ", " + std::string(f.key);
+  run->add_option("--config", run_options.config, "YAML run config with keys " + config_keys);
   run_options.t_final_option = run->add_option("--t-final", run_options.t_final,
                                                "Simulated time [s] (default: the diagram's)");
-  run_options.integrator_option =
-      run->add_option("--integrator", run_options.integrator, "Integrator: " + IntegratorList());
-  run_options.rtol_option =
-      run->add_option("--rtol", run_options.rtol, "Relative tolerance (adaptive integrators)");
-  run_options.atol_option =
-      run->add_option("--atol", run_options.atol, "Absolute tolerance (adaptive integrators)");
-  run_options.max_step_option =
-      run->add_option("--max-step", run_options.max_step, "Largest step [s]; 0 means no limit");
-  run_options.fixed_step_option = run->add_option("--fixed-step", run_options.fixed_step,
-                                                  "Step of the fixed-step integrators rk4 and "
-                                                  "euler [s]");
+  // One option per simulator setting, from the one field list (default: the diagram's).
+  for (size_t i = 0; i < SimulatorConfigFields().size(); ++i) {
+    const SimulatorConfigField& f = SimulatorConfigFields()[i];
+    std::string option = "--" + std::string(f.key);
+    std::replace(option.begin(), option.end(), '_', '-');
+    std::string help = std::string(f.description);
+    help[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(help[0])));
+    run_options.simulator_options.push_back(
+        run->add_option(option, run_options.simulator_texts[i], help + ": " + f.Range()));
+  }
   run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
   run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
   run->add_flag("--full-duration", run_options.full_duration,

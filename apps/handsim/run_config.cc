@@ -174,6 +174,15 @@ ParameterAssignment ParseAssignment(std::string_view text) {
   return {std::move(path), std::move(*value)};
 }
 
+namespace {
+// "parameters, t_final, integrator, rtol, ...": the keys a run config may have.
+std::string KnownKeys() {
+  std::string keys = "parameters, t_final";
+  for (const SimulatorConfigField& f : SimulatorConfigFields()) keys += ", " + std::string(f.key);
+  return keys;
+}
+}  // namespace
+
 RunSettings LoadRunConfig(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw DiagramError("cannot read run config '" + path + "'");
@@ -187,9 +196,8 @@ RunSettings LoadRunConfig(const std::string& path) {
   RunSettings settings;
   if (root.IsNull()) return settings;  // an empty file asks for nothing
   if (!root.IsMap())
-    throw DiagramError(Where(path, root.Mark()) +
-                       ": a run config is a map of keys "
-                       "(parameters, t_final, integrator, rtol, atol, max_step, fixed_step)");
+    throw DiagramError(Where(path, root.Mark()) + ": a run config is a map of keys (" +
+                       KnownKeys() + ")");
   for (const auto& item : root) {
     const YAML::Node& key_node = item.first;
     const YAML::Node& value = item.second;
@@ -205,22 +213,23 @@ RunSettings LoadRunConfig(const std::string& path) {
       }
     } else if (key == "t_final") {
       settings.t_final = YamlNumber(value, path, key);
-    } else if (key == "integrator") {
-      if (!value.IsScalar())
-        throw DiagramError(Where(path, value.Mark()) + ": 'integrator' must be a name");
-      settings.integrator = value.Scalar();
-    } else if (key == "rtol") {
-      settings.rtol = YamlNumber(value, path, key);
-    } else if (key == "atol") {
-      settings.atol = YamlNumber(value, path, key);
-    } else if (key == "max_step") {
-      settings.max_step = YamlNumber(value, path, key);
-    } else if (key == "fixed_step") {
-      settings.fixed_step = YamlNumber(value, path, key);
     } else {
-      throw DiagramError(Where(path, key_node.Mark()) + ": unknown key '" + key +
-                         "'; known: parameters, t_final, integrator, rtol, atol, max_step, "
-                         "fixed_step");
+      const SimulatorConfigField* field = nullptr;
+      for (const SimulatorConfigField& f : SimulatorConfigFields())
+        if (f.key == key) field = &f;
+      if (field == nullptr)
+        throw DiagramError(Where(path, key_node.Mark()) + ": unknown key '" + key +
+                           "'; known: " + KnownKeys());
+      if (!value.IsScalar())
+        throw DiagramError(Where(path, value.Mark()) + ": '" + key + "' must be " +
+                           field->Range());
+      try {
+        SimulatorConfig checked;
+        field->Set(&checked, value.Scalar());
+      } catch (const DiagramError& e) {
+        throw DiagramError(Where(path, value.Mark()) + ": " + e.what());
+      }
+      settings.simulator.emplace_back(field, value.Scalar());
     }
   }
   return settings;

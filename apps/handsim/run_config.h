@@ -6,9 +6,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "framework/parameter_paths.h"
+#include "framework/simulator_config.h"
 #include "framework/types.h"
 
 namespace handsim::cli {
@@ -25,15 +27,13 @@ ParameterAssignment ParseAssignment(std::string_view text);
 struct RunSettings {
   std::vector<ParameterAssignment> parameters;
   std::optional<double> t_final;
-  std::optional<std::string> integrator;
-  std::optional<double> rtol;
-  std::optional<double> atol;
-  std::optional<double> max_step;
-  std::optional<double> fixed_step;
+  /// The simulator settings the config gives (SimulatorConfigFields' keys), already checked,
+  /// to apply over the diagram's defaults.
+  std::vector<std::pair<const SimulatorConfigField*, std::string>> simulator;
 };
 
 /// Reads a YAML run config with the keys parameters (a map path -> number, list or list of
-/// lists), t_final, integrator, rtol, atol, max_step and fixed_step. Malformed YAML, an unknown
+/// lists), t_final and the simulator settings (SimulatorConfigFields: integrator, rtol, ...). Malformed YAML, an unknown
 /// key or a bad value throws DiagramError naming the file and the 1-based line.
 RunSettings LoadRunConfig(const std::string& path);
 

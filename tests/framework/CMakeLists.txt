@@ -5,6 +5,7 @@ handsim_add_tests(framework_tests
   integrators_test.cc
   parameter_paths_test.cc
   serial_vector_kernels_test.cc
+  simulator_config_test.cc
 )
 target_link_libraries(framework_tests PRIVATE SUNDIALS::nvecserial_shared)
 # Counts heap allocations with a replaced global operator new: its own executable, and not under
