@@ -1,4 +1,4 @@
-// Example: a mass-spring-damper positioned by a PID controller following a square-wave
+// Example: a mass-spring-damper positioned by a PID controller following a 0.5 Hz sine
 // set-point, with a continuous controller and with a 1 kHz sampled one. Writes each run's logged
 // signals to OUT/<diagram>/signals.csv and prints how well each tracks the set-point.
 //
