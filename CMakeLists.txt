@@ -35,6 +35,7 @@ if(HANDSIM_SANITIZE)
 endif()
 
 add_subdirectory(framework)
+add_subdirectory(solvers)
 add_subdirectory(blocks)
 add_subdirectory(plants)
 add_subdirectory(diagrams)

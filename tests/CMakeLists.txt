@@ -16,6 +16,7 @@ function(handsim_add_tests target)
 endfunction()
 
 add_subdirectory(framework)
+add_subdirectory(solvers)
 add_subdirectory(blocks)
 add_subdirectory(plants)
 add_subdirectory(diagrams)

@@ -1,5 +1,7 @@
 #include "blocks/stiffness/grasp_stiffness.h"
 
+#include "solvers/levenberg_marquardt.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -493,74 +495,6 @@ class InverseProblem {
   Matrix6d w_;  // diag(weights)
 };
 
-// Levenberg-Marquardt on 0.5 ||r(u)||^2 within lower <= u <= upper.
-struct LmResult {
-  Eigen::VectorXd u;
-  double cost = 0;
-  int iterations = 0;
-  bool converged = false;
-};
-
-LmResult Minimise(const InverseProblem& problem, Eigen::VectorXd u, const Eigen::VectorXd& lower,
-                  const Eigen::VectorXd& upper, const InverseStiffnessOptions& options) {
-  const int m = problem.num_joints();
-  Eigen::Matrix<double, 21, Eigen::Dynamic> jac;
-  Eigen::Matrix<double, 21, 1> r = problem.Residual(u, &jac);
-  LmResult result;
-  double cost = 0.5 * r.squaredNorm();
-  double lambda = -1;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    result.iterations = it + 1;
-    // Stationary within the box: the projected gradient step is (numerically) zero.
-    const Eigen::VectorXd gradient = jac.transpose() * r;
-    const Eigen::VectorXd projected = (u - gradient).cwiseMax(lower).cwiseMin(upper) - u;
-    if (cost < 1e-30 || projected.lpNorm<Eigen::Infinity>() <= 1e-14 * (1 + cost)) {
-      result.converged = true;
-      break;
-    }
-    const Eigen::VectorXd scale =
-        (jac.colwise().squaredNorm().transpose().array() + 1e-12).matrix();
-    if (lambda < 0) lambda = 1e-3;
-    bool accepted = false;
-    while (!accepted && lambda < 1e16) {
-      Eigen::MatrixXd A(21 + m, m);
-      A.topRows(21) = jac;
-      A.bottomRows(m) = (lambda * scale).cwiseSqrt().asDiagonal();
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(21 + m);
-      rhs.head(21) = -r;
-      const Eigen::VectorXd step = SolveBoxConstrainedLeastSquares(A, rhs, lower - u, upper - u);
-      const Eigen::VectorXd u_try = (u + step).cwiseMax(lower).cwiseMin(upper);
-      Eigen::Matrix<double, 21, Eigen::Dynamic> jac_try;
-      const Eigen::Matrix<double, 21, 1> r_try = problem.Residual(u_try, &jac_try);
-      const double cost_try = 0.5 * r_try.squaredNorm();
-      if (cost_try < cost) {
-        const double decrease = cost - cost_try;
-        u = u_try;
-        r = r_try;
-        jac = jac_try;
-        lambda = std::max(lambda / 3, 1e-12);
-        accepted = true;
-        if (decrease <= options.tolerance * cost_try || cost_try < 1e-30) {
-          cost = cost_try;
-          result.converged = true;
-          break;
-        }
-        cost = cost_try;
-      } else {
-        lambda *= 4;
-      }
-    }
-    if (result.converged) break;
-    if (!accepted) {  // no step lowers the cost: a (numerical) minimum
-      result.converged = true;
-      break;
-    }
-  }
-  result.u = u;
-  result.cost = cost;
-  return result;
-}
-
 }  // namespace
 
 double GraspStiffnessDistance(const Matrix6d& realised, const Matrix6d& desired) {
@@ -626,10 +560,11 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
   }
   starts.push_back(best_uniform);
 
-  LmResult best;
+  solvers::LevenbergMarquardtResult best;
   best.cost = kLargeCost;
   for (const Eigen::VectorXd& start : starts) {
-    LmResult r = Minimise(problem, start, lower, upper, options);
+    solvers::LevenbergMarquardtResult r = solvers::MinimiseLeastSquares<21>(
+        problem, start, lower, upper, {options.max_iterations, options.tolerance});
     if (r.cost < best.cost) best = std::move(r);
   }
 
@@ -642,148 +577,6 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
   result.iterations = best.iterations;
   result.converged = best.converged;
   return result;
-}
-
-Eigen::VectorXd SolveBoxConstrainedLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                                                const Eigen::VectorXd& lower,
-                                                const Eigen::VectorXd& upper) {
-  const std::string f = "SolveBoxConstrainedLeastSquares";
-  const Eigen::Index n = A.cols();
-  if (b.size() != A.rows() || lower.size() != n || upper.size() != n)
-    Fail(f, "A is " + std::to_string(A.rows()) + " x " + std::to_string(n) + " but b has " +
-                std::to_string(b.size()) + " rows and the bounds " + std::to_string(lower.size()) +
-                ", " + std::to_string(upper.size()));
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (!(lower[i] <= upper[i]))
-      Fail(f, "bound " + std::to_string(i) + ": lower " + Number(lower[i]) + " > upper " +
-                  Number(upper[i]));
-  enum State { kFree, kAtLower, kAtUpper };
-  std::vector<State> state(n, kFree);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  {  // Start from the unconstrained solution clipped to the box.
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    if (qr.rank() < n) Fail(f, "A must have full column rank");
-    x = qr.solve(b);
-  }
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (x[i] <= lower[i]) {
-      x[i] = lower[i];
-      state[i] = kAtLower;
-    } else if (x[i] >= upper[i]) {
-      x[i] = upper[i];
-      state[i] = kAtUpper;
-    }
-  }
-  const double gradient_tolerance = 1e-13 * (A.norm() * (b.norm() + A.norm() * x.norm()) + 1e-300);
-  const int max_steps = static_cast<int>(20 * n + 20);
-  for (int step = 0; step < max_steps; ++step) {
-    // Minimise over the free variables with the bound ones held; step back into the box when
-    // the minimiser leaves it, binding the variable that hits its bound first.
-    for (int inner = 0; inner <= n; ++inner) {
-      std::vector<Eigen::Index> free;
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (state[i] == kFree) free.push_back(i);
-      if (free.empty()) break;
-      Eigen::VectorXd rhs = b;
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (state[i] != kFree) rhs -= A.col(i) * x[i];
-      Eigen::MatrixXd A_free(A.rows(), static_cast<Eigen::Index>(free.size()));
-      for (std::size_t k = 0; k < free.size(); ++k) A_free.col(k) = A.col(free[k]);
-      const Eigen::VectorXd z = A_free.colPivHouseholderQr().solve(rhs);
-      double alpha = 1;
-      Eigen::Index blocking = -1;
-      for (std::size_t k = 0; k < free.size(); ++k) {
-        const Eigen::Index i = free[k];
-        const double d = z[k] - x[i];
-        double a = 1;
-        if (z[k] < lower[i]) a = (lower[i] - x[i]) / d;
-        if (z[k] > upper[i]) a = (upper[i] - x[i]) / d;
-        if (a < alpha) {
-          alpha = std::max(a, 0.0);
-          blocking = i;
-        }
-      }
-      for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] += alpha * (z[k] - x[free[k]]);
-      if (blocking < 0) break;
-      x[blocking] =
-          z[std::find(free.begin(), free.end(), blocking) - free.begin()] < lower[blocking]
-              ? lower[blocking]
-              : upper[blocking];
-      state[blocking] = x[blocking] == lower[blocking] ? kAtLower : kAtUpper;
-    }
-    // Optimality: no bound variable wants to move into the box.
-    const Eigen::VectorXd descent = A.transpose() * (b - A * x);  // minus the gradient / 2
-    Eigen::Index worst = -1;
-    double worst_violation = gradient_tolerance;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (lower[i] == upper[i]) continue;
-      const double v = state[i] == kAtLower ? descent[i] : state[i] == kAtUpper ? -descent[i] : 0;
-      if (v > worst_violation) {
-        worst_violation = v;
-        worst = i;
-      }
-    }
-    if (worst < 0) break;
-    state[worst] = kFree;
-  }
-  return x;
-}
-
-// ---- ThreeFingerBoltGrasp ----
-
-HandStiffnessModel ThreeFingerBoltGrasp() {
-  using D = BoltGraspDimensions;
-  const double deg = std::numbers::pi / 180;
-  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  HandStiffnessModel hand;
-  for (int i = 0; i < 3; ++i) {
-    const double psi = D::kFingerAzimuths[i] * deg;
-    const Eigen::Vector3d e_r(std::cos(psi), std::sin(psi), 0);
-    const Eigen::Vector3d e_t(-std::sin(psi), std::cos(psi), 0);
-    // From the fingertip back to the palm: link k goes from root[k] to root[k] + l_k d_k.
-    Eigen::Vector3d direction[3], root[3];
-    for (int k = 0; k < 3; ++k) {
-      const double a = D::kLinkInclinations[k] * deg;
-      direction[k] = std::cos(a) * z - std::sin(a) * e_r;
-    }
-    const Eigen::Vector3d tip = D::kBoltRadius * e_r;
-    Eigen::Vector3d end = tip;
-    for (int k = 2; k >= 0; --k) {
-      root[k] = end - D::kLinkLengths[k] * direction[k];
-      end = root[k];
-    }
-    const Eigen::Vector3d axes[3] = {-e_r, e_t, e_t};
-
-    FingerStiffnessModel finger;
-    const Eigen::Vector3d c_axis = -e_r, b_axis = z, a_axis = b_axis.cross(c_axis);
-    finger.fingertip_in_object.rotation.col(0) = a_axis;
-    finger.fingertip_in_object.rotation.col(1) = b_axis;
-    finger.fingertip_in_object.rotation.col(2) = c_axis;
-    finger.fingertip_in_object.position = tip;
-    const Eigen::Matrix3d R_dc = finger.fingertip_in_object.rotation.transpose();
-
-    finger.jacobian.resize(6, 3);
-    for (int k = 0; k < 3; ++k) {
-      // A revolute joint at root[k] about axes[k]: the tip moves with axis x (tip - root).
-      finger.jacobian.col(k).head<3>() = R_dc * axes[k].cross(tip - root[k]);
-      finger.jacobian.col(k).tail<3>() = R_dc * axes[k];
-    }
-    for (int k = 0; k < 3; ++k) {
-      FingerLink link;
-      link.section = SolidCircularSection(D::kLinkLengths[k], D::kLinkDiameter,
-                                          kAluminiumYoungsModulus, kAluminiumShearModulus);
-      Eigen::Matrix3d r_co;
-      r_co.col(0) = direction[k];
-      r_co.col(2) = e_t;
-      r_co.col(1) = e_t.cross(direction[k]);
-      const Eigen::Vector3d distal_end = root[k] + D::kLinkLengths[k] * direction[k];
-      link.pose_in_fingertip.rotation = R_dc * r_co;
-      link.pose_in_fingertip.position = R_dc * (distal_end - tip);
-      finger.links.push_back(link);
-    }
-    hand.fingers.push_back(std::move(finger));
-  }
-  return hand;
 }
 
 }  // namespace handsim::stiffness

@@ -63,9 +63,10 @@ class StiffnessSubsystem final : public LeafSystem {
   ///
   /// Throws DiagramError for a setting outside its range or a model the inverse model refuses
   /// (a singular configuration, a finger without structural compliance that cannot yield).
-  explicit StiffnessSubsystem(
-      const stiffness::HandStiffnessModel& model = stiffness::ThreeFingerBoltGrasp(),
-      const StiffnessStrategySettings& settings = {});
+  /// `model` is the hand's grasp (paper 000's: assembly::ThreeFingerBoltGrasp() in
+  /// plants/assembly): the block knows no hand of its own.
+  explicit StiffnessSubsystem(const stiffness::HandStiffnessModel& model,
+                              const StiffnessStrategySettings& settings = {});
 
   /// The desired grasp stiffness of `step` (1, 2, 3) about C's origin, in C coordinates:
   ///   step 1: diag(k_low, k_high, k_axial, k_rot_high, k_rot_high, k_rot_high);

@@ -214,7 +214,8 @@ StiffnessControlTestData MakeTestData(const StiffnessSubsystem& stiffness) {
 
 std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
   DiagramBuilder b;
-  auto* stiffness = b.AddNamedSystem<StiffnessSubsystem>("stiffness");
+  auto* stiffness =
+      b.AddNamedSystem<StiffnessSubsystem>("stiffness", assembly::ThreeFingerBoltGrasp());
   const StiffnessControlTestData data = MakeTestData(*stiffness);
   auto* schedule =
       b.AddNamedSystem<StrategyStepSchedule>("schedule", data.schedule_times, data.schedule_steps);

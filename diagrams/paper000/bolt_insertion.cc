@@ -25,6 +25,7 @@
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "framework/diagram_builder.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "plants/assembly/bolt_on_surface.h"
 #include "plants/bullet/bullet_bolt_contact.h"
 
@@ -86,7 +87,8 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   // Bullet: the bolt drops in only within the 0.5 mm clearance of the hole centre (see the top).
   if (bullet) strategy_options.square_spacing = 1e-3;
   auto* strategy = b.AddNamedSystem<assembly::AssemblyStrategy>("strategy", strategy_options);
-  auto* stiffness = b.AddNamedSystem<StiffnessSubsystem>("stiffness");
+  auto* stiffness =
+      b.AddNamedSystem<StiffnessSubsystem>("stiffness", assembly::ThreeFingerBoltGrasp());
   auto* hole = b.AddNamedSystem<HolePlacement>("hole");
   assembly::BoltOnSurfaceOptions bolt_options;
   bolt_options.grasp_stiffness_input = true;

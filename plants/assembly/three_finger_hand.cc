@@ -7,7 +7,7 @@
 namespace handsim::assembly {
 namespace {
 
-using Dimensions = stiffness::BoltGraspDimensions;
+using Dimensions = assembly::BoltGraspDimensions;
 
 constexpr double kDegree = std::numbers::pi / 180;
 constexpr double kMaxLinkLength = 1.0;       // [m]: a finger link, not an arm

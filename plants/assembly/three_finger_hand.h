@@ -1,9 +1,9 @@
 // ThreeFingerHand: the kinematics of paper 000's three-finger hand (Fig 2; each finger three
 // revolute joints) as functions of its nine joint angles -- fingertip positions, geometric
-// Jacobians, link frames and the compliant grasping model of stiffness::ThreeFingerBoltGrasp at
+// Jacobians, link frames and the compliant grasping model of assembly::ThreeFingerBoltGrasp at
 // any configuration -- and a block that outputs the fingertip positions and Jacobians.
 //
-// Frames and joints (those of stiffness::ThreeFingerBoltGrasp, generalised to any angles):
+// Frames and joints (those of assembly::ThreeFingerBoltGrasp, generalised to any angles):
 //  - Everything is in the object/palm frame C of ThreeFingerBoltGrasp: z along the bolt axis
 //    towards its tip, the palm on the -z side. Finger i has the azimuth psi_i about z from x,
 //    e_r = (cos psi_i, sin psi_i, 0) (outwards), e_t = (-sin psi_i, cos psi_i, 0).
@@ -25,6 +25,7 @@
 #include <numbers>
 
 #include "blocks/stiffness/grasp_stiffness.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "framework/leaf_system.h"
 
 namespace handsim::assembly {
@@ -37,11 +38,11 @@ using HandJointVector = Eigen::Matrix<double, kHandJoints, 1>;
 /// A finger's fingertip Jacobian: (linear velocity [m/s]; angular velocity [rad/s]) = J qdot.
 using FingerJacobian = Eigen::Matrix<double, 6, kFingerJoints>;
 
-/// The dimensions of the hand. The defaults are those of stiffness::ThreeFingerBoltGrasp
-/// (stiffness::BoltGraspDimensions): the finger roots are placed so that GraspJointAngles() puts
+/// The dimensions of the hand. The defaults are those of assembly::ThreeFingerBoltGrasp
+/// (assembly::BoltGraspDimensions): the finger roots are placed so that GraspJointAngles() puts
 /// the fingertips on the bolt's contact points.
 struct ThreeFingerHandGeometry {
-  using Dimensions = stiffness::BoltGraspDimensions;
+  using Dimensions = assembly::BoltGraspDimensions;
 
   /// l1, l2, l3 [m], each in (0, 1]: from joint 1 to joint 2, joint 2 to joint 3, joint 3 to the
   /// fingertip (contact point). The three fingers are alike.
@@ -58,9 +59,9 @@ struct ThreeFingerHandGeometry {
   /// [m], in (0, 0.1]: the links are solid round rods (only the stiffness model uses it).
   double link_diameter = Dimensions::kLinkDiameter;
   /// E of the link material [Pa], in (0, 1e13] (only the stiffness model uses it).
-  double youngs_modulus = stiffness::kAluminiumYoungsModulus;
+  double youngs_modulus = assembly::kAluminiumYoungsModulus;
   /// G of the link material [Pa], in (0, 1e13] (only the stiffness model uses it).
-  double shear_modulus = stiffness::kAluminiumShearModulus;
+  double shear_modulus = assembly::kAluminiumShearModulus;
   /// What each fingertip contact transmits (only the stiffness model uses it).
   stiffness::ContactType contact = stiffness::ContactType::kPointWithFriction;
 
@@ -96,7 +97,7 @@ class ThreeFingerHandKinematics {
 
   /// The angles [rad] at which the hand is in ThreeFingerBoltGrasp's configuration (with the
   /// default geometry): (0, 30, -120) deg for every finger, from the link inclinations of
-  /// stiffness::BoltGraspDimensions.
+  /// assembly::BoltGraspDimensions.
   static HandJointVector GraspJointAngles();
 
   /// Joint positions and axes, link directions and the fingertip of finger `finger`.

@@ -5,6 +5,7 @@
 // torques (eq 14), and the inverse model recovering the joint stiffness that made a grasp
 // stiffness.
 #include "blocks/stiffness/grasp_stiffness.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include <vector>
 
 using namespace handsim::stiffness;
+using handsim::assembly::BoltGraspDimensions;
+using handsim::assembly::ThreeFingerBoltGrasp;
 using Catch::Contains;
 
 namespace {
@@ -480,25 +483,6 @@ TEST_CASE("the grasp stiffness distance is the log of the stiffness ratios") {
   CHECK(GraspStiffnessDistance(0.5 * K, K) == Approx(GraspStiffnessDistance(2 * K, K)));
 }
 
-TEST_CASE("bounded least squares solves small problems worked out by hand") {
-  // min (x1 - 2)^2 + (x2 + 1)^2 + (x1 + x2 - 3)^2: unconstrained at (8/3, -1/3).
-  Eigen::MatrixXd A(3, 2);
-  A << 1, 0, 0, 1, 1, 1;
-  const Eigen::Vector3d b(2, -1, 3);
-  Eigen::VectorXd x =
-      SolveBoxConstrainedLeastSquares(A, b, Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10));
-  CHECK(x[0] == Approx(8.0 / 3));
-  CHECK(x[1] == Approx(-1.0 / 3));
-  // In [0, 1]^2: x1 = 1 at its bound, then x2 minimises (x2 + 1)^2 + (x2 - 2)^2: x2 = 1/2.
-  x = SolveBoxConstrainedLeastSquares(A, b, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1));
-  CHECK(x[0] == Approx(1.0));
-  CHECK(x[1] == Approx(0.5));
-  // x2 >= 0 only: x2 = 0 at its bound, x1 minimises (x1 - 2)^2 + (x1 - 3)^2: x1 = 5/2.
-  x = SolveBoxConstrainedLeastSquares(A, b, Eigen::Vector2d(-10, 0), Eigen::Vector2d(10, 10));
-  CHECK(x[0] == Approx(2.5));
-  CHECK(x[1] == Approx(0.0).margin(1e-15));
-}
-
 TEST_CASE("bad arguments to the stiffness model are refused with messages") {
   LinkSection s = Rod();
   s.E = -1;
@@ -532,9 +516,4 @@ TEST_CASE("bad arguments to the stiffness model are refused with messages") {
   singular.fingers[1].jacobian.col(2) = singular.fingers[1].jacobian.col(1);
   CHECK_THROWS_WITH(SolveJointStiffness(singular, desired),
                     Contains("singular configuration") && Contains("finger 1"));
-  // Two bounds crossed in the least-squares helper.
-  CHECK_THROWS_AS(
-      SolveBoxConstrainedLeastSquares(Eigen::MatrixXd::Identity(2, 2), Eigen::Vector2d(1, 1),
-                                      Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)),
-      std::invalid_argument);
 }

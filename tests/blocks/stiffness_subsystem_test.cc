@@ -4,6 +4,7 @@
 // forward model (eq 5-11); step 3's desired stiffness has its compliance centre at the bolt tip;
 // bad settings and singular configurations are refused.
 #include "blocks/stiffness/stiffness_subsystem.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -24,7 +25,7 @@ Matrix6d RowMajor(const Vector& v) {
 
 // One block shared by the test cases: its constructor solves three inverse problems.
 const StiffnessSubsystem& DefaultBlock() {
-  static const StiffnessSubsystem block;
+  static const StiffnessSubsystem block(assembly::ThreeFingerBoltGrasp());
   return block;
 }
 
@@ -66,7 +67,7 @@ TEST_CASE("the stiffness subsystem switches settings at the step input and holds
 TEST_CASE("the initial step is held until the input gives a valid one") {
   StiffnessStrategySettings settings;
   settings.initial_step = 2;
-  const StiffnessSubsystem block(stiffness::ThreeFingerBoltGrasp(), settings);
+  const StiffnessSubsystem block(assembly::ThreeFingerBoltGrasp(), settings);
   auto context = block.CreateDefaultContext();
   context->FixInputPort(0, Vector::Constant(1, 0.0));
   CHECK(context->get_discrete_state(0)[0] == 2);
@@ -78,7 +79,7 @@ TEST_CASE("the initial step is held until the input gives a valid one") {
 TEST_CASE("step 1's joint stiffness makes the grasp stiff along Oy and soft along Ox") {
   const StiffnessSubsystem& block = DefaultBlock();
   const StiffnessStrategySettings& s = block.settings();
-  const stiffness::HandStiffnessModel hand = stiffness::ThreeFingerBoltGrasp();
+  const stiffness::HandStiffnessModel hand = assembly::ThreeFingerBoltGrasp();
   for (int step : {1, 2}) {
     INFO("step " << step);
     const Vector k = block.solution(step).joint_stiffness;
@@ -155,7 +156,7 @@ TEST_CASE("the stiffness subsystem lists its settings as fixed parameters with u
 }
 
 TEST_CASE("the stiffness subsystem refuses bad settings and singular configurations") {
-  const stiffness::HandStiffnessModel hand = stiffness::ThreeFingerBoltGrasp();
+  const stiffness::HandStiffnessModel hand = assembly::ThreeFingerBoltGrasp();
   auto refused = [&](StiffnessStrategySettings s) { return StiffnessSubsystem(hand, s); };
   StiffnessStrategySettings s;
   s.k_high = -5;

@@ -1,5 +1,5 @@
 // ThreeFingerHandKinematics and the ThreeFingerHand block against independent truths: the
-// stiffness model at the grasp angles against stiffness::ThreeFingerBoltGrasp() (the hand's fixed
+// stiffness model at the grasp angles against assembly::ThreeFingerBoltGrasp() (the hand's fixed
 // configuration as built by the stiffness code); the documented root positions and grasp angles
 // worked out by hand; fingertip positions of simple configurations by hand; forward kinematics,
 // link and fingertip frames against a product of exponentials (Eigen::AngleAxis rotations of the
@@ -107,7 +107,7 @@ TEST_CASE("the default hand has ThreeFingerBoltGrasp's documented roots and gras
 TEST_CASE("at the grasp angles the hand's stiffness model is ThreeFingerBoltGrasp",
           "[three_finger_hand]") {
   const ThreeFingerHandKinematics hand;
-  const stiffness::HandStiffnessModel expected = stiffness::ThreeFingerBoltGrasp();
+  const stiffness::HandStiffnessModel expected = assembly::ThreeFingerBoltGrasp();
   const stiffness::HandStiffnessModel model =
       hand.StiffnessModel(ThreeFingerHandKinematics::GraspJointAngles());
   REQUIRE(model.fingers.size() == expected.fingers.size());

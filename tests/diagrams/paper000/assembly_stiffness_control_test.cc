@@ -9,6 +9,7 @@
 #include "blocks/sources/dgama_source.h"
 #include "blocks/stiffness/grasp_stiffness.h"
 #include "blocks/stiffness/stiffness_subsystem.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "framework/parameter_paths.h"
@@ -140,7 +141,7 @@ TEST_CASE("the hand's fingertip follows the motor angles about the grasp configu
   request.t_final = 1.0;
   const RunResult result = prepared.Run(request);
   REQUIRE(result.ok);
-  const stiffness::FingerStiffnessModel finger = stiffness::ThreeFingerBoltGrasp().fingers[0];
+  const stiffness::FingerStiffnessModel finger = assembly::ThreeFingerBoltGrasp().fingers[0];
   const Eigen::Vector3d contact = finger.fingertip_in_object.position;
   CHECK(contact.isApprox(Eigen::Vector3d(0, 0.010, 0), 1e-12));
   int checked = 0;
