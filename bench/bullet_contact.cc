@@ -55,7 +55,7 @@ class HeldBolt final : public LeafSystem {
   }
   void DoCalcTimeDerivatives(const Context& context, VectorView xdot) const override {
     const ConstVectorView x = context.get_continuous_state();
-    const ConstVectorView wrench = EvalVectorInput(context, 0);
+    const ConstVectorView wrench = EvalVectorInput(context, InputPortIndex{0});
     xdot.head<2>() = x.tail<2>();
     xdot.tail<2>() =
         (-kStiffness * x.head<2>() - kDamping * x.tail<2>() + wrench.head<2>()) / kMass;

@@ -60,9 +60,9 @@ class ChainMass final : public LeafSystem {
   }
   void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
     const ConstVectorView s = c.get_continuous_state();
-    const double f = EvalVectorInput(c, 0)[0];
-    const ConstVectorView l = EvalVectorInput(c, 1);
-    const ConstVectorView r = EvalVectorInput(c, 2);
+    const double f = EvalVectorInput(c, InputPortIndex{0})[0];
+    const ConstVectorView l = EvalVectorInput(c, InputPortIndex{1});
+    const ConstVectorView r = EvalVectorInput(c, InputPortIndex{2});
     d[0] = s[1];
     d[1] = (f + kStiffness * (l[0] - s[0]) + kDamping * (l[1] - s[1]) + kStiffness * (r[0] - s[0]) +
             kDamping * (r[1] - s[1])) /

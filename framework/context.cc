@@ -16,13 +16,13 @@ std::string Where(const Context& c) {
 
 int DiscreteValues::num_groups() const { return static_cast<int>(groups_->size()); }
 
-VectorView DiscreteValues::get_mutable_vector(int group) {
-  const Range& r = groups_->at(group);
+VectorView DiscreteValues::get_mutable_vector(DiscreteStateIndex group) {
+  const Range& r = groups_->at(group.value());
   return VectorView(base_ + r.offset, r.size);
 }
 
-ConstVectorView DiscreteValues::get_vector(int group) const {
-  const Range& r = groups_->at(group);
+ConstVectorView DiscreteValues::get_vector(DiscreteStateIndex group) const {
+  const Range& r = groups_->at(group.value());
   return ConstVectorView(base_ + r.offset, r.size);
 }
 
@@ -57,7 +57,7 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
         s.xd.segment(e.xd_groups[g].offset, e.xd_groups[g].size) =
             e.leaf->initial_discrete_state(g);
       for (int p = 0; p < e.leaf->num_parameters(); ++p) {
-        const Matrix& v = e.leaf->get_parameter_spec(p).default_value;
+        const Matrix& v = e.leaf->get_parameter_spec(ParameterIndex(p)).default_value;
         s.parameters.segment(e.parameter_offset[p], v.size()) =
             Eigen::Map<const Vector>(v.data(), v.size());
       }
@@ -124,7 +124,8 @@ int Context::num_discrete_groups() const {
   return e.leaf != nullptr ? static_cast<int>(e.xd_groups.size()) : (e.xd.size > 0 ? 1 : 0);
 }
 
-ConstVectorView Context::GetDiscreteStateSlow(int group) const {
+ConstVectorView Context::GetDiscreteStateSlow(DiscreteStateIndex index) const {
+  const int group = index.value();
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr) {
     if (group != 0) throw DiagramError(Where(*this) + ": a diagram has one discrete group, 0");
@@ -135,37 +136,39 @@ ConstVectorView Context::GetDiscreteStateSlow(int group) const {
   return ConstVectorView(storage_->xd.data() + e.xd_groups[group].offset, e.xd_groups[group].size);
 }
 
-VectorView Context::get_mutable_discrete_state(int group) {
+VectorView Context::get_mutable_discrete_state(DiscreteStateIndex group) {
   ConstVectorView v = get_discrete_state(group);
   storage_->Changed();
   return VectorView(const_cast<double*>(v.data()), v.size());
 }
 
-AbstractValue& Context::abstract_state(int index) const {
+AbstractValue& Context::abstract_state(AbstractStateIndex typed) const {
+  const int index = typed.value();
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_abstract_states())
     throw DiagramError(Where(*this) + " has no abstract state " + std::to_string(index));
   return *storage_->abstract_states[e.abstract_state_begin + index];
 }
 
-AbstractValue& Context::record(int index) const {
+AbstractValue& Context::record(RecordIndex typed) const {
+  const int index = typed.value();
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_records())
     throw DiagramError(Where(*this) + " has no record " + std::to_string(index));
   return *storage_->records[e.record_begin + index];
 }
 
-ConstVectorView Context::BadParameter(int index) const {
-  throw DiagramError(Where(*this) + " has no parameter " + std::to_string(index));
+ConstVectorView Context::BadParameter(ParameterIndex index) const {
+  throw DiagramError(Where(*this) + " has no parameter " + std::to_string(index.value()));
 }
 
-ConstMatrixView Context::get_numeric_parameter_matrix(int index) const {
+ConstMatrixView Context::get_numeric_parameter_matrix(ParameterIndex index) const {
   ConstVectorView v = get_numeric_parameter(index);
   const ParameterSpec& spec = entry().leaf->get_parameter_spec(index);
   return ConstMatrixView(v.data(), spec.rows(), spec.cols());
 }
 
-void Context::SetNumericParameter(int index, const Matrix& value) {
+void Context::SetNumericParameter(ParameterIndex index, const Matrix& value) {
   ConstVectorView v = get_numeric_parameter(index);
   const ParameterSpec& spec = entry().leaf->get_parameter_spec(index);
   const std::string name = system().path() + "." + spec.name;
@@ -188,7 +191,8 @@ void Context::SetNumericParameter(int index, const Matrix& value) {
   storage_->Changed();
 }
 
-const PortSource& Context::InputSource(int index) const {
+const PortSource& Context::InputSource(InputPortIndex typed) const {
+  const int index = typed.value();
   const SubsystemEntry& e = entry();
   if (index < 0 || index >= static_cast<int>(e.inputs.size()))
     throw DiagramError(Where(*this) + " has no input port " + std::to_string(index));
@@ -206,7 +210,7 @@ void Context::EnsureOutput(const PortSource& src) const {
   if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
 }
 
-ConstVectorView Context::EvalVectorInputSlow(int index) const {
+ConstVectorView Context::EvalVectorInputSlow(InputPortIndex index) const {
   const PortSource& src = InputSource(index);
   if (!src.vector)
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
@@ -217,7 +221,7 @@ ConstVectorView Context::EvalVectorInputSlow(int index) const {
   return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
 }
 
-const AbstractValue& Context::EvalAbstractInput(int index) const {
+const AbstractValue& Context::EvalAbstractInput(InputPortIndex index) const {
   const PortSource& src = InputSource(index);
   if (src.vector)
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
@@ -227,7 +231,8 @@ const AbstractValue& Context::EvalAbstractInput(int index) const {
   return *storage_->abstract_outputs[src.abstract];
 }
 
-void Context::EvalVectorOutputSlow(int index) const {
+void Context::EvalVectorOutputSlow(OutputPortIndex typed) const {
+  const int index = typed.value();
   const SubsystemEntry& e = entry();
   if (index < 0 || index >= static_cast<int>(e.outputs.size()))
     throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
@@ -235,7 +240,8 @@ void Context::EvalVectorOutputSlow(int index) const {
                      "' is abstract");
 }
 
-void Context::EvalAbstractOutputSlow(int index) const {
+void Context::EvalAbstractOutputSlow(OutputPortIndex typed) const {
+  const int index = typed.value();
   const SubsystemEntry& e = entry();
   if (index < 0 || index >= static_cast<int>(e.outputs.size()))
     throw DiagramError(Where(*this) + " has no output port " + std::to_string(index));
@@ -243,7 +249,8 @@ void Context::EvalAbstractOutputSlow(int index) const {
                      "' is a vector port");
 }
 
-void Context::FixInputPort(int index, const Vector& value) {
+void Context::FixInputPort(InputPortIndex typed, const Vector& value) {
+  const int index = typed.value();
   if (!is_root())
     throw DiagramError(Where(*this) + ": only inputs of the root system can be fixed");
   const InputPort& port = system().get_input_port(index);
@@ -259,7 +266,8 @@ void Context::FixInputPort(int index, const Vector& value) {
   storage_->Changed();
 }
 
-void Context::FixInputPort(int index, const AbstractValue& value) {
+void Context::FixInputPort(InputPortIndex typed, const AbstractValue& value) {
+  const int index = typed.value();
   if (!is_root())
     throw DiagramError(Where(*this) + ": only inputs of the root system can be fixed");
   const InputPort& port = system().get_input_port(index);

@@ -11,6 +11,7 @@
 #include "framework/abstract_value.h"
 #include "framework/port.h"
 #include "framework/port_source.h"
+#include "framework/type_safe_index.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -112,8 +113,8 @@ class DiscreteValues {
  public:
   DiscreteValues(double* base, const std::vector<Range>* groups) : base_(base), groups_(groups) {}
   int num_groups() const;
-  VectorView get_mutable_vector(int group = 0);
-  ConstVectorView get_vector(int group = 0) const;
+  VectorView get_mutable_vector(DiscreteStateIndex group = DiscreteStateIndex(0));
+  ConstVectorView get_vector(DiscreteStateIndex group = DiscreteStateIndex(0)) const;
 
  private:
   double* base_;
@@ -144,53 +145,57 @@ class Context {
 
   // ---- Discrete state: a leaf's declared groups; for a diagram, group 0 is the whole subtree ----
   int num_discrete_groups() const;
-  ConstVectorView get_discrete_state(int group = 0) const {
+  ConstVectorView get_discrete_state(DiscreteStateIndex group = DiscreteStateIndex(0)) const {
     // The hot path: a leaf's own group (discrete-update handlers read it at every sample).
-    if (static_cast<unsigned>(group) < static_cast<unsigned>(num_xd_groups_))
-      return ConstVectorView(storage_->xd.data() + xd_groups_[group].offset,
-                             xd_groups_[group].size);
+    const int g = group.value();
+    if (static_cast<unsigned>(g) < static_cast<unsigned>(num_xd_groups_))
+      return ConstVectorView(storage_->xd.data() + xd_groups_[g].offset, xd_groups_[g].size);
     return GetDiscreteStateSlow(group);
   }
-  VectorView get_mutable_discrete_state(int group = 0);
+  VectorView get_mutable_discrete_state(DiscreteStateIndex group = DiscreteStateIndex(0));
 
   // ---- Abstract state and records (leaf only) ----
   template <class T>
-  const T& get_abstract_state(int index) const {
+  const T& get_abstract_state(AbstractStateIndex index) const {
     return abstract_state(index).get<T>();
   }
   template <class T>
-  T& get_mutable_abstract_state(int index) {
+  T& get_mutable_abstract_state(AbstractStateIndex index) {
     storage_->Changed();
     return abstract_state(index).get_mutable<T>();
   }
   /// Records (logs) may be written from publish events through a const Context: they are not
   /// part of the state and no dynamics may depend on them.
   template <class T>
-  T& get_mutable_record(int index) const {
+  T& get_mutable_record(RecordIndex index) const {
     return record(index).get_mutable<T>();
   }
 
   // ---- Numeric parameters (leaf only) ----
-  ConstVectorView get_numeric_parameter(int index) const {
+  ConstVectorView get_numeric_parameter(ParameterIndex index) const {
     // One unsigned comparison checks both bounds; blocks read parameters at every evaluation.
-    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_parameters_))
-      return ConstVectorView(parameter_base_ + parameter_offset_[index], parameter_size_[index]);
+    const int i = index.value();
+    if (static_cast<unsigned>(i) < static_cast<unsigned>(num_parameters_))
+      return ConstVectorView(parameter_base_ + parameter_offset_[i], parameter_size_[i]);
     return BadParameter(index);
   }
-  double get_numeric_parameter_scalar(int index) const { return get_numeric_parameter(index)[0]; }
-  ConstMatrixView get_numeric_parameter_matrix(int index) const;
+  double get_numeric_parameter_scalar(ParameterIndex index) const {
+    return get_numeric_parameter(index)[0];
+  }
+  ConstMatrixView get_numeric_parameter_matrix(ParameterIndex index) const;
   /// Sets a parameter, checking its shape and range; throws DiagramError naming the parameter,
   /// its unit and its valid range.
-  void SetNumericParameter(int index, const Matrix& value);
-  void SetNumericParameter(int index, double value) {
+  void SetNumericParameter(ParameterIndex index, const Matrix& value);
+  void SetNumericParameter(ParameterIndex index, double value) {
     SetNumericParameter(index, Matrix::Constant(1, 1, value));
   }
 
   // ---- Ports ----
-  ConstVectorView EvalVectorInput(int index) const {
+  ConstVectorView EvalVectorInput(InputPortIndex index) const {
     // The hot path: an input driven by a vector output, computed if its cache is stale.
-    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_inputs_)) {
-      const PortSource& src = inputs_[index];
+    const int i = index.value();
+    if (static_cast<unsigned>(i) < static_cast<unsigned>(num_inputs_)) {
+      const PortSource& src = inputs_[i];
       if (src.kind == PortSource::kOutput && src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
@@ -198,10 +203,11 @@ class Context {
     }
     return EvalVectorInputSlow(index);
   }
-  const AbstractValue& EvalAbstractInput(int index) const;
-  ConstVectorView EvalVectorOutput(int index) const {
-    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_outputs_)) {
-      const PortSource& src = outputs_[index];
+  const AbstractValue& EvalAbstractInput(InputPortIndex index) const;
+  ConstVectorView EvalVectorOutput(OutputPortIndex index) const {
+    const int i = index.value();
+    if (static_cast<unsigned>(i) < static_cast<unsigned>(num_outputs_)) {
+      const PortSource& src = outputs_[i];
       if (src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
@@ -209,9 +215,10 @@ class Context {
     }
     EvalVectorOutputSlow(index);
   }
-  const AbstractValue& EvalAbstractOutput(int index) const {
-    if (static_cast<unsigned>(index) < static_cast<unsigned>(num_outputs_)) {
-      const PortSource& src = outputs_[index];
+  const AbstractValue& EvalAbstractOutput(OutputPortIndex index) const {
+    const int i = index.value();
+    if (static_cast<unsigned>(i) < static_cast<unsigned>(num_outputs_)) {
+      const PortSource& src = outputs_[i];
       if (!src.vector) {
         if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
         return *storage_->abstract_outputs[src.abstract];
@@ -219,9 +226,14 @@ class Context {
     }
     EvalAbstractOutputSlow(index);
   }
-  /// Gives a value to an input of the root system (which nothing else drives).
-  void FixInputPort(int index, const Vector& value);
-  void FixInputPort(int index, const AbstractValue& value);
+  /// Gives a value to an input of the root system (which nothing else drives), by typed index
+  /// or by position (as System::get_input_port).
+  void FixInputPort(InputPortIndex index, const Vector& value);
+  void FixInputPort(InputPortIndex index, const AbstractValue& value);
+  void FixInputPort(int index, const Vector& value) { FixInputPort(InputPortIndex(index), value); }
+  void FixInputPort(int index, const AbstractValue& value) {
+    FixInputPort(InputPortIndex(index), value);
+  }
 
   // ---- The tree ----
   const Context& GetSubsystemContext(const System& subsystem) const;
@@ -241,16 +253,16 @@ class Context {
 
  private:
   friend class State;
-  AbstractValue& abstract_state(int index) const;
-  AbstractValue& record(int index) const;
-  const PortSource& InputSource(int index) const;
+  AbstractValue& abstract_state(AbstractStateIndex index) const;
+  AbstractValue& record(RecordIndex index) const;
+  const PortSource& InputSource(InputPortIndex index) const;
   void EnsureOutput(const PortSource& src) const;
 
-  ConstVectorView EvalVectorInputSlow(int index) const;
-  [[noreturn]] void EvalVectorOutputSlow(int index) const;
-  [[noreturn]] void EvalAbstractOutputSlow(int index) const;
-  [[noreturn]] ConstVectorView BadParameter(int index) const;
-  ConstVectorView GetDiscreteStateSlow(int group) const;
+  ConstVectorView EvalVectorInputSlow(InputPortIndex index) const;
+  [[noreturn]] void EvalVectorOutputSlow(OutputPortIndex index) const;
+  [[noreturn]] void EvalAbstractOutputSlow(OutputPortIndex index) const;
+  [[noreturn]] ConstVectorView BadParameter(ParameterIndex index) const;
+  ConstVectorView GetDiscreteStateSlow(DiscreteStateIndex group) const;
 
   ContextStorage* storage_;
   int entry_;
@@ -278,11 +290,11 @@ class State {
  public:
   explicit State(Context* context) : context_(context) {}
   VectorView get_mutable_continuous_state() { return context_->get_mutable_continuous_state(); }
-  VectorView get_mutable_discrete_state(int group = 0) {
+  VectorView get_mutable_discrete_state(DiscreteStateIndex group = DiscreteStateIndex(0)) {
     return context_->get_mutable_discrete_state(group);
   }
   template <class T>
-  T& get_mutable_abstract_state(int index) {
+  T& get_mutable_abstract_state(AbstractStateIndex index) {
     return context_->get_mutable_abstract_state<T>(index);
   }
 

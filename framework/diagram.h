@@ -37,8 +37,10 @@ class Diagram : public System {
   }
   const std::vector<Connection>& connections() const { return connections_; }
   /// For exported input i: the inner input ports it drives.
-  const std::vector<const InputPort*>& exported_input(int i) const { return input_map_.at(i); }
-  const OutputPort& exported_output(int i) const { return *output_map_.at(i); }
+  const std::vector<const InputPort*>& exported_input(InputPortIndex i) const {
+    return input_map_.at(i.value());
+  }
+  const OutputPort& exported_output(OutputPortIndex i) const { return *output_map_.at(i.value()); }
 
  protected:
   Diagram() = default;

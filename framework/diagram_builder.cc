@@ -79,7 +79,7 @@ void DiagramBuilder::Connect(const System& source, const System& destination) {
   Connect(source.get_output_port(0), destination.get_input_port(0));
 }
 
-int DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
+InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
   if (built_) throw DiagramError("DiagramBuilder: ExportInput after Build");
   CheckOwned(input.system(), "exported");
   if (IsConnected(input))
@@ -93,13 +93,13 @@ int DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
       throw DiagramError("cannot export " + input.FullName() + " (" + input.Describe() + ") as '" +
                          name + "': that input already carries " + first.Describe());
     inputs_[i].second.push_back(&input);
-    return static_cast<int>(i);
+    return InputPortIndex(static_cast<int>(i));
   }
   inputs_.push_back({std::move(name), {&input}});
-  return static_cast<int>(inputs_.size()) - 1;
+  return InputPortIndex(static_cast<int>(inputs_.size()) - 1);
 }
 
-int DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
+OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
   if (built_) throw DiagramError("DiagramBuilder: ExportOutput after Build");
   CheckOwned(output.system(), "exported");
   if (name.empty()) name = output.system().name() + "_" + output.name();
@@ -107,7 +107,7 @@ int DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
     if (existing == name)
       throw DiagramError("the diagram already exports an output named '" + name + "'");
   outputs_.push_back({std::move(name), &output});
-  return static_cast<int>(outputs_.size()) - 1;
+  return OutputPortIndex(static_cast<int>(outputs_.size()) - 1);
 }
 
 std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {

@@ -46,8 +46,8 @@ class DiagramBuilder {
 
   /// Makes `input` an input of the diagram. Exporting several inner inputs under one name makes
   /// them share that diagram input. Returns the diagram input index.
-  int ExportInput(const InputPort& input, std::string name = "");
-  int ExportOutput(const OutputPort& output, std::string name = "");
+  InputPortIndex ExportInput(const InputPort& input, std::string name = "");
+  OutputPortIndex ExportOutput(const OutputPort& output, std::string name = "");
 
   [[nodiscard]] std::unique_ptr<Diagram> Build(std::string name = "");
   /// Builds into an existing Diagram subclass (for diagrams with accessors of their own).

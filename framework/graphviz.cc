@@ -47,7 +47,7 @@ class DotWriter {
       const auto& d = static_cast<const Diagram&>(port.system());
       return OutputEnd(d.exported_output(port.index()));
     }
-    return Id(port.system()) + ":o" + std::to_string(port.index());
+    return Id(port.system()) + ":o" + std::to_string(port.index().value());
   }
   void InputEnds(const InputPort& port, std::vector<std::string>* ends) {
     if (port.system().is_diagram()) {
@@ -55,7 +55,7 @@ class DotWriter {
       for (const InputPort* inner : d.exported_input(port.index())) InputEnds(*inner, ends);
       return;
     }
-    ends->push_back(Id(port.system()) + ":i" + std::to_string(port.index()));
+    ends->push_back(Id(port.system()) + ":i" + std::to_string(port.index().value()));
   }
 
   void Emit(const System& system, const std::string& indent) {

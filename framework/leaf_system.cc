@@ -37,7 +37,7 @@ const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size
 const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const OutputPort& whole,
                                                        int start, int size) {
   const std::string what = "system '" + path() + "': output slice '" + name + "'";
-  if (&whole.system() != this || whole.index() >= num_output_ports() ||
+  if (&whole.system() != this || whole.index().value() >= num_output_ports() ||
       &get_output_port(whole.index()) != &whole)
     throw DiagramError(what + " must view an output of this system, not '" + whole.FullName() +
                        "'");
@@ -48,7 +48,7 @@ const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const O
     throw DiagramError(what + ": elements [" + std::to_string(start) + ", " +
                        std::to_string(start + size) + ") are outside '" + whole.FullName() +
                        "', which has " + std::to_string(whole.size()));
-  int root = whole.index();
+  int root = whole.index().value();
   if (output_calcs_[root].slice_of >= 0) {
     start += output_calcs_[root].slice_start;
     root = output_calcs_[root].slice_of;
@@ -77,25 +77,29 @@ void LeafSystem::DeclareContinuousState(const Vector& initial) {
   initial_continuous_ = initial;
 }
 
-int LeafSystem::DeclareDiscreteState(int size) { return DeclareDiscreteState(Vector::Zero(size)); }
-
-int LeafSystem::DeclareDiscreteState(const Vector& initial) {
-  initial_discrete_.push_back(initial);
-  return num_discrete_groups() - 1;
+DiscreteStateIndex LeafSystem::DeclareDiscreteState(int size) {
+  return DeclareDiscreteState(Vector::Zero(size));
 }
 
-int LeafSystem::DeclareNumericParameter(ParameterSpec spec) {
+DiscreteStateIndex LeafSystem::DeclareDiscreteState(const Vector& initial) {
+  initial_discrete_.push_back(initial);
+  return DiscreteStateIndex(num_discrete_groups() - 1);
+}
+
+ParameterIndex LeafSystem::DeclareNumericParameter(ParameterSpec spec) {
   return AddParameter(std::move(spec));
 }
 
-int LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
-                                        double min, double max, std::string description) {
+ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
+                                                   double min, double max,
+                                                   std::string description) {
   return AddParameter(ParameterSpec{std::move(name), Matrix::Constant(1, 1, value), std::move(unit),
                                     min, max, std::move(description)});
 }
 
-int LeafSystem::DeclarePositiveParameter(std::string name, double value, std::string unit,
-                                         std::string description, double max) {
+ParameterIndex LeafSystem::DeclarePositiveParameter(std::string name, double value,
+                                                    std::string unit, std::string description,
+                                                    double max) {
   ParameterSpec spec{
       std::move(name),       Matrix::Constant(1, 1, value), std::move(unit), 0.0, max,
       std::move(description)};

@@ -144,29 +144,29 @@ class LeafSystem : public System {
   void DeclareContinuousState(int size);
   void DeclareContinuousState(const Vector& initial);
   /// Returns the group index of the new discrete state vector.
-  int DeclareDiscreteState(int size);
-  int DeclareDiscreteState(const Vector& initial);
+  DiscreteStateIndex DeclareDiscreteState(int size);
+  DiscreteStateIndex DeclareDiscreteState(const Vector& initial);
   template <class T>
-  int DeclareAbstractState(T initial) {
+  AbstractStateIndex DeclareAbstractState(T initial) {
     initial_abstract_.push_back(AbstractValue::Make<T>(std::move(initial)));
-    return num_abstract_states() - 1;
+    return AbstractStateIndex(num_abstract_states() - 1);
   }
   /// A record is per-Context storage that publish events may write (a log): it is not state,
   /// and nothing the dynamics depend on may read it.
   template <class T>
-  int DeclareRecord(T initial) {
+  RecordIndex DeclareRecord(T initial) {
     initial_records_.push_back(AbstractValue::Make<T>(std::move(initial)));
-    return num_records() - 1;
+    return RecordIndex(num_records() - 1);
   }
 
   // ---- Parameters ----
   /// Declares a numeric parameter; returns its index for Context::get_numeric_parameter.
-  int DeclareNumericParameter(ParameterSpec spec);
-  int DeclareNumericParameter(std::string name, double value, std::string unit, double min,
-                              double max, std::string description);
+  ParameterIndex DeclareNumericParameter(ParameterSpec spec);
+  ParameterIndex DeclareNumericParameter(std::string name, double value, std::string unit,
+                                         double min, double max, std::string description);
   /// A scalar parameter that must be > 0 (and <= max): its range is (0, max].
-  int DeclarePositiveParameter(std::string name, double value, std::string unit,
-                               std::string description, double max = kInfinity);
+  ParameterIndex DeclarePositiveParameter(std::string name, double value, std::string unit,
+                                          std::string description, double max = kInfinity);
 
   // ---- Events ----
   template <class S>
@@ -223,11 +223,11 @@ class LeafSystem : public System {
   }
 
   // ---- Inside callbacks ----
-  ConstVectorView EvalVectorInput(const Context& context, int index) const {
+  ConstVectorView EvalVectorInput(const Context& context, InputPortIndex index) const {
     return context.EvalVectorInput(index);
   }
   template <class T>
-  const T& EvalAbstractInput(const Context& context, int index) const {
+  const T& EvalAbstractInput(const Context& context, InputPortIndex index) const {
     return context.EvalAbstractInput(index).get<T>();
   }
 

@@ -19,8 +19,9 @@ void Collect(const System& system, const std::string& prefix, std::vector<Parame
     return;
   }
   for (int p = 0; p < system.num_parameters(); ++p) {
-    const ParameterSpec& spec = system.get_parameter_spec(p);
-    out->push_back({prefix.empty() ? spec.name : prefix + "." + spec.name, &system, p, &spec});
+    const ParameterSpec& spec = system.get_parameter_spec(ParameterIndex(p));
+    out->push_back(
+        {prefix.empty() ? spec.name : prefix + "." + spec.name, &system, ParameterIndex(p), &spec});
   }
 }
 

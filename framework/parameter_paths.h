@@ -16,7 +16,7 @@ namespace handsim {
 struct ParameterInfo {
   std::string path;      ///< "finger1.motor.Kt"
   const System* system;  ///< the leaf that declares it
-  int index;             ///< its index in that leaf
+  ParameterIndex index;  ///< its index in that leaf
   const ParameterSpec* spec;
 };
 

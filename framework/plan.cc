@@ -74,8 +74,9 @@ class Compiler {
       }
       for (int p = 0; p < leaf.num_parameters(); ++p) {
         e.parameter_offset.push_back(plan_->num_parameters);
-        e.parameter_size.push_back(leaf.get_parameter_spec(p).size());
-        plan_->num_parameters += leaf.get_parameter_spec(p).size();
+        const int size = leaf.get_parameter_spec(ParameterIndex(p)).size();
+        e.parameter_size.push_back(size);
+        plan_->num_parameters += size;
       }
       e.abstract_state_begin = plan_->num_abstract_states;
       for (int i = 0; i < leaf.num_abstract_states(); ++i)
@@ -125,8 +126,8 @@ class Compiler {
       if (e.leaf != nullptr) continue;
       const auto& d = static_cast<const Diagram&>(*e.system);
       for (int p = 0; p < d.num_output_ports(); ++p) {
-        const OutputPort& inner = d.exported_output(p);
-        e.outputs[p] = plan_->entries[EntryOf(inner.system())].outputs[inner.index()];
+        const OutputPort& inner = d.exported_output(OutputPortIndex(p));
+        e.outputs[p] = plan_->entries[EntryOf(inner.system())].outputs[inner.index().value()];
       }
     }
   }
@@ -157,9 +158,9 @@ class Compiler {
       std::unordered_map<const InputPort*, PortSource> driven;
       for (const Connection& c : d.connections())
         driven[c.destination] =
-            plan_->entries[EntryOf(c.source->system())].outputs[c.source->index()];
+            plan_->entries[EntryOf(c.source->system())].outputs[c.source->index().value()];
       for (int k = 0; k < d.num_input_ports(); ++k)
-        for (const InputPort* inner : d.exported_input(k))
+        for (const InputPort* inner : d.exported_input(InputPortIndex(k)))
           driven[inner] = plan_->entries[i].inputs[k];
       for (int c = 0; c < d.num_subsystems(); ++c) {
         const System& child = d.get_subsystem(c);
@@ -199,7 +200,7 @@ class Compiler {
               throw DiagramError("output '" + leaf.get_output_port(p).FullName() +
                                  "' is declared to depend on input '" + name +
                                  "', which the system does not have");
-            inputs.push_back(leaf.get_input_port(name).index());
+            inputs.push_back(leaf.get_input_port(name).index().value());
           }
         }
         for (int j : inputs) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framework/abstract_value.h"
+#include "framework/type_safe_index.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -60,7 +61,6 @@ class PortBase {
         size_(size),
         type_(type) {}
   const System& system() const { return *system_; }
-  int index() const { return index_; }
   const std::string& name() const { return name_; }
   PortKind kind() const { return kind_; }
   bool is_vector() const { return kind_ == PortKind::kVector; }
@@ -71,6 +71,10 @@ class PortBase {
   std::string Describe() const;
   /// "diagram.child.port": the port's full path, for error messages and logs.
   std::string FullName() const;
+
+ protected:
+  /// The port's position among its system's inputs (or outputs); typed by index() below.
+  int position() const { return index_; }
 
  private:
   const System* system_;
@@ -84,6 +88,7 @@ class PortBase {
 class InputPort : public PortBase {
  public:
   using PortBase::PortBase;
+  InputPortIndex index() const { return InputPortIndex(position()); }
   /// The value of this vector input in `context` (the context of the port's system).
   ConstVectorView Eval(const Context& context) const;
   template <class T>
@@ -106,6 +111,7 @@ class OutputPort : public PortBase {
              std::type_index type, DependsOn depends_on)
       : PortBase(system, index, std::move(name), kind, size, type),
         depends_on_(std::move(depends_on)) {}
+  OutputPortIndex index() const { return OutputPortIndex(position()); }
   ConstVectorView Eval(const Context& context) const;
   template <class T>
   const T& Eval(const Context& context) const {

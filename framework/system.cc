@@ -92,10 +92,10 @@ bool System::has_output_port(std::string_view name) const {
   return false;
 }
 
-int System::GetParameterIndex(std::string_view name) const {
+ParameterIndex System::GetParameterIndex(std::string_view name) const {
   std::string names;
   for (int i = 0; i < num_parameters(); ++i) {
-    if (parameters_[i].name == name) return i;
+    if (parameters_[i].name == name) return ParameterIndex(i);
     names += (names.empty() ? "" : ", ") + parameters_[i].name;
   }
   throw DiagramError("system '" + path() + "' has no parameter '" + std::string(name) +
@@ -124,7 +124,7 @@ OutputPort& System::AddOutputPort(std::string name, PortKind kind, int size, std
   return *outputs_.back();
 }
 
-int System::AddParameter(ParameterSpec spec) {
+ParameterIndex System::AddParameter(ParameterSpec spec) {
   if (spec.name.empty()) throw DiagramError("system '" + path() + "': a parameter needs a name");
   for (const auto& p : parameters_)
     if (p.name == spec.name)
@@ -140,7 +140,7 @@ int System::AddParameter(ParameterSpec spec) {
                          FormatNumber(v) + " is outside its range " + spec.RangeText());
   }
   parameters_.push_back(std::move(spec));
-  return num_parameters() - 1;
+  return ParameterIndex(num_parameters() - 1);
 }
 
 std::unique_ptr<Context> System::CreateDefaultContext() const { return MakeContext(GetPlan()); }

@@ -10,6 +10,7 @@
 
 #include "framework/parameter.h"
 #include "framework/port.h"
+#include "framework/type_safe_index.h"
 
 namespace handsim {
 
@@ -31,17 +32,27 @@ class System {
 
   int num_input_ports() const { return static_cast<int>(inputs_.size()); }
   int num_output_ports() const { return static_cast<int>(outputs_.size()); }
+  /// By position (as Drake: a literal position reads well in tests and diagrams), by typed
+  /// index, or by name. Throw DiagramError for a port that does not exist.
   const InputPort& get_input_port(int index) const;
+  const InputPort& get_input_port(InputPortIndex index) const {
+    return get_input_port(index.value());
+  }
   const InputPort& get_input_port(std::string_view name) const;
   const OutputPort& get_output_port(int index) const;
+  const OutputPort& get_output_port(OutputPortIndex index) const {
+    return get_output_port(index.value());
+  }
   const OutputPort& get_output_port(std::string_view name) const;
   bool has_input_port(std::string_view name) const;
   bool has_output_port(std::string_view name) const;
 
   int num_parameters() const { return static_cast<int>(parameters_.size()); }
-  const ParameterSpec& get_parameter_spec(int index) const { return parameters_.at(index); }
+  const ParameterSpec& get_parameter_spec(ParameterIndex index) const {
+    return parameters_.at(index.value());
+  }
   /// Index of the parameter called `name`; throws with the names that exist.
-  int GetParameterIndex(std::string_view name) const;
+  ParameterIndex GetParameterIndex(std::string_view name) const;
 
   virtual bool is_diagram() const = 0;
 
@@ -59,7 +70,7 @@ class System {
   InputPort& AddInputPort(std::string name, PortKind kind, int size, std::type_index type);
   OutputPort& AddOutputPort(std::string name, PortKind kind, int size, std::type_index type,
                             DependsOn depends_on);
-  int AddParameter(ParameterSpec spec);
+  ParameterIndex AddParameter(ParameterSpec spec);
   void CheckNewPortName(const std::string& name, bool input) const;
 
  private:

@@ -14,7 +14,7 @@ MassSpringDamper::MassSpringDamper(const MassSpringDamperParameters& p) {
 
 void MassSpringDamper::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const ConstVectorView x = context.get_continuous_state();
-  const double force = EvalVectorInput(context, 0)[0];
+  const double force = EvalVectorInput(context, InputPortIndex{0})[0];
   const double m = context.get_numeric_parameter_scalar(mass_);
   const double k = context.get_numeric_parameter_scalar(stiffness_);
   const double c = context.get_numeric_parameter_scalar(damping_);

@@ -24,7 +24,7 @@ class MassSpringDamper final : public LeafSystem {
  private:
   void CalcPosition(const Context& context, VectorView y) const;
   void CalcVelocity(const Context& context, VectorView y) const;
-  int mass_, stiffness_, damping_;
+  ParameterIndex mass_, stiffness_, damping_;
 };
 
 }  // namespace handsim

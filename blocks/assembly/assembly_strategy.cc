@@ -192,15 +192,15 @@ AssemblyStrategy::AssemblyStrategy(const AssemblyStrategyOptions& o) : period_(o
 }
 
 void AssemblyStrategy::Update(const Context& context, DiscreteValues* next_values) const {
-  const ConstVectorView x = context.get_discrete_state(0);
-  VectorView n = next_values->get_mutable_vector(0);
+  const ConstVectorView x = context.get_discrete_state();
+  VectorView n = next_values->get_mutable_vector();
   n = x;
   const double t = context.get_time();
   const double fc = P(context, pressing_force_);
   const double spacing = P(context, square_spacing_), e_max = P(context, e_max_);
-  const double force = EvalVectorInput(context, 0)[0];
-  const double depth = EvalVectorInput(context, 1)[0];
-  const ConstVectorView pos = EvalVectorInput(context, 2);
+  const double force = EvalVectorInput(context, InputPortIndex{0})[0];
+  const double depth = EvalVectorInput(context, InputPortIndex{1})[0];
+  const ConstVectorView pos = EvalVectorInput(context, InputPortIndex{2});
   const double hyst = P(context, hysteresis_ratio_) * fc;
   const double centring_step = P(context, centring_speed_) * period_;
   const double range = P(context, centring_range_);
@@ -373,26 +373,26 @@ void AssemblyStrategy::Update(const Context& context, DiscreteValues* next_value
 }
 
 void AssemblyStrategy::CalcStep(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[kStep];
+  y[0] = context.get_discrete_state()[kStep];
 }
 
 void AssemblyStrategy::CalcPosition(const Context& context, VectorView y) const {
-  const ConstVectorView x = context.get_discrete_state(0);
+  const ConstVectorView x = context.get_discrete_state();
   y[0] = x[kCmdX];
   y[1] = x[kCmdY];
 }
 
 void AssemblyStrategy::CalcRotation(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[kRot];
+  y[0] = context.get_discrete_state()[kRot];
 }
 
 void AssemblyStrategy::CalcForce(const Context& context, VectorView y) const {
   // Never above the present F_c, whatever the state holds.
-  y[0] = std::clamp(context.get_discrete_state(0)[kForceCmd], 0.0, P(context, pressing_force_));
+  y[0] = std::clamp(context.get_discrete_state()[kForceCmd], 0.0, P(context, pressing_force_));
 }
 
 void AssemblyStrategy::CalcStatus(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[kStatus];
+  y[0] = context.get_discrete_state()[kStatus];
 }
 
 }  // namespace handsim::assembly

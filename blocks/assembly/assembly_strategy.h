@@ -92,14 +92,14 @@ class AssemblyStrategy final : public LeafSystem {
   void CalcRotation(const Context& context, VectorView y) const;
   void CalcForce(const Context& context, VectorView y) const;
   void CalcStatus(const Context& context, VectorView y) const;
-  double P(const Context& context, int index) const {
+  double P(const Context& context, ParameterIndex index) const {
     return context.get_numeric_parameter_scalar(index);
   }
 
   double period_;
-  int pressing_force_, e_max_, search_speed_, square_spacing_, centring_speed_, centring_range_,
-      detection_ratio_, hysteresis_ratio_, settle_tolerance_, settle_time_, required_depth_,
-      engaged_depth_, rotation_speed_, max_repeats_, timeout_;
+  ParameterIndex pressing_force_, e_max_, search_speed_, square_spacing_, centring_speed_,
+      centring_range_, detection_ratio_, hysteresis_ratio_, settle_tolerance_, settle_time_,
+      required_depth_, engaged_depth_, rotation_speed_, max_repeats_, timeout_;
 };
 
 }  // namespace handsim::assembly

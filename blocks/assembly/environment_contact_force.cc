@@ -120,7 +120,9 @@ EnvironmentContactForce::EnvironmentContactForce(const HoleContactParameters& p)
 }
 
 HoleContactParameters EnvironmentContactForce::GetParameters(const Context& context) const {
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   HoleContactParameters p;
   p.pressing_force = param(pressing_force_);
   p.hole_radius = param(hole_radius_);
@@ -135,8 +137,9 @@ HoleContactParameters EnvironmentContactForce::GetParameters(const Context& cont
 
 double EnvironmentContactForce::ForceAt(const Context& context,
                                         const HoleContactParameters& p) const {
-  const ConstVectorView position = EvalVectorInput(context, 0);
-  return NormalContactForce(p, position[0], position[1], EvalVectorInput(context, 1)[0]);
+  const ConstVectorView position = EvalVectorInput(context, InputPortIndex{0});
+  return NormalContactForce(p, position[0], position[1],
+                            EvalVectorInput(context, InputPortIndex{1})[0]);
 }
 
 void EnvironmentContactForce::CalcForce(const Context& context, VectorView y) const {
@@ -145,13 +148,13 @@ void EnvironmentContactForce::CalcForce(const Context& context, VectorView y) co
 
 void EnvironmentContactForce::CalcWrench(const Context& context, VectorView y) const {
   const HoleContactParameters p = GetParameters(context);
-  const ConstVectorView v = EvalVectorInput(context, 2);
+  const ConstVectorView v = EvalVectorInput(context, InputPortIndex{2});
   y = ContactWrench(ForceAt(context, p), p.friction_coefficient, Eigen::Vector2d(v[0], v[1]),
                     p.slip_velocity);
 }
 
 void EnvironmentContactForce::CalcCentred(const Context& context, VectorView y) const {
-  const ConstVectorView position = EvalVectorInput(context, 0);
+  const ConstVectorView position = EvalVectorInput(context, InputPortIndex{0});
   const double r = std::hypot(position[0], position[1]);
   y[0] = r < context.get_numeric_parameter_scalar(centring_tolerance_) ? 1.0 : 0.0;
 }

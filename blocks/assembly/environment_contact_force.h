@@ -96,8 +96,8 @@ class EnvironmentContactForce final : public LeafSystem {
   void CalcCentred(const Context& context, VectorView y) const;
   double ForceAt(const Context& context, const HoleContactParameters& p) const;
 
-  int pressing_force_, hole_radius_, friction_coefficient_, centring_tolerance_, groove_count_,
-      groove_angle_, alignment_tolerance_, slip_velocity_;
+  ParameterIndex pressing_force_, hole_radius_, friction_coefficient_, centring_tolerance_,
+      groove_count_, groove_angle_, alignment_tolerance_, slip_velocity_;
 };
 
 }  // namespace handsim::assembly

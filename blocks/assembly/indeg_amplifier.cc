@@ -55,8 +55,9 @@ IndegAmplifier::IndegAmplifier(const IndegAmplifierOptions& o)
                           DependsOn::AllInputs().Sampled());
 }
 
-void IndegAmplifier::Amplify(const Context& context, int gain, int offset, VectorView y) const {
-  const ConstVectorView u = EvalVectorInput(context, 0);
+void IndegAmplifier::Amplify(const Context& context, ParameterIndex gain, ParameterIndex offset,
+                             VectorView y) const {
+  const ConstVectorView u = EvalVectorInput(context, InputPortIndex{0});
   const ConstVectorView k = context.get_numeric_parameter(gain);
   const ConstVectorView c = context.get_numeric_parameter(offset);
   const double to_radians = in_degrees_ ? std::numbers::pi / 180.0 : 1.0;

@@ -40,12 +40,13 @@ class IndegAmplifier final : public LeafSystem {
  private:
   void CalcTorque(const Context& context, VectorView y) const;
   void CalcAngle(const Context& context, VectorView y) const;
-  void Amplify(const Context& context, int gain, int offset, VectorView y) const;
+  void Amplify(const Context& context, ParameterIndex gain, ParameterIndex offset,
+               VectorView y) const;
 
   int channels_;
   bool broadcast_;
   bool in_degrees_;
-  int torque_gain_, torque_offset_, angle_gain_, angle_offset_;
+  ParameterIndex torque_gain_, torque_offset_, angle_gain_, angle_offset_;
 };
 
 }  // namespace handsim::assembly

@@ -40,18 +40,18 @@ GfTuner::GfTuner(const GfTunerSettings& s) : period_(s.period), n_(s.samples_abo
 }
 
 void GfTuner::Initialize(const Context& context, DiscreteValues* next) const {
-  VectorView x = next->get_mutable_vector(0);
+  VectorView x = next->get_mutable_vector();
   x[kGfState] = context.get_numeric_parameter_scalar(initial_g_f_);
   x[kCountState] = 0;
   x[kFrozenState] = 0;
 }
 
 void GfTuner::Update(const Context& context, DiscreteValues* next) const {
-  const ConstVectorView x = context.get_discrete_state(0);
-  VectorView n = next->get_mutable_vector(0);
+  const ConstVectorView x = context.get_discrete_state();
+  VectorView n = next->get_mutable_vector();
   n = x;
   if (x[kFrozenState] != 0) return;
-  const double f = EvalVectorInput(context, 0)[0];
+  const double f = EvalVectorInput(context, InputPortIndex{0})[0];
   if (f > context.get_numeric_parameter_scalar(f_l2_)) {
     n[kFrozenState] = 1;
     return;
@@ -63,11 +63,11 @@ void GfTuner::Update(const Context& context, DiscreteValues* next) const {
 }
 
 void GfTuner::CalcGf(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[kGfState];
+  y[0] = context.get_discrete_state()[kGfState];
 }
 
 void GfTuner::CalcFrozen(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[kFrozenState];
+  y[0] = context.get_discrete_state()[kFrozenState];
 }
 
 }  // namespace handsim

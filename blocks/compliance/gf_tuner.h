@@ -50,7 +50,7 @@ class GfTuner final : public LeafSystem {
 
   double period_;
   int n_;
-  int initial_g_f_, f_l1_, f_l2_, decay_;
+  ParameterIndex initial_g_f_, f_l1_, f_l2_, decay_;
 };
 
 }  // namespace handsim

@@ -77,8 +77,8 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
 
 void IsmcTaskController::Update(const Context& context, DiscreteValues* next) const {
   const int n = num_dofs_;
-  const ConstVectorView x = context.get_discrete_state(0);
-  VectorView out = next->get_mutable_vector(0);
+  const ConstVectorView x = context.get_discrete_state();
+  VectorView out = next->get_mutable_vector();
   out = x;
 
   const DofVector q = EvalVectorInput(context, q_in_);
@@ -87,8 +87,8 @@ void IsmcTaskController::Update(const Context& context, DiscreteValues* next) co
   const double r_d_dot = with_derivatives_ ? EvalVectorInput(context, r_d_dot_in_)[0] : 0.0;
   const double r_d_ddot = with_derivatives_ ? EvalVectorInput(context, r_d_ddot_in_)[0] : 0.0;
   const double f_s = EvalVectorInput(context, f_s_in_)[0];
-  const double g_f = g_f_input_ >= 0 ? EvalVectorInput(context, g_f_input_)[0]
-                                     : context.get_numeric_parameter_scalar(g_f_);
+  const double g_f = g_f_input_.is_valid() ? EvalVectorInput(context, g_f_input_)[0]
+                                           : context.get_numeric_parameter_scalar(g_f_);
   const double k_s = context.get_numeric_parameter_scalar(k_s_);
   const double k_i = context.get_numeric_parameter_scalar(k_i_);
   const double gamma_0 = context.get_numeric_parameter_scalar(gamma_0_);
@@ -135,11 +135,11 @@ void IsmcTaskController::Update(const Context& context, DiscreteValues* next) co
 }
 
 void IsmcTaskController::CalcTorque(const Context& context, VectorView y) const {
-  y = context.get_discrete_state(0).head(num_dofs_);
+  y = context.get_discrete_state().head(num_dofs_);
 }
 
 void IsmcTaskController::CalcEntry(const Context& context, int entry, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[num_dofs_ + entry];
+  y[0] = context.get_discrete_state()[num_dofs_ + entry];
 }
 
 }  // namespace handsim

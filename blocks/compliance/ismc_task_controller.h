@@ -85,8 +85,8 @@ class IsmcTaskController final : public LeafSystem {
   int num_dofs() const { return num_dofs_; }
   double period() const { return period_; }
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
-  bool has_G_f_input() const { return g_f_input_ >= 0; }
-  bool has_model_terms_input() const { return terms_in_ >= 0; }
+  bool has_G_f_input() const { return g_f_input_.is_valid(); }
+  bool has_model_terms_input() const { return terms_in_.is_valid(); }
   const TaskSpaceModel& model() const { return *model_; }
 
   // Layout of the discrete state (group 0): the held outputs, then the controller's memory.
@@ -106,11 +106,11 @@ class IsmcTaskController final : public LeafSystem {
   int num_dofs_;
   double period_;
   bool with_derivatives_;
-  // Input port indices (-1: not declared).
-  int q_in_, qd_in_, r_d_in_, r_d_dot_in_ = -1, r_d_ddot_in_ = -1, f_s_in_, g_f_input_ = -1;
-  int terms_in_ = -1;  ///< "model_terms" (-1: the model is evaluated here)
-  // Parameter indices (g_f_ is -1 with G_f_input).
-  int k_s_, k_i_, g_f_ = -1, gamma_0_, delta_, scale_;
+  // Input port indices (invalid: not declared).
+  InputPortIndex q_in_, qd_in_, r_d_in_, r_d_dot_in_, r_d_ddot_in_, f_s_in_, g_f_input_;
+  InputPortIndex terms_in_;  ///< "model_terms" (invalid: the model is evaluated here)
+  // Parameter indices (g_f_ is invalid with G_f_input).
+  ParameterIndex k_s_, k_i_, g_f_, gamma_0_, delta_, scale_;
 };
 
 }  // namespace handsim

@@ -102,9 +102,9 @@ PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model
 
 void PostureController::Update(const Context& context, DiscreteValues* next) const {
   const int n = num_dofs_;
-  VectorView out = next->get_mutable_vector(0);
-  const DofVector q = EvalVectorInput(context, 0);
-  const DofVector qd = EvalVectorInput(context, 1);
+  VectorView out = next->get_mutable_vector();
+  const DofVector q = EvalVectorInput(context, InputPortIndex{0});
+  const DofVector qd = EvalVectorInput(context, InputPortIndex{1});
   const double k_dp = context.get_numeric_parameter_scalar(k_dp_);
   const double k_sl = context.get_numeric_parameter_scalar(k_sl_);
   const double k_v = context.get_numeric_parameter_scalar(k_v_);
@@ -135,15 +135,15 @@ void PostureController::Update(const Context& context, DiscreteValues* next) con
 }
 
 void PostureController::CalcTorque(const Context& context, VectorView y) const {
-  y = context.get_discrete_state(0).head(num_dofs_);
+  y = context.get_discrete_state().head(num_dofs_);
 }
 
 void PostureController::CalcU(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state(0)[num_dofs_];
+  y[0] = context.get_discrete_state()[num_dofs_];
 }
 
 void PostureController::CalcSHat(const Context& context, VectorView y) const {
-  y = context.get_discrete_state(0).tail(num_dofs_);
+  y = context.get_discrete_state().tail(num_dofs_);
 }
 
 }  // namespace handsim

@@ -69,7 +69,7 @@ class PostureController final : public LeafSystem {
 
   int num_dofs() const { return num_dofs_; }
   double period() const { return period_; }
-  bool has_model_terms_input() const { return terms_in_ >= 0; }
+  bool has_model_terms_input() const { return terms_in_.is_valid(); }
 
  private:
   void Update(const Context& context, DiscreteValues* next) const;
@@ -80,8 +80,8 @@ class PostureController final : public LeafSystem {
   std::shared_ptr<const TaskSpaceModel> model_;
   int num_dofs_;
   double period_;
-  int k_dp_, k_sl_, k_v_, delta_sl_, weights_, nominal_, scale_;
-  int terms_in_ = -1;  ///< the "model_terms" input (-1: the model is evaluated here)
+  ParameterIndex k_dp_, k_sl_, k_v_, delta_sl_, weights_, nominal_, scale_;
+  InputPortIndex terms_in_;  ///< the "model_terms" input (invalid: the model is evaluated here)
 };
 
 }  // namespace handsim

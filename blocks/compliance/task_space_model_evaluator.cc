@@ -28,8 +28,8 @@ TaskSpaceModelEvaluator::TaskSpaceModelEvaluator(std::shared_ptr<const TaskSpace
 
 void TaskSpaceModelEvaluator::CalcTerms(const Context& context, TaskSpaceTerms* terms) const {
   // The same conversion as the controllers' own evaluation, so that the terms are bit-identical.
-  const DofVector q = EvalVectorInput(context, 0);
-  const DofVector qd = EvalVectorInput(context, 1);
+  const DofVector q = EvalVectorInput(context, InputPortIndex{0});
+  const DofVector qd = EvalVectorInput(context, InputPortIndex{1});
   model_->Compute(q, qd, terms);
 }
 
@@ -43,10 +43,10 @@ int CheckedNumDofs(const TaskSpaceModel* model, const char* who) {
   return n;
 }
 
-const TaskSpaceTerms& SampledModelTerms(const Context& context, int terms_input,
+const TaskSpaceTerms& SampledModelTerms(const Context& context, InputPortIndex terms_input,
                                         const TaskSpaceModel& model, const DofVector& q,
                                         const DofVector& qd, TaskSpaceTerms* own, const char* who) {
-  if (terms_input < 0) {
+  if (!terms_input.is_valid()) {
     model.Compute(q, qd, own);
     return *own;
   }

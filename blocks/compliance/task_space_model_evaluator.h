@@ -35,10 +35,10 @@ class TaskSpaceModelEvaluator final : public LeafSystem {
 int CheckedNumDofs(const TaskSpaceModel* model, const char* who);
 
 /// For a controller's sample at (q, qd): the terms on its abstract input `terms_input` (a
-/// TaskSpaceModelEvaluator's "terms") when that is >= 0, else `model` evaluated into `*own`.
+/// TaskSpaceModelEvaluator's "terms") when that is valid, else `model` evaluated into `*own`.
 /// Throws DiagramError naming `who` when the input's terms do not have model.num_dofs() dofs (an
 /// evaluator of another finger's model). Allocation-free unless it throws.
-const TaskSpaceTerms& SampledModelTerms(const Context& context, int terms_input,
+const TaskSpaceTerms& SampledModelTerms(const Context& context, InputPortIndex terms_input,
                                         const TaskSpaceModel& model, const DofVector& q,
                                         const DofVector& qd, TaskSpaceTerms* own, const char* who);
 

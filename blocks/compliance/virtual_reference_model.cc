@@ -55,13 +55,13 @@ void VirtualReferenceModel::DoCalcTimeDerivatives(const Context& context,
                                                   VectorView derivatives) const {
   const double k_s = context.get_numeric_parameter_scalar(k_s_);
   const double k_i = context.get_numeric_parameter_scalar(k_i_);
-  const double g_f = g_f_input_ >= 0 ? EvalVectorInput(context, g_f_input_)[0]
-                                     : context.get_numeric_parameter_scalar(g_f_);
+  const double g_f = g_f_input_.is_valid() ? EvalVectorInput(context, g_f_input_)[0]
+                                           : context.get_numeric_parameter_scalar(g_f_);
   const ConstVectorView x = context.get_continuous_state();
-  const double r_d = EvalVectorInput(context, 0)[0];
-  const double f_s = EvalVectorInput(context, 1)[0];
-  const double r_d_dot = with_derivatives_ ? EvalVectorInput(context, 2)[0] : 0.0;
-  const double r_d_ddot = with_derivatives_ ? EvalVectorInput(context, 3)[0] : 0.0;
+  const double r_d = EvalVectorInput(context, InputPortIndex{0})[0];
+  const double f_s = EvalVectorInput(context, InputPortIndex{1})[0];
+  const double r_d_dot = with_derivatives_ ? EvalVectorInput(context, InputPortIndex{2})[0] : 0.0;
+  const double r_d_ddot = with_derivatives_ ? EvalVectorInput(context, InputPortIndex{3})[0] : 0.0;
   derivatives[0] = x[1];
   // +G_f f_s: with f_s >= 0 the compressive contact force and r measured outwards from the
   // object, contact pushes r_r outwards (the fingertip yields). Eq 9's r_e = r_d - r would give

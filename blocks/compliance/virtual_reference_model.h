@@ -49,10 +49,10 @@ class VirtualReferenceModel final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
-  bool has_G_f_input() const { return g_f_input_ >= 0; }
-  int K_s_index() const { return k_s_; }
-  int K_i_index() const { return k_i_; }
-  int G_f_index() const { return g_f_; }
+  bool has_G_f_input() const { return g_f_input_.is_valid(); }
+  ParameterIndex K_s_index() const { return k_s_; }
+  ParameterIndex K_i_index() const { return k_i_; }
+  ParameterIndex G_f_index() const { return g_f_; }
 
   // ---- The other view of the same model (eq 21-23) ----
   /// omega_n = sqrt(K_i) [rad/s].
@@ -76,8 +76,8 @@ class VirtualReferenceModel final : public LeafSystem {
   void CalcRrDot(const Context& context, VectorView y) const;
 
   bool with_derivatives_;
-  int g_f_input_ = -1;  // input port index of G_f, -1 without
-  int k_s_, k_i_, g_f_;
+  InputPortIndex g_f_input_;  // input port index of G_f, invalid without
+  ParameterIndex k_s_, k_i_, g_f_;
 };
 
 }  // namespace handsim

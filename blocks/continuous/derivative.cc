@@ -20,12 +20,13 @@ Derivative::Derivative(double tau, int size) {
 
 void Derivative::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const double tau = context.get_numeric_parameter_scalar(tau_);
-  derivatives = (EvalVectorInput(context, 0) - context.get_continuous_state()) / tau;
+  derivatives =
+      (EvalVectorInput(context, InputPortIndex{0}) - context.get_continuous_state()) / tau;
 }
 
 void Derivative::CalcOutput(const Context& context, VectorView y) const {
   const double tau = context.get_numeric_parameter_scalar(tau_);
-  y = (EvalVectorInput(context, 0) - context.get_continuous_state()) / tau;
+  y = (EvalVectorInput(context, InputPortIndex{0}) - context.get_continuous_state()) / tau;
 }
 
 }  // namespace handsim

@@ -15,11 +15,11 @@ class Derivative final : public LeafSystem {
   explicit Derivative(double tau, int size = 1);
 
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-  int tau_index() const { return tau_; }
+  ParameterIndex tau_index() const { return tau_; }
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
-  int tau_ = -1;
+  ParameterIndex tau_;
 };
 
 }  // namespace handsim

@@ -12,7 +12,7 @@ Integrator::Integrator(const Vector& initial_value) {
 }
 
 void Integrator::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
-  derivatives = EvalVectorInput(context, 0);
+  derivatives = EvalVectorInput(context, InputPortIndex{0});
 }
 
 void Integrator::CalcOutput(const Context& context, VectorView y) const {

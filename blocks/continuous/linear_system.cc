@@ -82,14 +82,16 @@ LinearSystem::LinearSystem(const Matrix& A, const Matrix& B, const Matrix& C, co
 // The products go straight into the destination views (noalias): no temporary, no allocation.
 void LinearSystem::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   derivatives.noalias() = context.get_numeric_parameter_matrix(a_) * context.get_continuous_state();
-  derivatives.noalias() += context.get_numeric_parameter_matrix(b_) * EvalVectorInput(context, 0);
+  derivatives.noalias() +=
+      context.get_numeric_parameter_matrix(b_) * EvalVectorInput(context, InputPortIndex{0});
 }
 
 void LinearSystem::CalcOutput(const Context& context, VectorView y) const {
   y.noalias() = context.get_numeric_parameter_matrix(c_) * context.get_continuous_state();
   // Without feedthrough the input must not be read: the output was declared independent of it.
   if (feedthrough_)
-    y.noalias() += context.get_numeric_parameter_matrix(d_) * EvalVectorInput(context, 0);
+    y.noalias() +=
+        context.get_numeric_parameter_matrix(d_) * EvalVectorInput(context, InputPortIndex{0});
 }
 
 void LinearSystem::CalcJacobian(const Context& context, Eigen::Ref<Matrix> jacobian) const {

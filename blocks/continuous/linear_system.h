@@ -27,10 +27,10 @@ class LinearSystem final : public LeafSystem {
   int num_outputs() const { return num_outputs_; }
   bool has_direct_feedthrough() const { return feedthrough_; }
   /// Parameter indices, for Context::SetNumericParameter.
-  int a_index() const { return a_; }
-  int b_index() const { return b_; }
-  int c_index() const { return c_; }
-  int d_index() const { return d_; }
+  ParameterIndex a_index() const { return a_; }
+  ParameterIndex b_index() const { return b_; }
+  ParameterIndex c_index() const { return c_; }
+  ParameterIndex d_index() const { return d_; }
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
@@ -38,7 +38,7 @@ class LinearSystem final : public LeafSystem {
 
   int num_states_, num_inputs_, num_outputs_;
   bool feedthrough_;
-  int a_ = -1, b_ = -1, c_ = -1, d_ = -1;
+  ParameterIndex a_, b_, c_, d_;
 };
 
 }  // namespace handsim

@@ -56,12 +56,12 @@ void TransferFunction::DoCalcTimeDerivatives(const Context& context, VectorView 
   if (n == 0) return;
   const ConstVectorView x = context.get_continuous_state();
   derivatives.head(n - 1) = x.tail(n - 1);
-  derivatives[n - 1] = EvalVectorInput(context, 0)[0] - alpha_.dot(x);
+  derivatives[n - 1] = EvalVectorInput(context, InputPortIndex{0})[0] - alpha_.dot(x);
 }
 
 void TransferFunction::CalcOutput(const Context& context, VectorView y) const {
   y[0] = order() > 0 ? beta_.dot(context.get_continuous_state()) : 0.0;
-  if (feedthrough_) y[0] += feedthrough_gain_ * EvalVectorInput(context, 0)[0];
+  if (feedthrough_) y[0] += feedthrough_gain_ * EvalVectorInput(context, InputPortIndex{0})[0];
 }
 
 }  // namespace handsim

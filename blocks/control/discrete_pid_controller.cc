@@ -36,15 +36,15 @@ void DiscretePidController::Update(const Context& context, DiscreteValues* next)
   const double u_max = context.get_numeric_parameter_scalar(p_.u_max);
   const double T = period_;
 
-  const ConstVectorView s = context.get_discrete_state(0);
-  const double error = EvalVectorInput(context, 0)[0];
+  const ConstVectorView s = context.get_discrete_state();
+  const double error = EvalVectorInput(context, InputPortIndex{0})[0];
   const double derivative = (tf * s[kDerivativeState] + kd * (error - s[kErrorState])) / (tf + T);
   const double increment = ki * T * error;
   const double v0 = kp * error + s[kIntegralState] + derivative;
   const bool clamped = (v0 >= u_max && increment > 0) || (v0 <= u_min && increment < 0);
   const double integral = clamped ? s[kIntegralState] : s[kIntegralState] + increment;
 
-  VectorView n = next->get_mutable_vector(0);
+  VectorView n = next->get_mutable_vector();
   n[kIntegralState] = integral;
   n[kDerivativeState] = derivative;
   n[kErrorState] = error;
@@ -52,7 +52,7 @@ void DiscretePidController::Update(const Context& context, DiscreteValues* next)
 }
 
 void DiscretePidController::CalcOutput(const Context& context, VectorView u) const {
-  u[0] = context.get_discrete_state(0)[kOutputState];
+  u[0] = context.get_discrete_state()[kOutputState];
 }
 
 }  // namespace handsim

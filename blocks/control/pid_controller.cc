@@ -113,11 +113,11 @@ double PidController::Saturated(const Context& context, double v) const {
 }
 
 void PidController::CalcOutput(const Context& context, VectorView u) const {
-  u[0] = Saturated(context, Unsaturated(context, EvalVectorInput(context, 0)[0]));
+  u[0] = Saturated(context, Unsaturated(context, EvalVectorInput(context, InputPortIndex{0})[0]));
 }
 
 void PidController::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
-  const double error = EvalVectorInput(context, 0)[0];
+  const double error = EvalVectorInput(context, InputPortIndex{0})[0];
   const double v = Unsaturated(context, error);
   const double u = Saturated(context, v);
   const ConstVectorView x = context.get_continuous_state();

@@ -34,9 +34,9 @@ struct PidUnits {
 };
 
 namespace internal {
-/// Indices of the parameters of the PID blocks (kb is -1 for DiscretePidController).
+/// Indices of the parameters of the PID blocks (kb is invalid for DiscretePidController).
 struct PidParameterIndices {
-  int kp = -1, ki = -1, kd = -1, tf = -1, u_min = -1, u_max = -1, kb = -1;
+  ParameterIndex kp, ki, kd, tf, u_min, u_max, kb;
 };
 /// Checks `gains` for `block` ("PidController" or "DiscretePidController"); throws DiagramError
 /// naming the offending field.

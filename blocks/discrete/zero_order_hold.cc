@@ -10,7 +10,7 @@ ZeroOrderHold::ZeroOrderHold(double period, int size, double offset) : period_(p
 }
 
 void ZeroOrderHold::Latch(const Context& context, DiscreteValues* next) const {
-  next->get_mutable_vector() = EvalVectorInput(context, 0);
+  next->get_mutable_vector() = EvalVectorInput(context, InputPortIndex{0});
 }
 
 void ZeroOrderHold::CalcOutput(const Context& context, VectorView y) const {

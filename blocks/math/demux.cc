@@ -20,7 +20,7 @@ Demux::Demux(const std::vector<int>& output_sizes) {
     DeclareVectorOutputPort(
         "y" + std::to_string(i), size,
         [this, start, size](const Context& context, VectorView y) {
-          y = EvalVectorInput(context, 0).segment(start, size);
+          y = EvalVectorInput(context, InputPortIndex{0}).segment(start, size);
         },
         DependsOn::AllInputs().Sampled());
     start += size;

@@ -16,7 +16,7 @@ Gain::Gain(const Matrix& k) : scalar_(false) {
 }
 
 void Gain::CalcOutput(const Context& context, VectorView y) const {
-  const ConstVectorView u = EvalVectorInput(context, 0);
+  const ConstVectorView u = EvalVectorInput(context, InputPortIndex{0});
   if (scalar_) {
     y = context.get_numeric_parameter_scalar(k_) * u;
   } else {

@@ -15,7 +15,7 @@ class Gain final : public LeafSystem {
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
-  int k_;
+  ParameterIndex k_;
   bool scalar_;
 };
 

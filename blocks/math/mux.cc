@@ -20,7 +20,7 @@ Mux::Mux(const std::vector<int>& input_sizes) {
 void Mux::CalcOutput(const Context& context, VectorView y) const {
   Eigen::Index start = 0;
   for (int i = 0; i < num_input_ports(); ++i) {
-    const ConstVectorView u = EvalVectorInput(context, i);
+    const ConstVectorView u = EvalVectorInput(context, InputPortIndex(i));
     y.segment(start, u.size()) = u;
     start += u.size();
   }

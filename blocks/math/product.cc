@@ -24,9 +24,9 @@ void Product::CalcOutput(const Context& context, VectorView y) const {
   y.setOnes();
   for (int i = 0; i < static_cast<int>(divides_.size()); ++i) {
     if (divides_[i]) {
-      y.array() /= EvalVectorInput(context, i).array();
+      y.array() /= EvalVectorInput(context, InputPortIndex(i)).array();
     } else {
-      y.array() *= EvalVectorInput(context, i).array();
+      y.array() *= EvalVectorInput(context, InputPortIndex(i)).array();
     }
   }
 }

@@ -52,7 +52,7 @@ Saturation::Saturation(const Vector& lower, const Vector& upper, std::string uni
 }
 
 void Saturation::CalcOutput(const Context& context, VectorView y) const {
-  const ConstVectorView u = EvalVectorInput(context, 0);
+  const ConstVectorView u = EvalVectorInput(context, InputPortIndex{0});
   const ConstVectorView lower = context.get_numeric_parameter(lower_);
   const ConstVectorView upper = context.get_numeric_parameter(upper_);
   // The Context checks each parameter's own range, not that lower <= upper: a run that sets them

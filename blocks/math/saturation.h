@@ -18,8 +18,8 @@ class Saturation final : public LeafSystem {
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
-  int lower_ = -1;
-  int upper_ = -1;
+  ParameterIndex lower_;
+  ParameterIndex upper_;
   bool scalar_limits_;
 };
 

@@ -33,9 +33,9 @@ Sum::Sum(const std::vector<int>& signs, int size) {
 }
 
 void Sum::CalcOutput(const Context& context, VectorView y) const {
-  y = signs_[0] * EvalVectorInput(context, 0);
+  y = signs_[0] * EvalVectorInput(context, InputPortIndex{0});
   for (int i = 1; i < static_cast<int>(signs_.size()); ++i)
-    y += signs_[i] * EvalVectorInput(context, i);
+    y += signs_[i] * EvalVectorInput(context, InputPortIndex(i));
 }
 
 }  // namespace handsim

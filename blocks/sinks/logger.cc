@@ -82,7 +82,7 @@ void Logger::Log(const Context& context) const {
   SignalLog& log = context.get_mutable_record<SignalLog>(record_);
   log.times.push_back(context.get_time());
   for (int i = 0; i < num_input_ports(); ++i) {
-    const ConstVectorView u = EvalVectorInput(context, i);
+    const ConstVectorView u = EvalVectorInput(context, InputPortIndex(i));
     log.values.insert(log.values.end(), u.data(), u.data() + u.size());
   }
 }

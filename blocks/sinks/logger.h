@@ -49,7 +49,7 @@ class Logger final : public LeafSystem {
 
   std::vector<std::string> columns_;
   double period_;
-  int record_ = -1;
+  RecordIndex record_;
 };
 
 /// Adds a Logger named `name` to `builder` and connects each of `ports` (vector outputs of

@@ -15,7 +15,7 @@ class Constant final : public LeafSystem {
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
-  int value_;
+  ParameterIndex value_;
 };
 
 }  // namespace handsim

@@ -150,7 +150,9 @@ void SignalGenerator::CalcOutput(const Context& context, VectorView y) const {
   const double t = context.get_time();
   const double amplitude = context.get_numeric_parameter_scalar(amplitude_);
   const double offset = context.get_numeric_parameter_scalar(offset_);
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   double value = 0;
   switch (waveform_) {
     case Waveform::kSine:

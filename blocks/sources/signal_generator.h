@@ -73,19 +73,19 @@ class SignalGenerator final : public LeafSystem {
   void CalcOutput(const Context& context, VectorView y) const;
 
   Waveform waveform_;
-  // Parameter indices; -1 where the waveform does not use the parameter.
-  int amplitude_ = -1;
-  int offset_ = -1;
-  int frequency_ = -1;
-  int phase_ = -1;
-  int step_time_ = -1;
-  int duty_cycle_ = -1;
-  int delay_ = -1;
-  int start_frequency_ = -1;
-  int target_frequency_ = -1;
-  int target_time_ = -1;
-  int sample_period_ = -1;
-  int seed_ = -1;
+  // Parameter indices; invalid where the waveform does not use the parameter.
+  ParameterIndex amplitude_;
+  ParameterIndex offset_;
+  ParameterIndex frequency_;
+  ParameterIndex phase_;
+  ParameterIndex step_time_;
+  ParameterIndex duty_cycle_;
+  ParameterIndex delay_;
+  ParameterIndex start_frequency_;
+  ParameterIndex target_frequency_;
+  ParameterIndex target_time_;
+  ParameterIndex sample_period_;
+  ParameterIndex seed_;
 };
 
 }  // namespace handsim

@@ -29,7 +29,7 @@ class SmoothRamp final : public LeafSystem {
  private:
   void CalcTrajectory(const Context& context, VectorView y) const;
 
-  int start_, end_, start_time_, duration_;
+  ParameterIndex start_, end_, start_time_, duration_;
 };
 
 }  // namespace handsim

@@ -148,7 +148,7 @@ const stiffness::Matrix6d& StiffnessSubsystem::desired_grasp_stiffness(int step)
 }
 
 void StiffnessSubsystem::Update(const Context& context, DiscreteValues* next) const {
-  const double u = EvalVectorInput(context, 0)[0];
+  const double u = EvalVectorInput(context, InputPortIndex{0})[0];
   VectorView step = next->get_mutable_vector(kStepState);
   step[0] = context.get_discrete_state(kStepState)[0];
   // Only a value within round-off of 1, 2 or 3 selects a step; anything else holds.

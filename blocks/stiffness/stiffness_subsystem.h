@@ -85,7 +85,7 @@ class StiffnessSubsystem final : public LeafSystem {
   int num_joints() const { return model_.num_joints(); }
 
   /// Discrete state group 0 holds the step (1, 2 or 3).
-  static constexpr int kStepState = 0;
+  static constexpr DiscreteStateIndex kStepState{0};
 
  private:
   void Update(const Context& context, DiscreteValues* next) const;

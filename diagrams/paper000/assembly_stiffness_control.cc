@@ -100,7 +100,7 @@ class StrategyStepSchedule final : public LeafSystem {
       if (times[k] <= context.get_time()) step = steps[k];
     y[0] = step;
   }
-  int times_, steps_;
+  ParameterIndex times_, steps_;
 };
 
 // The test data played into the diagram.

@@ -55,7 +55,7 @@ class HolePlacement final : public LeafSystem {
     y[0] = r * std::cos(theta);
     y[1] = r * std::sin(theta);
   }
-  int disc_radius_, area_fraction_, bearing_;
+  ParameterIndex disc_radius_, area_fraction_, bearing_;
 };
 
 // Bullet's contact law for bolt_insertion_bullet: the analytic diagram's friction (mu 0.2,

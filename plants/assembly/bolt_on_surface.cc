@@ -88,7 +88,9 @@ Eigen::Vector2d BoltOnSurface::Hole(const Context& context) const {
 }
 
 HoleContactParameters BoltOnSurface::Contact(const Context& context, double pressing_force) const {
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   HoleContactParameters p;
   p.pressing_force = pressing_force;
   p.hole_radius = param(hole_radius_);
@@ -107,7 +109,7 @@ double BoltOnSurface::SurfaceForce(const Context& context) const {
     return std::max(0.0, EvalVectorInput(context, environment_force_port_)[0]) *
            (1 - SmoothStep(s[kDepth] / context.get_numeric_parameter_scalar(engagement_depth_)));
   const Eigen::Vector2d hole = Hole(context);
-  const double f_cmd = std::max(0.0, EvalVectorInput(context, 2)[0]);
+  const double f_cmd = std::max(0.0, EvalVectorInput(context, InputPortIndex{2})[0]);
   const double engaged =
       SmoothStep(s[kDepth] / context.get_numeric_parameter_scalar(engagement_depth_));
   return NormalContactForce(Contact(context, f_cmd), s[kX] - hole[0], s[kY] - hole[1],
@@ -116,14 +118,16 @@ double BoltOnSurface::SurfaceForce(const Context& context) const {
 }
 
 void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdot) const {
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   const ConstVectorView s = context.get_continuous_state();
-  const ConstVectorView cmd = EvalVectorInput(context, 0);
-  const double psi_cmd = EvalVectorInput(context, 1)[0];
-  const double f_cmd = std::max(0.0, EvalVectorInput(context, 2)[0]);
+  const ConstVectorView cmd = EvalVectorInput(context, InputPortIndex{0});
+  const double psi_cmd = EvalVectorInput(context, InputPortIndex{1})[0];
+  const double f_cmd = std::max(0.0, EvalVectorInput(context, InputPortIndex{2})[0]);
   double kx, ky, kpsi;
   if (grasp_input_) {
-    const ConstVectorView g = EvalVectorInput(context, 3);
+    const ConstVectorView g = EvalVectorInput(context, InputPortIndex{3});
     kx = std::max(0.0, g[0]);
     ky = std::max(0.0, g[7]);
     kpsi = std::max(0.0, g[35]);

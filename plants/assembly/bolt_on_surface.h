@@ -93,9 +93,9 @@ class BoltOnSurface final : public LeafSystem {
   void CalcForce(const Context& context, VectorView y) const;
 
   bool grasp_input_, hole_input_, environment_input_;
-  int hole_port_ = -1, environment_force_port_ = -1, environment_wrench_port_ = -1;
-  int drop_force_ratio_ = -1;
-  int mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
+  InputPortIndex hole_port_, environment_force_port_, environment_wrench_port_;
+  ParameterIndex drop_force_ratio_;
+  ParameterIndex mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
       insertion_damping_, hole_position_, hole_depth_, edge_slope_, wall_stiffness_,
       groove_lock_stiffness_, engagement_depth_, hole_radius_, friction_coefficient_,
       centring_tolerance_, groove_count_, groove_angle_, alignment_tolerance_, slip_velocity_;

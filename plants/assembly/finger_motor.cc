@@ -82,7 +82,9 @@ FingerMotor::FingerMotor(const FingerMotorParameters& p) : defaults_(p) {
 }
 
 FingerMotorParameters FingerMotor::GetParameters(const Context& context) const {
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   FingerMotorParameters p = defaults_;
   p.resistance = param(resistance_);
   p.inductance = param(inductance_);
@@ -100,8 +102,8 @@ FingerMotorParameters FingerMotor::GetParameters(const Context& context) const {
 void FingerMotor::DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const {
   const FingerMotorParameters p = GetParameters(context);
   const ConstVectorView x = context.get_continuous_state();
-  const double voltage = EvalVectorInput(context, 0)[0];
-  const double external_torque = EvalVectorInput(context, 1)[0];
+  const double voltage = EvalVectorInput(context, InputPortIndex{0})[0];
+  const double external_torque = EvalVectorInput(context, InputPortIndex{1})[0];
   const double n = p.gear_ratio;
   // Rotor inertia and friction seen at the joint scale with N^2 (the rotor turns N times faster).
   const double inertia = p.load_inertia + n * n * p.rotor_inertia;
@@ -178,23 +180,25 @@ FingerJointServo::FingerJointServo(const FingerMotorParameters& motor,
 }
 
 double FingerJointServo::TorqueDemand(const Context& context) const {
-  const double angle_command = EvalVectorInput(context, 0)[0];
-  const double torque_command = EvalVectorInput(context, 1)[0];
-  const double stiffness = std::max(EvalVectorInput(context, 2)[0], 0.0);
-  const double angle = EvalVectorInput(context, 3)[0];
-  const double speed = EvalVectorInput(context, 4)[0];
+  const double angle_command = EvalVectorInput(context, InputPortIndex{0})[0];
+  const double torque_command = EvalVectorInput(context, InputPortIndex{1})[0];
+  const double stiffness = std::max(EvalVectorInput(context, InputPortIndex{2})[0], 0.0);
+  const double angle = EvalVectorInput(context, InputPortIndex{3})[0];
+  const double speed = EvalVectorInput(context, InputPortIndex{4})[0];
   const double damping = context.get_numeric_parameter_scalar(damping_);
   return torque_command + stiffness * (angle_command - angle) - damping * speed;
 }
 
 void FingerJointServo::CalcVoltage(const Context& context, VectorView y) const {
-  const auto param = [&context](int index) { return context.get_numeric_parameter_scalar(index); };
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
   const double n = param(gear_ratio_);
   // The current that makes the demanded joint torque, times R, plus the back-EMF the motor's
   // speed opposes: at steady current the motor then delivers exactly the demand.
   const double current =
       TorqueDemand(context) / (param(gear_efficiency_) * n * param(torque_constant_));
-  const double speed = EvalVectorInput(context, 4)[0];
+  const double speed = EvalVectorInput(context, InputPortIndex{4})[0];
   const double voltage = param(resistance_) * current + param(back_emf_constant_) * n * speed;
   const double limit = param(supply_voltage_);
   y[0] = std::clamp(voltage, -limit, limit);

@@ -59,7 +59,7 @@ class FingerMotor final : public LeafSystem {
   void CalcJacobian(const Context& context, Eigen::Ref<Matrix> jacobian) const;
 
   FingerMotorParameters defaults_;
-  int resistance_, inductance_, torque_constant_, back_emf_constant_, rotor_inertia_,
+  ParameterIndex resistance_, inductance_, torque_constant_, back_emf_constant_, rotor_inertia_,
       motor_damping_, gear_ratio_, gear_efficiency_, load_inertia_, load_damping_;
 };
 
@@ -91,8 +91,8 @@ class FingerJointServo final : public LeafSystem {
   void CalcVoltage(const Context& context, VectorView y) const;
   void CalcTorqueDemand(const Context& context, VectorView y) const;
 
-  int resistance_, torque_constant_, back_emf_constant_, gear_ratio_, gear_efficiency_, damping_,
-      supply_voltage_;
+  ParameterIndex resistance_, torque_constant_, back_emf_constant_, gear_ratio_, gear_efficiency_,
+      damping_, supply_voltage_;
 };
 
 }  // namespace handsim::assembly

@@ -238,7 +238,7 @@ ThreeFingerHandKinematics ThreeFingerHand::GetKinematics(const Context& context)
 
 void ThreeFingerHand::CalcFingertipPositions(const Context& context, VectorView y) const {
   const ThreeFingerHandKinematics kinematics = GetKinematics(context);
-  const ConstVectorView q = EvalVectorInput(context, 0);
+  const ConstVectorView q = EvalVectorInput(context, InputPortIndex{0});
   for (int i = 0; i < kHandFingers; ++i)
     y.segment<3>(3 * i) =
         kinematics.FingertipPosition(i, q.segment<kFingerJoints>(kFingerJoints * i));
@@ -248,7 +248,7 @@ void ThreeFingerHand::CalcFingertipJacobians(const Context& context, VectorView 
   using RowMajorJacobian = Eigen::Matrix<double, 6, kFingerJoints, Eigen::RowMajor>;
   constexpr int kBlock = 6 * kFingerJoints;
   const ThreeFingerHandKinematics kinematics = GetKinematics(context);
-  const ConstVectorView q = EvalVectorInput(context, 0);
+  const ConstVectorView q = EvalVectorInput(context, InputPortIndex{0});
   for (int i = 0; i < kHandFingers; ++i)
     Eigen::Map<RowMajorJacobian>(y.data() + kBlock * i) =
         kinematics.FingertipJacobian(i, q.segment<kFingerJoints>(kFingerJoints * i));

@@ -153,7 +153,7 @@ class ThreeFingerHand final : public LeafSystem {
   void CalcFingertipJacobians(const Context& context, VectorView y) const;
 
   ThreeFingerHandGeometry geometry_;
-  std::array<int, kFingerJoints> link_length_;
+  std::array<ParameterIndex, kFingerJoints> link_length_;
 };
 
 }  // namespace handsim::assembly

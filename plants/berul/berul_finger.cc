@@ -197,7 +197,7 @@ void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView deriv
   // Computed once per state, with task_coordinate (which the contact force needs) from the same
   // sin/cos.
   const berul::CoupledChainState& s = RigidBodyTerms(context);
-  const ConstVectorView torque = EvalVectorInput(context, 0);
+  const ConstVectorView torque = EvalVectorInput(context, InputPortIndex{0});
   double rhs[berul::kMaxLinks];
   for (int i = 0; i < d; ++i) rhs[i] = torque[i] - (s.coriolis[i] + s.gravity[i]);
   const ConstVectorView viscous = context.get_numeric_parameter(viscous_);
@@ -215,7 +215,7 @@ void BerulFinger::DoCalcTimeDerivatives(const Context& context, VectorView deriv
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
   if (contact_force_input_) {
     const ConstVectorView task = context.EvalVectorOutput(task_coordinate_port_);
-    const double force = EvalVectorInput(context, 1)[0];
+    const double force = EvalVectorInput(context, InputPortIndex{1})[0];
     for (int i = 0; i < d; ++i) rhs[i] += task[1 + i] * force;
   }
   Eigen::Matrix<double, berul::kMaxLinks, berul::kMaxLinks> mass = s.mass;

@@ -84,12 +84,13 @@ class BerulFinger final : public LeafSystem {
   /// trigonometry when they are the constructor's, the common case).
   Eigen::Vector2d Gravity(const Context& context) const;
 
-  int num_links_, num_dofs_, task_coordinate_port_ = -1, rigid_body_terms_port_ = -1;
+  int num_links_, num_dofs_;
+  OutputPortIndex task_coordinate_port_, rigid_body_terms_port_;
   double default_gravity_, default_gravity_angle_;
   Eigen::Vector2d default_gravity_vector_;
   bool contact_force_input_;
-  int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
-  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;
+  ParameterIndex lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
+  ParameterIndex viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;
 };
 
 /// Index finger: two links (proximal 0.045 m, 25 g; middle+distal 0.025 m, 20 g) on two

@@ -311,14 +311,14 @@ void BerulThumb::DoCalcTimeDerivatives(const Context& context, VectorView deriva
   // Computed once per state, with task_coordinate (which the contact force needs) from the same
   // sin/cos.
   const berul::ThumbDynamics& dyn = RigidBodyTerms(context).dynamics;
-  Eigen::Vector2d rhs = EvalVectorInput(context, 0);
+  Eigen::Vector2d rhs = EvalVectorInput(context, InputPortIndex{0});
   rhs -= dyn.coriolis + dyn.gravity;
   for (int i = 0; i < 2; ++i)
     rhs[i] -= berul::FrictionTorque(GetFriction(context, i), theta_dot[i]);
   // A force f along +r does virtual work f dr = f J dtheta: generalised force J^T f.
   if (contact_force_input_)
     rhs += context.EvalVectorOutput(task_coordinate_port_).segment<2>(1) *
-           EvalVectorInput(context, 1)[0];
+           EvalVectorInput(context, InputPortIndex{1})[0];
   derivatives.head<2>() = theta_dot;
   // M is diagonal (see the header).
   const ConstVectorView actuator = context.get_numeric_parameter(actuator_inertia_);

@@ -139,10 +139,12 @@ class BerulThumb final : public LeafSystem {
   void CalcRigidBodyTerms(const Context& context, berul::ThumbState* terms) const;
   const berul::ThumbState& RigidBodyTerms(const Context& context) const;
 
-  int num_links_, task_coordinate_port_ = -1, rigid_body_terms_port_ = -1;
+  int num_links_;
+  OutputPortIndex task_coordinate_port_, rigid_body_terms_port_;
   bool contact_force_input_;
-  int lengths_, masses_, coupling_, offset_, gravity_, center_;
-  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_, actuator_inertia_;
+  ParameterIndex lengths_, masses_, coupling_, offset_, gravity_, center_;
+  ParameterIndex viscous_, coulomb_, stiction_, stribeck_, smoothing_, abduction_inertia_,
+      actuator_inertia_;
 };
 
 /// Thumb: three links (45, 35, 28 mm; 30, 20, 12 g -- chosen, the paper gives no values) flexed by

@@ -79,8 +79,8 @@ GraspedObjectParameters GraspedObject::GetParameters(const Context& context) con
 
 void GraspedObject::CalcForce(const Context& context, VectorView y) const {
   const GraspedObjectParameters p = GetParameters(context);
-  const double r = EvalVectorInput(context, 0)[0];
-  const double r_dot = EvalVectorInput(context, 1)[0];
+  const double r = EvalVectorInput(context, InputPortIndex{0})[0];
+  const double r_dot = EvalVectorInput(context, InputPortIndex{1})[0];
   y[0] = ContactForce(p, p.radius + p.pad_radius - r, -r_dot);
 }
 

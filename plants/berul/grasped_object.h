@@ -47,7 +47,7 @@ class GraspedObject final : public LeafSystem {
 
  private:
   void CalcForce(const Context& context, VectorView y) const;
-  int radius_, pad_radius_, stiffness_, reference_penetration_, exponent_, damping_;
+  ParameterIndex radius_, pad_radius_, stiffness_, reference_penetration_, exponent_, damping_;
 };
 
 // The three objects of paper 003's experiments. Diameters are the paper's (8, 6, 7 cm); the paper

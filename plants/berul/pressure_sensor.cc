@@ -41,7 +41,7 @@ PressureSensor::PressureSensor(const PressureSensorParameters& p)
 }
 
 void PressureSensor::Sample(const Context& context, DiscreteValues* next) const {
-  const double force = EvalVectorInput(context, 0)[0];
+  const double force = EvalVectorInput(context, InputPortIndex{0})[0];
   const double gain = context.get_numeric_parameter_scalar(gain_);
   const double noise_std = context.get_numeric_parameter_scalar(noise_std_);
   // Samples fall at k * period, so rounding recovers k exactly despite floating-point time.

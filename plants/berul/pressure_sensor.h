@@ -34,7 +34,7 @@ class PressureSensor final : public LeafSystem {
   void CalcVolts(const Context& context, VectorView y) const;
 
   double sample_period_;
-  int gain_, noise_std_, seed_;
+  ParameterIndex gain_, noise_std_, seed_;
 };
 
 }  // namespace handsim

@@ -124,9 +124,9 @@ class BulletBoltContact final : public CompliantContactSystem {
 
   std::shared_ptr<const BoltPlateContact> model_;
   BoltContactMode mode_;
-  int position_ = -1, rotation_ = -1, velocity_ = -1, height_ = -1, height_rate_ = -1;
-  int pressing_force_ = -1;
-  int memo_;
+  InputPortIndex position_, rotation_, velocity_, height_, height_rate_;
+  ParameterIndex pressing_force_;
+  RecordIndex memo_;
 };
 
 }  // namespace handsim

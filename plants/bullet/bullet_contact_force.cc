@@ -22,8 +22,8 @@ BulletContactForce::BulletContactForce(std::vector<ContactBody> bodies,
     const int index = geometry->AddBody(body.name, body.shape);
     fixed_pose_.push_back(body.pose);
     if (body.fixed) {
-      pose_port_.push_back(-1);
-      twist_port_.push_back(-1);
+      pose_port_.push_back(InputPortIndex());
+      twist_port_.push_back(InputPortIndex());
       continue;
     }
     moving_.push_back(index);
@@ -52,7 +52,7 @@ void BulletContactForce::CalcWrench(int moving, const Context& context, VectorVi
     if (other == self) continue;
     Pose other_pose = fixed_pose_[other];
     Eigen::Vector3d other_v = Eigen::Vector3d::Zero(), other_w = Eigen::Vector3d::Zero();
-    if (pose_port_[other] >= 0) {
+    if (pose_port_[other].is_valid()) {
       other_pose = PoseFromVector(EvalVectorInput(context, pose_port_[other]).data());
       const ConstVectorView t = EvalVectorInput(context, twist_port_[other]);
       other_v = t.head<3>();

@@ -43,9 +43,9 @@ class BulletContactForce final : public CompliantContactSystem {
   void CalcWrench(int moving, const Context& context, VectorView wrench) const;
 
   std::shared_ptr<const ContactGeometry> geometry_;
-  std::vector<int> moving_;     ///< geometry body index of each moving body
-  std::vector<int> pose_port_;  ///< per geometry body: its pose input, -1 for a fixed body
-  std::vector<int> twist_port_;
+  std::vector<int> moving_;                ///< geometry body index of each moving body
+  std::vector<InputPortIndex> pose_port_;  ///< per geometry body: its pose input, invalid if fixed
+  std::vector<InputPortIndex> twist_port_;
   std::vector<Pose> fixed_pose_;  ///< per geometry body
 };
 

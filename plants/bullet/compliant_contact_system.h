@@ -20,7 +20,7 @@ class CompliantContactSystem : public LeafSystem {
   void DeclareContactLawParameters(const CompliantContactParameters& law);
 
  private:
-  int stiffness_ = -1, damping_ = -1, friction_ = -1, slip_speed_ = -1;
+  ParameterIndex stiffness_, damping_, friction_, slip_speed_;
 };
 
 }  // namespace handsim

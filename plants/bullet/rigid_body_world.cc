@@ -256,7 +256,7 @@ RigidBodyWorldState& BulletRigidBodyWorld::GetMutableWorld(Context* context) con
 }
 
 void BulletRigidBodyWorld::Step(const Context& context, State* state) const {
-  const ConstVectorView forces = EvalVectorInput(context, 0);
+  const ConstVectorView forces = EvalVectorInput(context, InputPortIndex{0});
   const ConstVectorView g = context.get_numeric_parameter(gravity_);
   const Eigen::Vector3d gravity(g[0], g[1], g[2]);
   // The input view stays valid: taking the state for writing only marks the caches stale.

@@ -100,7 +100,7 @@ class BulletRigidBodyWorld final : public LeafSystem {
 
   const RigidBodyWorldSpec& spec() const { return *spec_; }
   int num_bodies() const { return static_cast<int>(spec_->bodies.size()); }
-  int world_state_index() const { return world_; }
+  AbstractStateIndex world_state_index() const { return world_; }
   const RigidBodyWorldState& GetWorld(const Context& context) const;
   RigidBodyWorldState& GetMutableWorld(Context* context) const;
 
@@ -111,7 +111,8 @@ class BulletRigidBodyWorld final : public LeafSystem {
   void CalcContactWrenches(const Context& context, VectorView y) const;
 
   std::shared_ptr<const RigidBodyWorldSpec> spec_;
-  int world_ = -1, gravity_ = -1;
+  AbstractStateIndex world_;
+  ParameterIndex gravity_;
 };
 
 }  // namespace handsim

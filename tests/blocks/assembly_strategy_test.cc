@@ -87,7 +87,7 @@ TEST_CASE("the block commands the square path at the search speed and never more
   }
   CHECK(max_force == 7.0);
   // Lowering F_c in the context lowers the command at once.
-  sim.get_mutable_context().SetNumericParameter(0, 3.0);
+  sim.get_mutable_context().SetNumericParameter(ParameterIndex{0}, 3.0);
   CHECK(Out(sim, strategy, kForceOut) <= 3.0);
 }
 

@@ -297,7 +297,7 @@ TEST_CASE("on the same rising force a higher F_L2 freezes a lower G_f, decay^n o
 TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsistent settings") {
   GfTuner tuner;
   Simulator sim(tuner);
-  sim.get_mutable_context().SetNumericParameter(0, 12.5);  // initial_G_f
+  sim.get_mutable_context().SetNumericParameter(ParameterIndex{0}, 12.5);  // initial_G_f
   sim.Initialize();
   CHECK(tuner.get_output_port("G_f").Eval(sim.get_context())[0] == 12.5);
   CHECK(tuner.period() == 1e-3);
@@ -460,8 +460,10 @@ TEST_CASE("the controllers reading the evaluator's terms give their own evaluati
   const auto model = std::make_shared<CountingModel>();
   const FingerControllers shared = BuildControllers(model, true);
   const FingerControllers own = BuildControllers(model, false);
-  REQUIRE(shared.ismc->get_input_port("model_terms").index() == 4);     // after q, qd, r_d, f_s
-  REQUIRE(shared.posture->get_input_port("model_terms").index() == 2);  // after q, qd
+  REQUIRE(shared.ismc->get_input_port("model_terms").index() ==
+          InputPortIndex{4});  // after q, qd, r_d, f_s
+  REQUIRE(shared.posture->get_input_port("model_terms").index() ==
+          InputPortIndex{2});  // after q, qd
   CHECK_FALSE(own.ismc->has_input_port("model_terms"));
   Simulator a(*shared.diagram), b(*own.diagram);
   auto ismc_out = [](const FingerControllers& f, const Simulator& sim, const char* port) {

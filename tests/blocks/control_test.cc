@@ -34,7 +34,8 @@ class TrackingError final : public LeafSystem {
 
  private:
   void CalcOutput(const Context& context, VectorView e) const {
-    e[0] = EvalVectorInput(context, 0)[0] - EvalVectorInput(context, 1)[0];
+    e[0] = EvalVectorInput(context, InputPortIndex{0})[0] -
+           EvalVectorInput(context, InputPortIndex{1})[0];
   }
 };
 
@@ -238,7 +239,7 @@ TEST_CASE("DiscretePidController: the first samples match a hand computation and
     sim.get_mutable_context().FixInputPort(0, Scalar(100.0));
     sim.AdvanceTo((k + 1) * T);
     CHECK(pid.get_output_port(0).Eval(sim.get_context())[0] == Approx(outputs[k]).margin(1e-12));
-    const auto state = sim.get_context().get_discrete_state(0);
+    const auto state = sim.get_context().get_discrete_state();
     CHECK(state[DiscretePidController::kIntegralState] == Approx(integrals[k]).margin(1e-12));
     CHECK(state[DiscretePidController::kErrorState] == errors[k]);
   }
@@ -266,7 +267,7 @@ TEST_CASE("DiscretePidController clamping stops the integral while saturated, in
     sim.get_mutable_context().FixInputPort(0, Scalar(k < 5 ? 1.0 : -1.0));
     sim.AdvanceTo((k + 1) * T);
     CHECK(pid.get_output_port(0).Eval(sim.get_context())[0] == Approx(outputs[k]).margin(1e-12));
-    CHECK(sim.get_context().get_discrete_state(0)[DiscretePidController::kIntegralState] ==
+    CHECK(sim.get_context().get_discrete_state()[DiscretePidController::kIntegralState] ==
           Approx(integrals[k]).margin(1e-12));
   }
 }

@@ -44,14 +44,14 @@ class InitializedCounter final : public LeafSystem {
   void Count(const Context& c, DiscreteValues* next) const {
     next->get_mutable_vector()[0] = c.get_discrete_state()[0] + 1;
   }
-  int x0_;
+  ParameterIndex x0_;
 };
 }  // namespace
 
 TEST_CASE("initialization events run once, before the first periodic update at its offset") {
   InitializedCounter counter;
   Simulator sim(counter);
-  sim.get_mutable_context().SetNumericParameter(0, 3.0);
+  sim.get_mutable_context().SetNumericParameter(ParameterIndex{0}, 3.0);
   sim.Initialize();
   CHECK(sim.get_context().get_discrete_state()[0] == 6.0);
   sim.AdvanceTo(0.4);

@@ -251,7 +251,7 @@ TEST_CASE("ISMC: a sampled point mass follows the closed-form reference model") 
     }
     void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
       d[0] = c.get_continuous_state()[1];
-      d[1] = EvalVectorInput(c, 0)[0] / m_ - g_;
+      d[1] = EvalVectorInput(c, InputPortIndex{0})[0] / m_ - g_;
     }
 
    private:

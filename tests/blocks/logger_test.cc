@@ -262,7 +262,7 @@ TEST_CASE("two contexts of one diagram keep separate logs") {
   auto d = b.Build();
   auto slow_context = d->CreateDefaultContext();
   auto fast_context = d->CreateDefaultContext();
-  fast_context->GetMutableSubsystemContext(*rate).SetNumericParameter(0, 3.0);
+  fast_context->GetMutableSubsystemContext(*rate).SetNumericParameter(ParameterIndex{0}, 3.0);
   Simulator slow(*d, std::move(slow_context));
   Simulator fast(*d, std::move(fast_context));
   // Interleaved, as two threads would.

@@ -35,7 +35,7 @@ TEST_CASE("a constant outputs its value, which can be changed by name as a param
   CHECK(c.get_output_port("y").size() == 3);
   CHECK(c.num_input_ports() == 0);
   CHECK(c.get_output_port(0).Eval(*ctx)[1] == -2.0);
-  const int value = c.GetParameterIndex("value");
+  const ParameterIndex value = c.GetParameterIndex("value");
   CHECK(c.get_parameter_spec(value).unit == "N");
   ctx->SetNumericParameter(value, Matrix(Eigen::Vector3d(4.0, 5.0, 6.0)));
   CHECK(c.get_output_port(0).Eval(*ctx)[2] == 6.0);

@@ -69,10 +69,10 @@ TEST_CASE("the initial step is held until the input gives a valid one") {
   const StiffnessSubsystem block(stiffness::ThreeFingerBoltGrasp(), settings);
   auto context = block.CreateDefaultContext();
   context->FixInputPort(0, Vector::Constant(1, 0.0));
-  CHECK(context->get_discrete_state(0)[0] == 2);
+  CHECK(context->get_discrete_state()[0] == 2);
   Simulator sim(block, std::move(context));
   sim.AdvanceTo(0.01);
-  CHECK(sim.get_context().get_discrete_state(0)[0] == 2);
+  CHECK(sim.get_context().get_discrete_state()[0] == 2);
 }
 
 TEST_CASE("step 1's joint stiffness makes the grasp stiff along Oy and soft along Ox") {
@@ -144,7 +144,7 @@ TEST_CASE("step 3's desired stiffness has its compliance centre at the bolt tip"
 
 TEST_CASE("the stiffness subsystem lists its settings as fixed parameters with units") {
   const StiffnessSubsystem& block = DefaultBlock();
-  const int k_high = block.GetParameterIndex("k_high");
+  const ParameterIndex k_high = block.GetParameterIndex("k_high");
   CHECK(block.get_parameter_spec(k_high).unit == "N/m");
   CHECK(block.get_parameter_spec(block.GetParameterIndex("k_rot_low")).unit == "N*m/rad");
   CHECK(block.get_parameter_spec(block.GetParameterIndex("compliance_centre_offset")).unit == "m");

@@ -53,7 +53,9 @@ TEST_CASE("a witness-driven simulation allocates nothing after the first step") 
   // measured.
   testing::BouncingBall ball(1.0, 0.5, 9.81);
   Simulator sim(ball);
-  sim.get_mutable_context().get_mutable_abstract_state<std::vector<double>>(0).reserve(1000);
+  sim.get_mutable_context()
+      .get_mutable_abstract_state<std::vector<double>>(AbstractStateIndex{0})
+      .reserve(1000);
   sim.AdvanceTo(0.01);
   const long before = g_allocations.load();
   sim.AdvanceTo(1.5);

@@ -1,6 +1,7 @@
 // Context: parameters with units and ranges, fixed inputs, subsystem views, deep copies.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <type_traits>
 
 #include "blocks/continuous/integrator.h"
 #include "blocks/math/gain.h"
@@ -25,9 +26,9 @@ class Motor final : public LeafSystem {
 
  private:
   void Calc(const Context& c, VectorView y) const {
-    y[0] = c.get_numeric_parameter_scalar(kt_) * EvalVectorInput(c, 0)[0];
+    y[0] = c.get_numeric_parameter_scalar(kt_) * EvalVectorInput(c, InputPortIndex{0})[0];
   }
-  int kt_;
+  ParameterIndex kt_;
 };
 }  // namespace
 
@@ -35,17 +36,19 @@ TEST_CASE("a parameter out of range is refused with its name, unit and range") {
   Motor m;
   m.set_name("motor");
   auto ctx = m.CreateDefaultContext();
-  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, -1.0),
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(ParameterIndex{0}, -1.0),
                     Contains("motor.Kt") && Contains("N*m/A") && Contains("[0, 10]"));
-  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, std::nan("")), Contains("motor.Kt"));
-  CHECK_THROWS_WITH(ctx->SetNumericParameter(1, Matrix::Identity(3, 3)),
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(ParameterIndex{0}, std::nan("")),
+                    Contains("motor.Kt"));
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(ParameterIndex{1}, Matrix::Identity(3, 3)),
                     Contains("inertia") && Contains("2x2") && Contains("3x3"));
-  CHECK(ctx->get_numeric_parameter_scalar(0) == 0.05);  // unchanged by the refused values
-  ctx->SetNumericParameter(0, 0.1);
+  CHECK(ctx->get_numeric_parameter_scalar(ParameterIndex{0}) ==
+        0.05);  // unchanged by the refused values
+  ctx->SetNumericParameter(ParameterIndex{0}, 0.1);
   ctx->FixInputPort(0, Vector::Constant(1, 2.0));
   CHECK(m.get_output_port(0).Eval(*ctx)[0] == Approx(0.2));
-  CHECK(ctx->get_numeric_parameter_matrix(1)(1, 1) == 1e-5);
-  CHECK(m.GetParameterIndex("inertia") == 1);
+  CHECK(ctx->get_numeric_parameter_matrix(ParameterIndex{1})(1, 1) == 1e-5);
+  CHECK(m.GetParameterIndex("inertia") == ParameterIndex{1});
   CHECK_THROWS_WITH(m.GetParameterIndex("Ke"), Contains("Kt, inertia"));
 }
 
@@ -107,8 +110,34 @@ TEST_CASE("a positive parameter refuses zero and says its range is open") {
   Filter f;
   f.set_name("filter");
   auto ctx = f.CreateDefaultContext();
-  CHECK_THROWS_WITH(ctx->SetNumericParameter(0, 0.0),
+  CHECK_THROWS_WITH(ctx->SetNumericParameter(ParameterIndex{0}, 0.0),
                     Contains("filter.tau") && Contains("(0, inf)"));
-  ctx->SetNumericParameter(0, 1e-300);
-  CHECK(ctx->get_numeric_parameter_scalar(0) == 1e-300);
+  ctx->SetNumericParameter(ParameterIndex{0}, 1e-300);
+  CHECK(ctx->get_numeric_parameter_scalar(ParameterIndex{0}) == 1e-300);
+}
+
+// Mixing index kinds must not compile: each of these would be a silent bug with bare ints.
+static_assert(!std::is_convertible_v<int, ParameterIndex>);
+static_assert(!std::is_convertible_v<ParameterIndex, int>);
+static_assert(!std::is_constructible_v<ParameterIndex, InputPortIndex>);
+static_assert(!std::is_constructible_v<InputPortIndex, OutputPortIndex>);
+static_assert(!std::is_constructible_v<DiscreteStateIndex, AbstractStateIndex>);
+static_assert(!std::is_constructible_v<RecordIndex, AbstractStateIndex>);
+static_assert(!std::is_convertible_v<OutputPortIndex, InputPortIndex>);
+static_assert(std::is_trivially_copyable_v<InputPortIndex>);  // passed in a register, as an int
+static_assert(!std::is_invocable_v<decltype(&Context::get_numeric_parameter), const Context&,
+                                   InputPortIndex>);
+static_assert(
+    !std::is_invocable_v<decltype(&Context::EvalVectorInput), const Context&, ParameterIndex>);
+static_assert(
+    std::is_invocable_v<decltype(&Context::EvalVectorInput), const Context&, InputPortIndex>);
+
+TEST_CASE("typed indices: a declared index is valid, a default one is not, and ports give theirs") {
+  Motor m;
+  CHECK_FALSE(ParameterIndex().is_valid());
+  CHECK(m.GetParameterIndex("Kt").is_valid());
+  CHECK(m.GetParameterIndex("Kt").value() == 0);
+  CHECK(m.GetParameterIndex("Kt") < m.GetParameterIndex("inertia"));
+  CHECK(m.get_input_port("current").index() == InputPortIndex{0});
+  CHECK(&m.get_output_port(m.get_output_port("torque").index()) == &m.get_output_port(0));
 }

@@ -25,7 +25,7 @@ class CountingPassThrough final : public LeafSystem {
  private:
   void Calc(const Context& c, VectorView y) const {
     ++calls;
-    y = EvalVectorInput(c, 0);
+    y = EvalVectorInput(c, InputPortIndex{0});
   }
 };
 
@@ -55,7 +55,9 @@ class PayloadReader final : public LeafSystem {
   }
 
  private:
-  void Calc(const Context& c, VectorView y) const { y[0] = EvalAbstractInput<Payload>(c, 0).a; }
+  void Calc(const Context& c, VectorView y) const {
+    y[0] = EvalAbstractInput<Payload>(c, InputPortIndex{0}).a;
+  }
 };
 
 std::unique_ptr<Diagram> GainStage(double k, const std::string& name) {
@@ -90,7 +92,7 @@ TEST_CASE("nested diagrams evaluate through exported ports at any depth") {
   CHECK(g.get_output_port(0).Eval(*ctx)[0] == Approx(9.0));
   // Parameters live in the Context: change the inner gain without rebuilding.
   auto& gc = ctx->GetMutableSubsystemContext(g);
-  gc.SetNumericParameter(0, 10.0);
+  gc.SetNumericParameter(ParameterIndex{0}, 10.0);
   CHECK(d->get_output_port(0).Eval(*ctx)[0] == Approx(30.0));
 }
 
@@ -255,7 +257,9 @@ class Reciprocal final : public LeafSystem {
   }
 
  private:
-  void Calc(const Context& c, VectorView y) const { y[0] = 1.0 / EvalVectorInput(c, 0)[0]; }
+  void Calc(const Context& c, VectorView y) const {
+    y[0] = 1.0 / EvalVectorInput(c, InputPortIndex{0})[0];
+  }
 };
 }  // namespace
 
@@ -291,7 +295,7 @@ class CountingTriple final : public LeafSystem {
  private:
   void Calc(const Context& c, VectorView y) const {
     ++calls;
-    const double u = EvalVectorInput(c, 0)[0];
+    const double u = EvalVectorInput(c, InputPortIndex{0})[0];
     y << u, 2 * u, 3 * u;
   }
 };

@@ -99,7 +99,7 @@ class LinearPlant final : public LeafSystem {
     DeclareVectorOutputPort("x", 2, &LinearPlant::CalcX, DependsOn::NoInputs());
   }
   void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
-    d.noalias() = A_ * c.get_continuous_state() + B_ * EvalVectorInput(c, 0);
+    d.noalias() = A_ * c.get_continuous_state() + B_ * EvalVectorInput(c, InputPortIndex{0});
   }
 
  private:
@@ -248,7 +248,7 @@ class CountingDoubler final : public LeafSystem {
  private:
   void Calc(const Context& c, VectorView y) const {
     ++calls;
-    y[0] = 2 * EvalVectorInput(c, 0)[0];
+    y[0] = 2 * EvalVectorInput(c, InputPortIndex{0})[0];
   }
 };
 
@@ -398,7 +398,7 @@ TEST_CASE("a parameter change reaches a sampled output at once") {
   sim.AdvanceTo(1.0);
   CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(3.0).epsilon(1e-9));
   Context& gain_context = sim.get_mutable_context().GetMutableSubsystemContext(*gain);
-  gain_context.SetNumericParameter(0, -1.0);
+  gain_context.SetNumericParameter(ParameterIndex{0}, -1.0);
   sim.AdvanceTo(2.0);
   CHECK(diagram->get_output_port(0).Eval(sim.get_context())[0] == Approx(2.0).epsilon(1e-9));
 }

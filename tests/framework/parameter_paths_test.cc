@@ -70,14 +70,15 @@ TEST_CASE("assignments are checked whole before any is applied") {
   CHECK_THROWS_WITH(ApplyParameters(params, bad, ctx.get()),
                     Contains("hand.finger2.motor.R") && Contains("[ohm]") &&
                         Contains("[0.001, 1000]") && Contains("-5"));
-  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(0) == 0.05);  // untouched
+  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(ParameterIndex{0}) ==
+        0.05);  // untouched
   CHECK_THROWS_WITH(ApplyParameters(params, {{"setpoint.value", Matrix::Zero(2, 1)}}, ctx.get()),
                     Contains("expects a 1x1 value, got 2x1"));
   CHECK_THROWS_WITH(
       ApplyParameters(params, {{"hand.finger1.motor.Kt", Matrix::Constant(1, 1, NAN)}}, ctx.get()),
       Contains("not a number"));
   ApplyParameters(params, {{"hand.finger1.motor.Kt", Matrix::Constant(1, 1, 0.2)}}, ctx.get());
-  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(0) == 0.2);
+  CHECK(ctx->GetSubsystemContext(motor1).get_numeric_parameter_scalar(ParameterIndex{0}) == 0.2);
 }
 
 TEST_CASE("closest names rank by edit distance") {

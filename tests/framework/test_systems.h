@@ -66,13 +66,14 @@ class BouncingBall final : public LeafSystem {
     d[1] = -g_;
   }
   const std::vector<double>& impacts(const Context& c) const {
-    return c.get_abstract_state<std::vector<double>>(0);
+    return c.get_abstract_state<std::vector<double>>(AbstractStateIndex{0});
   }
 
  private:
   double Height(const Context& c) const { return c.get_continuous_state()[0]; }
   void Bounce(const Context& c, State* s) const {
-    s->get_mutable_abstract_state<std::vector<double>>(0).push_back(c.get_time());
+    s->get_mutable_abstract_state<std::vector<double>>(AbstractStateIndex{0})
+        .push_back(c.get_time());
     VectorView x = s->get_mutable_continuous_state();
     x[0] = 0;
     x[1] = -e_ * x[1];

@@ -38,7 +38,7 @@ class PushedPad final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorView xdot) const override {
     const ConstVectorView x = context.get_continuous_state();
     xdot[0] = x[1];
-    xdot[1] = (EvalVectorInput(context, 0)[0] - push_ - damping_ * x[1]) / mass_;
+    xdot[1] = (EvalVectorInput(context, InputPortIndex{0})[0] - push_ - damping_ * x[1]) / mass_;
   }
 
  private:

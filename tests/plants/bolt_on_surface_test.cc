@@ -25,11 +25,11 @@ SimulatorConfig Tight() {
   return c;
 }
 
-int Param(const BoltOnSurface& plant, const std::string& name) {
-  for (int i = 0; i < plant.num_parameters(); ++i)
+ParameterIndex Param(const BoltOnSurface& plant, const std::string& name) {
+  for (ParameterIndex i(0); i.value() < plant.num_parameters(); ++i)
     if (plant.get_parameter_spec(i).name == name) return i;
   FAIL("no parameter " << name);
-  return -1;
+  return ParameterIndex();
 }
 
 void Fix(Context* c, const Eigen::Vector2d& position, double rotation, double force) {

@@ -188,7 +188,7 @@ class PressedBolt final : public LeafSystem {
   }
   void DoCalcTimeDerivatives(const Context& c, VectorView xdot) const override {
     xdot[0] = c.get_continuous_state()[1];
-    xdot[1] = (EvalVectorInput(c, 0)[0] - 10.0) / 0.05;
+    xdot[1] = (EvalVectorInput(c, InputPortIndex{0})[0] - 10.0) / 0.05;
   }
 
  private:

@@ -30,7 +30,7 @@ class TranslatingBody final : public LeafSystem {
   }
   void DoCalcTimeDerivatives(const Context& context, VectorView xdot) const override {
     const ConstVectorView x = context.get_continuous_state();
-    const ConstVectorView wrench = EvalVectorInput(context, 0);
+    const ConstVectorView wrench = EvalVectorInput(context, InputPortIndex{0});
     xdot.head<3>() = x.tail<3>();
     xdot.tail<3>() = wrench.head<3>() / mass_ + Eigen::Vector3d(0, 0, -kG);
   }
