@@ -1,5 +1,6 @@
 add_library(handsim_framework
   arkode_solver.cc
+  check.cc
   context.cc
   cvode_solver.cc
   diagram.cc

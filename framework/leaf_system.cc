@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "framework/check.h"
 #include "framework/plan.h"
 
 namespace handsim {
@@ -15,19 +16,23 @@ std::shared_ptr<const Plan> LeafSystem::GetPlan() const {
 
 void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorView derivatives) const {
   if (derivatives.size() != 0)
-    throw DiagramError("system '" + path() + "' declares " + std::to_string(derivatives.size()) +
+    throw DiagramError("system '" + GetDisplayName() + "' declares " +
+                       std::to_string(derivatives.size()) +
                        " continuous states but does not override DoCalcTimeDerivatives");
 }
 
 const InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size) {
-  if (size < 0) throw DiagramError("system '" + path() + "': input '" + name + "' has size < 0");
+  if (size < 0)
+    throw DiagramError("system '" + GetDisplayName() + "': input '" + name + "' has size < 0");
   return AddInputPort(std::move(name), PortKind::kVector, size, typeid(Vector));
 }
 
 const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size,
                                                       VectorOutputCalc calc, DependsOn depends_on) {
-  if (size < 0) throw DiagramError("system '" + path() + "': output '" + name + "' has size < 0");
-  if (!calc) throw DiagramError("system '" + path() + "': output '" + name + "' has no callback");
+  if (size < 0)
+    throw DiagramError("system '" + GetDisplayName() + "': output '" + name + "' has size < 0");
+  if (!calc)
+    throw DiagramError("system '" + GetDisplayName() + "': output '" + name + "' has no callback");
   const OutputPort& port = AddOutputPort(std::move(name), PortKind::kVector, size, typeid(Vector),
                                          std::move(depends_on));
   output_calcs_.push_back({std::move(calc), nullptr, nullptr});
@@ -36,7 +41,7 @@ const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size
 
 const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const OutputPort& whole,
                                                        int start, int size) {
-  const std::string what = "system '" + path() + "': output slice '" + name + "'";
+  const std::string what = "system '" + GetDisplayName() + "': output slice '" + name + "'";
   if (&whole.system() != this || whole.index().value() >= num_output_ports() ||
       &get_output_port(whole.index()) != &whole)
     throw DiagramError(what + " must view an output of this system, not '" + whole.FullName() +
@@ -73,7 +78,7 @@ void LeafSystem::DeclareContinuousState(int size) { DeclareContinuousState(Vecto
 
 void LeafSystem::DeclareContinuousState(const Vector& initial) {
   if (initial_continuous_.size() != 0)
-    throw DiagramError("system '" + path() + "' declares its continuous state twice");
+    throw DiagramError("system '" + GetDisplayName() + "' declares its continuous state twice");
   initial_continuous_ = initial;
 }
 
@@ -109,11 +114,11 @@ ParameterIndex LeafSystem::DeclarePositiveParameter(std::string name, double val
 
 void LeafSystem::CheckPeriod(double period, double offset) const {
   if (!(period > 0) || !std::isfinite(period))
-    throw DiagramError("system '" + path() + "': an event period must be > 0 and finite, not " +
-                       std::to_string(period));
+    throw DiagramError("system '" + GetDisplayName() +
+                       "': an event period must be > 0 and finite, not " + FormatNumber(period));
   if (!(offset >= 0) || !std::isfinite(offset))
-    throw DiagramError("system '" + path() + "': an event offset must be >= 0, not " +
-                       std::to_string(offset));
+    throw DiagramError("system '" + GetDisplayName() + "': an event offset must be >= 0, not " +
+                       FormatNumber(offset));
 }
 
 void LeafSystem::AddEvent(EventTrigger trigger, double period, double offset,

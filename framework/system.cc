@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "framework/check.h"
 #include "framework/context.h"
 #include "framework/diagram.h"
 #include "framework/plan.h"
@@ -23,13 +24,6 @@ std::string DemangledName(const char* mangled) {
 std::string DemangledName(const std::type_info& type) { return DemangledName(type.name()); }
 
 namespace {
-std::string FormatNumber(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 template <class Port>
 std::string PortNames(const std::vector<std::unique_ptr<Port>>& ports) {
   if (ports.empty()) return "(none)";
@@ -46,6 +40,29 @@ std::string ParameterSpec::RangeText() const {
 
 System::~System() = default;
 
+std::string System::GetSystemType() const { return DemangledName(typeid(*this)); }
+
+std::string System::GetDisplayName() const {
+  std::string p = path();
+  return p.empty() ? GetSystemType() : p;
+}
+
+const InputPort& System::get_input_port() const {
+  if (num_input_ports() != 1)
+    throw DiagramError("system '" + GetDisplayName() + "' has " +
+                       std::to_string(num_input_ports()) +
+                       " input ports, not one: name the port or give its index");
+  return *inputs_[0];
+}
+
+const OutputPort& System::get_output_port() const {
+  if (num_output_ports() != 1)
+    throw DiagramError("system '" + GetDisplayName() + "' has " +
+                       std::to_string(num_output_ports()) +
+                       " output ports, not one: name the port or give its index");
+  return *outputs_[0];
+}
+
 std::string System::path() const {
   // The root's own name is not part of its descendants' paths.
   if (parent_ == nullptr || parent_->parent() == nullptr) return name_;
@@ -54,29 +71,31 @@ std::string System::path() const {
 
 const InputPort& System::get_input_port(int index) const {
   if (index < 0 || index >= num_input_ports())
-    throw DiagramError("system '" + path() + "' has no input port " + std::to_string(index) +
-                       " (it has " + std::to_string(num_input_ports()) + ")");
+    throw DiagramError("system '" + GetDisplayName() + "' has no input port " +
+                       std::to_string(index) + " (it has " + std::to_string(num_input_ports()) +
+                       ")");
   return *inputs_[index];
 }
 
 const OutputPort& System::get_output_port(int index) const {
   if (index < 0 || index >= num_output_ports())
-    throw DiagramError("system '" + path() + "' has no output port " + std::to_string(index) +
-                       " (it has " + std::to_string(num_output_ports()) + ")");
+    throw DiagramError("system '" + GetDisplayName() + "' has no output port " +
+                       std::to_string(index) + " (it has " + std::to_string(num_output_ports()) +
+                       ")");
   return *outputs_[index];
 }
 
 const InputPort& System::get_input_port(std::string_view name) const {
   for (const auto& p : inputs_)
     if (p->name() == name) return *p;
-  throw DiagramError("system '" + path() + "' has no input port '" + std::string(name) +
+  throw DiagramError("system '" + GetDisplayName() + "' has no input port '" + std::string(name) +
                      "'; its inputs are: " + PortNames(inputs_));
 }
 
 const OutputPort& System::get_output_port(std::string_view name) const {
   for (const auto& p : outputs_)
     if (p->name() == name) return *p;
-  throw DiagramError("system '" + path() + "' has no output port '" + std::string(name) +
+  throw DiagramError("system '" + GetDisplayName() + "' has no output port '" + std::string(name) +
                      "'; its outputs are: " + PortNames(outputs_));
 }
 
@@ -98,15 +117,15 @@ ParameterIndex System::GetParameterIndex(std::string_view name) const {
     if (parameters_[i].name == name) return ParameterIndex(i);
     names += (names.empty() ? "" : ", ") + parameters_[i].name;
   }
-  throw DiagramError("system '" + path() + "' has no parameter '" + std::string(name) +
+  throw DiagramError("system '" + GetDisplayName() + "' has no parameter '" + std::string(name) +
                      "'; its parameters are: " + (names.empty() ? "(none)" : names));
 }
 
 void System::CheckNewPortName(const std::string& name, bool input) const {
-  if (name.empty()) throw DiagramError("system '" + path() + "': a port needs a name");
+  if (name.empty()) throw DiagramError("system '" + GetDisplayName() + "': a port needs a name");
   if (input ? has_input_port(name) : has_output_port(name))
-    throw DiagramError("system '" + path() + "' already has an " + (input ? "input" : "output") +
-                       " port named '" + name + "'");
+    throw DiagramError("system '" + GetDisplayName() + "' already has an " +
+                       (input ? "input" : "output") + " port named '" + name + "'");
 }
 
 InputPort& System::AddInputPort(std::string name, PortKind kind, int size, std::type_index type) {
@@ -125,18 +144,21 @@ OutputPort& System::AddOutputPort(std::string name, PortKind kind, int size, std
 }
 
 ParameterIndex System::AddParameter(ParameterSpec spec) {
-  if (spec.name.empty()) throw DiagramError("system '" + path() + "': a parameter needs a name");
+  if (spec.name.empty())
+    throw DiagramError("system '" + GetDisplayName() + "': a parameter needs a name");
   for (const auto& p : parameters_)
     if (p.name == spec.name)
-      throw DiagramError("system '" + path() + "' already has a parameter '" + spec.name + "'");
+      throw DiagramError("system '" + GetDisplayName() + "' already has a parameter '" + spec.name +
+                         "'");
   if (spec.default_value.size() == 0)
-    throw DiagramError("parameter '" + spec.name + "' of '" + path() + "' has no default value");
+    throw DiagramError("parameter '" + spec.name + "' of '" + GetDisplayName() +
+                       "' has no default value");
   if (!(spec.min <= spec.max))
-    throw DiagramError("parameter '" + spec.name + "' of '" + path() + "': min > max");
+    throw DiagramError("parameter '" + spec.name + "' of '" + GetDisplayName() + "': min > max");
   for (Eigen::Index i = 0; i < spec.default_value.size(); ++i) {
     double v = spec.default_value.data()[i];
     if (!spec.Contains(v))
-      throw DiagramError("parameter '" + spec.name + "' of '" + path() + "': default " +
+      throw DiagramError("parameter '" + spec.name + "' of '" + GetDisplayName() + "': default " +
                          FormatNumber(v) + " is outside its range " + spec.RangeText());
   }
   parameters_.push_back(std::move(spec));

@@ -28,12 +28,21 @@ class System {
   void set_name(std::string name) { name_ = std::move(name); }
   /// Dotted path from the root diagram, e.g. "hand.finger1.motor".
   std::string path() const;
+  /// The C++ type of this system, demangled: "handsim::Gain" (Drake's GetSystemType).
+  std::string GetSystemType() const;
+  /// What messages call this system: its path, or its C++ type while it has no name (inside
+  /// its constructor, before DiagramBuilder names it).
+  std::string GetDisplayName() const;
   const Diagram* parent() const { return parent_; }
 
   int num_input_ports() const { return static_cast<int>(inputs_.size()); }
   int num_output_ports() const { return static_cast<int>(outputs_.size()); }
   /// By position (as Drake: a literal position reads well in tests and diagrams), by typed
-  /// index, or by name. Throw DiagramError for a port that does not exist.
+  /// index, or by name. Throw DiagramError for a port that does not exist. Without an argument:
+  /// the only port of a block that has one (Gain, Integrator, ZeroOrderHold, ...); blocks with
+  /// several name their main ones get_<name>_input_port() / get_<name>_output_port().
+  const InputPort& get_input_port() const;
+  const OutputPort& get_output_port() const;
   const InputPort& get_input_port(int index) const;
   const InputPort& get_input_port(InputPortIndex index) const {
     return get_input_port(index.value());

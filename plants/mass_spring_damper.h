@@ -19,6 +19,9 @@ class MassSpringDamper final : public LeafSystem {
  public:
   /// Input "force" [N]; outputs "position" [m] and "velocity" [m/s] (state only).
   explicit MassSpringDamper(const MassSpringDamperParameters& p = {});
+  const InputPort& get_force_input_port() const { return get_input_port("force"); }
+  const OutputPort& get_position_output_port() const { return get_output_port("position"); }
+  const OutputPort& get_velocity_output_port() const { return get_output_port("velocity"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
  private:

@@ -4,20 +4,10 @@
 #include <string>
 
 #include "blocks/compliance/task_space_model_evaluator.h"
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
-
-constexpr const char* kWho = "IsmcTaskController";
-
-[[noreturn]] void Fail(const std::string& what) {
-  throw DiagramError(std::string(kWho) + ": " + what);
-}
-
-void Require(bool ok, const std::string& name, const std::string& range, double value) {
-  if (!ok || !std::isfinite(value))
-    Fail(name + " must be " + range + " and finite, not " + std::to_string(value));
-}
 
 // Offsets of the held outputs after the n torques.
 constexpr int kS = 0, kF0 = 1, kF1 = 2, kR = 3, kRDot = 4;
@@ -27,14 +17,23 @@ constexpr int kS = 0, kF0 = 1, kF1 = 2, kR = 3, kRDot = 4;
 IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> model,
                                        const IsmcSettings& s)
     : model_(std::move(model)), period_(s.period), with_derivatives_(s.demand_derivative_inputs) {
-  num_dofs_ = CheckedNumDofs(model_.get(), kWho);
-  Require(s.period > 0, "the sample period", "> 0 s", s.period);
-  Require(s.gains.K_s > 0, "K_s", "> 0 1/s", s.gains.K_s);
-  Require(s.gains.K_i > 0, "K_i", "> 0 1/s^2", s.gains.K_i);
-  if (!s.G_f_input) Require(s.gains.G_f >= 0, "G_f", ">= 0 m/(N*s^2)", s.gains.G_f);
-  Require(s.Gamma_0 >= 0, "Gamma_0", ">= 0 N", s.Gamma_0);
-  Require(s.delta > 0, "delta", "> 0 m/s", s.delta);
-  Require(s.mass_estimate_scale > 0, "mass_estimate_scale", "> 0", s.mass_estimate_scale);
+  num_dofs_ = CheckedNumDofs(model_.get(), *this);
+  HANDSIM_THROW_UNLESS(s.period > 0 && std::isfinite(s.period), *this,
+                       "the sample period must be > 0 s and finite, not " + FormatNumber(s.period));
+  HANDSIM_THROW_UNLESS(s.gains.K_s > 0 && std::isfinite(s.gains.K_s), *this,
+                       "K_s must be > 0 1/s and finite, not " + FormatNumber(s.gains.K_s));
+  HANDSIM_THROW_UNLESS(s.gains.K_i > 0 && std::isfinite(s.gains.K_i), *this,
+                       "K_i must be > 0 1/s^2 and finite, not " + FormatNumber(s.gains.K_i));
+  if (!s.G_f_input)
+    HANDSIM_THROW_UNLESS(s.gains.G_f >= 0 && std::isfinite(s.gains.G_f), *this,
+                         "G_f must be >= 0 m/(N*s^2) and finite, not " + FormatNumber(s.gains.G_f));
+  HANDSIM_THROW_UNLESS(s.Gamma_0 >= 0 && std::isfinite(s.Gamma_0), *this,
+                       "Gamma_0 must be >= 0 N and finite, not " + FormatNumber(s.Gamma_0));
+  HANDSIM_THROW_UNLESS(s.delta > 0 && std::isfinite(s.delta), *this,
+                       "delta must be > 0 m/s and finite, not " + FormatNumber(s.delta));
+  HANDSIM_THROW_UNLESS(
+      s.mass_estimate_scale > 0 && std::isfinite(s.mass_estimate_scale), *this,
+      "mass_estimate_scale must be > 0 and finite, not " + FormatNumber(s.mass_estimate_scale));
 
   k_s_ = DeclarePositiveParameter("K_s", s.gains.K_s, "1/s",
                                   "damping coefficient of the sliding surface (2 zeta omega_n)");
@@ -97,7 +96,7 @@ void IsmcTaskController::Update(const Context& context, DiscreteValues* next) co
 
   TaskSpaceTerms own_terms;
   const TaskSpaceTerms& terms =
-      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, kWho);
+      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, *this);
   const TaskSpaceDynamics task = ProjectToTaskSpace(terms, scale);
 
   const double r = terms.r;

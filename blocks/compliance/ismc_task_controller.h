@@ -84,6 +84,11 @@ class IsmcTaskController final : public LeafSystem {
 
   int num_dofs() const { return num_dofs_; }
   double period() const { return period_; }
+  const InputPort& get_q_input_port() const { return get_input_port(q_in_); }
+  const InputPort& get_qd_input_port() const { return get_input_port(qd_in_); }
+  const InputPort& get_r_d_input_port() const { return get_input_port(r_d_in_); }
+  const InputPort& get_f_s_input_port() const { return get_input_port(f_s_in_); }
+  const OutputPort& get_torque_output_port() const { return get_output_port("torque"); }
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
   bool has_G_f_input() const { return g_f_input_.is_valid(); }
   bool has_model_terms_input() const { return terms_in_.is_valid(); }

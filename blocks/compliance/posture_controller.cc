@@ -4,27 +4,18 @@
 #include <string>
 
 #include "blocks/compliance/task_space_model_evaluator.h"
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
 
-constexpr const char* kWho = "PostureController";
-
-[[noreturn]] void Fail(const std::string& what) {
-  throw DiagramError(std::string(kWho) + ": " + what);
-}
-
-void RequirePositive(double value, const std::string& name, const std::string& unit) {
-  if (!(value > 0) || !std::isfinite(value))
-    Fail(name + " must be > 0 " + unit + " and finite, not " + std::to_string(value));
-}
-
-Vector SizedOrZero(const Vector& v, int n, const char* name) {
+// An empty vector means all zeros; otherwise it must have `n` finite entries.
+Vector SizedOrZero(const System& who, const Vector& v, int n, const char* name) {
   if (v.size() == 0) return Vector::Zero(n);
-  if (v.size() != n)
-    Fail(std::string(name) + " must have one entry per dof (" + std::to_string(n) + "), got " +
-         std::to_string(v.size()));
-  if (!v.allFinite()) Fail(std::string(name) + " must be finite");
+  HANDSIM_THROW_UNLESS(v.size() == n, who,
+                       std::string(name) + " must have one entry per dof (" + std::to_string(n) +
+                           "), got " + std::to_string(v.size()));
+  HANDSIM_THROW_UNLESS(v.allFinite(), who, std::string(name) + " must be finite");
   return v;
 }
 
@@ -60,17 +51,23 @@ NullSpaceProjections ComputeNullSpaceProjections(const DofMatrix& mass, const Do
 PostureController::PostureController(std::shared_ptr<const TaskSpaceModel> model,
                                      const PostureSettings& s)
     : model_(std::move(model)), period_(s.period) {
-  num_dofs_ = CheckedNumDofs(model_.get(), kWho);
+  num_dofs_ = CheckedNumDofs(model_.get(), *this);
   const int n = num_dofs_;
-  RequirePositive(s.period, "the sample period", "s");
-  RequirePositive(s.K_dp, "K_dp", "N*m*s/rad");
-  RequirePositive(s.K_SL, "K_SL", "1/s^2");
-  RequirePositive(s.K_v, "K_v", "rad^2/s");
-  RequirePositive(s.delta_SL, "delta_SL", "rad/s");
-  RequirePositive(s.mass_estimate_scale, "mass_estimate_scale", "");
-  const Vector weights = SizedOrZero(s.weights, n, "weights");
-  const Vector nominal = SizedOrZero(s.nominal, n, "nominal");
-  if ((weights.array() < 0).any()) Fail("weights must be >= 0 1/rad^2");
+  const struct {
+    double value;
+    const char* name_and_unit;
+  } positive[] = {{s.period, "the sample period must be > 0 s"},
+                  {s.K_dp, "K_dp must be > 0 N*m*s/rad"},
+                  {s.K_SL, "K_SL must be > 0 1/s^2"},
+                  {s.K_v, "K_v must be > 0 rad^2/s"},
+                  {s.delta_SL, "delta_SL must be > 0 rad/s"},
+                  {s.mass_estimate_scale, "mass_estimate_scale must be > 0"}};
+  for (const auto& [value, what] : positive)
+    HANDSIM_THROW_UNLESS(value > 0 && std::isfinite(value), *this,
+                         std::string(what) + " and finite, not " + FormatNumber(value));
+  const Vector weights = SizedOrZero(*this, s.weights, n, "weights");
+  const Vector nominal = SizedOrZero(*this, s.nominal, n, "nominal");
+  HANDSIM_THROW_UNLESS(!(weights.array() < 0).any(), *this, "weights must be >= 0 1/rad^2");
 
   k_dp_ = DeclarePositiveParameter("K_dp", s.K_dp, "N*m*s/rad",
                                    "joint damping of the posture motion (null space)");
@@ -119,7 +116,7 @@ void PostureController::Update(const Context& context, DiscreteValues* next) con
 
   TaskSpaceTerms own_terms;
   const TaskSpaceTerms& terms =
-      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, kWho);
+      SampledModelTerms(context, terms_in_, *model_, q, qd, &own_terms, *this);
   const DofMatrix mass_hat = scale * terms.mass;
   const NullSpaceProjections p = ComputeNullSpaceProjections(mass_hat, terms.jacobian);
   const DofVector s_hat = p.B * (qd + k_v * gradient);

@@ -69,6 +69,9 @@ class PostureController final : public LeafSystem {
 
   int num_dofs() const { return num_dofs_; }
   double period() const { return period_; }
+  const InputPort& get_q_input_port() const { return get_input_port("q"); }
+  const InputPort& get_qd_input_port() const { return get_input_port("qd"); }
+  const OutputPort& get_torque_output_port() const { return get_output_port("torque"); }
   bool has_model_terms_input() const { return terms_in_.is_valid(); }
 
  private:

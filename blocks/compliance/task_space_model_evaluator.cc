@@ -2,16 +2,13 @@
 
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
-namespace {
-
-constexpr const char* kWho = "TaskSpaceModelEvaluator";
-
-}  // namespace
 
 TaskSpaceModelEvaluator::TaskSpaceModelEvaluator(std::shared_ptr<const TaskSpaceModel> model)
     : model_(std::move(model)) {
-  num_dofs_ = CheckedNumDofs(model_.get(), kWho);
+  num_dofs_ = CheckedNumDofs(model_.get(), *this);
   const int n = num_dofs_;
   DeclareVectorInputPort("q", n);
   DeclareVectorInputPort("qd", n);
@@ -33,29 +30,28 @@ void TaskSpaceModelEvaluator::CalcTerms(const Context& context, TaskSpaceTerms* 
   model_->Compute(q, qd, terms);
 }
 
-int CheckedNumDofs(const TaskSpaceModel* model, const char* who) {
-  if (model == nullptr)
-    throw DiagramError(std::string(who) + ": the task-space model must not be null");
+int CheckedNumDofs(const TaskSpaceModel* model, const System& who) {
+  HANDSIM_THROW_UNLESS(model != nullptr, who, "the task-space model must not be null");
   const int n = model->num_dofs();
-  if (n < 1 || n > kMaxTaskDofs)
-    throw DiagramError(std::string(who) + ": the model must have 1 to " +
-                       std::to_string(kMaxTaskDofs) + " dofs, got " + std::to_string(n));
+  HANDSIM_THROW_UNLESS(n >= 1 && n <= kMaxTaskDofs, who,
+                       "the model must have 1 to " + std::to_string(kMaxTaskDofs) + " dofs, got " +
+                           std::to_string(n));
   return n;
 }
 
 const TaskSpaceTerms& SampledModelTerms(const Context& context, InputPortIndex terms_input,
                                         const TaskSpaceModel& model, const DofVector& q,
-                                        const DofVector& qd, TaskSpaceTerms* own, const char* who) {
+                                        const DofVector& qd, TaskSpaceTerms* own,
+                                        const System& who) {
   if (!terms_input.is_valid()) {
     model.Compute(q, qd, own);
     return *own;
   }
   const TaskSpaceTerms& terms = context.EvalAbstractInput(terms_input).get<TaskSpaceTerms>();
-  if (terms.jacobian.size() != model.num_dofs()) [[unlikely]]
-    throw DiagramError(std::string(who) + ": model_terms has " +
-                       std::to_string(terms.jacobian.size()) + " dofs, the controller's model " +
-                       std::to_string(model.num_dofs()) +
-                       " (connect the evaluator of the same finger's model)");
+  HANDSIM_THROW_UNLESS(terms.jacobian.size() == model.num_dofs(), who,
+                       "model_terms has " + std::to_string(terms.jacobian.size()) +
+                           " dofs, the controller's model " + std::to_string(model.num_dofs()) +
+                           " (connect the evaluator of the same finger's model)");
   return terms;
 }
 

@@ -32,7 +32,7 @@ class TaskSpaceModelEvaluator final : public LeafSystem {
 
 /// The dof count of `model`, checked: throws DiagramError naming `who` for a null model or one
 /// with 0 or more than kMaxTaskDofs dofs (the blocks that take a TaskSpaceModel share this check).
-int CheckedNumDofs(const TaskSpaceModel* model, const char* who);
+int CheckedNumDofs(const TaskSpaceModel* model, const System& who);
 
 /// For a controller's sample at (q, qd): the terms on its abstract input `terms_input` (a
 /// TaskSpaceModelEvaluator's "terms") when that is valid, else `model` evaluated into `*own`.
@@ -40,6 +40,7 @@ int CheckedNumDofs(const TaskSpaceModel* model, const char* who);
 /// evaluator of another finger's model). Allocation-free unless it throws.
 const TaskSpaceTerms& SampledModelTerms(const Context& context, InputPortIndex terms_input,
                                         const TaskSpaceModel& model, const DofVector& q,
-                                        const DofVector& qd, TaskSpaceTerms* own, const char* who);
+                                        const DofVector& qd, TaskSpaceTerms* own,
+                                        const System& who);
 
 }  // namespace handsim

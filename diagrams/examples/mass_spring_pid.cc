@@ -50,14 +50,14 @@ std::unique_ptr<Diagram> BuildMassSpringPid(bool discrete) {
     g.kb = 50;  // [1/s] back-calculation anti-windup
     controller = b.AddNamedSystem<PidController>("controller", g, units);
   }
-  b.Connect(setpoint->get_output_port(0), error->get_input_port(0));
-  b.Connect(plant->get_output_port("position"), error->get_input_port(1));
-  b.Connect(error->get_output_port(0), controller->get_input_port(0));
-  b.Connect(controller->get_output_port(0), plant->get_input_port("force"));
-  b.ExportOutput(setpoint->get_output_port(0), "setpoint");
-  b.ExportOutput(plant->get_output_port("position"), "position");
-  b.ExportOutput(plant->get_output_port("velocity"), "velocity");
-  b.ExportOutput(controller->get_output_port(0), "force");
+  b.Connect(setpoint->get_output_port(), error->get_input_port(0));
+  b.Connect(plant->get_position_output_port(), error->get_input_port(1));
+  b.Connect(error->get_output_port(), controller->get_input_port());
+  b.Connect(controller->get_output_port(), plant->get_force_input_port());
+  b.ExportOutput(setpoint->get_output_port(), "setpoint");
+  b.ExportOutput(plant->get_position_output_port(), "position");
+  b.ExportOutput(plant->get_velocity_output_port(), "velocity");
+  b.ExportOutput(controller->get_output_port(), "force");
   return b.Build(discrete ? "mass_spring_pid_discrete" : "mass_spring_pid");
 }
 

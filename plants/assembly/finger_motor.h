@@ -46,6 +46,9 @@ struct FingerMotorParameters {
 class FingerMotor final : public LeafSystem {
  public:
   explicit FingerMotor(const FingerMotorParameters& p = {});
+  const InputPort& get_voltage_input_port() const { return get_input_port("voltage"); }
+  const OutputPort& get_angle_output_port() const { return get_output_port("angle"); }
+  const OutputPort& get_speed_output_port() const { return get_output_port("speed"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The parameters as set in `context` (the initial state fields are the block's defaults).

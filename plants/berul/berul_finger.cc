@@ -6,23 +6,19 @@
 #include <string>
 
 #include "blocks/compliance/task_space_model.h"
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
 
-constexpr const char* kWho = "BerulFinger";
 constexpr double kPi = std::numbers::pi;
 
-[[noreturn]] void Fail(const std::string& what) {
-  throw DiagramError(std::string(kWho) + ": " + what);
-}
-
 // An empty vector means "all `fill`"; otherwise it must have `n` entries.
-Vector SizedOrFilled(const Vector& v, int n, double fill, const char* name) {
+Vector SizedOrFilled(const System& who, const Vector& v, int n, double fill, const char* name) {
   if (v.size() == 0) return Vector::Constant(n, fill);
-  if (v.size() != n)
-    Fail(std::string(name) + " must have " + std::to_string(n) + " entries, got " +
-         std::to_string(v.size()));
+  HANDSIM_THROW_UNLESS(v.size() == n, who,
+                       std::string(name) + " must have " + std::to_string(n) + " entries, got " +
+                           std::to_string(v.size()));
   return v;
 }
 
@@ -30,33 +26,37 @@ Vector SizedOrFilled(const Vector& v, int n, double fill, const char* name) {
 
 BerulFinger::BerulFinger(const BerulFingerParameters& p) {
   num_links_ = static_cast<int>(p.link_lengths.size());
-  if (num_links_ < 1 || num_links_ > berul::kMaxLinks)
-    Fail("link_lengths must have 1 to " + std::to_string(berul::kMaxLinks) + " entries, got " +
-         std::to_string(num_links_));
-  if (p.link_masses.size() != num_links_)
-    Fail("link_masses must have one entry per link (" + std::to_string(num_links_) + "), got " +
-         std::to_string(p.link_masses.size()));
-  if (p.coupling.rows() != num_links_ || p.coupling.cols() < 1 || p.coupling.cols() > num_links_)
-    Fail("coupling must be n_links x n_dof with 1 <= n_dof <= n_links (" +
-         std::to_string(num_links_) + " rows), got " + std::to_string(p.coupling.rows()) + " x " +
-         std::to_string(p.coupling.cols()));
+  HANDSIM_THROW_UNLESS(num_links_ >= 1 && num_links_ <= berul::kMaxLinks, *this,
+                       "link_lengths must have 1 to " + std::to_string(berul::kMaxLinks) +
+                           " entries, got " + std::to_string(num_links_));
+  HANDSIM_THROW_UNLESS(p.link_masses.size() == num_links_, *this,
+                       "link_masses must have one entry per link (" + std::to_string(num_links_) +
+                           "), got " + std::to_string(p.link_masses.size()));
+  HANDSIM_THROW_UNLESS(
+      p.coupling.rows() == num_links_ && p.coupling.cols() >= 1 && p.coupling.cols() <= num_links_,
+      *this,
+      "coupling must be n_links x n_dof with 1 <= n_dof <= n_links (" + std::to_string(num_links_) +
+          " rows), got " + std::to_string(p.coupling.rows()) + " x " +
+          std::to_string(p.coupling.cols()));
   num_dofs_ = static_cast<int>(p.coupling.cols());
   // The reduced mass matrix C^T M C is positive definite only if C has full column rank.
-  if (p.coupling.fullPivLu().rank() < num_dofs_)
-    Fail("coupling must have full column rank (each actuator must move the finger)");
+  HANDSIM_THROW_UNLESS(p.coupling.fullPivLu().rank() >= num_dofs_, *this,
+                       "coupling must have full column rank (each actuator must move the finger)");
   const int n = num_links_, d = num_dofs_;
-  const Vector offset = SizedOrFilled(p.link_angle_offset, n, 0.0, "link_angle_offset");
-  const Vector viscous = SizedOrFilled(p.viscous, d, 0.0, "viscous");
-  const Vector coulomb = SizedOrFilled(p.coulomb, d, 0.0, "coulomb");
+  const Vector offset = SizedOrFilled(*this, p.link_angle_offset, n, 0.0, "link_angle_offset");
+  const Vector viscous = SizedOrFilled(*this, p.viscous, d, 0.0, "viscous");
+  const Vector coulomb = SizedOrFilled(*this, p.coulomb, d, 0.0, "coulomb");
   const Vector stiction =
-      p.stiction.size() == 0 ? coulomb : SizedOrFilled(p.stiction, d, 0.0, "stiction");
+      p.stiction.size() == 0 ? coulomb : SizedOrFilled(*this, p.stiction, d, 0.0, "stiction");
   for (int i = 0; i < d; ++i)
-    if (stiction[i] < coulomb[i])
-      Fail("stiction must be >= coulomb friction (the breakaway torque is the larger), got " +
-           std::to_string(stiction[i]) + " < " + std::to_string(coulomb[i]) + " N*m");
-  const Vector theta0 = SizedOrFilled(p.theta0, d, 0.0, "theta0");
-  const Vector actuator_inertia = SizedOrFilled(p.actuator_inertia, d, 0.0, "actuator_inertia");
-  const Vector theta_dot0 = SizedOrFilled(p.theta_dot0, d, 0.0, "theta_dot0");
+    HANDSIM_THROW_UNLESS(
+        stiction[i] >= coulomb[i], *this,
+        "stiction must be >= coulomb friction (the breakaway torque is the larger), got " +
+            FormatNumber(stiction[i]) + " < " + FormatNumber(coulomb[i]) + " N*m");
+  const Vector theta0 = SizedOrFilled(*this, p.theta0, d, 0.0, "theta0");
+  const Vector actuator_inertia =
+      SizedOrFilled(*this, p.actuator_inertia, d, 0.0, "actuator_inertia");
+  const Vector theta_dot0 = SizedOrFilled(*this, p.theta_dot0, d, 0.0, "theta_dot0");
 
   // Ranges are bounds for a robot finger: links up to 1 m and 10 kg.
   lengths_ = DeclareNumericParameter(MakeParameterSpec(

@@ -56,6 +56,11 @@ class BerulFinger final : public LeafSystem {
 
   int num_links() const { return num_links_; }
   int num_dofs() const { return num_dofs_; }
+  const InputPort& get_torque_input_port() const { return get_input_port("torque"); }
+  const OutputPort& get_q_output_port() const { return get_output_port("q"); }
+  const OutputPort& get_qd_output_port() const { return get_output_port("qd"); }
+  const OutputPort& get_r_output_port() const { return get_output_port("r"); }
+  const OutputPort& get_r_dot_output_port() const { return get_output_port("r_dot"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The model as set in `context` (parameters may differ from the constructor's).

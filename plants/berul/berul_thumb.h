@@ -122,6 +122,11 @@ class BerulThumb final : public LeafSystem {
   explicit BerulThumb(const BerulThumbParameters& p);
 
   int num_links() const { return num_links_; }
+  const InputPort& get_torque_input_port() const { return get_input_port("torque"); }
+  const OutputPort& get_q_output_port() const { return get_output_port("q"); }
+  const OutputPort& get_qd_output_port() const { return get_output_port("qd"); }
+  const OutputPort& get_r_output_port() const { return get_output_port("r"); }
+  const OutputPort& get_r_dot_output_port() const { return get_output_port("r_dot"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   /// The model as set in `context`.
   berul::ThumbModel GetModel(const Context& context) const;
