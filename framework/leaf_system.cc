@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "framework/check.h"
 #include "framework/plan.h"
 
 namespace handsim {
@@ -15,19 +16,23 @@ std::shared_ptr<const Plan> LeafSystem::GetPlan() const {
 
 void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorView derivatives) const {
   if (derivatives.size() != 0)
-    throw DiagramError("system '" + path() + "' declares " + std::to_string(derivatives.size()) +
+    throw DiagramError("system '" + GetDisplayName() + "' declares " +
+                       std::to_string(derivatives.size()) +
                        " continuous states but does not override DoCalcTimeDerivatives");
 }
 
 const InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size) {
-  if (size < 0) throw DiagramError("system '" + path() + "': input '" + name + "' has size < 0");
+  if (size < 0)
+    throw DiagramError("system '" + GetDisplayName() + "': input '" + name + "' has size < 0");
   return AddInputPort(std::move(name), PortKind::kVector, size, typeid(Vector));
 }
 
 const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size,
                                                       VectorOutputCalc calc, DependsOn depends_on) {
-  if (size < 0) throw DiagramError("system '" + path() + "': output '" + name + "' has size < 0");
-  if (!calc) throw DiagramError("system '" + path() + "': output '" + name + "' has no callback");
+  if (size < 0)
+    throw DiagramError("system '" + GetDisplayName() + "': output '" + name + "' has size < 0");
+  if (!calc)
+    throw DiagramError("system '" + GetDisplayName() + "': output '" + name + "' has no callback");
   const OutputPort& port = AddOutputPort(std::move(name), PortKind::kVector, size, typeid(Vector),
                                          std::move(depends_on));
   output_calcs_.push_back({std::move(calc), nullptr, nullptr});
@@ -36,8 +41,8 @@ const OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size
 
 const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const OutputPort& whole,
                                                        int start, int size) {
-  const std::string what = "system '" + path() + "': output slice '" + name + "'";
-  if (&whole.system() != this || whole.index() >= num_output_ports() ||
+  const std::string what = "system '" + GetDisplayName() + "': output slice '" + name + "'";
+  if (&whole.system() != this || whole.index().value() >= num_output_ports() ||
       &get_output_port(whole.index()) != &whole)
     throw DiagramError(what + " must view an output of this system, not '" + whole.FullName() +
                        "'");
@@ -48,7 +53,7 @@ const OutputPort& LeafSystem::DeclareVectorOutputSlice(std::string name, const O
     throw DiagramError(what + ": elements [" + std::to_string(start) + ", " +
                        std::to_string(start + size) + ") are outside '" + whole.FullName() +
                        "', which has " + std::to_string(whole.size()));
-  int root = whole.index();
+  int root = whole.index().value();
   if (output_calcs_[root].slice_of >= 0) {
     start += output_calcs_[root].slice_start;
     root = output_calcs_[root].slice_of;
@@ -73,29 +78,33 @@ void LeafSystem::DeclareContinuousState(int size) { DeclareContinuousState(Vecto
 
 void LeafSystem::DeclareContinuousState(const Vector& initial) {
   if (initial_continuous_.size() != 0)
-    throw DiagramError("system '" + path() + "' declares its continuous state twice");
+    throw DiagramError("system '" + GetDisplayName() + "' declares its continuous state twice");
   initial_continuous_ = initial;
 }
 
-int LeafSystem::DeclareDiscreteState(int size) { return DeclareDiscreteState(Vector::Zero(size)); }
-
-int LeafSystem::DeclareDiscreteState(const Vector& initial) {
-  initial_discrete_.push_back(initial);
-  return num_discrete_groups() - 1;
+DiscreteStateIndex LeafSystem::DeclareDiscreteState(int size) {
+  return DeclareDiscreteState(Vector::Zero(size));
 }
 
-int LeafSystem::DeclareNumericParameter(ParameterSpec spec) {
+DiscreteStateIndex LeafSystem::DeclareDiscreteState(const Vector& initial) {
+  initial_discrete_.push_back(initial);
+  return DiscreteStateIndex(num_discrete_groups() - 1);
+}
+
+ParameterIndex LeafSystem::DeclareNumericParameter(ParameterSpec spec) {
   return AddParameter(std::move(spec));
 }
 
-int LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
-                                        double min, double max, std::string description) {
+ParameterIndex LeafSystem::DeclareNumericParameter(std::string name, double value, std::string unit,
+                                                   double min, double max,
+                                                   std::string description) {
   return AddParameter(ParameterSpec{std::move(name), Matrix::Constant(1, 1, value), std::move(unit),
                                     min, max, std::move(description)});
 }
 
-int LeafSystem::DeclarePositiveParameter(std::string name, double value, std::string unit,
-                                         std::string description, double max) {
+ParameterIndex LeafSystem::DeclarePositiveParameter(std::string name, double value,
+                                                    std::string unit, std::string description,
+                                                    double max) {
   ParameterSpec spec{
       std::move(name),       Matrix::Constant(1, 1, value), std::move(unit), 0.0, max,
       std::move(description)};
@@ -105,11 +114,11 @@ int LeafSystem::DeclarePositiveParameter(std::string name, double value, std::st
 
 void LeafSystem::CheckPeriod(double period, double offset) const {
   if (!(period > 0) || !std::isfinite(period))
-    throw DiagramError("system '" + path() + "': an event period must be > 0 and finite, not " +
-                       std::to_string(period));
+    throw DiagramError("system '" + GetDisplayName() +
+                       "': an event period must be > 0 and finite, not " + FormatNumber(period));
   if (!(offset >= 0) || !std::isfinite(offset))
-    throw DiagramError("system '" + path() + "': an event offset must be >= 0, not " +
-                       std::to_string(offset));
+    throw DiagramError("system '" + GetDisplayName() + "': an event offset must be >= 0, not " +
+                       FormatNumber(offset));
 }
 
 void LeafSystem::AddEvent(EventTrigger trigger, double period, double offset,

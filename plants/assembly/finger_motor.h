@@ -46,6 +46,9 @@ struct FingerMotorParameters {
 class FingerMotor final : public LeafSystem {
  public:
   explicit FingerMotor(const FingerMotorParameters& p = {});
+  const InputPort& get_voltage_input_port() const { return get_input_port("voltage"); }
+  const OutputPort& get_angle_output_port() const { return get_output_port("angle"); }
+  const OutputPort& get_speed_output_port() const { return get_output_port("speed"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The parameters as set in `context` (the initial state fields are the block's defaults).
@@ -59,7 +62,7 @@ class FingerMotor final : public LeafSystem {
   void CalcJacobian(const Context& context, Eigen::Ref<Matrix> jacobian) const;
 
   FingerMotorParameters defaults_;
-  int resistance_, inductance_, torque_constant_, back_emf_constant_, rotor_inertia_,
+  ParameterIndex resistance_, inductance_, torque_constant_, back_emf_constant_, rotor_inertia_,
       motor_damping_, gear_ratio_, gear_efficiency_, load_inertia_, load_damping_;
 };
 
@@ -91,8 +94,8 @@ class FingerJointServo final : public LeafSystem {
   void CalcVoltage(const Context& context, VectorView y) const;
   void CalcTorqueDemand(const Context& context, VectorView y) const;
 
-  int resistance_, torque_constant_, back_emf_constant_, gear_ratio_, gear_efficiency_, damping_,
-      supply_voltage_;
+  ParameterIndex resistance_, torque_constant_, back_emf_constant_, gear_ratio_, gear_efficiency_,
+      damping_, supply_voltage_;
 };
 
 }  // namespace handsim::assembly

@@ -56,6 +56,11 @@ class BerulFinger final : public LeafSystem {
 
   int num_links() const { return num_links_; }
   int num_dofs() const { return num_dofs_; }
+  const InputPort& get_torque_input_port() const { return get_input_port("torque"); }
+  const OutputPort& get_q_output_port() const { return get_output_port("q"); }
+  const OutputPort& get_qd_output_port() const { return get_output_port("qd"); }
+  const OutputPort& get_r_output_port() const { return get_output_port("r"); }
+  const OutputPort& get_r_dot_output_port() const { return get_output_port("r_dot"); }
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The model as set in `context` (parameters may differ from the constructor's).
@@ -84,12 +89,13 @@ class BerulFinger final : public LeafSystem {
   /// trigonometry when they are the constructor's, the common case).
   Eigen::Vector2d Gravity(const Context& context) const;
 
-  int num_links_, num_dofs_, task_coordinate_port_ = -1, rigid_body_terms_port_ = -1;
+  int num_links_, num_dofs_;
+  OutputPortIndex task_coordinate_port_, rigid_body_terms_port_;
   double default_gravity_, default_gravity_angle_;
   Eigen::Vector2d default_gravity_vector_;
   bool contact_force_input_;
-  int lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
-  int viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;
+  ParameterIndex lengths_, masses_, coupling_, offset_, gravity_, gravity_angle_, center_;
+  ParameterIndex viscous_, coulomb_, stiction_, stribeck_, smoothing_, actuator_inertia_;
 };
 
 /// Index finger: two links (proximal 0.045 m, 25 g; middle+distal 0.025 m, 20 g) on two
