@@ -36,6 +36,7 @@ endif()
 add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(plants)
+add_subdirectory(learning)  # learning from demonstration: a math library the blocks use
 add_subdirectory(diagrams)
 
 if(HANDSIM_BUILD_EXAMPLES)

@@ -28,3 +28,7 @@ if(TARGET handsim_batch)
   add_executable(bolt_batch bolt_batch.cc)
   target_link_libraries(bolt_batch PRIVATE handsim_batch handsim_warnings)
 endif()
+
+# learning/: EM on paper 004's 9-D model (10,000 points, K = 2) and GMR queries per second.
+add_executable(learning_bench learning.cc)
+target_link_libraries(learning_bench PRIVATE handsim_learning handsim_warnings)

@@ -4,6 +4,8 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixd
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 find_package(Bullet 3.24 REQUIRED)  # used by plants/bullet
+# learning/: constrained optimisation (GP hyperparameters, windowed impedance under bounds, SEDS).
+find_package(NLopt 2.7 REQUIRED)
 if(HANDSIM_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()

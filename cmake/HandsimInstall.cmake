@@ -2,11 +2,11 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS handsim_framework handsim_blocks handsim_plants handsim_diagrams handsim_warnings EXPORT handsimTargets
+install(TARGETS handsim_framework handsim_blocks handsim_plants handsim_learning handsim_diagrams handsim_warnings EXPORT handsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim)
-foreach(dir framework blocks plants diagrams)
+foreach(dir framework blocks plants learning diagrams)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
           PATTERN "bullet_internal.h" EXCLUDE)  # the one header that includes Bullet

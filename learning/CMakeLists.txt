@@ -1,0 +1,23 @@
+# handsim::learning: learning from demonstration (papers 002 and 004) -- Gaussian mixtures by EM,
+# Gaussian mixture regression (with the limited generalisation of paper 004's appendix), Cholesky
+# stiffness vectors, Gaussian processes, stable dynamical systems (SEDS), stiffness from
+# perturbation covariance and windowed impedance estimation, teaching-signal filters, and model
+# files. A math library on Eigen: it does not depend on the framework; blocks/learning uses it.
+add_library(handsim_learning
+  band_pass_filter.cc
+  cholesky_stiffness.cc
+  covariance_stiffness.cc
+  gaussian_mixture.cc
+  gmr.cc
+  kmeans_init.cc
+  teaching_stiffness.cc
+  validation.cc
+)
+add_library(handsim::learning ALIAS handsim_learning)
+set_target_properties(handsim_learning PROPERTIES EXPORT_NAME learning POSITION_INDEPENDENT_CODE ON)
+target_include_directories(handsim_learning PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handsim>)
+# NLopt and nlohmann_json appear in no public header.
+target_link_libraries(handsim_learning PUBLIC Eigen3::Eigen
+                      PRIVATE handsim_warnings NLopt::nlopt nlohmann_json::nlohmann_json)
