@@ -8,10 +8,12 @@ add_library(handsim_learning
   cholesky_stiffness.cc
   covariance_stiffness.cc
   gaussian_mixture.cc
+  gaussian_process.cc
   gmr.cc
   kmeans_init.cc
   teaching_stiffness.cc
   validation.cc
+  windowed_impedance.cc
 )
 add_library(handsim::learning ALIAS handsim_learning)
 set_target_properties(handsim_learning PROPERTIES EXPORT_NAME learning POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,61 @@
+// Windowed impedance estimation (paper 002 eq 11-14): over windows of N_t consecutive samples,
+// fit the stiffness K and the reference x_r of
+//   f(i) = K (x_r - x(i)),  i = 1 ... N_t                                    (eq 11 without D)
+// by least squares (eq 13) under the bounds of eq 14: K_jk <= k_lim and |x_r - x(i)| <= dx_lim.
+// The damping term of eq 11-12 is ignored, as the paper does in practice ("assuming the desired
+// velocity equals the measured one"); it is not estimated here.
+//
+// Method. With c = K x_r the model is linear, f(i) = c - K x(i): K comes from the regression of
+// the forces on the centred positions and x_r = mean(x) + K^-1 mean(f). If that solution meets the
+// bounds it is the constrained optimum too. Otherwise eq 13 is minimised over (K, x_r) under the
+// bounds with NLopt (SLSQP, analytic gradients), started from the clipped linear solution.
+//
+// Degenerate windows. If x barely moves in some direction (the spread of x along it, as an rms
+// distance, is below min_excitation), the data do not separate K from x_r along it: any K gives
+// the same forces. Such a window keeps the previous window's K (the first window uses
+// fallback_stiffness, which must then be given) and solves only x_r = mean(x) + K^-1 mean(f), the
+// least-squares reference for that K; it is flagged `degenerate`.
+//
+// Units: x [m] (or rad), f [N] (or N*m), K [N/m] (N*m/rad), k_lim [N/m], dx_lim [m],
+// min_excitation [m].
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+namespace handsim::learning {
+
+struct WindowedImpedanceOptions {
+  int window_samples = 50;  ///< N_t, >= d + 1 (d + 1 unknowns per force component)
+  int hop_samples = 0;      ///< samples between window starts, >= 1; 0: = window_samples
+  double stiffness_limit = std::numeric_limits<double>::infinity();  ///< k_lim [N/m], > 0
+  double reference_distance_limit = std::numeric_limits<double>::infinity();  ///< dx_lim [m], > 0
+  double min_excitation = 1e-9;           ///< [m], >= 0
+  Eigen::MatrixXd fallback_stiffness;     ///< d x d SPD [N/m], for a degenerate first window
+};
+
+struct ImpedanceWindow {
+  int first_sample = 0;
+  int samples = 0;
+  Eigen::MatrixXd stiffness;  ///< K [N/m]
+  Eigen::VectorXd reference;  ///< x_r [m]
+  bool degenerate = false;    ///< K carried over (see above)
+  bool constrained = false;   ///< the bounds of eq 14 were active: solved by NLopt
+  double residual_rms = 0.0;  ///< sqrt(mean |f - K (x_r - x)|^2) [N]
+};
+
+/// One window: positions and forces N_t x d (one sample per row). `previous` (may be null) gives
+/// the K kept by a degenerate window.
+ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                   const WindowedImpedanceOptions& options,
+                                   const ImpedanceWindow* previous = nullptr);
+
+/// All windows of a recording (N x d positions and forces, N >= window_samples); windows start
+/// every hop_samples; a trailing part shorter than a window is not fitted.
+std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                                       const WindowedImpedanceOptions& options);
+
+}  // namespace handsim::learning

@@ -1,0 +1,96 @@
+// Gaussian process regression (paper 004 eq 17) against independent truths: noise-free samples
+// of sin(t) are interpolated and sin(t) is matched between them to a stated bound; the posterior
+// mean for two training points equals the 2 x 2 closed form with the kernel exactly as printed
+// (exp(-(t - t')^2 / l^2), which a 2 l^2 kernel would fail); the fitted hyperparameters maximise
+// the marginal likelihood (no better value nearby) and recover the noise level.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "learning/gaussian_process.h"
+#include "sampling.h"
+
+using namespace handsim::learning;
+using handsim_test::Vec;
+using Catch::Contains;
+
+TEST_CASE("GP on noise-free samples of sin(t) interpolates them and matches sin(t) between") {
+  const int n = 21;
+  Eigen::VectorXd t(n);
+  Eigen::MatrixXd q(n, 1);
+  for (int i = 0; i < n; ++i) {
+    t[i] = 0.5 * i;  // [s], 0 ... 10
+    q(i, 0) = std::sin(t[i]);
+  }
+  const GaussianProcess gp(t, q, {1.0, 1.5, 0.0});  // sigma_n 1 rad^2, l 1.5 s, no noise
+  Eigen::VectorXd mean(1);
+  for (int i = 0; i < n; ++i) {
+    gp.Predict(t[i], mean);
+    CHECK(std::abs(mean[0] - q(i, 0)) < 1e-6);  // interpolation (up to the jitter)
+  }
+  // Between the samples, inside [1, 9] s (away from the ends, where the prior pulls to 0): the
+  // stated bound is 1e-3 rad.
+  double worst = 0.0;
+  for (double time = 1.0; time <= 9.0; time += 0.01) {
+    gp.Predict(time, mean);
+    worst = std::max(worst, std::abs(mean[0] - std::sin(time)));
+  }
+  CHECK(worst < 1e-3);
+  CHECK(gp.PredictVariance(0.25) > 0.0);
+  CHECK(gp.PredictVariance(2.0) < 1e-6);  // at a training time, no uncertainty left
+}
+
+TEST_CASE("the GP posterior mean for two training points equals the closed form") {
+  // t = (0, 1) s, q = (1, -0.5); sigma_n = 2, l = 0.8 s, sigma_q = 0.1. A = C + sigma_q I =
+  // [2.1, 2e; 2e, 2.1], e = exp(-1 / 0.64); mean(t) = [c1, c2] A^-1 q with the 2 x 2 inverse.
+  const GaussianProcess gp(Vec({0.0, 1.0}), Eigen::MatrixXd(Vec({1.0, -0.5})), {2.0, 0.8, 0.1});
+  const double e = std::exp(-1.0 / 0.64);
+  const double det = 2.1 * 2.1 - 4.0 * e * e;
+  const double w1 = (2.1 * 1.0 - 2.0 * e * -0.5) / det;  // A^-1 q
+  const double w2 = (-2.0 * e * 1.0 + 2.1 * -0.5) / det;
+  for (double time : {-0.5, 0.0, 0.3, 0.5, 1.0, 2.0}) {
+    const double c1 = 2.0 * std::exp(-(time - 0.0) * (time - 0.0) / 0.64);
+    const double c2 = 2.0 * std::exp(-(time - 1.0) * (time - 1.0) / 0.64);
+    Eigen::VectorXd mean(1);
+    gp.Predict(time, mean);
+    CHECK(mean[0] == Approx(c1 * w1 + c2 * w2).epsilon(1e-13).margin(1e-15));
+  }
+  CHECK(SquaredExponential(0.0, 0.8, {2.0, 0.8, 0.1}) == Approx(2.0 * std::exp(-1.0)));
+}
+
+TEST_CASE("fitted GP hyperparameters maximise the marginal likelihood and find the noise level") {
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> normal(0.0, 0.05);  // noise sd 0.05 rad: variance 2.5e-3
+  const int n = 80;
+  Eigen::VectorXd t(n);
+  Eigen::MatrixXd q(n, 2);
+  for (int i = 0; i < n; ++i) {
+    t[i] = 10.0 * i / (n - 1);
+    q(i, 0) = std::sin(t[i]) + normal(rng);
+    q(i, 1) = 0.5 * std::cos(0.7 * t[i]) + normal(rng);
+  }
+  const GaussianProcessHyperparameters fitted = FitGaussianProcessHyperparameters(t, q);
+  const double best = GaussianProcess(t, q, fitted).LogMarginalLikelihood();
+  // No better point nearby: +-10 % in each hyperparameter lowers the marginal likelihood.
+  for (int which = 0; which < 3; ++which) {
+    for (double factor : {0.9, 1.1}) {
+      GaussianProcessHyperparameters h = fitted;
+      (which == 0 ? h.signal_variance : which == 1 ? h.length_scale : h.noise_variance) *= factor;
+      CHECK(GaussianProcess(t, q, h).LogMarginalLikelihood() < best);
+    }
+  }
+  // The noise variance within a factor 1.5 of the truth (160 residuals: sd of its estimate ~11 %).
+  CHECK(fitted.noise_variance > 2.5e-3 / 1.5);
+  CHECK(fitted.noise_variance < 2.5e-3 * 1.5);
+}
+
+TEST_CASE("GP refuses bad data naming the learner and the data") {
+  Eigen::VectorXd t = Vec({0.0, 1.0, 2.0});
+  Eigen::MatrixXd q = Eigen::MatrixXd(Vec({0.0, 1.0, 0.0}));
+  t[1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(GaussianProcess(t, q, {}), Contains("GaussianProcess") && Contains("times"));
+  t[1] = 1.0;
+  CHECK_THROWS_WITH(GaussianProcess(t, q, {1.0, 0.0, 0.0}), Contains("length_scale"));
+  CHECK_THROWS_WITH(GaussianProcess(Vec({0.0, 1.0}), q, {}), Contains("outputs"));
+}

@@ -1,0 +1,128 @@
+// Windowed impedance estimation (paper 002 eq 11-14) against synthetic truth: a known piecewise
+// K(t), x_r(t) is recovered from noisy forces; when the truth violates the bounds of eq 14 the
+// estimate respects them and fits at least as well as a feasible comparison point; a window in
+// which x does not move keeps the previous K and recovers x_r; bad windows are refused.
+#include <catch2/catch.hpp>
+#include <Eigen/Geometry>
+#include <random>
+
+#include "learning/windowed_impedance.h"
+#include "sampling.h"
+
+using namespace handsim::learning;
+using Catch::Contains;
+
+namespace {
+
+struct Piece {
+  Eigen::Matrix3d k;
+  Eigen::Vector3d x_r;
+};
+
+// Samples x = x_r + 5 mm perturbations, f = K (x_r - x) + noise (sd `force_noise` N).
+void Synthesise(const std::vector<Piece>& pieces, int per_piece, double force_noise,
+                Eigen::MatrixXd& x, Eigen::MatrixXd& f, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = per_piece * static_cast<int>(pieces.size());
+  x.resize(n, 3);
+  f.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Piece& p = pieces[static_cast<std::size_t>(i / per_piece)];
+    const Eigen::Vector3d position = p.x_r + 0.005 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    x.row(i) = position.transpose();
+    f.row(i) = (p.k * (p.x_r - position) +
+                force_noise * Eigen::Vector3d(normal(rng), normal(rng), normal(rng))).transpose();
+  }
+}
+
+double Objective(const Eigen::MatrixXd& x, const Eigen::MatrixXd& f, const Eigen::MatrixXd& k,
+                 const Eigen::VectorXd& x_r) {  // eq 13
+  return (f - ((-x).rowwise() + x_r.transpose()) * k.transpose()).squaredNorm();
+}
+
+}  // namespace
+
+TEST_CASE("windowed estimation recovers a known piecewise K(t) and x_r(t) from noisy data") {
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const std::vector<Piece> pieces = {
+      {Eigen::Vector3d(100, 200, 300).asDiagonal(), {0.10, 0.00, 0.05}},
+      {r * Eigen::Vector3d(400, 150, 80).asDiagonal() * r.transpose(), {0.12, 0.02, 0.04}},
+      {Eigen::Vector3d(60, 60, 500).asDiagonal(), {0.15, 0.03, 0.02}}};
+  Eigen::MatrixXd x, f;
+  Synthesise(pieces, 100, 0.01, x, f, 2);
+  WindowedImpedanceOptions options;
+  options.window_samples = 50;  // two windows per piece
+  const std::vector<ImpedanceWindow> windows = EstimateWindowedImpedance(x, f, options);
+  REQUIRE(windows.size() == 6);
+  for (const ImpedanceWindow& w : windows) {
+    const Piece& truth = pieces[static_cast<std::size_t>(w.first_sample / 100)];
+    // Force noise 0.01 N on 5 mm x 50 samples: K's standard error ~ 0.01 / (0.005 sqrt 50) =
+    // 0.3 N/m, x_r's ~ 0.01 / (60 sqrt 50) m = 24 um at the softest axis.
+    CHECK((w.stiffness - truth.k).cwiseAbs().maxCoeff() < 2.0);
+    CHECK((w.reference - truth.x_r).norm() < 1.5e-4);
+    CHECK_FALSE(w.degenerate);
+    CHECK_FALSE(w.constrained);
+    CHECK(w.residual_rms == Approx(0.01 * std::sqrt(3.0)).epsilon(0.3));
+  }
+}
+
+TEST_CASE("windowed estimation respects the bounds of eq 14 when the truth violates them") {
+  // Truth K_11 = 300 N/m > k_lim = 200 N/m, and x_r 3 cm from the samples' centre with dx_lim 2 cm.
+  const Piece truth{Eigen::Vector3d(300, 120, 150).asDiagonal(), {0.03, 0.0, 0.0}};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 60;
+  Eigen::MatrixXd x(n, 3), f(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d position = 0.004 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    x.row(i) = position.transpose();
+    f.row(i) = (truth.k * (truth.x_r - position) +
+                0.01 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng))).transpose();
+  }
+  WindowedImpedanceOptions options;
+  options.window_samples = n;
+  options.stiffness_limit = 200.0;
+  options.reference_distance_limit = 0.02;
+  const ImpedanceWindow w = FitImpedanceWindow(x, f, options);
+  CHECK(w.constrained);
+  CHECK(w.stiffness.maxCoeff() <= 200.0 * (1 + 1e-9));
+  CHECK((x.rowwise() - w.reference.transpose()).rowwise().norm().maxCoeff() <= 0.02 * (1 + 1e-6));
+  // At least as good as a feasible comparison: the truth's K clipped to k_lim with x_r pulled to
+  // the samples (the origin moved 5 mm towards the true x_r stays within 2 cm of them).
+  const Eigen::MatrixXd k_clipped = truth.k.cwiseMin(200.0);
+  const Eigen::Vector3d x_feasible(0.005, 0.0, 0.0);
+  REQUIRE((x.rowwise() - x_feasible.transpose()).rowwise().norm().maxCoeff() <= 0.02);
+  CHECK(Objective(x, f, w.stiffness, w.reference) <= Objective(x, f, k_clipped, x_feasible));
+  // The bound on K_11 is active: the optimum sits on it.
+  CHECK(w.stiffness(0, 0) == Approx(200.0).epsilon(1e-6));
+}
+
+TEST_CASE("a window without motion keeps the previous K and recovers x_r; bad windows are refused") {
+  const Piece truth{Eigen::Vector3d(100, 200, 300).asDiagonal(), {0.1, 0.0, 0.05}};
+  Eigen::MatrixXd x, f;
+  Synthesise({truth}, 50, 0.0, x, f, 9);
+  // Then 50 samples held still at 2 mm from x_r: the forces alone cannot give K.
+  Eigen::MatrixXd x_all(100, 3), f_all(100, 3);
+  x_all << x, Eigen::MatrixXd::Zero(50, 3).rowwise() + (truth.x_r + Eigen::Vector3d(0.002, 0, 0)).transpose();
+  f_all << f, Eigen::MatrixXd::Zero(50, 3).rowwise() + (truth.k * Eigen::Vector3d(-0.002, 0, 0)).transpose();
+  WindowedImpedanceOptions options;
+  options.window_samples = 50;
+  options.min_excitation = 1e-6;
+  const std::vector<ImpedanceWindow> windows = EstimateWindowedImpedance(x_all, f_all, options);
+  REQUIRE(windows.size() == 2);
+  CHECK_FALSE(windows[0].degenerate);
+  CHECK(windows[1].degenerate);
+  CHECK(windows[1].stiffness == windows[0].stiffness);
+  CHECK((windows[1].reference - truth.x_r).norm() < 1e-9);
+  // A degenerate first window without a fallback is an error saying what to give.
+  CHECK_THROWS_WITH(FitImpedanceWindow(x_all.bottomRows(50), f_all.bottomRows(50), options),
+                    Contains("WindowedImpedance") && Contains("degenerate") &&
+                        Contains("fallback_stiffness"));
+  // A window shorter than the d + 1 = 4 parameters per force component.
+  options.window_samples = 3;
+  CHECK_THROWS_WITH(EstimateWindowedImpedance(x_all, f_all, options),
+                    Contains("WindowedImpedance") && Contains("shorter") && Contains("4"));
+  CHECK_THROWS_WITH(FitImpedanceWindow(x_all.topRows(3), f_all.topRows(3), options),
+                    Contains("window") && Contains("at least 4"));
+}
