@@ -11,6 +11,7 @@ add_library(handsim_learning
   gaussian_process.cc
   gmr.cc
   kmeans_init.cc
+  model_io.cc
   teaching_stiffness.cc
   validation.cc
   windowed_impedance.cc

@@ -1,0 +1,90 @@
+// GaussianMixtureRegressionBlock against closed forms: on a one-component model (x -> Cholesky
+// vector l) its output "y" is the linear regression m_O + C_OI / C_I (x - m_I) written out, with
+// limited generalisation eq 24 for one component by hand, and its "stiffness" output is L^T L of
+// that l; the block reads a model file; the parameter c is range-checked.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "blocks/learning/gmr_block.h"
+#include "learning/model_io.h"
+
+using namespace handsim;
+using Catch::Contains;
+
+namespace {
+
+// One component over (x, L1..L6): x ~ N(0.1 m, 0.01 m^2); L1 = 20 + 30 (x - 0.1) (covariance
+// 0.3 with x), the others independent of x.
+std::shared_ptr<const learning::LearnedModel> Model(bool limited) {
+  Eigen::VectorXd mean(7);
+  mean << 0.1, 20, 1, 0, 15, 2, 10;
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(7, 7);
+  covariance(0, 0) = 0.01;
+  covariance(0, 1) = covariance(1, 0) = 0.3;
+  covariance(1, 1) = 10.0;
+  learning::RegressionSpec spec;
+  spec.inputs = {0};
+  spec.outputs = {1, 2, 3, 4, 5, 6};
+  spec.output_kind = learning::RegressionOutputKind::kCholeskyStiffness;
+  if (limited) {
+    spec.generalisation_c = 2.0;
+    spec.default_output = Eigen::VectorXd::Constant(6, 0.0);
+    spec.default_output << 10, 0, 0, 10, 0, 10;
+  }
+  std::vector<learning::ModelVariable> variables = {{"x", "m"}};
+  for (int i = 1; i <= 6; ++i) variables.push_back({"L" + std::to_string(i), "sqrt(N/m)"});
+  return std::make_shared<const learning::LearnedModel>(learning::LearnedModel{
+      learning::GaussianMixture({1.0}, {mean}, {covariance}), variables, "one component", spec});
+}
+
+}  // namespace
+
+TEST_CASE("the GMR block outputs the closed-form regression and L^T L") {
+  GaussianMixtureRegressionBlock block(Model(false));
+  auto context = block.CreateDefaultContext();
+  const double x = 0.25;
+  context->FixInputPort(0, Eigen::VectorXd::Constant(1, x));
+  const Eigen::VectorXd y = block.get_output_port(0).Eval(*context);
+  // m_O + C_OI / C_I (x - m_I): L1 = 20 + 0.3 / 0.01 (0.25 - 0.1) = 24.5, the rest their means.
+  Eigen::VectorXd expected(6);
+  expected << 24.5, 1, 0, 15, 2, 10;
+  CHECK((y - expected).norm() < 1e-12);
+  // K = L^T L with L = [24.5 1 0; 0 15 2; 0 0 10]: columns (24.5,0,0), (1,15,0), (0,2,10).
+  const Eigen::VectorXd k = block.get_output_port("stiffness").Eval(*context);
+  Eigen::Matrix3d expected_k;
+  expected_k << 24.5 * 24.5, 24.5, 0, 24.5, 1 + 225, 30, 0, 30, 4 + 100;
+  CHECK((Eigen::Map<const Eigen::Matrix3d>(k.data()) - expected_k).norm() < 1e-10);
+}
+
+TEST_CASE("the GMR block with limited generalisation follows eq 24-26 and its parameter c") {
+  GaussianMixtureRegressionBlock block(Model(true));
+  auto context = block.CreateDefaultContext();
+  const double x = 0.35;  // 2.5 standard deviations out
+  context->FixInputPort(0, Eigen::VectorXd::Constant(1, x));
+  // One component: p' = a / (a + 1 - exp(-q / (2c))), a = N(x; 0.1, 0.01) [1/m], q = 6.25.
+  auto expected_l1 = [&](double c) {
+    const double a = std::exp(-0.5 * 6.25) / std::sqrt(2 * std::numbers::pi * 0.01);
+    const double w = a / (a + 1 - std::exp(-6.25 / (2 * c)));
+    return w * (20 + 30 * (x - 0.1)) + (1 - w) * 10.0;
+  };
+  CHECK(block.get_output_port(0).Eval(*context)[0] == Approx(expected_l1(2.0)).epsilon(1e-12));
+  context->SetNumericParameter(block.GetParameterIndex("c"), 0.1);
+  CHECK(block.get_output_port(0).Eval(*context)[0] == Approx(expected_l1(0.1)).epsilon(1e-12));
+  CHECK_THROWS_WITH(context->SetNumericParameter(block.GetParameterIndex("c"), 0.0), Contains("c"));
+}
+
+TEST_CASE("the GMR block reads a model file") {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "handsim_gmr_block_test.json").string();
+  learning::WriteModel(path, *Model(true));
+  const auto block = GaussianMixtureRegressionBlock::FromFile(path);
+  std::remove(path.c_str());
+  auto context = block->CreateDefaultContext();
+  context->FixInputPort(0, Eigen::VectorXd::Constant(1, 0.1));  // at the mean: plain GMR
+  CHECK(block->get_output_port(0).Eval(*context)[0] == Approx(20.0).epsilon(1e-14));
+  CHECK(block->get_input_port("x").size() == 1);
+  CHECK(block->get_output_port("stiffness").size() == 9);
+}
