@@ -12,6 +12,7 @@ add_library(handsim_learning
   gmr.cc
   kmeans_init.cc
   model_io.cc
+  signal_table.cc
   stable_ds.cc
   teaching_stiffness.cc
   validation.cc
