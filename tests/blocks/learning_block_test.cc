@@ -1,15 +1,26 @@
 // GaussianMixtureRegressionBlock against closed forms: on a one-component model (x -> Cholesky
 // vector l) its output "y" is the linear regression m_O + C_OI / C_I (x - m_I) written out, with
 // limited generalisation eq 24 for one component by hand, and its "stiffness" output is L^T L of
-// that l; the block reads a model file; the parameter c is range-checked.
+// that l; the block reads a model file; the parameter c is range-checked. End to end (the README's
+// workflow): signals.csv -> EM -> model file -> block in a diagram gives the demonstrated local
+// stiffening at the glass and the default stiffness far away, SPD everywhere.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+#include <fstream>
+#include <random>
+
 #include "blocks/learning/gmr_block.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "learning/cholesky_stiffness.h"
+#include "learning/gaussian_mixture.h"
 #include "learning/model_io.h"
+#include "learning/signal_table.h"
 
 using namespace handsim;
 using Catch::Contains;
@@ -87,4 +98,70 @@ TEST_CASE("the GMR block reads a model file") {
   CHECK(block->get_output_port(0).Eval(*context)[0] == Approx(20.0).epsilon(1e-14));
   CHECK(block->get_input_port("x").size() == 1);
   CHECK(block->get_output_port("stiffness").size() == 9);
+}
+
+TEST_CASE("fit from signals, save, use in a diagram: the learned stiffness is local, SPD, default far") {
+  // Demonstrations (the README's workflow): near the glass (|x| < ~3 cm) the teacher stiffened
+  // to ~1000 N/m along x; elsewhere the default 535 N/m. Logged as x[0..2], l[0..5].
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 2000;
+  Eigen::MatrixXd data(n, 9);
+  for (int i = 0; i < n; ++i) {
+    const bool near = i % 2 == 0;
+    const Eigen::Vector3d x = near ? Eigen::Vector3d(0.01 * normal(rng), 0.01 * normal(rng), 0.01 * normal(rng))
+                                   : Eigen::Vector3d(0.2 + 0.03 * normal(rng), 0.1 + 0.03 * normal(rng),
+                                                     0.03 * normal(rng));
+    const Eigen::Matrix3d k = Eigen::Vector3d(near ? 1000.0 : 535.0, 535.0, 535.0).asDiagonal();
+    data.row(i) << x.transpose(), learning::CholeskyVectorFromStiffness(k).transpose();
+  }
+  const std::string csv = (std::filesystem::temp_directory_path() / "handsim_teach_signals.csv").string();
+  {
+    std::ofstream out(csv);
+    out << "time,x[0],x[1],x[2],l[0],l[1],l[2],l[3],l[4],l[5]\n";
+    out.precision(17);
+    for (int i = 0; i < n; ++i) {
+      out << 0.002 * i;
+      for (int j = 0; j < 9; ++j) out << ',' << data(i, j);
+      out << '\n';
+    }
+  }
+  const Eigen::MatrixXd logged = learning::ReadSignalColumns(
+      csv, {"x[0]", "x[1]", "x[2]", "l[0]", "l[1]", "l[2]", "l[3]", "l[4]", "l[5]"});
+  std::remove(csv.c_str());
+  learning::EmOptions em;
+  em.components = 2;
+  const learning::GaussianMixture mixture = learning::FitGaussianMixture(logged, em).model;
+  learning::RegressionSpec spec;
+  spec.inputs = {0, 1, 2};
+  spec.outputs = {3, 4, 5, 6, 7, 8};
+  spec.output_kind = learning::RegressionOutputKind::kCholeskyStiffness;
+  spec.generalisation_c = learning::GaussianMixtureRegression::GeneralisationFromZ(0.5);
+  spec.default_output = learning::CholeskyVectorFromStiffness(535.0 * Eigen::Matrix3d::Identity());
+  std::vector<learning::ModelVariable> variables = {{"x", "m"}, {"y", "m"}, {"z", "m"}};
+  for (int i = 1; i <= 6; ++i) variables.push_back({"L" + std::to_string(i), "sqrt(N/m)"});
+  const std::string model_path = (std::filesystem::temp_directory_path() / "handsim_pouring.json").string();
+  learning::WriteModel(model_path, {mixture, variables, "pouring", spec});
+
+  auto stiffness_at = [&](const Eigen::Vector3d& x) {
+    DiagramBuilder builder;
+    auto* source = builder.AddNamedSystem<Constant>("x", Vector(x), "m");
+    auto* block = builder.AddSystem(GaussianMixtureRegressionBlock::FromFile(model_path));
+    builder.Connect(source->get_output_port(0), block->get_input_port("x"));
+    builder.ExportOutput(block->get_output_port("stiffness"), "stiffness");
+    auto diagram = builder.Build("learned_stiffness");
+    auto context = diagram->CreateDefaultContext();
+    const Eigen::VectorXd k = diagram->get_output_port(0).Eval(*context);
+    return Eigen::Matrix3d(Eigen::Map<const Eigen::Matrix3d>(k.data()));
+  };
+  const Eigen::Matrix3d at_glass = stiffness_at(Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d far_away = stiffness_at(Eigen::Vector3d(2.0, -1.5, 1.0));  // 2 m out
+  std::remove(model_path.c_str());
+  CHECK(at_glass(0, 0) == Approx(1000.0).epsilon(0.01));   // the demonstrated stiffening
+  CHECK(at_glass(1, 1) == Approx(535.0).epsilon(0.01));
+  CHECK((far_away - 535.0 * Eigen::Matrix3d::Identity()).norm() < 1e-6);  // back to the default
+  for (const Eigen::Matrix3d& k : {at_glass, far_away}) {
+    CHECK((k - k.transpose()).norm() < 1e-12);
+    CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(k).eigenvalues().minCoeff() > 0.0);
+  }
 }
