@@ -13,10 +13,20 @@ namespace {
 
 constexpr const char* kLearner = "WindowedImpedance";
 
-double ResidualRms(const Eigen::MatrixXd& x, const Eigen::MatrixXd& f, const Eigen::MatrixXd& k,
-                   const Eigen::VectorXd& x_r) {
-  const Eigen::MatrixXd predicted = ((-x).rowwise() + x_r.transpose()) * k.transpose();
-  return std::sqrt((f - predicted).squaredNorm() / static_cast<double>(x.rows()));
+// Forces the model predicts: K (x_r - x(i)) + D (x_r' - x'(i)), one row per sample.
+Eigen::MatrixXd Predicted(const Eigen::MatrixXd& x, const Eigen::MatrixXd* v, const Eigen::MatrixXd& k,
+                          const Eigen::VectorXd& x_r, const Eigen::MatrixXd& damping,
+                          const Eigen::VectorXd& v_r) {
+  Eigen::MatrixXd predicted = ((-x).rowwise() + x_r.transpose()) * k.transpose();
+  if (v != nullptr) predicted += ((-*v).rowwise() + v_r.transpose()) * damping.transpose();
+  return predicted;
+}
+
+double ResidualRms(const Eigen::MatrixXd& x, const Eigen::MatrixXd* v, const Eigen::MatrixXd& f,
+                   const ImpedanceWindow& w) {
+  return std::sqrt((f - Predicted(x, v, w.stiffness, w.reference, w.damping, w.reference_velocity))
+                       .squaredNorm() /
+                   static_cast<double>(x.rows()));
 }
 
 bool MeetsBounds(const Eigen::MatrixXd& x, const Eigen::MatrixXd& k, const Eigen::VectorXd& x_r,
@@ -26,35 +36,50 @@ bool MeetsBounds(const Eigen::MatrixXd& x, const Eigen::MatrixXd& k, const Eigen
   return farthest <= options.reference_distance_limit;  // eq 14, |x_r - x(i)| <= dx_lim
 }
 
+// The bounded problem in scaled variables z = [K / k_scale (d^2), D / d_scale (d^2, with
+// damping), (x_r - centre) / x_scale (d)], column-major blocks.
 struct BoundedProblem {
-  const Eigen::MatrixXd* x;
-  const Eigen::MatrixXd* f;
-  int d;
-  double k_scale;  // K = k_scale * (first d^2 variables)
-  double x_scale;  // x_r = centre + x_scale * (last d variables)
+  const Eigen::MatrixXd* x = nullptr;
+  const Eigen::MatrixXd* v = nullptr;  // null without damping
+  const Eigen::MatrixXd* f = nullptr;
+  int d = 0;
+  double k_scale = 1.0;
+  double d_scale = 1.0;
+  double x_scale = 1.0;
   Eigen::VectorXd centre;
-  double objective_scale;
-  std::size_t constraint = 0;  // which sample a constraint callback refers to
+  Eigen::VectorXd v_r;  // fixed reference velocity (the window's mean)
+  double objective_scale = 1.0;
+  int reference_offset() const { return (v != nullptr ? 2 : 1) * d * d; }
 };
 
-void Unpack(const BoundedProblem& p, const double* z, Eigen::MatrixXd& k, Eigen::VectorXd& x_r) {
+void Unpack(const BoundedProblem& p, const double* z, Eigen::MatrixXd& k, Eigen::MatrixXd& damping,
+            Eigen::VectorXd& x_r) {
   k = p.k_scale * Eigen::Map<const Eigen::MatrixXd>(z, p.d, p.d);
-  x_r = p.centre + p.x_scale * Eigen::Map<const Eigen::VectorXd>(z + p.d * p.d, p.d);
+  damping = p.v != nullptr ? Eigen::MatrixXd(p.d_scale * Eigen::Map<const Eigen::MatrixXd>(z + p.d * p.d, p.d, p.d))
+                           : Eigen::MatrixXd();
+  x_r = p.centre + p.x_scale * Eigen::Map<const Eigen::VectorXd>(z + p.reference_offset(), p.d);
 }
 
-// Eq 13, sum_i |f(i) - K (x_r - x(i))|^2, scaled, with its gradient in the scaled variables.
+// Eq 13 (eq 12 with damping), sum_i |f(i) - K (x_r - x(i)) - D (x_r' - x'(i))|^2, scaled, with
+// its gradient: dJ/dK = -2 sum r_i (x_r - x_i)^T, dJ/dD = -2 sum r_i (x_r' - x'_i)^T,
+// dJ/dx_r = -2 K^T sum r_i.
 double Objective(unsigned, const double* z, double* gradient, void* data) {
   const auto& p = *static_cast<const BoundedProblem*>(data);
-  Eigen::MatrixXd k;
+  Eigen::MatrixXd k, damping;
   Eigen::VectorXd x_r;
-  Unpack(p, z, k, x_r);
-  const Eigen::MatrixXd offsets = (-*p.x).rowwise() + x_r.transpose();  // x_r - x(i), rows
-  const Eigen::MatrixXd residuals = *p.f - offsets * k.transpose();
+  Unpack(p, z, k, damping, x_r);
+  const Eigen::MatrixXd offsets = (-*p.x).rowwise() + x_r.transpose();
+  const Eigen::MatrixXd residuals = *p.f - Predicted(*p.x, p.v, k, x_r, damping, p.v_r);
   if (gradient) {
-    const Eigen::MatrixXd d_k = -2.0 * residuals.transpose() * offsets;  // dJ/dK
-    const Eigen::VectorXd d_x = -2.0 * k.transpose() * residuals.colwise().sum().transpose();
+    const Eigen::MatrixXd d_k = -2.0 * residuals.transpose() * offsets;
     Eigen::Map<Eigen::MatrixXd>(gradient, p.d, p.d) = d_k * p.k_scale * p.objective_scale;
-    Eigen::Map<Eigen::VectorXd>(gradient + p.d * p.d, p.d) = d_x * p.x_scale * p.objective_scale;
+    if (p.v != nullptr) {
+      const Eigen::MatrixXd velocity_offsets = (-*p.v).rowwise() + p.v_r.transpose();
+      const Eigen::MatrixXd d_d = -2.0 * residuals.transpose() * velocity_offsets;
+      Eigen::Map<Eigen::MatrixXd>(gradient + p.d * p.d, p.d, p.d) = d_d * p.d_scale * p.objective_scale;
+    }
+    const Eigen::VectorXd d_x = -2.0 * k.transpose() * residuals.colwise().sum().transpose();
+    Eigen::Map<Eigen::VectorXd>(gradient + p.reference_offset(), p.d) = d_x * p.x_scale * p.objective_scale;
   }
   return residuals.squaredNorm() * p.objective_scale;
 }
@@ -66,44 +91,52 @@ struct DistanceConstraint {
 };
 
 // |x_r - x(i)|^2 - dx_lim^2 <= 0, scaled by 1 / x_scale^2.
-double Distance(unsigned, const double* z, double* gradient, void* data) {
+double Distance(unsigned n, const double* z, double* gradient, void* data) {
   const auto& c = *static_cast<const DistanceConstraint*>(data);
   const BoundedProblem& p = *c.problem;
-  const Eigen::VectorXd x_r = p.centre + p.x_scale * Eigen::Map<const Eigen::VectorXd>(z + p.d * p.d, p.d);
+  const int offset_index = p.reference_offset();
+  const Eigen::VectorXd x_r = p.centre + p.x_scale * Eigen::Map<const Eigen::VectorXd>(z + offset_index, p.d);
   const Eigen::VectorXd offset = x_r - p.x->row(c.sample).transpose();
   if (gradient) {
-    for (int i = 0; i < p.d * p.d; ++i) gradient[i] = 0.0;
-    Eigen::Map<Eigen::VectorXd>(gradient + p.d * p.d, p.d) = 2.0 * offset / p.x_scale;
+    for (unsigned i = 0; i < n; ++i) gradient[i] = 0.0;
+    Eigen::Map<Eigen::VectorXd>(gradient + offset_index, p.d) = 2.0 * offset / p.x_scale;
   }
   return (offset.squaredNorm() - c.limit * c.limit) / (p.x_scale * p.x_scale);
 }
 
-}  // namespace
-
-ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
-                                   const Eigen::Ref<const Eigen::MatrixXd>& forces,
-                                   const WindowedImpedanceOptions& options,
-                                   const ImpedanceWindow* previous) {
+ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                          const Eigen::MatrixXd* velocity_input,
+                          const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                          const WindowedImpedanceOptions& options, const ImpedanceWindow* previous) {
   const int d = static_cast<int>(positions.cols());
-  if (d < 1 || forces.cols() != d || forces.rows() != positions.rows()) {
-    ThrowInvalidInput(kLearner, "positions/forces",
-                      "need two N x d matrices of the same size (got " +
-                          std::to_string(positions.rows()) + " x " + std::to_string(d) + " and " +
+  const bool with_damping = velocity_input != nullptr;
+  if (d < 1 || forces.cols() != d || forces.rows() != positions.rows() ||
+      (with_damping && (velocity_input->rows() != positions.rows() || velocity_input->cols() != d))) {
+    ThrowInvalidInput(kLearner, "positions/velocities/forces",
+                      "need N x d matrices of the same size (got positions " +
+                          std::to_string(positions.rows()) + " x " + std::to_string(d) + ", forces " +
                           std::to_string(forces.rows()) + " x " + std::to_string(forces.cols()) + ")");
   }
-  if (positions.rows() < d + 1) {
+  const int parameters = (with_damping ? 2 * d : d) + 1;  // a row of K (and D), and c_j
+  if (positions.rows() < parameters) {
     ThrowInvalidInput(kLearner, "window",
-                      std::to_string(positions.rows()) + " samples cannot fit K and x_r: each of the " +
-                          std::to_string(d) + " force components has " + std::to_string(d + 1) +
-                          " unknowns (a row of K and c = K x_r); use a window of at least " +
-                          std::to_string(d + 1) + " samples");
+                      std::to_string(positions.rows()) + " samples cannot fit " +
+                          (with_damping ? "K, D and x_r" : "K and x_r") + ": each of the " +
+                          std::to_string(d) + " force components has " + std::to_string(parameters) +
+                          " unknowns (a row of K" + (with_damping ? ", a row of D" : "") +
+                          " and c); use a window of at least " + std::to_string(parameters) +
+                          " samples");
   }
   RequireFinite(positions, kLearner, "positions");
   RequireFinite(forces, kLearner, "forces");
-  RequireInRange(options.stiffness_limit, std::numeric_limits<double>::min(),
-                 std::numeric_limits<double>::infinity(), kLearner, "stiffness_limit k_lim", "N/m");
-  RequireInRange(options.reference_distance_limit, std::numeric_limits<double>::min(),
-                 std::numeric_limits<double>::infinity(), kLearner, "reference_distance_limit dx_lim", "m");
+  if (with_damping) RequireFinite(*velocity_input, kLearner, "velocities");
+  const double kInf = std::numeric_limits<double>::infinity();
+  RequireInRange(options.stiffness_limit, std::numeric_limits<double>::min(), kInf, kLearner,
+                 "stiffness_limit k_lim", "N/m");
+  RequireInRange(options.reference_distance_limit, std::numeric_limits<double>::min(), kInf,
+                 kLearner, "reference_distance_limit dx_lim", "m");
+  RequireInRange(options.reference_velocity_limit, std::numeric_limits<double>::min(), kInf,
+                 kLearner, "reference_velocity_limit dxdot_lim", "m/s");
 
   const Eigen::MatrixXd x = positions;
   const Eigen::MatrixXd f = forces;
@@ -115,45 +148,80 @@ ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& posi
 
   ImpedanceWindow window;
   window.samples = static_cast<int>(n);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(dx, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const double spread = svd.singularValues().minCoeff() / std::sqrt(static_cast<double>(n));
-  if (!(spread > options.min_excitation)) {
-    // x does not move along some direction: K cannot be separated from x_r there.
+  Eigen::MatrixXd v;
+  Eigen::MatrixXd regressors = dx;
+  if (with_damping) {
+    v = *velocity_input;
+    // x_r' = the window's mean velocity (the paper's "desired velocity = measured", in the mean).
+    window.reference_velocity = v.colwise().mean().transpose();
+    const double spread = (v.rowwise() - window.reference_velocity.transpose()).rowwise().norm().maxCoeff();
+    if (spread > options.reference_velocity_limit) {
+      ThrowInvalidInput(kLearner, "velocities",
+                        "vary by " + std::to_string(spread) +
+                            " m/s about their mean, more than dxdot_lim (eq 14): no constant x_r' "
+                            "fits; shorten the window or raise reference_velocity_limit");
+    }
+    regressors.resize(n, 2 * d);
+    regressors << dx, v.rowwise() - window.reference_velocity.transpose();
+  }
+  const Eigen::MatrixXd* vp = with_damping ? &v : nullptr;
+
+  const Eigen::JacobiSVD<Eigen::MatrixXd> position_svd(dx);
+  const double position_spread = position_svd.singularValues().minCoeff() / std::sqrt(static_cast<double>(n));
+  double velocity_spread = kInf;
+  if (with_damping) {
+    // The velocities' excitation beyond what the positions explain (else D and K mix).
+    const Eigen::JacobiSVD<Eigen::MatrixXd> joint(regressors);
+    velocity_spread = joint.singularValues().minCoeff() / std::sqrt(static_cast<double>(n));
+  }
+  if (!(position_spread > options.min_excitation) ||
+      (with_damping && !(velocity_spread > options.min_velocity_excitation))) {
+    // x (or x') does not move along some direction: K cannot be separated from x_r there.
     window.degenerate = true;
+    const bool have_fallback = options.fallback_stiffness.rows() == d && options.fallback_stiffness.cols() == d &&
+                               (!with_damping || (options.fallback_damping.rows() == d &&
+                                                  options.fallback_damping.cols() == d));
     if (previous != nullptr) {
       window.stiffness = previous->stiffness;
-    } else if (options.fallback_stiffness.rows() == d && options.fallback_stiffness.cols() == d) {
+      window.damping = previous->damping;
+    } else if (have_fallback) {
       window.stiffness = options.fallback_stiffness;
+      if (with_damping) window.damping = options.fallback_damping;
     } else {
       ThrowInvalidInput(kLearner, "positions",
-                        "the window is degenerate (x moves by " + std::to_string(spread) +
-                            " m rms in its least-excited direction, below min_excitation): K and x_r "
-                            "cannot be separated; give options.fallback_stiffness (d x d) for a "
-                            "degenerate first window");
+                        "the window is degenerate (x moves by " + std::to_string(position_spread) +
+                            " m rms in its least-excited direction, below min_excitation" +
+                            (with_damping ? ", or x' is not excited independently of x" : "") +
+                            "): K and x_r cannot be separated; give options.fallback_stiffness (d x d)" +
+                            (with_damping ? " and fallback_damping" : "") +
+                            " for a degenerate first window");
     }
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(window.stiffness);
     if (!lu.isInvertible()) {
       ThrowInvalidInput(kLearner, "fallback/previous stiffness", "is singular; x_r is undetermined");
     }
-    window.reference = x_mean + lu.solve(f_mean);  // least-squares x_r for the kept K
-    window.residual_rms = ResidualRms(x, f, window.stiffness, window.reference);
+    // Least-squares x_r for the kept K (and D, with x_r' = mean x', whose term then averages 0).
+    window.reference = x_mean + lu.solve(f_mean);
+    window.residual_rms = ResidualRms(x, vp, f, window);
     return window;
   }
 
-  // Linear least squares in (K, c): f(i) - mean f = -K (x(i) - mean x).
-  const Eigen::MatrixXd k_transpose = -svd.solve(df);  // (d x d) = K^T
-  Eigen::MatrixXd k = k_transpose.transpose();
-  Eigen::VectorXd x_r;
+  // Linear least squares: f(i) - mean f = -K (x(i) - mean x) - D (x'(i) - mean x').
+  const Eigen::MatrixXd coefficients =
+      -regressors.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(df);  // [K^T; D^T]
+  const Eigen::MatrixXd k = coefficients.topRows(d).transpose();
+  if (with_damping) window.damping = coefficients.bottomRows(d).transpose();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(k);
-  x_r = lu.isInvertible() ? Eigen::VectorXd(x_mean + lu.solve(f_mean)) : x_mean;
+  // c = K x_r + D x_r' = mean f + K mean x + D mean x', and x_r' = mean x': x_r = mean x + K^-1 mean f.
+  const Eigen::VectorXd x_r = lu.isInvertible() ? Eigen::VectorXd(x_mean + lu.solve(f_mean)) : x_mean;
   if (lu.isInvertible() && MeetsBounds(x, k, x_r, options)) {
     window.stiffness = k;
     window.reference = x_r;
-    window.residual_rms = ResidualRms(x, f, k, x_r);
+    window.residual_rms = ResidualRms(x, vp, f, window);
     return window;
   }
 
-  // Bounds active: eq 13 under eq 14 by SLSQP, in scaled variables.
+  // Bounds active: eq 13 (12) under eq 14 by SLSQP, in scaled variables.
   window.constrained = true;
   const double farthest_from_mean = dx.rowwise().norm().maxCoeff();
   if (farthest_from_mean > options.reference_distance_limit) {
@@ -163,13 +231,19 @@ ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& posi
                           " m): no x_r may lie within dx_lim of every sample; raise dx_lim or "
                           "shorten the window");
   }
-  BoundedProblem problem{&x, &f, d, 1.0, 1.0, x_mean, 1.0};
-  problem.k_scale = std::max(1e-12, std::isfinite(options.stiffness_limit)
-                                        ? options.stiffness_limit
-                                        : k.cwiseAbs().maxCoeff());
+  BoundedProblem problem;
+  problem.x = &x;
+  problem.v = vp;
+  problem.f = &f;
+  problem.d = d;
+  problem.centre = x_mean;
+  problem.v_r = window.reference_velocity;
+  problem.k_scale = std::max(1e-12, std::isfinite(options.stiffness_limit) ? options.stiffness_limit
+                                                                            : k.cwiseAbs().maxCoeff());
+  problem.d_scale = with_damping ? std::max(1e-12, window.damping.cwiseAbs().maxCoeff()) : 1.0;
   problem.x_scale = std::max(1e-12, std::sqrt(dx.squaredNorm() / static_cast<double>(n)));
   problem.objective_scale = 1.0 / std::max(1e-300, f.squaredNorm());
-  const int variables = d * d + d;
+  const int variables = problem.reference_offset() + d;
   nlopt::opt optimiser(nlopt::LD_SLSQP, static_cast<unsigned>(variables));
   std::vector<double> upper(static_cast<std::size_t>(variables), HUGE_VAL);
   for (int i = 0; i < d * d; ++i) upper[static_cast<std::size_t>(i)] = options.stiffness_limit / problem.k_scale;
@@ -178,18 +252,16 @@ ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& posi
   std::vector<DistanceConstraint> constraints;
   if (std::isfinite(options.reference_distance_limit)) {
     constraints.reserve(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) {
-      constraints.push_back({&problem, i, options.reference_distance_limit});
-    }
+    for (Eigen::Index i = 0; i < n; ++i) constraints.push_back({&problem, i, options.reference_distance_limit});
     for (DistanceConstraint& c : constraints) optimiser.add_inequality_constraint(Distance, &c, 1e-10);
   }
   optimiser.set_xtol_rel(1e-10);
   optimiser.set_ftol_rel(1e-14);
   optimiser.set_maxeval(2000);
-  // Start: the linear K clipped to k_lim, x_r at the window's mean (feasible, checked above).
+  // Start: the linear K clipped to k_lim (and its D), x_r at the window's mean (feasible).
   std::vector<double> z(static_cast<std::size_t>(variables), 0.0);
-  const Eigen::MatrixXd k_start = k.cwiseMin(options.stiffness_limit);
-  Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = k_start / problem.k_scale;
+  Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = k.cwiseMin(options.stiffness_limit) / problem.k_scale;
+  if (with_damping) Eigen::Map<Eigen::MatrixXd>(z.data() + d * d, d, d) = window.damping / problem.d_scale;
   double best = 0.0;
   try {
     optimiser.optimize(z, best);
@@ -198,20 +270,23 @@ ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& posi
   } catch (const std::exception& error) {
     ThrowInvalidInput(kLearner, "bounded fit", std::string("NLopt failed: ") + error.what());
   }
-  Unpack(problem, z.data(), window.stiffness, window.reference);
-  window.residual_rms = ResidualRms(x, f, window.stiffness, window.reference);
+  Unpack(problem, z.data(), window.stiffness, window.damping, window.reference);
+  window.residual_rms = ResidualRms(x, vp, f, window);
   return window;
 }
 
-std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
-                                                       const Eigen::Ref<const Eigen::MatrixXd>& forces,
-                                                       const WindowedImpedanceOptions& options) {
+std::vector<ImpedanceWindow> Estimate(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                      const Eigen::MatrixXd* velocities,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                      const WindowedImpedanceOptions& options) {
   const int hop = options.hop_samples == 0 ? options.window_samples : options.hop_samples;
-  if (options.window_samples < positions.cols() + 1) {
+  const Eigen::Index parameters = (velocities != nullptr ? 2 : 1) * positions.cols() + 1;
+  if (options.window_samples < parameters) {
     ThrowInvalidInput(kLearner, "window_samples",
                       std::to_string(options.window_samples) + " is shorter than the " +
-                          std::to_string(positions.cols() + 1) +
-                          " parameters per force component it fits (a row of K and c = K x_r)");
+                          std::to_string(parameters) + " parameters per force component it fits (a row of K" +
+                          (velocities != nullptr ? ", a row of D" : "") + " and c = K x_r" +
+                          (velocities != nullptr ? " + D x_r'" : "") + ")");
   }
   if (hop < 1) ThrowInvalidInput(kLearner, "hop_samples", "must be >= 1 (or 0 for the window length)");
   if (positions.rows() < options.window_samples) {
@@ -221,14 +296,52 @@ std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Ei
   }
   std::vector<ImpedanceWindow> windows;
   for (Eigen::Index start = 0; start + options.window_samples <= positions.rows(); start += hop) {
-    ImpedanceWindow window =
-        FitImpedanceWindow(positions.middleRows(start, options.window_samples),
-                           forces.middleRows(start, options.window_samples), options,
-                           windows.empty() ? nullptr : &windows.back());
+    const ImpedanceWindow* previous = windows.empty() ? nullptr : &windows.back();
+    ImpedanceWindow window;
+    if (velocities != nullptr) {
+      const Eigen::MatrixXd v = velocities->middleRows(start, options.window_samples);
+      window = FitWindow(positions.middleRows(start, options.window_samples), &v,
+                         forces.middleRows(start, options.window_samples), options, previous);
+    } else {
+      window = FitWindow(positions.middleRows(start, options.window_samples), nullptr,
+                         forces.middleRows(start, options.window_samples), options, previous);
+    }
     window.first_sample = static_cast<int>(start);
     windows.push_back(std::move(window));
   }
   return windows;
+}
+
+}  // namespace
+
+ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                   const WindowedImpedanceOptions& options,
+                                   const ImpedanceWindow* previous) {
+  return FitWindow(positions, nullptr, forces, options, previous);
+}
+
+ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& velocities,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                   const WindowedImpedanceOptions& options,
+                                   const ImpedanceWindow* previous) {
+  const Eigen::MatrixXd v = velocities;
+  return FitWindow(positions, &v, forces, options, previous);
+}
+
+std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                                       const WindowedImpedanceOptions& options) {
+  return Estimate(positions, nullptr, forces, options);
+}
+
+std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& velocities,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                                       const WindowedImpedanceOptions& options) {
+  const Eigen::MatrixXd v = velocities;
+  return Estimate(positions, &v, forces, options);
 }
 
 }  // namespace handsim::learning

@@ -2,22 +2,29 @@
 // fit the stiffness K and the reference x_r of
 //   f(i) = K (x_r - x(i)),  i = 1 ... N_t                                    (eq 11 without D)
 // by least squares (eq 13) under the bounds of eq 14: K_jk <= k_lim and |x_r - x(i)| <= dx_lim.
-// The damping term of eq 11-12 is ignored, as the paper does in practice ("assuming the desired
-// velocity equals the measured one"); it is not estimated here.
+// Optionally (given the velocities x'(i)) with the damping of eq 11-12,
+//   f(i) = K (x_r - x(i)) + D (x_r' - x'(i)).
+// The data determine only c = K x_r + D x_r', not x_r and x_r' separately (one d-vector equation
+// for 2d unknowns). handsim resolves this with the paper's own assumption that the desired
+// velocity equals the measured one, applied in the mean: x_r' = the window's mean velocity. The
+// velocity bound of eq 14, |x_r' - x'(i)| <= dxdot_lim, is then a property of the data: a window
+// whose velocities spread further is refused.
 //
-// Method. With c = K x_r the model is linear, f(i) = c - K x(i): K comes from the regression of
-// the forces on the centred positions and x_r = mean(x) + K^-1 mean(f). If that solution meets the
-// bounds it is the constrained optimum too. Otherwise eq 13 is minimised over (K, x_r) under the
-// bounds with NLopt (SLSQP, analytic gradients), started from the clipped linear solution.
+// Method. With c = K x_r (+ D x_r') the model is linear, f(i) = c - K x(i) (- D x'(i)): K (and D)
+// come from the regression of the forces on the centred positions (and velocities), and
+// x_r = mean(x) + K^-1 mean(f) (with x_r' = mean(x')). If that solution meets the bounds it is the
+// constrained optimum too. Otherwise eq 13 (eq 12) is minimised over (K, D, x_r) under the bounds
+// with NLopt (SLSQP, analytic gradients), started from the clipped linear solution.
 //
 // Degenerate windows. If x barely moves in some direction (the spread of x along it, as an rms
 // distance, is below min_excitation), the data do not separate K from x_r along it: any K gives
 // the same forces. Such a window keeps the previous window's K (the first window uses
 // fallback_stiffness, which must then be given) and solves only x_r = mean(x) + K^-1 mean(f), the
-// least-squares reference for that K; it is flagged `degenerate`.
+// least-squares reference for that K; it is flagged `degenerate`. With damping, x' must be
+// excited too (spread above min_velocity_excitation), and a degenerate window keeps K and D.
 //
-// Units: x [m] (or rad), f [N] (or N*m), K [N/m] (N*m/rad), k_lim [N/m], dx_lim [m],
-// min_excitation [m].
+// Units: x [m] (or rad), x' [m/s], f [N] (or N*m), K [N/m] (N*m/rad), D [N*s/m], k_lim [N/m],
+// dx_lim [m], dxdot_lim [m/s], min_excitation [m], min_velocity_excitation [m/s].
 #pragma once
 
 #include <Eigen/Core>
@@ -31,8 +38,12 @@ struct WindowedImpedanceOptions {
   int hop_samples = 0;      ///< samples between window starts, >= 1; 0: = window_samples
   double stiffness_limit = std::numeric_limits<double>::infinity();  ///< k_lim [N/m], > 0
   double reference_distance_limit = std::numeric_limits<double>::infinity();  ///< dx_lim [m], > 0
+  /// dxdot_lim [m/s], > 0 (only with velocities)
+  double reference_velocity_limit = std::numeric_limits<double>::infinity();
   double min_excitation = 1e-9;           ///< [m], >= 0
+  double min_velocity_excitation = 1e-9;  ///< [m/s], >= 0 (only with velocities)
   Eigen::MatrixXd fallback_stiffness;     ///< d x d SPD [N/m], for a degenerate first window
+  Eigen::MatrixXd fallback_damping;       ///< d x d [N*s/m], likewise, with velocities
 };
 
 struct ImpedanceWindow {
@@ -40,6 +51,8 @@ struct ImpedanceWindow {
   int samples = 0;
   Eigen::MatrixXd stiffness;  ///< K [N/m]
   Eigen::VectorXd reference;  ///< x_r [m]
+  Eigen::MatrixXd damping;    ///< D [N*s/m] (empty without velocities)
+  Eigen::VectorXd reference_velocity;  ///< x_r' [m/s] (empty without velocities)
   bool degenerate = false;    ///< K carried over (see above)
   bool constrained = false;   ///< the bounds of eq 14 were active: solved by NLopt
   double residual_rms = 0.0;  ///< sqrt(mean |f - K (x_r - x)|^2) [N]
@@ -51,10 +64,21 @@ ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& posi
                                    const Eigen::Ref<const Eigen::MatrixXd>& forces,
                                    const WindowedImpedanceOptions& options,
                                    const ImpedanceWindow* previous = nullptr);
+/// With damping: velocities N_t x d as well (eq 11-12).
+ImpedanceWindow FitImpedanceWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& velocities,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                   const WindowedImpedanceOptions& options,
+                                   const ImpedanceWindow* previous = nullptr);
 
 /// All windows of a recording (N x d positions and forces, N >= window_samples); windows start
 /// every hop_samples; a trailing part shorter than a window is not fitted.
 std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                                                       const WindowedImpedanceOptions& options);
+/// With damping (eq 11-12).
+std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                       const Eigen::Ref<const Eigen::MatrixXd>& velocities,
                                                        const Eigen::Ref<const Eigen::MatrixXd>& forces,
                                                        const WindowedImpedanceOptions& options);
 

@@ -4,6 +4,7 @@
 // which x does not move keeps the previous K and recovers x_r; bad windows are refused.
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <random>
 
 #include "learning/windowed_impedance.h"
@@ -125,4 +126,48 @@ TEST_CASE("a window without motion keeps the previous K and recovers x_r; bad wi
                     Contains("WindowedImpedance") && Contains("shorter") && Contains("4"));
   CHECK_THROWS_WITH(FitImpedanceWindow(x_all.topRows(3), f_all.topRows(3), options),
                     Contains("window") && Contains("at least 4"));
+}
+
+TEST_CASE("with velocities, windowed estimation recovers K, D and x_r of eq 11 (x_r' = mean x')") {
+  // f = K (x_r - x) + D (x_r' - x') + noise; x' scattered about the true x_r' = (0.02, 0, -0.01)
+  // m/s, so that its window mean estimates x_r' (the assumption that resolves c = K x_r + D x_r').
+  const Eigen::Matrix3d k = Eigen::Vector3d(150, 250, 400).asDiagonal();
+  Eigen::Matrix3d damping;
+  damping << 8, 1, 0, 1, 5, 0.5, 0, 0.5, 3;
+  const Eigen::Vector3d x_r(0.1, 0.0, 0.05), v_r(0.02, 0.0, -0.01);
+  std::mt19937_64 rng(10);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 400;
+  Eigen::MatrixXd x(n, 3), v(n, 3), f(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d xi = x_r + 0.005 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    const Eigen::Vector3d vi = v_r + 0.05 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    x.row(i) = xi.transpose();
+    v.row(i) = vi.transpose();
+    f.row(i) = (k * (x_r - xi) + damping * (v_r - vi) +
+                0.01 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng))).transpose();
+  }
+  WindowedImpedanceOptions options;
+  options.window_samples = 200;
+  const std::vector<ImpedanceWindow> windows = EstimateWindowedImpedance(x, v, f, options);
+  REQUIRE(windows.size() == 2);
+  for (const ImpedanceWindow& w : windows) {
+    // Standard errors: K ~ 0.01 / (0.005 sqrt 200) = 0.14 N/m, D ~ 0.01 / (0.05 sqrt 200) =
+    // 0.014 N s/m.
+    CHECK((w.stiffness - k).cwiseAbs().maxCoeff() < 1.0);
+    CHECK((w.damping - damping).cwiseAbs().maxCoeff() < 0.1);
+    // Only c = K x_r + D x_r' is determined; with x_r' taken as the window's mean velocity m, the
+    // x_r that gives the true c is x_r + K^-1 D (x_r' - m) (here ~0.2 mm from x_r, since m misses
+    // x_r' by 0.05 / sqrt 200 m/s per axis); the estimate must be that, up to the force noise
+    // (0.01 / sqrt 200 / 150 = 5 um).
+    const Eigen::Vector3d m = v.middleRows(w.first_sample, 200).colwise().mean().transpose();
+    const Eigen::Vector3d consistent = x_r + k.inverse() * damping * (v_r - m);
+    CHECK((w.reference - consistent).norm() < 3e-5);
+    CHECK((w.reference - x_r).norm() < 1e-3);
+    CHECK((w.reference_velocity - v_r).norm() < 0.015);
+  }
+  // 2d + 1 = 7 unknowns per force component with damping: a window of 6 is refused.
+  options.window_samples = 6;
+  CHECK_THROWS_WITH(EstimateWindowedImpedance(x, v, f, options),
+                    Contains("shorter") && Contains("7 parameters") && Contains("row of D"));
 }
