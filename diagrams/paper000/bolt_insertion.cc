@@ -1,0 +1,287 @@
+// Paper 000's closed-loop bolt insertion (section 2, Fig 6): the assembly strategy supervises,
+// the stiffness subsystem switches the grasp stiffness by strategy step, and the compliant bolt
+// on the holed surface (eq 17-20 with the groove) answers with its position, depth and force.
+// The hole lies at polar (2 cm, pi/6) from the bolt's start: the paper prints "r = 2" without a
+// unit; 2 cm is chosen (inside the default e_max of 2.5 cm, a few hole radii away).
+// bolt_insertion_bullet: the same loop with the environment force from Bullet (plants/bullet's
+// keyed bolt against the holed plate, default sizes: bolt radius 5 mm, hole radius 5.5 mm, key
+// 2 x 1 mm, slot 2.6 mm wide), the plate's hole centre at the same place. The pressed rigid bolt
+// feels F_c wherever the plate carries it and 0 once it drops through -- only when centred within
+// the clearance (0.5 mm, 0.55 mm measured) with its key facing the slot: there is no eq 20 edge
+// profile to detect and no chamfer to centre on. So the search squares are 1 mm apart (every
+// point of the disc is within 0.5 mm of the path) and the bolt starts with its key facing the
+// slot (a misaligned key rests on the plate: F_c everywhere, nothing to detect). The plant drops
+// the bolt when the Bullet force falls below half the pressing force.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "blocks/assembly/assembly_strategy.h"
+#include "blocks/math/demux.h"
+#include "blocks/math/sum.h"
+#include "blocks/stiffness/stiffness_subsystem.h"
+#include "diagrams/registry.h"
+#include "diagrams/run.h"
+#include "framework/diagram_builder.h"
+#include "plants/assembly/bolt_on_surface.h"
+#include "plants/bullet/bullet_bolt_contact.h"
+
+namespace handsim {
+
+namespace {
+
+// Where the hole is, relative to the bolt's start: distance = disc_radius * sqrt(area_fraction)
+// at `bearing`. With area_fraction and bearing drawn uniformly from [0, 1] and [0, 2 pi), the
+// hole is uniform over the disc of radius disc_radius (the batch spec has no disc sampling).
+class HolePlacement final : public LeafSystem {
+ public:
+  HolePlacement() {
+    disc_radius_ = DeclareNumericParameter("disc_radius", 0.02, "m", 0, kInfinity,
+                                           "hole distance when area_fraction = 1");
+    area_fraction_ =
+        DeclareNumericParameter("area_fraction", 1.0, "1", 0, 1, "(distance / disc_radius)^2");
+    bearing_ = DeclareNumericParameter("bearing", std::numbers::pi / 6, "rad", -kInfinity,
+                                       kInfinity, "direction of the hole from the bolt's start");
+    DeclareVectorOutputPort("position", 2, &HolePlacement::Calc, DependsOn::NoInputs());
+  }
+
+ private:
+  void Calc(const Context& context, VectorView y) const {
+    const double r = context.get_numeric_parameter_scalar(disc_radius_) *
+                     std::sqrt(context.get_numeric_parameter_scalar(area_fraction_));
+    const double theta = context.get_numeric_parameter_scalar(bearing_);
+    y[0] = r * std::cos(theta);
+    y[1] = r * std::sin(theta);
+  }
+  int disc_radius_, area_fraction_, bearing_;
+};
+
+// Bullet's contact law for bolt_insertion_bullet: the analytic diagram's friction (mu 0.2,
+// regularised below 1 mm/s); the spring rate per pair of convex pieces as plants/bullet's default
+// (1e5 N/m: the flat plate's ~16 touching pieces sink the bolt by ~6 um under 10 N); no damping:
+// the pressed bolt has no vertical motion to damp, and with damping the sideways normals where
+// the bolt crosses the seams between the plate's pieces add c v (2 N at 4 cm/s) to the force,
+// dips the strategy takes for the hole's edge.
+CompliantContactParameters BulletContactLaw() {
+  CompliantContactParameters law;
+  law.stiffness = 1e5;
+  law.damping = 0;
+  law.friction = 0.2;
+  law.slip_speed = 1e-3;
+  return law;
+}
+
+std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
+  DiagramBuilder b;
+  assembly::AssemblyStrategyOptions strategy_options;
+  strategy_options.timeout = 38.0;  // the whole disc's square path takes about 23 s
+  strategy_options.period = 2e-3;   // 500 Hz supervisor: half the integrator restarts of 1 kHz
+  // Bullet: 200 Hz, since every update restarts the integrator (~15 costly evaluations each);
+  // a command step is then 0.2 mm of search path, filtered by the compliant grasp.
+  if (bullet) strategy_options.period = 5e-3;
+  // Bullet: the 1 mm squares reach the default hole after ~28 s; the run stops soon after.
+  if (bullet) strategy_options.timeout = 31.0;
+  // Bullet: the bolt drops in only within the 0.5 mm clearance of the hole centre (see the top).
+  if (bullet) strategy_options.square_spacing = 1e-3;
+  auto* strategy = b.AddNamedSystem<assembly::AssemblyStrategy>("strategy", strategy_options);
+  auto* stiffness = b.AddNamedSystem<StiffnessSubsystem>("stiffness");
+  auto* hole = b.AddNamedSystem<HolePlacement>("hole");
+  assembly::BoltOnSurfaceOptions bolt_options;
+  bolt_options.grasp_stiffness_input = true;
+  bolt_options.hole_position_input = true;
+  bolt_options.environment_force_input = bullet;
+  // The bolt starts with its keys 1 rad away from the hole's grooves, so that the rotation of
+  // step 3 is needed (the paper's groove "do not match" case). With Bullet the key faces the
+  // slot at rotation 0, and the plant's groove lock (once in) must agree.
+  bolt_options.contact.groove_angle = bullet ? 0.0 : 1.0;
+  // Friction regularised below 1 mm/s (the default 0.1 mm/s makes the sliding bolt ten times
+  // stiffer for the integrator, which restarts at every 1 ms strategy update, for no visible
+  // difference at search speeds of centimetres per second).
+  bolt_options.contact.slip_velocity = 1e-3;
+  auto* bolt = b.AddNamedSystem<assembly::BoltOnSurface>("bolt", bolt_options);
+  auto* split = b.AddNamedSystem<Demux>("split", std::vector<int>{1, 1});
+
+  b.Connect(*strategy, "step", *stiffness, "step");
+  // The hand holds the bolt with what its joint stiffnesses realise (eq 11), not with the
+  // desired setting: step 2 reaches less contrast between Ox and Oy than asked (K_x 3178 vs
+  // 5000 N/m, K_y 1264 vs 500 N/m), and step 3's compliance centre cannot be put at the bolt tip
+  // (see StiffnessSubsystem's tests). Not yet with Bullet: its force dips where the bolt crosses
+  // the seams between the plate's convex pieces, and with the realised (stiffer) Oy the strategy
+  // took such a dip for the hole's edge at 8.6 s, centred on nothing for 20 s and timed out; it
+  // keeps the desired stiffness until the edge detection is made robust to seams.
+  b.Connect(*stiffness, bullet ? "grasp_stiffness" : "realised_grasp_stiffness", *bolt,
+            "grasp_stiffness");
+  b.Connect(*strategy, "position_command", *bolt, "position_command");
+  b.Connect(*strategy, "rotation_command", *bolt, "rotation_command");
+  b.Connect(*strategy, "force_command", *bolt, "force_command");
+  b.Connect(*hole, "position", *bolt, "hole_position");
+  b.Connect(*bolt, "force", *strategy, "force");
+  b.Connect(*bolt, "depth", *strategy, "depth");
+  b.Connect(*bolt, "position", *strategy, "position");
+  b.Connect(*bolt, "position", *split, "u");
+  if (bullet) {
+    // The plant's outputs are state-only, so the contact block's feedthrough closes no loop.
+    auto* relative = b.AddNamedSystem<Sum>("relative_position", "+-", 2);
+    auto* contact = b.AddNamedSystem<BulletBoltContact>(
+        "contact", BoltPlateGeometry{}, BoltContactMode::kPressingForce, BulletContactLaw(),
+        strategy_options.pressing_force);
+    b.Connect(*bolt, "position", *relative, "u0");
+    b.Connect(*hole, "position", *relative, "u1");
+    b.Connect(*relative, "y", *contact, "position");
+    b.Connect(*bolt, "rotation", *contact, "rotation");
+    b.Connect(*bolt, "velocity", *contact, "velocity");
+    b.Connect(*contact, "force", *bolt, "environment_force");
+    b.Connect(*contact, "wrench", *bolt, "environment_wrench");
+  }
+
+  b.ExportOutput(split->get_output_port("y0"), "x");
+  b.ExportOutput(split->get_output_port("y1"), "y");
+  b.ExportOutput(bolt->get_output_port("force"), "contact_force");
+  b.ExportOutput(strategy->get_output_port("step"), "step");
+  b.ExportOutput(strategy->get_output_port("status"), "status");
+  b.ExportOutput(bolt->get_output_port("depth"), "depth");
+  b.ExportOutput(bolt->get_output_port("rotation"), "rotation");
+  b.ExportOutput(strategy->get_output_port("force_command"), "force_command");
+  return b.Build(bullet ? "bolt_insertion_bullet" : "bolt_insertion");
+}
+
+std::vector<KeyFigure> InsertionKeyFigures(const SignalLog& log, const std::string& bound_note) {
+  const std::vector<double> status = log.Column("status"), force = log.Column("contact_force");
+  const std::vector<double> command = log.Column("force_command");
+  double t_done = NAN, peak = 0, fc = 0;
+  for (int r = 0; r < log.rows(); ++r) {
+    if (std::isnan(t_done) && status[r] == 3) t_done = log.times[r];
+    peak = std::max(peak, force[r]);
+    fc = std::max(fc, command[r]);
+  }
+  const bool success = !std::isnan(t_done);
+  std::vector<KeyFigure> figures;
+  figures.push_back({"time to insertion", success ? t_done : -1, "s", "",
+                     success ? "status done (step 4) first logged" : "not inserted (-1)"});
+  figures.push_back({"success", success ? 1.0 : 0.0, "1", "", "1: required depth reached"});
+  figures.push_back(
+      {"peak contact force", peak, "N", "", "F_c = " + std::to_string(fc) + " N; " + bound_note});
+  return figures;
+}
+
+DiagramEntry BoltInsertionEntry(bool bullet) {
+  DiagramEntry e;
+  e.name = bullet ? "bolt_insertion_bullet" : "bolt_insertion";
+  e.description =
+      bullet ? "paper 000 Fig 6 with the environment force from Bullet (keyed bolt against the "
+               "holed plate, GJK/EPA): the search finds and enters the hole at polar (2 cm, pi/6)"
+             : "paper 000 Fig 6: strategy, stiffness subsystem and compliant grooved bolt find and "
+               "enter a hole at polar (2 cm, pi/6)";
+  e.duration = bullet ? 32.0 : 40.0;
+  // Done or failed: nothing changes after that but the log's length.
+  e.stop = {"status", static_cast<double>(assembly::StrategyStatus::kDone),
+            "the strategy is done or has failed (status >= 3)"};
+  e.log_period = 5e-3;
+  e.simulator.integrator = "cvode-bdf";
+  // Bullet: each evaluation is a height solve of a few contact queries (~100 us), so looser
+  // tolerances (0.1 um on positions of centimetres; the clearance is 0.5 mm).
+  e.simulator.rtol = bullet ? 1e-4 : 1e-6;
+  e.simulator.atol = bullet ? 1e-7 : 1e-9;
+  e.build = [bullet] { return BuildBoltInsertion(bullet); };
+  e.units = {{"x", "m"},      {"y", "m"},     {"contact_force", "N"}, {"step", "1"},
+             {"status", "1"}, {"depth", "m"}, {"rotation", "rad"},    {"force_command", "N"}};
+  e.paper = "000";
+  e.figures = {
+      {"bolt_trajectory", "Fig 6: bolt position x, y against time", {"x", "y"}, "m"},
+      {"contact_force",
+       "Fig 6: contact force against time",
+       {"contact_force", "force_command"},
+       "N"},
+  };
+  const std::string bound_note =
+      bullet ? "the pressed bolt carries F_c (sideways normals on an edge add their damping)"
+             : "eq 20 never exceeds F_c (the groove raises it back to F_c)";
+  e.key_figures = [bound_note](const SignalLog& log) {
+    return InsertionKeyFigures(log, bound_note);
+  };
+  return e;
+}
+
+// The Monte Carlo of the issue as a study the report can show: for each e_max, 500 holes spread
+// uniformly over the disc of radius e_max by a golden-angle spiral (r = e_max sqrt((i + 1/2) / N),
+// bearing i * 2.39996 rad: deterministic and evenly covering, where random draws would need
+// many more runs for the same coverage). Each run stops when the strategy is done (the entry's
+// stop condition); the runs are shared by the machine's cores. The random 500-run batches are
+// examples/batch/bolt_insertion_emax_*.yaml (handsim batch).
+StudyEntry MonteCarloStudy() {
+  StudyEntry study;
+  study.name = "bolt_insertion_monte_carlo";
+  study.paper = "000";
+  study.description =
+      "bolt_insertion for 500 hole positions spread uniformly over the disc of radius e_max, for "
+      "e_max = 10, 25 and 40 mm: success rate and time to insertion (the strategy's timeout grows "
+      "with the search path)";
+  study.run = [] {
+    constexpr int kHoles = 500;
+    const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
+    const PreparedDiagram prepared(BoltInsertionEntry(false));
+    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<KeyFigure> k;
+    for (const auto& [e_max, timeout] : {std::pair{0.010, 12.0}, {0.025, 38.0}, {0.040, 60.0}}) {
+      // Time to insertion of each hole, or NaN when it was not inserted.
+      std::vector<double> times(kHoles, NAN);
+      std::atomic<int> next{0};
+      auto work = [&, e_max = e_max, timeout = timeout] {
+        for (int i = next++; i < kHoles; i = next++) {
+          RunRequest request = prepared.DefaultRequest();
+          request.t_final = timeout + 2;
+          request.parameters = {
+              {"hole.disc_radius", Matrix::Constant(1, 1, e_max)},
+              {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / kHoles)},
+              {"hole.bearing",
+               Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))},
+              {"strategy.e_max", Matrix::Constant(1, 1, e_max)},
+              {"strategy.timeout", Matrix::Constant(1, 1, timeout)},
+          };
+          const RunResult result = prepared.Run(request);
+          if (!result.ok) continue;
+          const std::vector<double> step = result.log.Column("step");
+          for (int r = 0; r < result.log.rows(); ++r)
+            if (step[r] > 3.5) {
+              times[i] = result.log.times[r];
+              break;
+            }
+        }
+      };
+      std::vector<std::thread> pool;
+      for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
+      int inserted = 0;
+      double total_time = 0, worst_time = 0;
+      for (double t : times)
+        if (!std::isnan(t)) {
+          ++inserted;
+          total_time += t;
+          worst_time = std::max(worst_time, t);
+        }
+      const std::string label =
+          "e_max " + std::to_string(static_cast<int>(e_max * 1e3 + 0.5)) + " mm";
+      k.push_back({label + ": success rate", static_cast<double>(inserted) / kHoles, "1", "",
+                   std::to_string(inserted) + " of " + std::to_string(kHoles) + " holes"});
+      k.push_back({label + ": mean time to insertion", inserted ? total_time / inserted : -1, "s",
+                   "", "slowest " + std::to_string(worst_time) + " s"});
+    }
+    return k;
+  };
+  return study;
+}
+
+}  // namespace
+
+void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
+  registry->Add(BoltInsertionEntry(false));
+  registry->Add(BoltInsertionEntry(true));
+  registry->AddStudy(MonteCarloStudy());
+}
+
+HANDSIM_REGISTER_DIAGRAMS(RegisterBoltInsertionDiagrams);
+
+}  // namespace handsim
