@@ -22,6 +22,12 @@ Eigen::MatrixXd Predicted(const Eigen::MatrixXd& x, const Eigen::MatrixXd* v, co
   return predicted;
 }
 
+bool PositiveSemidefinite(const Eigen::MatrixXd& k) {
+  const Eigen::MatrixXd symmetric = 0.5 * (k + k.transpose());
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric).eigenvalues().minCoeff() >=
+         -1e-9 * k.norm();
+}
+
 double ResidualRms(const Eigen::MatrixXd& x, const Eigen::MatrixXd* v, const Eigen::MatrixXd& f,
                    const ImpedanceWindow& w) {
   return std::sqrt((f - Predicted(x, v, w.stiffness, w.reference, w.damping, w.reference_velocity))
@@ -43,6 +49,9 @@ struct BoundedProblem {
   const Eigen::MatrixXd* v = nullptr;  // null without damping
   const Eigen::MatrixXd* f = nullptr;
   int d = 0;
+  // K = k_scale L L^T with L the lower triangle of the first d^2 variables (symmetric positive
+  // semidefinite by construction) instead of K = k_scale * those variables.
+  bool positive_semidefinite = false;
   double k_scale = 1.0;
   double d_scale = 1.0;
   double x_scale = 1.0;
@@ -54,7 +63,12 @@ struct BoundedProblem {
 
 void Unpack(const BoundedProblem& p, const double* z, Eigen::MatrixXd& k, Eigen::MatrixXd& damping,
             Eigen::VectorXd& x_r) {
-  k = p.k_scale * Eigen::Map<const Eigen::MatrixXd>(z, p.d, p.d);
+  if (p.positive_semidefinite) {
+    const Eigen::MatrixXd lower = Eigen::Map<const Eigen::MatrixXd>(z, p.d, p.d).triangularView<Eigen::Lower>();
+    k = p.k_scale * lower * lower.transpose();
+  } else {
+    k = p.k_scale * Eigen::Map<const Eigen::MatrixXd>(z, p.d, p.d);
+  }
   damping = p.v != nullptr ? Eigen::MatrixXd(p.d_scale * Eigen::Map<const Eigen::MatrixXd>(z + p.d * p.d, p.d, p.d))
                            : Eigen::MatrixXd();
   x_r = p.centre + p.x_scale * Eigen::Map<const Eigen::VectorXd>(z + p.reference_offset(), p.d);
@@ -72,7 +86,13 @@ double Objective(unsigned, const double* z, double* gradient, void* data) {
   const Eigen::MatrixXd residuals = *p.f - Predicted(*p.x, p.v, k, x_r, damping, p.v_r);
   if (gradient) {
     const Eigen::MatrixXd d_k = -2.0 * residuals.transpose() * offsets;
-    Eigen::Map<Eigen::MatrixXd>(gradient, p.d, p.d) = d_k * p.k_scale * p.objective_scale;
+    if (p.positive_semidefinite) {  // K = k_scale L L^T: dJ/dL = k_scale (G + G^T) L, lower part
+      const Eigen::MatrixXd lower = Eigen::Map<const Eigen::MatrixXd>(z, p.d, p.d).triangularView<Eigen::Lower>();
+      const Eigen::MatrixXd d_lower = (d_k + d_k.transpose()) * lower * p.k_scale * p.objective_scale;
+      Eigen::Map<Eigen::MatrixXd>(gradient, p.d, p.d) = d_lower.triangularView<Eigen::Lower>();
+    } else {
+      Eigen::Map<Eigen::MatrixXd>(gradient, p.d, p.d) = d_k * p.k_scale * p.objective_scale;
+    }
     if (p.v != nullptr) {
       const Eigen::MatrixXd velocity_offsets = (-*p.v).rowwise() + p.v_r.transpose();
       const Eigen::MatrixXd d_d = -2.0 * residuals.transpose() * velocity_offsets;
@@ -104,7 +124,28 @@ double Distance(unsigned n, const double* z, double* gradient, void* data) {
   return (offset.squaredNorm() - c.limit * c.limit) / (p.x_scale * p.x_scale);
 }
 
-ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+struct EntryConstraint {
+  const BoundedProblem* problem;
+  int row, col;  // row >= col
+  double limit;  // k_lim / k_scale
+};
+
+// (L L^T)_rc - k_lim / k_scale <= 0 (eq 14, K_rc <= k_lim, under K = k_scale L L^T).
+double Entry(unsigned n, const double* z, double* gradient, void* data) {
+  const auto& c = *static_cast<const EntryConstraint*>(data);
+  const int d = c.problem->d;
+  const Eigen::MatrixXd lower = Eigen::Map<const Eigen::MatrixXd>(z, d, d).triangularView<Eigen::Lower>();
+  if (gradient) {
+    for (unsigned i = 0; i < n; ++i) gradient[i] = 0.0;
+    Eigen::Map<Eigen::MatrixXd> g(gradient, d, d);
+    // d (L_r . L_c) / dL_r = L_c, / dL_c = L_r (rows of L), lower entries only.
+    for (int j = 0; j <= c.row; ++j) g(c.row, j) += lower(c.col, j);
+    for (int j = 0; j <= c.col; ++j) g(c.col, j) += lower(c.row, j);
+  }
+  return lower.row(c.row).dot(lower.row(c.col)) - c.limit;
+}
+
+ImpedanceWindow FitWindowUnflagged(const Eigen::Ref<const Eigen::MatrixXd>& positions,
                           const Eigen::MatrixXd* velocity_input,
                           const Eigen::Ref<const Eigen::MatrixXd>& forces,
                           const WindowedImpedanceOptions& options, const ImpedanceWindow* previous) {
@@ -214,7 +255,8 @@ ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(k);
   // c = K x_r + D x_r' = mean f + K mean x + D mean x', and x_r' = mean x': x_r = mean x + K^-1 mean f.
   const Eigen::VectorXd x_r = lu.isInvertible() ? Eigen::VectorXd(x_mean + lu.solve(f_mean)) : x_mean;
-  if (lu.isInvertible() && MeetsBounds(x, k, x_r, options)) {
+  if (lu.isInvertible() && MeetsBounds(x, k, x_r, options) &&
+      (!options.require_positive_semidefinite || PositiveSemidefinite(k))) {
     window.stiffness = k;
     window.reference = x_r;
     window.residual_rms = ResidualRms(x, vp, f, window);
@@ -236,6 +278,7 @@ ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
   problem.v = vp;
   problem.f = &f;
   problem.d = d;
+  problem.positive_semidefinite = options.require_positive_semidefinite;
   problem.centre = x_mean;
   problem.v_r = window.reference_velocity;
   problem.k_scale = std::max(1e-12, std::isfinite(options.stiffness_limit) ? options.stiffness_limit
@@ -246,9 +289,20 @@ ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
   const int variables = problem.reference_offset() + d;
   nlopt::opt optimiser(nlopt::LD_SLSQP, static_cast<unsigned>(variables));
   std::vector<double> upper(static_cast<std::size_t>(variables), HUGE_VAL);
-  for (int i = 0; i < d * d; ++i) upper[static_cast<std::size_t>(i)] = options.stiffness_limit / problem.k_scale;
+  std::vector<EntryConstraint> entries;
+  if (problem.positive_semidefinite) {
+    if (std::isfinite(options.stiffness_limit)) {
+      entries.reserve(static_cast<std::size_t>(d * (d + 1) / 2));
+      for (int col = 0; col < d; ++col)
+        for (int row = col; row < d; ++row)
+          entries.push_back({&problem, row, col, options.stiffness_limit / problem.k_scale});
+    }
+  } else {
+    for (int i = 0; i < d * d; ++i) upper[static_cast<std::size_t>(i)] = options.stiffness_limit / problem.k_scale;
+  }
   optimiser.set_upper_bounds(upper);
   optimiser.set_min_objective(Objective, &problem);
+  for (EntryConstraint& c : entries) optimiser.add_inequality_constraint(Entry, &c, 1e-12);
   std::vector<DistanceConstraint> constraints;
   if (std::isfinite(options.reference_distance_limit)) {
     constraints.reserve(static_cast<std::size_t>(n));
@@ -260,7 +314,21 @@ ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
   optimiser.set_maxeval(2000);
   // Start: the linear K clipped to k_lim (and its D), x_r at the window's mean (feasible).
   std::vector<double> z(static_cast<std::size_t>(variables), 0.0);
-  Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = k.cwiseMin(options.stiffness_limit) / problem.k_scale;
+  if (problem.positive_semidefinite) {
+    // The nearest SPD matrix to the symmetrised linear K (eigenvalues clipped to >= 1e-3 of the
+    // largest), scaled to meet k_lim: its Cholesky factor.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (k + k.transpose()));
+    const double top = std::max(eigen.eigenvalues().cwiseAbs().maxCoeff(), 1e-12);
+    Eigen::MatrixXd start = eigen.eigenvectors() *
+                            eigen.eigenvalues().cwiseMax(1e-3 * top).asDiagonal() *
+                            eigen.eigenvectors().transpose();
+    if (std::isfinite(options.stiffness_limit) && start.maxCoeff() > options.stiffness_limit) {
+      start *= options.stiffness_limit / start.maxCoeff();
+    }
+    Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = Eigen::MatrixXd((start / problem.k_scale).llt().matrixL());
+  } else {
+    Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = k.cwiseMin(options.stiffness_limit) / problem.k_scale;
+  }
   if (with_damping) Eigen::Map<Eigen::MatrixXd>(z.data() + d * d, d, d) = window.damping / problem.d_scale;
   double best = 0.0;
   try {
@@ -272,6 +340,15 @@ ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
   }
   Unpack(problem, z.data(), window.stiffness, window.damping, window.reference);
   window.residual_rms = ResidualRms(x, vp, f, window);
+  return window;
+}
+
+ImpedanceWindow FitWindow(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                          const Eigen::MatrixXd* velocity_input,
+                          const Eigen::Ref<const Eigen::MatrixXd>& forces,
+                          const WindowedImpedanceOptions& options, const ImpedanceWindow* previous) {
+  ImpedanceWindow window = FitWindowUnflagged(positions, velocity_input, forces, options, previous);
+  window.positive_semidefinite = PositiveSemidefinite(window.stiffness);
   return window;
 }
 

@@ -1,7 +1,8 @@
 // Windowed impedance estimation (paper 002 eq 11-14): over windows of N_t consecutive samples,
 // fit the stiffness K and the reference x_r of
 //   f(i) = K (x_r - x(i)),  i = 1 ... N_t                                    (eq 11 without D)
-// by least squares (eq 13) under the bounds of eq 14: K_jk <= k_lim and |x_r - x(i)| <= dx_lim.
+// by least squares (eq 13) under the bounds of eq 14: K_jk <= k_lim and |x_r - x(i)| <= dx_lim,
+// and (by default) K positive semidefinite, which the paper's text requires next to eq 14.
 // Optionally (given the velocities x'(i)) with the damping of eq 11-12,
 //   f(i) = K (x_r - x(i)) + D (x_r' - x'(i)).
 // The data determine only c = K x_r + D x_r', not x_r and x_r' separately (one d-vector equation
@@ -40,6 +41,12 @@ struct WindowedImpedanceOptions {
   double reference_distance_limit = std::numeric_limits<double>::infinity();  ///< dx_lim [m], > 0
   /// dxdot_lim [m/s], > 0 (only with velocities)
   double reference_velocity_limit = std::numeric_limits<double>::infinity();
+  /// Paper 002 (text before eq 14): "the stiffness matrix should be positive semi-definite".
+  /// true: a linear solution with an indefinite symmetric part is rejected, and the bounded fit
+  /// uses K = L L^T (symmetric PSD by construction) with K_ij <= k_lim as constraints. false:
+  /// K is a free d x d matrix bounded only by eq 14 -- whose optimum can be physically
+  /// meaningless (large negative off-diagonal entries: only an upper bound applies).
+  bool require_positive_semidefinite = true;
   double min_excitation = 1e-9;           ///< [m], >= 0
   double min_velocity_excitation = 1e-9;  ///< [m/s], >= 0 (only with velocities)
   Eigen::MatrixXd fallback_stiffness;     ///< d x d SPD [N/m], for a degenerate first window
@@ -55,6 +62,10 @@ struct ImpedanceWindow {
   Eigen::VectorXd reference_velocity;  ///< x_r' [m/s] (empty without velocities)
   bool degenerate = false;    ///< K carried over (see above)
   bool constrained = false;   ///< the bounds of eq 14 were active: solved by NLopt
+  /// Whether K's symmetric part is positive semidefinite (to -1e-9 |K|), as paper 002 requires of
+  /// a stable stiffness (always true with require_positive_semidefinite, except for a degenerate
+  /// window's fallback).
+  bool positive_semidefinite = false;
   double residual_rms = 0.0;  ///< sqrt(mean |f - K (x_r - x)|^2) [N]
 };
 

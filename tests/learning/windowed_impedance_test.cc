@@ -1,7 +1,8 @@
 // Windowed impedance estimation (paper 002 eq 11-14) against synthetic truth: a known piecewise
 // K(t), x_r(t) is recovered from noisy forces; when the truth violates the bounds of eq 14 the
 // estimate respects them and fits at least as well as a feasible comparison point; a window in
-// which x does not move keeps the previous K and recovers x_r; bad windows are refused.
+// which x does not move keeps the previous K and recovers x_r; bad windows are refused; forces
+// implying an indefinite K give the best PSD K (paper 002 requires PSD), or a flag if not required.
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -64,6 +65,7 @@ TEST_CASE("windowed estimation recovers a known piecewise K(t) and x_r(t) from n
     CHECK((w.reference - truth.x_r).norm() < 1.5e-4);
     CHECK_FALSE(w.degenerate);
     CHECK_FALSE(w.constrained);
+    CHECK(w.positive_semidefinite);
     CHECK(w.residual_rms == Approx(0.01 * std::sqrt(3.0)).epsilon(0.3));
   }
 }
@@ -88,6 +90,7 @@ TEST_CASE("windowed estimation respects the bounds of eq 14 when the truth viola
   const ImpedanceWindow w = FitImpedanceWindow(x, f, options);
   CHECK(w.constrained);
   CHECK(w.stiffness.maxCoeff() <= 200.0 * (1 + 1e-9));
+  CHECK(w.positive_semidefinite);
   CHECK((x.rowwise() - w.reference.transpose()).rowwise().norm().maxCoeff() <= 0.02 * (1 + 1e-6));
   // At least as good as a feasible comparison: the truth's K clipped to k_lim with x_r pulled to
   // the samples (the origin moved 5 mm towards the true x_r stays within 2 cm of them).
@@ -170,4 +173,32 @@ TEST_CASE("with velocities, windowed estimation recovers K, D and x_r of eq 11 (
   options.window_samples = 6;
   CHECK_THROWS_WITH(EstimateWindowedImpedance(x, v, f, options),
                     Contains("shorter") && Contains("7 parameters") && Contains("row of D"));
+}
+
+TEST_CASE("forces that imply an indefinite K give the best PSD K, or a flag if PSD is not required") {
+  // f = K (x_r - x) with K = diag(100, -50): a negative stiffness along y (an unstable push).
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> normal(0.0, 0.01);
+  Eigen::MatrixXd x(30, 2), f(30, 2);
+  for (int i = 0; i < 30; ++i) {
+    x.row(i) << normal(rng), normal(rng);
+    f.row(i) << -100.0 * x(i, 0), 50.0 * x(i, 1);
+  }
+  WindowedImpedanceOptions options;
+  options.window_samples = 30;
+  // Paper 002: K must be positive semidefinite. The least-squares PSD K keeps 100 N/m along x
+  // and can do no better than about 0 along y.
+  const ImpedanceWindow psd = FitImpedanceWindow(x, f, options);
+  CHECK(psd.positive_semidefinite);
+  CHECK(psd.constrained);
+  CHECK(psd.stiffness(0, 0) == Approx(100.0).epsilon(0.01));
+  CHECK(std::abs(psd.stiffness(1, 1)) < 1.0);
+  // At least as good as the feasible diag(100, 0) with x_r = 0 (the truth's PSD part).
+  const Eigen::MatrixXd k_feasible = Eigen::Vector2d(100.0, 0.0).asDiagonal();
+  CHECK(Objective(x, f, psd.stiffness, psd.reference) <= Objective(x, f, k_feasible, Eigen::Vector2d::Zero()));
+  // Without the requirement the unconstrained K comes back, flagged.
+  options.require_positive_semidefinite = false;
+  const ImpedanceWindow free = FitImpedanceWindow(x, f, options);
+  CHECK(free.stiffness(1, 1) == Approx(-50.0).epsilon(1e-9));
+  CHECK_FALSE(free.positive_semidefinite);
 }
