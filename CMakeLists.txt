@@ -38,6 +38,7 @@ add_subdirectory(framework)
 add_subdirectory(solvers)
 add_subdirectory(blocks)
 add_subdirectory(plants)
+add_subdirectory(learning)  # learning from demonstration: a math library the blocks use
 add_subdirectory(diagrams)
 add_subdirectory(analysis)
 

@@ -23,3 +23,7 @@ target_link_libraries(bullet_contact PRIVATE handsim_diagrams handsim_warnings)
 # paper 000: the 500-run bolt_insertion Monte Carlo through the batch library (runs_per_second).
 add_executable(bolt_batch bolt_batch.cc)
 target_link_libraries(bolt_batch PRIVATE handsim_analysis handsim_warnings)
+
+# learning/: EM on paper 004's 9-D model (10,000 points, K = 2) and GMR queries per second.
+add_executable(learning_bench learning.cc)
+target_link_libraries(learning_bench PRIVATE handsim_learning handsim_warnings)
