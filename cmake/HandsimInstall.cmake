@@ -9,8 +9,13 @@ install(TARGETS handsim_framework handsim_blocks handsim_plants handsim_diagrams
 foreach(dir framework blocks plants diagrams)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
-          PATTERN "bullet_internal.h" EXCLUDE)  # the one header that includes Bullet
+          PATTERN "bullet_internal.h" EXCLUDE  # the one header that includes Bullet
+          PATTERN "robot_model_impl.h" EXCLUDE)  # the one that includes KDL
 endforeach()
+# The robot descriptions (URDF) of plants/robots: RobotModelPath() finds them here when the
+# source tree is gone.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/plants/robots/models/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/robots FILES_MATCHING PATTERN "*.urdf")
 install(EXPORT handsimTargets NAMESPACE handsim:: FILE handsimTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/handsimConfig.cmake.in

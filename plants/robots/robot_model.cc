@@ -1,0 +1,590 @@
+#include "plants/robots/robot_model.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "plants/robots/robot_model_impl.h"
+
+namespace handsim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Reading URDF: our own small reader over urdfdom's parser. Debian's kdl_parser (libkdl-parser-dev
+// 1.14) depends on roscpp, rosconsole and ROS's urdf package, which do not fit a plain CMake
+// build; it also accepts links without inertia (as zero inertia) silently, which we refuse.
+
+// urdfdom reports why a parse failed through console_bridge, then returns null: collect those
+// messages so the exception can say what the parser said. The handler is process-wide, hence
+// the lock.
+class CollectingHandler final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+  }
+  std::string messages;
+};
+
+[[noreturn]] void Fail(const std::string& source, const std::string& what) {
+  throw ModelError(source + ": " + what);
+}
+
+KDL::Vector ToKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+KDL::Rotation ToKdl(const urdf::Rotation& r) { return KDL::Rotation::Quaternion(r.x, r.y, r.z, r.w); }
+KDL::Frame ToKdl(const urdf::Pose& p) { return KDL::Frame(ToKdl(p.rotation), ToKdl(p.position)); }
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// A link's inertia about its own frame, checked: mass > 0, rotational inertia about the centre
+// of mass positive definite and physically realisable (principal moments obey the triangle
+// inequality).
+KDL::RigidBodyInertia CheckedInertia(const std::string& source, const urdf::Link& link) {
+  const urdf::Inertial& in = *link.inertial;
+  const std::string where = "link '" + link.name + "': <inertial>";
+  if (!(in.mass > 0) || !std::isfinite(in.mass))
+    Fail(source, where + " has mass " + Num(in.mass) + " kg; give <mass value> > 0");
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  const Eigen::Vector3d m = eig.eigenvalues();  // ascending
+  const double tol = 1e-12 * std::max(1e-12, m.cwiseAbs().maxCoeff());
+  const std::string values = " (ixx " + Num(in.ixx) + ", iyy " + Num(in.iyy) + ", izz " +
+                             Num(in.izz) + ", ixy " + Num(in.ixy) + ", ixz " + Num(in.ixz) +
+                             ", iyz " + Num(in.iyz) + " kg*m^2; principal moments " + Num(m[0]) +
+                             ", " + Num(m[1]) + ", " + Num(m[2]) + ")";
+  if (!I.allFinite() || !(m[0] > 0))
+    Fail(source, where + " has an <inertia> that is not positive definite" + values +
+                     "; give principal moments > 0 about the centre of mass");
+  if (m[0] + m[1] < m[2] - tol)
+    Fail(source, where + " has an <inertia> no rigid body can have" + values +
+                     ": the two smaller principal moments must add up to at least the largest");
+  // URDF gives the inertia in the inertial frame (origin at the centre of mass, rotated by rpy);
+  // KDL wants it about the centre of mass in the link's axes.
+  const KDL::Rotation R = ToKdl(in.origin.rotation);
+  Eigen::Matrix3d Rm;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) Rm(r, c) = R(r, c);
+  const Eigen::Matrix3d Il = Rm * I * Rm.transpose();
+  return KDL::RigidBodyInertia(
+      in.mass, ToKdl(in.origin.position),
+      KDL::RotationalInertia(Il(0, 0), Il(1, 1), Il(2, 2), Il(0, 1), Il(0, 2), Il(1, 2)));
+}
+
+void AddChildren(const std::string& source, const urdf::Link& link, RobotModel::Impl* impl) {
+  for (const urdf::LinkSharedPtr& child : link.child_links) {
+    const urdf::Joint& j = *child->parent_joint;
+    const std::string where = "joint '" + j.name + "' (parent '" + j.parent_link_name +
+                              "', child '" + child->name + "')";
+    const KDL::Frame origin = ToKdl(j.parent_to_joint_origin_transform);
+    bool movable = true;
+    KDL::Joint::JointType type = KDL::Joint::None;
+    switch (j.type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: type = KDL::Joint::RotAxis; break;
+      case urdf::Joint::PRISMATIC: type = KDL::Joint::TransAxis; break;
+      case urdf::Joint::FIXED: movable = false; break;
+      case urdf::Joint::FLOATING:
+      case urdf::Joint::PLANAR:
+        Fail(source, where + " is of type " + (j.type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                         ": handsim's robots have a fixed base and revolute, continuous, prismatic "
+                         "or fixed joints; model a free object as its own plant");
+      default: Fail(source, where + " has an unknown type; use revolute, continuous, prismatic or fixed");
+    }
+    if (j.mimic)
+      Fail(source, where + " has a <mimic>: coupled joints are not supported; give it its own "
+                           "actuator or couple it in the controller");
+    KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();
+    if (child->inertial) {
+      inertia = CheckedInertia(source, *child);
+    } else if (movable) {
+      Fail(source, "link '" + child->name + "' (moved by " + where +
+                       ") has no <inertial>: give it <mass> > 0 and a positive-definite "
+                       "<inertia>, or attach it with a fixed joint if it is only a frame");
+    }
+    KDL::Joint joint(j.name, KDL::Joint::None);
+    if (movable) {
+      const KDL::Vector axis = ToKdl(j.axis);
+      if (!(axis.Norm() > 1e-9))
+        Fail(source, where + " has a zero <axis>; give a unit vector");
+      joint = KDL::Joint(j.name, origin.p, origin.M * (axis / axis.Norm()), type);
+      JointData data;
+      if (j.type != urdf::Joint::CONTINUOUS) {
+        if (!j.limits)
+          Fail(source, where + " has no <limit>; give lower, upper, effort and velocity");
+        data.lower = j.limits->lower;
+        data.upper = j.limits->upper;
+        if (!(data.lower <= data.upper))
+          Fail(source, where + ": <limit> lower " + Num(data.lower) + " > upper " +
+                           Num(data.upper) + "; give lower <= upper");
+      }
+      if (j.limits) {
+        if (j.limits->effort > 0) data.effort = j.limits->effort;
+        if (j.limits->velocity > 0) data.velocity = j.limits->velocity;
+      }
+      if (j.dynamics) {
+        data.damping = j.dynamics->damping;
+        if (!(data.damping >= 0))
+          Fail(source, where + ": <dynamics damping> " + Num(data.damping) + " < 0; give >= 0");
+      }
+      impl->joint_data[j.name] = data;
+    }
+    impl->tree.addSegment(KDL::Segment(child->name, joint, origin, inertia), link.name);
+    AddChildren(source, *child, impl);
+  }
+}
+
+std::unique_ptr<RobotModel::Impl> ReadUrdf(const std::string& xml, const std::string& source) {
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    static std::mutex lock;
+    const std::lock_guard<std::mutex> guard(lock);
+    CollectingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      handler.messages += (handler.messages.empty() ? "" : "; ") + std::string(e.what());
+      model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    messages = handler.messages;
+  }
+  if (!model)
+    Fail(source, "not a usable URDF description (urdfdom: " +
+                     (messages.empty() ? std::string("no message") : messages) +
+                     "); handsim supports joint types revolute, continuous, prismatic and fixed");
+  auto impl = std::make_unique<RobotModel::Impl>();
+  impl->name = model->getName();
+  impl->source = source;
+  const urdf::LinkConstSharedPtr root = model->getRoot();
+  if (!root) Fail(source, "has no root link");
+  impl->tree = KDL::Tree(root->name);
+  if (root->inertial) impl->root_inertia = CheckedInertia(source, *root);
+  AddChildren(source, *root, impl.get());
+  impl->Flatten();
+  if (impl->bodies.empty()) Fail(source, "has no movable joint: nothing to simulate");
+  return impl;
+}
+
+// Copies the subtree below `element` of `from` into `to` under `hook`, prefixing names.
+void CopySubtree(const KDL::Tree& from, KDL::SegmentMap::const_iterator element,
+                 const std::string& hook, const std::string& prefix, KDL::Tree* to) {
+  for (const KDL::SegmentMap::const_iterator& child : GetTreeElementChildren(element->second)) {
+    const KDL::Segment& s = GetTreeElementSegment(child->second);
+    const KDL::Joint& j = s.getJoint();
+    KDL::Joint joint(prefix + j.getName(), KDL::Joint::None);
+    if (j.getType() != KDL::Joint::None)
+      joint = KDL::Joint(prefix + j.getName(), j.JointOrigin(), j.JointAxis(), j.getType());
+    to->addSegment(KDL::Segment(prefix + s.getName(), joint, s.getFrameToTip(), s.getInertia()),
+                   hook);
+    CopySubtree(from, child, prefix + s.getName(), prefix, to);
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+void RobotModel::Impl::Flatten() {
+  bodies.clear();
+  joint_names.clear();
+  link_names.clear();
+  frames.clear();
+  prismatic.clear();
+  total_mass = 0;
+  std::vector<JointData> data;
+  // Depth first from the root: a parent's body precedes its children's.
+  std::function<void(KDL::SegmentMap::const_iterator, int, const KDL::Frame&)> visit =
+      [&](KDL::SegmentMap::const_iterator element, int body, const KDL::Frame& body_to_root) {
+        for (const KDL::SegmentMap::const_iterator& child :
+             GetTreeElementChildren(element->second)) {
+          const KDL::Segment& s = GetTreeElementSegment(child->second);
+          const KDL::Joint& j = s.getJoint();
+          const KDL::RigidBodyInertia& inertia = s.getInertia();
+          total_mass += inertia.getMass();
+          if (j.getType() == KDL::Joint::None) {
+            // Rigidly attached: merge its inertia into the carrying body, keep its frame.
+            const KDL::Frame offset = body_to_root * s.getFrameToTip();
+            if (body >= 0) bodies[body].inertia = bodies[body].inertia + offset * inertia;
+            link_names.push_back(s.getName());
+            frames.push_back({body, offset});
+            visit(child, body, offset);
+            continue;
+          }
+          // Movable: a new body whose frame is the segment's tip at q = 0. KDL's joint turns
+          // about (or slides along) a line through JointOrigin() with direction JointAxis(),
+          // both in the segment's root frame; we express them in the tip frame, where they stay
+          // put as the joint moves.
+          RobotBody b;
+          b.parent = body;
+          const KDL::Frame tip = s.getFrameToTip();
+          b.before_joint = body_to_root * tip;
+          const KDL::Frame tip_inv = tip.Inverse();
+          b.axis = tip_inv.M * j.JointAxis();
+          b.axis.Normalize();
+          b.point = tip_inv * j.JointOrigin();
+          b.prismatic = j.getType() == KDL::Joint::TransAxis;
+          if (j.getType() != KDL::Joint::RotAxis && !b.prismatic)
+            throw ModelError(source + ": joint '" + j.getName() +
+                             "' has a KDL joint type other than RotAxis or TransAxis");
+          // Velocity of the body frame's origin for a unit rate: w x (0 - point) for a rotation.
+          b.motion = b.prismatic ? KDL::Twist(b.axis, KDL::Vector::Zero())
+                                 : KDL::Twist(b.point * b.axis, b.axis);
+          b.inertia = inertia;
+          bodies.push_back(b);
+          const int index = static_cast<int>(bodies.size()) - 1;
+          joint_names.push_back(j.getName());
+          prismatic.push_back(b.prismatic);
+          const auto found = joint_data.find(j.getName());
+          data.push_back(found == joint_data.end() ? JointData{} : found->second);
+          link_names.push_back(s.getName());
+          frames.push_back({index, KDL::Frame::Identity()});
+          visit(child, index, KDL::Frame::Identity());
+        }
+      };
+  const KDL::SegmentMap::const_iterator root = tree.getRootSegment();
+  link_names.push_back(root->first);
+  frames.push_back({-1, KDL::Frame::Identity()});
+  visit(root, -1, KDL::Frame::Identity());
+  const int n = static_cast<int>(bodies.size());
+  lower.resize(n);
+  upper.resize(n);
+  effort.resize(n);
+  velocity.resize(n);
+  damping.resize(n);
+  for (int i = 0; i < n; ++i) {
+    lower[i] = data[i].lower;
+    upper[i] = data[i].upper;
+    effort[i] = data[i].effort;
+    velocity[i] = data[i].velocity;
+    damping[i] = data[i].damping;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::string RobotModelPath(const std::string& file_name) {
+  std::vector<std::string> places;
+  if (const char* env = std::getenv("HANDSIM_ROBOT_MODELS")) places.emplace_back(env);
+#ifdef HANDSIM_ROBOT_MODELS_SOURCE_DIR
+  places.emplace_back(HANDSIM_ROBOT_MODELS_SOURCE_DIR);
+#endif
+#ifdef HANDSIM_ROBOT_MODELS_INSTALL_DIR
+  places.emplace_back(HANDSIM_ROBOT_MODELS_INSTALL_DIR);
+#endif
+  std::string tried;
+  for (const std::string& dir : places) {
+    const std::filesystem::path p = std::filesystem::path(dir) / file_name;
+    if (std::filesystem::is_regular_file(p)) return p.string();
+    tried += (tried.empty() ? "" : ", ") + dir;
+  }
+  throw ModelError("robot description '" + file_name + "' not found in " +
+                   (tried.empty() ? std::string("(no folder configured)") : tried) +
+                   "; set HANDSIM_ROBOT_MODELS to the folder that holds it");
+}
+
+RobotModel RobotModel::FromUrdfFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ModelError(path + ": cannot open the URDF file (missing or unreadable); check the "
+                            "path, or use RobotModelPath(name) for a file shipped with handsim");
+  std::stringstream text;
+  text << in.rdbuf();
+  return RobotModel(ReadUrdf(text.str(), path));
+}
+
+RobotModel RobotModel::FromUrdfString(const std::string& xml, const std::string& source) {
+  return RobotModel(ReadUrdf(xml, source));
+}
+
+RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RobotModel::RobotModel(const RobotModel& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+RobotModel& RobotModel::operator=(const RobotModel& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+RobotModel::~RobotModel() = default;
+
+RobotModel RobotModel::WithMounted(const RobotModel& child, const std::string& at_frame,
+                                   const Eigen::Matrix4d& offset,
+                                   const std::string& prefix) const {
+  FrameIndex(at_frame);  // throws for an unknown frame
+  auto impl = std::make_unique<Impl>(*impl_);
+  impl->name = impl_->name + "+" + child.name();
+  impl->source = impl_->source + " with " + child.source();
+  const std::set<std::string> links(impl_->link_names.begin(), impl_->link_names.end());
+  for (const std::string& l : child.link_names())
+    if (links.count(prefix + l))
+      throw ModelError(impl->source + ": link name '" + prefix + l +
+                       "' is in both robots; mount with a prefix that makes names unique");
+  for (const auto& [name, data] : child.impl_->joint_data) {
+    if (impl->joint_data.count(prefix + name) ||
+        std::find(impl_->joint_names.begin(), impl_->joint_names.end(), prefix + name) !=
+            impl_->joint_names.end())
+      throw ModelError(impl->source + ": joint name '" + prefix + name +
+                       "' is in both robots; mount with a prefix that makes names unique");
+    impl->joint_data[prefix + name] = data;
+  }
+  KDL::Frame mount;
+  for (int r = 0; r < 3; ++r) {
+    mount.p(r) = offset(r, 3);
+    for (int c = 0; c < 3; ++c) mount.M(r, c) = offset(r, c);
+  }
+  // The child's root link becomes a link fixed to `at_frame` at `offset`.
+  const KDL::Tree& ct = child.impl_->tree;
+  const KDL::SegmentMap::const_iterator croot = ct.getRootSegment();
+  const std::string root_name = prefix + croot->first;
+  impl->tree.addSegment(KDL::Segment(root_name, KDL::Joint(root_name + "_mount", KDL::Joint::None),
+                                     mount, child.impl_->root_inertia),
+                        at_frame);
+  CopySubtree(ct, croot, root_name, prefix, &impl->tree);
+  impl->Flatten();
+  return RobotModel(std::move(impl));
+}
+
+const std::string& RobotModel::name() const { return impl_->name; }
+const std::string& RobotModel::source() const { return impl_->source; }
+int RobotModel::num_joints() const { return static_cast<int>(impl_->bodies.size()); }
+const std::vector<std::string>& RobotModel::joint_names() const { return impl_->joint_names; }
+const Vector& RobotModel::lower_limits() const { return impl_->lower; }
+const Vector& RobotModel::upper_limits() const { return impl_->upper; }
+const Vector& RobotModel::effort_limits() const { return impl_->effort; }
+const Vector& RobotModel::velocity_limits() const { return impl_->velocity; }
+const Vector& RobotModel::damping() const { return impl_->damping; }
+const std::vector<bool>& RobotModel::prismatic() const { return impl_->prismatic; }
+const std::vector<std::string>& RobotModel::link_names() const { return impl_->link_names; }
+double RobotModel::total_mass() const { return impl_->total_mass; }
+
+int RobotModel::JointIndex(const std::string& joint) const {
+  const auto& names = impl_->joint_names;
+  const auto it = std::find(names.begin(), names.end(), joint);
+  if (it == names.end()) {
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw ModelError(impl_->source + ": no movable joint named '" + joint + "'; the joints are " +
+                     all);
+  }
+  return static_cast<int>(it - names.begin());
+}
+
+int RobotModel::FrameIndex(const std::string& link) const {
+  const auto& names = impl_->link_names;
+  const auto it = std::find(names.begin(), names.end(), link);
+  if (it == names.end()) {
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw ModelError(impl_->source + ": no link (frame) named '" + link +
+                     "'; export one of the links " + all);
+  }
+  return static_cast<int>(it - names.begin());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The algorithms. Notation: X[i] takes body i's coordinates to its parent's, T[i] to the base's;
+// twists and wrenches of body i are in body i's frame about its origin (KDL's conventions:
+// Frame * Twist / Wrench changes both orientation and reference point).
+
+RobotEvaluation::RobotEvaluation() : scratch_(std::make_unique<Scratch>()) {}
+RobotEvaluation::RobotEvaluation(const RobotEvaluation& o)
+    : mass(o.mass),
+      coriolis(o.coriolis),
+      gravity(o.gravity),
+      frames(o.frames),
+      scratch_(std::make_unique<Scratch>(*o.scratch_)) {}
+RobotEvaluation& RobotEvaluation::operator=(const RobotEvaluation& o) {
+  if (this != &o) {
+    mass = o.mass;
+    coriolis = o.coriolis;
+    gravity = o.gravity;
+    frames = o.frames;
+    *scratch_ = *o.scratch_;
+  }
+  return *this;
+}
+RobotEvaluation::RobotEvaluation(RobotEvaluation&&) noexcept = default;
+RobotEvaluation& RobotEvaluation::operator=(RobotEvaluation&&) noexcept = default;
+RobotEvaluation::~RobotEvaluation() = default;
+
+RobotEvaluation RobotModel::MakeEvaluation(const std::vector<int>& frame_indices) const {
+  const int n = num_joints();
+  RobotEvaluation e;
+  e.mass = Matrix::Zero(n, n);
+  e.coriolis = Vector::Zero(n);
+  e.gravity = Vector::Zero(n);
+  for (const int k : frame_indices) {
+    if (k < 0 || k >= static_cast<int>(impl_->frames.size()))
+      throw ModelError(impl_->source + ": frame index " + std::to_string(k) + " out of range");
+    RobotEvaluation::FrameState f;
+    f.jacobian = Matrix::Zero(6, n);
+    e.frames.push_back(f);
+  }
+  RobotEvaluation::Scratch& s = *e.scratch_;
+  s.X.resize(n);
+  s.T.resize(n);
+  s.v.resize(n);
+  s.a.resize(n);
+  s.f.resize(n);
+  s.composite.resize(n);
+  s.frame_indices = frame_indices;
+  return e;
+}
+
+namespace {
+
+KDL::Frame JointMotion(const RobotBody& b, double q) {
+  if (b.prismatic) return KDL::Frame(b.axis * q);
+  // A rotation by q about the line through `point` along `axis`.
+  const KDL::Rotation R = KDL::Rotation::Rot2(b.axis, q);
+  return KDL::Frame(R, b.point - R * b.point);
+}
+
+void Kinematics(const RobotModel::Impl& m, const double* q, RobotEvaluation::Scratch* s) {
+  const int n = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const RobotBody& b = m.bodies[i];
+    s->X[i] = b.before_joint * JointMotion(b, q[i]);
+    s->T[i] = b.parent < 0 ? s->X[i] : s->T[b.parent] * s->X[i];
+  }
+}
+
+// Recursive Newton-Euler: joint forces for rates qd, accelerations qdd (null: zero) and a base
+// acceleration `a0` (minus gravity), with X already computed.
+void NewtonEuler(const RobotModel::Impl& m, const double* qd, const double* qdd,
+                 const KDL::Twist& a0, RobotEvaluation::Scratch* s, double* tau) {
+  const int n = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const RobotBody& b = m.bodies[i];
+    const KDL::Frame& X = s->X[i];
+    const KDL::Twist vj = b.motion * qd[i];
+    const KDL::Twist v_parent = b.parent < 0 ? KDL::Twist::Zero() : s->v[b.parent];
+    const KDL::Twist a_parent = b.parent < 0 ? a0 : s->a[b.parent];
+    s->v[i] = X.Inverse(v_parent) + vj;
+    // Spatial acceleration: the parent's, plus the joint's, plus v x vj (S is constant in the
+    // body frame).
+    s->a[i] = X.Inverse(a_parent) + s->v[i] * vj;
+    if (qdd != nullptr) s->a[i] += b.motion * qdd[i];
+    s->f[i] = b.inertia * s->a[i] + s->v[i] * (b.inertia * s->v[i]);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const RobotBody& b = m.bodies[i];
+    tau[i] = KDL::dot(b.motion, s->f[i]);
+    if (b.parent >= 0) s->f[b.parent] += s->X[i] * s->f[i];
+  }
+}
+
+}  // namespace
+
+void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector3d& gravity,
+                          bool dynamics, RobotEvaluation* out) const {
+  const Impl& m = *impl_;
+  RobotEvaluation::Scratch& s = *out->scratch_;
+  const int n = num_joints();
+  Kinematics(m, q, &s);
+  for (std::size_t k = 0; k < out->frames.size(); ++k) {
+    const RobotFrameRef& ref = m.frames[s.frame_indices[k]];
+    const KDL::Frame T = ref.body < 0 ? ref.offset : s.T[ref.body] * ref.offset;
+    RobotEvaluation::FrameState& f = out->frames[k];
+    for (int r = 0; r < 3; ++r) {
+      f.position[r] = T.p(r);
+      for (int c = 0; c < 3; ++c) f.rotation(r, c) = T.M(r, c);
+    }
+    // Column j: body j's joint twist in base axes about the frame's origin.
+    f.jacobian.setZero();
+    for (int j = ref.body; j >= 0; j = m.bodies[j].parent) {
+      const KDL::Twist t = (s.T[j].M * m.bodies[j].motion).RefPoint(T.p - s.T[j].p);
+      for (int r = 0; r < 3; ++r) {
+        f.jacobian(r, j) = t.vel(r);
+        f.jacobian(3 + r, j) = t.rot(r);
+      }
+    }
+    f.velocity.noalias() = f.jacobian * Eigen::Map<const Eigen::VectorXd>(qd, n);
+  }
+  if (!dynamics) return;
+  // C(q, qd) qd: Newton-Euler without gravity and joint accelerations.
+  NewtonEuler(m, qd, nullptr, KDL::Twist::Zero(), &s, out->coriolis.data());
+  // M: composite rigid bodies. Going from the leaves to the root, body i's composite inertia is
+  // final when i is reached (children have larger indices); its column is S_i^T of the force
+  // I_c S_i carried up to each ancestor.
+  for (int i = 0; i < n; ++i) s.composite[i] = m.bodies[i].inertia;
+  const KDL::Vector minus_g(-gravity[0], -gravity[1], -gravity[2]);
+  for (int i = n - 1; i >= 0; --i) {
+    const RobotBody& b = m.bodies[i];
+    if (b.parent >= 0) s.composite[b.parent] = s.composite[b.parent] + s.X[i] * s.composite[i];
+    KDL::Wrench F = s.composite[i] * b.motion;
+    out->mass(i, i) = KDL::dot(b.motion, F);
+    for (int j = i; m.bodies[j].parent >= 0;) {
+      F = s.X[j] * F;
+      j = m.bodies[j].parent;
+      out->mass(i, j) = out->mass(j, i) = KDL::dot(m.bodies[j].motion, F);
+    }
+    // g: holding everything above joint i still against gravity takes S_i^T I_c a, where a is
+    // the base's upward acceleration (-gravity) in body i's axes.
+    const KDL::Twist a(s.T[i].M.Inverse(minus_g), KDL::Vector::Zero());
+    out->gravity[i] = KDL::dot(b.motion, s.composite[i] * a);
+  }
+}
+
+void RobotModel::InverseDynamics(const double* q, const double* qd, const double* qdd,
+                                 const Eigen::Vector3d& gravity, RobotEvaluation* scratch,
+                                 double* tau) const {
+  Kinematics(*impl_, q, scratch->scratch_.get());
+  NewtonEuler(*impl_, qd, qdd,
+              KDL::Twist(KDL::Vector(-gravity[0], -gravity[1], -gravity[2]), KDL::Vector::Zero()),
+              scratch->scratch_.get(), tau);
+}
+
+Matrix RobotModel::MassMatrix(const Vector& q) const {
+  RobotEvaluation e = MakeEvaluation();
+  const Vector qd = Vector::Zero(num_joints());
+  Evaluate(q.data(), qd.data(), Eigen::Vector3d::Zero(), true, &e);
+  return e.mass;
+}
+
+Vector RobotModel::CoriolisTimesQd(const Vector& q, const Vector& qd) const {
+  RobotEvaluation e = MakeEvaluation();
+  Evaluate(q.data(), qd.data(), Eigen::Vector3d::Zero(), true, &e);
+  return e.coriolis;
+}
+
+Vector RobotModel::GravityTorque(const Vector& q, const Eigen::Vector3d& gravity) const {
+  RobotEvaluation e = MakeEvaluation();
+  const Vector qd = Vector::Zero(num_joints());
+  Evaluate(q.data(), qd.data(), gravity, true, &e);
+  return e.gravity;
+}
+
+Eigen::Matrix4d RobotModel::FramePose(const Vector& q, const std::string& link) const {
+  RobotEvaluation e = MakeEvaluation({FrameIndex(link)});
+  const Vector qd = Vector::Zero(num_joints());
+  Evaluate(q.data(), qd.data(), Eigen::Vector3d::Zero(), false, &e);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = e.frames[0].rotation;
+  T.topRightCorner<3, 1>() = e.frames[0].position;
+  return T;
+}
+
+Matrix RobotModel::FrameJacobian(const Vector& q, const std::string& link) const {
+  RobotEvaluation e = MakeEvaluation({FrameIndex(link)});
+  const Vector qd = Vector::Zero(num_joints());
+  Evaluate(q.data(), qd.data(), Eigen::Vector3d::Zero(), false, &e);
+  return e.frames[0].jacobian;
+}
+
+}  // namespace handsim

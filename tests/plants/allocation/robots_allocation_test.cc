@@ -1,0 +1,71 @@
+// No heap allocation in the URDF robots' loops once they run (the LWR held by gravity
+// compensation and pushed at its flange; the Allegro hand on the LWR with every fingertip
+// exported), counted with a replaced global operator new: its own executable, and not under the
+// sanitizers, whose allocator the replacement would fight.
+#include <catch2/catch.hpp>
+
+#include "../../allocation_counter.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
+#include "plants/robots/gravity_compensation.h"
+#include "plants/robots/rigid_body_tree_plant.h"
+
+using handsim_test::g_allocations;
+using namespace handsim;
+
+namespace {
+
+long AllocationsWhileRunning(const Diagram& diagram, const std::string& integrator) {
+  SimulatorConfig config;
+  config.integrator = integrator;
+  config.fixed_step = 1e-3;
+  Simulator sim(diagram, nullptr, config);
+  sim.AdvanceTo(0.01);
+  const long before = g_allocations.load();
+  sim.AdvanceTo(0.3);
+  CHECK(sim.statistics().steps >= 1);
+  return g_allocations.load() - before;
+}
+
+}  // namespace
+
+TEST_CASE("the URDF robots allocate no heap memory once they run") {
+  const auto lwr =
+      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
+  const auto allegro = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf")));
+  const auto both = std::make_shared<const RobotModel>(lwr->WithMounted(*allegro, "lwr_flange"));
+  for (const std::string integrator : {"rk4", "cvode-bdf"}) {
+    INFO(integrator);
+    {
+      DiagramBuilder b;
+      RigidBodyTreeOptions o;
+      o.frames = {"lwr_flange", "lwr_link_4"};
+      o.wrench_frames = {"lwr_flange"};
+      o.q0 = Vector::Constant(7, 0.3);
+      auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("lwr", lwr, o);
+      auto* comp = b.AddNamedSystem<GravityCompensation>("gravity_compensation", lwr);
+      Vector push = Vector::Zero(6);
+      push[1] = 5.0;
+      auto* wrench = b.AddNamedSystem<Constant>("push", push, "N");
+      b.Connect(*plant, "q", *comp, "q");
+      b.Connect(*comp, "torque", *plant, "torque");
+      b.Connect(*wrench, "y", *plant, "wrench_lwr_flange");
+      const auto d = b.Build("lwr_hold");
+      CHECK(AllocationsWhileRunning(*d, integrator) == 0);
+    }
+    {
+      DiagramBuilder b;
+      RigidBodyTreeOptions o;
+      o.frames = {"index_tip", "middle_tip", "ring_tip", "thumb_tip"};
+      o.q0 = Vector::Constant(23, 0.3);
+      auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("arm_hand", both, o);
+      auto* comp = b.AddNamedSystem<GravityCompensation>("gravity_compensation", both);
+      b.Connect(*plant, "q", *comp, "q");
+      b.Connect(*comp, "torque", *plant, "torque");
+      const auto d = b.Build("arm_hand_hold");
+      CHECK(AllocationsWhileRunning(*d, integrator) == 0);
+    }
+  }
+}
