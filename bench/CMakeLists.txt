@@ -28,3 +28,7 @@ if(TARGET handsim_batch)
   add_executable(bolt_batch bolt_batch.cc)
   target_link_libraries(bolt_batch PRIVATE handsim_batch handsim_warnings)
 endif()
+
+# plants/robots: the KUKA LWR 4 under 1 kHz Cartesian impedance for 60 s (realtime_factor).
+add_executable(arm_impedance arm_impedance.cc)
+target_link_libraries(arm_impedance PRIVATE handsim_diagrams handsim_warnings)

@@ -3,6 +3,7 @@
 add_library(handsim_diagrams
   berul_finger_loop.cc
   examples.cc
+  lwr_impedance.cc
   paper000_bolt_insertion.cc
   paper000_stiffness_control.cc
   paper003.cc

@@ -8,6 +8,7 @@ void RegisterExampleDiagrams(DiagramRegistry* registry);           // diagrams/e
 void RegisterPaper003Diagrams(DiagramRegistry* registry);          // diagrams/paper003.cc
 void RegisterStiffnessControlDiagrams(DiagramRegistry* registry);  // paper000_stiffness_control.cc
 void RegisterBoltInsertionDiagrams(DiagramRegistry* registry);     // paper000_bolt_insertion.cc
+void RegisterRobotDiagrams(DiagramRegistry* registry);             // diagrams/lwr_impedance.cc
 
 void DiagramRegistry::Add(DiagramEntry entry) {
   if (entry.name.empty() || !entry.build)
@@ -49,6 +50,7 @@ const DiagramRegistry& BuiltinDiagrams() {
     RegisterStiffnessControlDiagrams(&r);
     RegisterBoltInsertionDiagrams(&r);
     RegisterPaper003Diagrams(&r);
+    RegisterRobotDiagrams(&r);
     return r;
   }();
   return registry;

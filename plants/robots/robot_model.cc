@@ -200,6 +200,25 @@ void CopySubtree(const KDL::Tree& from, KDL::SegmentMap::const_iterator element,
 
 // ---------------------------------------------------------------------------------------------
 
+RigidPose ToPose(const KDL::Frame& F) {
+  RigidPose P;
+  for (int r = 0; r < 3; ++r) {
+    P.p[r] = F.p(r);
+    for (int c = 0; c < 3; ++c) P.R(r, c) = F.M(r, c);
+  }
+  return P;
+}
+
+SpatialInertia ToInertia(const KDL::RigidBodyInertia& I) {
+  SpatialInertia S;
+  S.m = I.getMass();
+  const KDL::Vector c = I.getCOG();
+  S.h = S.m * Eigen::Vector3d(c.x(), c.y(), c.z());
+  const KDL::RotationalInertia Io = I.getRotationalInertia();  // about the reference point
+  S.I = Eigen::Map<const Eigen::Matrix3d>(Io.data);
+  return S;
+}
+
 void RobotModel::Impl::Flatten() {
   bodies.clear();
   joint_names.clear();
@@ -208,6 +227,7 @@ void RobotModel::Impl::Flatten() {
   prismatic.clear();
   total_mass = 0;
   std::vector<JointData> data;
+  std::vector<KDL::RigidBodyInertia> inertias;  // merged in KDL's algebra, converted at the end
   // Depth first from the root: a parent's body precedes its children's.
   std::function<void(KDL::SegmentMap::const_iterator, int, const KDL::Frame&)> visit =
       [&](KDL::SegmentMap::const_iterator element, int body, const KDL::Frame& body_to_root) {
@@ -220,9 +240,9 @@ void RobotModel::Impl::Flatten() {
           if (j.getType() == KDL::Joint::None) {
             // Rigidly attached: merge its inertia into the carrying body, keep its frame.
             const KDL::Frame offset = body_to_root * s.getFrameToTip();
-            if (body >= 0) bodies[body].inertia = bodies[body].inertia + offset * inertia;
+            if (body >= 0) inertias[body] = inertias[body] + offset * inertia;
             link_names.push_back(s.getName());
-            frames.push_back({body, offset});
+            frames.push_back({body, ToPose(offset)});
             visit(child, body, offset);
             continue;
           }
@@ -230,36 +250,42 @@ void RobotModel::Impl::Flatten() {
           // about (or slides along) a line through JointOrigin() with direction JointAxis(),
           // both in the segment's root frame; we express them in the tip frame, where they stay
           // put as the joint moves.
-          RobotBody b;
-          b.parent = body;
-          const KDL::Frame tip = s.getFrameToTip();
-          b.before_joint = body_to_root * tip;
-          const KDL::Frame tip_inv = tip.Inverse();
-          b.axis = tip_inv.M * j.JointAxis();
-          b.axis.Normalize();
-          b.point = tip_inv * j.JointOrigin();
-          b.prismatic = j.getType() == KDL::Joint::TransAxis;
-          if (j.getType() != KDL::Joint::RotAxis && !b.prismatic)
+          if (j.getType() != KDL::Joint::RotAxis && j.getType() != KDL::Joint::TransAxis)
             throw ModelError(source + ": joint '" + j.getName() +
                              "' has a KDL joint type other than RotAxis or TransAxis");
+          const KDL::Frame tip = s.getFrameToTip();
+          const KDL::Frame tip_inv = tip.Inverse();
+          KDL::Vector axis = tip_inv.M * j.JointAxis();
+          axis.Normalize();
+          const KDL::Vector point = tip_inv * j.JointOrigin();
+          RobotBody b;
+          b.parent = body;
+          b.before_joint = ToPose(body_to_root * tip);
+          b.axis = Eigen::Vector3d(axis.x(), axis.y(), axis.z());
+          b.point = Eigen::Vector3d(point.x(), point.y(), point.z());
+          b.prismatic = j.getType() == KDL::Joint::TransAxis;
           // Velocity of the body frame's origin for a unit rate: w x (0 - point) for a rotation.
-          b.motion = b.prismatic ? KDL::Twist(b.axis, KDL::Vector::Zero())
-                                 : KDL::Twist(b.point * b.axis, b.axis);
-          b.inertia = inertia;
+          if (b.prismatic) {
+            b.motion.v = b.axis;
+          } else {
+            b.motion.v = b.point.cross(b.axis);
+            b.motion.w = b.axis;
+          }
           bodies.push_back(b);
+          inertias.push_back(inertia);
           const int index = static_cast<int>(bodies.size()) - 1;
           joint_names.push_back(j.getName());
           prismatic.push_back(b.prismatic);
           const auto found = joint_data.find(j.getName());
           data.push_back(found == joint_data.end() ? JointData{} : found->second);
           link_names.push_back(s.getName());
-          frames.push_back({index, KDL::Frame::Identity()});
+          frames.push_back({index, RigidPose{}});
           visit(child, index, KDL::Frame::Identity());
         }
       };
   const KDL::SegmentMap::const_iterator root = tree.getRootSegment();
   link_names.push_back(root->first);
-  frames.push_back({-1, KDL::Frame::Identity()});
+  frames.push_back({-1, RigidPose{}});
   visit(root, -1, KDL::Frame::Identity());
   const int n = static_cast<int>(bodies.size());
   lower.resize(n);
@@ -268,6 +294,7 @@ void RobotModel::Impl::Flatten() {
   velocity.resize(n);
   damping.resize(n);
   for (int i = 0; i < n; ++i) {
+    bodies[i].inertia = ToInertia(inertias[i]);
     lower[i] = data[i].lower;
     upper[i] = data[i].upper;
     effort[i] = data[i].effort;
@@ -398,8 +425,7 @@ int RobotModel::FrameIndex(const std::string& link) const {
 
 // ---------------------------------------------------------------------------------------------
 // The algorithms. Notation: X[i] takes body i's coordinates to its parent's, T[i] to the base's;
-// twists and wrenches of body i are in body i's frame about its origin (KDL's conventions:
-// Frame * Twist / Wrench changes both orientation and reference point).
+// motions and forces of body i are in body i's frame about its origin.
 
 RobotEvaluation::RobotEvaluation() : scratch_(std::make_unique<Scratch>()) {}
 RobotEvaluation::RobotEvaluation(const RobotEvaluation& o)
@@ -448,44 +474,139 @@ RobotEvaluation RobotModel::MakeEvaluation(const std::vector<int>& frame_indices
 
 namespace {
 
-KDL::Frame JointMotion(const RobotBody& b, double q) {
-  if (b.prismatic) return KDL::Frame(b.axis * q);
-  // A rotation by q about the line through `point` along `axis`.
-  const KDL::Rotation R = KDL::Rotation::Rot2(b.axis, q);
-  return KDL::Frame(R, b.point - R * b.point);
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+// Body i's pose in its parent at joint position q.
+inline void JointPose(const RobotBody& b, double q, RigidPose* X) {
+  Matrix3d Rj;
+  Vector3d pj;
+  if (b.prismatic) {
+    Rj.setIdentity();
+    pj = b.axis * q;
+  } else {
+    // Rodrigues: a rotation by q about the line through `point` along the unit `axis`.
+    const double s = std::sin(q), c = std::cos(q);
+    const Vector3d& a = b.axis;
+    Rj = (1 - c) * a * a.transpose();
+    Rj.diagonal().array() += c;
+    Rj(0, 1) -= s * a.z();
+    Rj(1, 0) += s * a.z();
+    Rj(0, 2) += s * a.y();
+    Rj(2, 0) -= s * a.y();
+    Rj(1, 2) -= s * a.x();
+    Rj(2, 1) += s * a.x();
+    pj = b.point - Rj * b.point;
+  }
+  X->R.noalias() = b.before_joint.R * Rj;
+  X->p = b.before_joint.p;
+  X->p.noalias() += b.before_joint.R * pj;
+}
+
+// A parent's motion seen in the child frame (X: child -> parent).
+inline SpatialMotion ToChild(const RigidPose& X, const SpatialMotion& m) {
+  SpatialMotion r;
+  r.v.noalias() = X.R.transpose() * (m.v + m.w.cross(X.p));
+  r.w.noalias() = X.R.transpose() * m.w;
+  return r;
+}
+// A child's force seen in the parent frame.
+inline SpatialForce ToParent(const RigidPose& X, const SpatialForce& f) {
+  SpatialForce r;
+  r.f.noalias() = X.R * f.f;
+  r.n.noalias() = X.R * f.n;
+  r.n += X.p.cross(r.f);
+  return r;
+}
+inline SpatialMotion CrossMotion(const SpatialMotion& a, const SpatialMotion& b) {
+  return {a.w.cross(b.v) + a.v.cross(b.w), a.w.cross(b.w)};
+}
+inline SpatialForce CrossForce(const SpatialMotion& a, const SpatialForce& f) {
+  return {a.w.cross(f.f), a.w.cross(f.n) + a.v.cross(f.f)};
+}
+// Momentum of a body with inertia I moving with m: (m v + w x h, I w + h x v).
+inline SpatialForce Times(const SpatialInertia& I, const SpatialMotion& m) {
+  SpatialForce r;
+  r.f = I.m * m.v + m.w.cross(I.h);
+  r.n.noalias() = I.I * m.w;
+  r.n += I.h.cross(m.v);
+  return r;
+}
+inline double Dot(const SpatialMotion& m, const SpatialForce& f) { return m.v.dot(f.f) + m.w.dot(f.n); }
+// Adds the child's inertia I, expressed in the parent frame, to `to`.
+inline void AddToParent(const RigidPose& X, const SpatialInertia& I, SpatialInertia* to) {
+  const Vector3d hr = X.R * I.h;
+  const Vector3d& p = X.p;
+  Matrix3d J;
+  J.noalias() = X.R * I.I * X.R.transpose();
+  // Parallel axes: sum m_k (|s + p|^2 1 - (s + p)(s + p)^T) with s = R r_k.
+  const double pp = p.squaredNorm(), hp = hr.dot(p);
+  J.noalias() -= hr * p.transpose() + p * hr.transpose() + I.m * p * p.transpose();
+  J.diagonal().array() += 2 * hp + I.m * pp;
+  to->m += I.m;
+  to->h += hr + I.m * p;
+  to->I += J;
 }
 
 void Kinematics(const RobotModel::Impl& m, const double* q, RobotEvaluation::Scratch* s) {
   const int n = static_cast<int>(m.bodies.size());
   for (int i = 0; i < n; ++i) {
     const RobotBody& b = m.bodies[i];
-    s->X[i] = b.before_joint * JointMotion(b, q[i]);
-    s->T[i] = b.parent < 0 ? s->X[i] : s->T[b.parent] * s->X[i];
+    JointPose(b, q[i], &s->X[i]);
+    if (b.parent < 0) {
+      s->T[i] = s->X[i];
+    } else {
+      const RigidPose& P = s->T[b.parent];
+      s->T[i].R.noalias() = P.R * s->X[i].R;
+      s->T[i].p = P.p;
+      s->T[i].p.noalias() += P.R * s->X[i].p;
+    }
   }
 }
 
 // Recursive Newton-Euler: joint forces for rates qd, accelerations qdd (null: zero) and a base
-// acceleration `a0` (minus gravity), with X already computed.
+// acceleration a0 (minus gravity, linear), with X already computed.
 void NewtonEuler(const RobotModel::Impl& m, const double* qd, const double* qdd,
-                 const KDL::Twist& a0, RobotEvaluation::Scratch* s, double* tau) {
+                 const Vector3d& a0, RobotEvaluation::Scratch* s, double* tau) {
   const int n = static_cast<int>(m.bodies.size());
+  SpatialMotion base_a;
+  base_a.v = a0;
   for (int i = 0; i < n; ++i) {
     const RobotBody& b = m.bodies[i];
-    const KDL::Frame& X = s->X[i];
-    const KDL::Twist vj = b.motion * qd[i];
-    const KDL::Twist v_parent = b.parent < 0 ? KDL::Twist::Zero() : s->v[b.parent];
-    const KDL::Twist a_parent = b.parent < 0 ? a0 : s->a[b.parent];
-    s->v[i] = X.Inverse(v_parent) + vj;
-    // Spatial acceleration: the parent's, plus the joint's, plus v x vj (S is constant in the
-    // body frame).
-    s->a[i] = X.Inverse(a_parent) + s->v[i] * vj;
-    if (qdd != nullptr) s->a[i] += b.motion * qdd[i];
-    s->f[i] = b.inertia * s->a[i] + s->v[i] * (b.inertia * s->v[i]);
+    const RigidPose& X = s->X[i];
+    const SpatialMotion vj{b.motion.v * qd[i], b.motion.w * qd[i]};
+    SpatialMotion& v = s->v[i];
+    SpatialMotion& a = s->a[i];
+    if (b.parent < 0) {
+      v = vj;
+      a = ToChild(X, base_a);
+    } else {
+      v = ToChild(X, s->v[b.parent]);
+      v.v += vj.v;
+      v.w += vj.w;
+      a = ToChild(X, s->a[b.parent]);
+    }
+    // Spatial acceleration: the parent's, the joint's, and v x vj (S is constant in the body).
+    const SpatialMotion c = CrossMotion(v, vj);
+    a.v += c.v;
+    a.w += c.w;
+    if (qdd != nullptr) {
+      a.v += b.motion.v * qdd[i];
+      a.w += b.motion.w * qdd[i];
+    }
+    const SpatialForce Ia = Times(b.inertia, a);
+    const SpatialForce vIv = CrossForce(v, Times(b.inertia, v));
+    s->f[i].f = Ia.f + vIv.f;
+    s->f[i].n = Ia.n + vIv.n;
   }
   for (int i = n - 1; i >= 0; --i) {
     const RobotBody& b = m.bodies[i];
-    tau[i] = KDL::dot(b.motion, s->f[i]);
-    if (b.parent >= 0) s->f[b.parent] += s->X[i] * s->f[i];
+    tau[i] = Dot(b.motion, s->f[i]);
+    if (b.parent >= 0) {
+      const SpatialForce up = ToParent(s->X[i], s->f[i]);
+      s->f[b.parent].f += up.f;
+      s->f[b.parent].n += up.n;
+    }
   }
 }
 
@@ -499,45 +620,49 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
   Kinematics(m, q, &s);
   for (std::size_t k = 0; k < out->frames.size(); ++k) {
     const RobotFrameRef& ref = m.frames[s.frame_indices[k]];
-    const KDL::Frame T = ref.body < 0 ? ref.offset : s.T[ref.body] * ref.offset;
     RobotEvaluation::FrameState& f = out->frames[k];
-    for (int r = 0; r < 3; ++r) {
-      f.position[r] = T.p(r);
-      for (int c = 0; c < 3; ++c) f.rotation(r, c) = T.M(r, c);
+    if (ref.body < 0) {
+      f.rotation = ref.offset.R;
+      f.position = ref.offset.p;
+    } else {
+      const RigidPose& T = s.T[ref.body];
+      f.rotation.noalias() = T.R * ref.offset.R;
+      f.position = T.p;
+      f.position.noalias() += T.R * ref.offset.p;
     }
     // Column j: body j's joint twist in base axes about the frame's origin.
     f.jacobian.setZero();
     for (int j = ref.body; j >= 0; j = m.bodies[j].parent) {
-      const KDL::Twist t = (s.T[j].M * m.bodies[j].motion).RefPoint(T.p - s.T[j].p);
-      for (int r = 0; r < 3; ++r) {
-        f.jacobian(r, j) = t.vel(r);
-        f.jacobian(3 + r, j) = t.rot(r);
-      }
+      const RigidPose& T = s.T[j];
+      const Vector3d w = T.R * m.bodies[j].motion.w;
+      const Vector3d v = T.R * m.bodies[j].motion.v + w.cross(f.position - T.p);
+      f.jacobian.block<3, 1>(0, j) = v;
+      f.jacobian.block<3, 1>(3, j) = w;
     }
     f.velocity.noalias() = f.jacobian * Eigen::Map<const Eigen::VectorXd>(qd, n);
   }
   if (!dynamics) return;
   // C(q, qd) qd: Newton-Euler without gravity and joint accelerations.
-  NewtonEuler(m, qd, nullptr, KDL::Twist::Zero(), &s, out->coriolis.data());
+  NewtonEuler(m, qd, nullptr, Vector3d::Zero(), &s, out->coriolis.data());
   // M: composite rigid bodies. Going from the leaves to the root, body i's composite inertia is
-  // final when i is reached (children have larger indices); its column is S_i^T of the force
+  // final when i is reached (children have larger indices); its column is S^T of the force
   // I_c S_i carried up to each ancestor.
   for (int i = 0; i < n; ++i) s.composite[i] = m.bodies[i].inertia;
-  const KDL::Vector minus_g(-gravity[0], -gravity[1], -gravity[2]);
   for (int i = n - 1; i >= 0; --i) {
     const RobotBody& b = m.bodies[i];
-    if (b.parent >= 0) s.composite[b.parent] = s.composite[b.parent] + s.X[i] * s.composite[i];
-    KDL::Wrench F = s.composite[i] * b.motion;
-    out->mass(i, i) = KDL::dot(b.motion, F);
+    if (b.parent >= 0) AddToParent(s.X[i], s.composite[i], &s.composite[b.parent]);
+    SpatialForce F = Times(s.composite[i], b.motion);
+    out->mass(i, i) = Dot(b.motion, F);
     for (int j = i; m.bodies[j].parent >= 0;) {
-      F = s.X[j] * F;
+      F = ToParent(s.X[j], F);
       j = m.bodies[j].parent;
-      out->mass(i, j) = out->mass(j, i) = KDL::dot(m.bodies[j].motion, F);
+      out->mass(i, j) = out->mass(j, i) = Dot(m.bodies[j].motion, F);
     }
-    // g: holding everything above joint i still against gravity takes S_i^T I_c a, where a is
+    // g: holding everything beyond joint i still against gravity takes S_i^T I_c a, where a is
     // the base's upward acceleration (-gravity) in body i's axes.
-    const KDL::Twist a(s.T[i].M.Inverse(minus_g), KDL::Vector::Zero());
-    out->gravity[i] = KDL::dot(b.motion, s.composite[i] * a);
+    SpatialMotion a;
+    a.v.noalias() = -(s.T[i].R.transpose() * gravity);
+    out->gravity[i] = Dot(b.motion, Times(s.composite[i], a));
   }
 }
 
@@ -545,9 +670,7 @@ void RobotModel::InverseDynamics(const double* q, const double* qd, const double
                                  const Eigen::Vector3d& gravity, RobotEvaluation* scratch,
                                  double* tau) const {
   Kinematics(*impl_, q, scratch->scratch_.get());
-  NewtonEuler(*impl_, qd, qdd,
-              KDL::Twist(KDL::Vector(-gravity[0], -gravity[1], -gravity[2]), KDL::Vector::Zero()),
-              scratch->scratch_.get(), tau);
+  NewtonEuler(*impl_, qd, qdd, -gravity, scratch->scratch_.get(), tau);
 }
 
 Matrix RobotModel::MassMatrix(const Vector& q) const {

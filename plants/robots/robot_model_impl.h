@@ -21,20 +21,42 @@ struct JointData {
   double damping = 0;
 };
 
+// The hot path's spatial algebra, in fixed-size Eigen so that it inlines: KDL's RigidBodyInertia
+// operators are out-of-line library calls, which made the composite-inertia and Newton-Euler
+// loops cost about 4x what they do now (bench/arm_impedance). Conventions are KDL's: a motion is
+// (v, w) of the point at the frame's origin, a force (f, n) with the moment about the origin.
+struct SpatialMotion {
+  Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+};
+struct SpatialForce {
+  Eigen::Vector3d f = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero();
+};
+/// Mass, first moment h = m c and rotational inertia about the frame's origin.
+struct SpatialInertia {
+  double m = 0;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+};
+/// A rigid transform: child coordinates to parent's, x_parent = R x_child + p.
+struct RigidPose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+
 struct RobotBody {
-  int parent = -1;          ///< index of the parent body, -1 for the fixed base
-  KDL::Frame before_joint;  ///< parent body frame -> this body's frame at q = 0
-  KDL::Vector axis;         ///< unit joint axis in this body's frame
-  KDL::Vector point;        ///< a point on a revolute joint's axis, in this body's frame
+  int parent = -1;         ///< index of the parent body, -1 for the fixed base
+  RigidPose before_joint;  ///< parent body frame -> this body's frame at q = 0
+  Eigen::Vector3d axis;    ///< unit joint axis in this body's frame
+  Eigen::Vector3d point;   ///< a point on a revolute joint's axis, in this body's frame
   bool prismatic = false;
-  KDL::Twist motion;        ///< S: d(body twist)/d(qdot) in this body's frame
-  KDL::RigidBodyInertia inertia;  ///< about this body's frame (fixed children merged in)
+  SpatialMotion motion;    ///< S: d(body twist)/d(qdot) in this body's frame
+  SpatialInertia inertia;  ///< about this body's frame (fixed children merged in)
 };
 
 /// Where a link's frame is: on body `body` (-1: the base) at `offset` from the body's frame.
 struct RobotFrameRef {
   int body = -1;
-  KDL::Frame offset;
+  RigidPose offset;
 };
 
 struct RobotModel::Impl {
@@ -58,12 +80,16 @@ struct RobotModel::Impl {
 };
 
 struct RobotEvaluation::Scratch {
-  std::vector<KDL::Frame> X;   ///< parent -> body at q
-  std::vector<KDL::Frame> T;   ///< base -> body at q
-  std::vector<KDL::Twist> v, a;
-  std::vector<KDL::Wrench> f;
-  std::vector<KDL::RigidBodyInertia> composite;
+  std::vector<RigidPose> X;  ///< body -> parent at q
+  std::vector<RigidPose> T;  ///< body -> base at q
+  std::vector<SpatialMotion> v, a;
+  std::vector<SpatialForce> f;
+  std::vector<SpatialInertia> composite;
   std::vector<int> frame_indices;
 };
+
+/// KDL's types to ours (set-up only).
+RigidPose ToPose(const KDL::Frame& F);
+SpatialInertia ToInertia(const KDL::RigidBodyInertia& I);
 
 }  // namespace handsim

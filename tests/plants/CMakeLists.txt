@@ -7,7 +7,7 @@ handsim_add_tests(plants_tests ${plant_tests})
 target_link_libraries(plants_tests PRIVATE handsim_plants)
 file(GLOB robots_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robots_*_test.cc)
 handsim_add_tests(plants_robots_tests ${robots_tests})
-target_link_libraries(plants_robots_tests PRIVATE handsim_plants ${HANDSIM_OROCOS_KDL_LIBRARY})
+target_link_libraries(plants_robots_tests PRIVATE handsim_diagrams ${HANDSIM_OROCOS_KDL_LIBRARY})
 target_include_directories(plants_robots_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 # Counts heap allocations with a replaced global operator new: its own executable, and not under
 # the sanitizers, whose allocator the replacement would fight.

@@ -1,0 +1,98 @@
+#include "diagrams/lwr_impedance.h"
+
+#include "blocks/control/cartesian_impedance_controller.h"
+#include "blocks/math/gain.h"
+#include "blocks/sources/constant.h"
+#include "blocks/sources/smooth_ramp.h"
+#include "diagrams/registry.h"
+#include "framework/diagram_builder.h"
+#include "plants/robots/gravity_compensation.h"
+#include "plants/robots/rigid_body_tree_plant.h"
+
+namespace handsim {
+
+namespace {
+
+// Elbow and wrist bent, away from the singular upright pose (chosen).
+Vector LwrStartPose() {
+  Vector q(7);
+  q << 0.0, 0.6, 0.0, -1.4, 0.0, 0.7, 0.0;
+  return q;
+}
+
+}  // namespace
+
+std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
+  static const auto lwr =
+      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
+  DiagramBuilder b;
+  RigidBodyTreeOptions o;
+  o.frames = {"lwr_flange"};
+  o.wrench_frames = {"lwr_flange"};
+  o.q0 = LwrStartPose();
+  auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("lwr", lwr, o);
+  auto* gravity = b.AddNamedSystem<GravityCompensation>("gravity_compensation", lwr);
+  auto* controller =
+      b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
+  // The pose to hold: the flange's at the start.
+  const Eigen::Matrix4d T0 = lwr->FramePose(o.q0, "lwr_flange");
+  Vector pose_d(12);
+  pose_d.head(3) = T0.topRightCorner<3, 1>();
+  for (int c = 0; c < 3; ++c) pose_d.segment(3 + 3 * c, 3) = T0.block<3, 1>(0, c);
+  auto* target = b.AddNamedSystem<Constant>("pose_d", pose_d, "m");
+  Vector k(6), d(6);
+  k << Vector::Constant(3, options.stiffness), Vector::Constant(3, options.rotational_stiffness);
+  d << Vector::Constant(3, options.damping), Vector::Constant(3, options.rotational_damping);
+  auto* stiffness = b.AddNamedSystem<Constant>("stiffness", k, "N/m");
+  auto* damping = b.AddNamedSystem<Constant>("damping", d, "N*s/m");
+  SmoothRampOptions ramp;
+  ramp.start = 0;
+  ramp.end = options.push;
+  ramp.start_time = options.push_start;
+  ramp.duration = options.push_rise;
+  auto* push = b.AddNamedSystem<SmoothRamp>("push_magnitude", ramp, "N");
+  Matrix direction = Matrix::Zero(6, 1);
+  direction(1, 0) = 1;  // along base y
+  auto* wrench = b.AddNamedSystem<Gain>("push", direction);
+  b.Connect(*plant, "q", *gravity, "q");
+  b.Connect(*plant, "lwr_flange", *controller, "frame");
+  b.Connect(*target, "y", *controller, "pose_d");
+  b.Connect(*stiffness, "y", *controller, "stiffness");
+  b.Connect(*damping, "y", *controller, "damping");
+  b.Connect(*gravity, "torque", *controller, "feedforward");
+  b.Connect(*controller, "torque", *plant, "torque");
+  b.Connect(push->get_output_port("y"), wrench->get_input_port(0));
+  b.Connect(wrench->get_output_port(0), plant->get_input_port("wrench_lwr_flange"));
+  b.ExportOutput(plant->get_output_port("q"), "q");
+  b.ExportOutput(plant->get_output_port("lwr_flange_position"), "flange_position");
+  b.ExportOutput(plant->get_output_port("lwr_flange_velocity"), "flange_velocity");
+  b.ExportOutput(controller->get_output_port("torque"), "torque");
+  b.ExportOutput(wrench->get_output_port(0), "push");
+  b.ExportOutput(target->get_output_port("y"), "pose_d");
+  return b.Build("lwr_impedance");
+}
+
+void RegisterRobotDiagrams(DiagramRegistry* registry) {
+  DiagramEntry e;
+  e.name = "lwr_impedance";
+  e.description =
+      "KUKA LWR 4 (URDF) holding its flange pose under 1 kHz Cartesian impedance while a 20 N "
+      "push along y yields it by F/K";
+  e.duration = 4.0;
+  e.simulator.integrator = "rk4";
+  e.simulator.fixed_step = 1e-3;
+  e.log_period = 1e-3;
+  e.build = [] { return BuildLwrImpedance(); };
+  e.units = {{"q", "rad"},    {"flange_position", "m"}, {"flange_velocity", "m/s"},
+             {"torque", "N*m"}, {"push", "N"},          {"pose_d", "m"}};
+  e.key_figures = [](const SignalLog& log) {
+    const LwrImpedanceOptions o;
+    const std::vector<double> y = log.Column("flange_position[1]");
+    const double yield = y.back() - y.front();
+    return std::vector<KeyFigure>{{"flange yield along y at the end", yield, "m", "",
+                                   "F/K = " + std::to_string(o.push / o.stiffness) + " m"}};
+  };
+  registry->Add(e);
+}
+
+}  // namespace handsim

@@ -1,0 +1,27 @@
+// The KUKA LWR 4 holding its flange's pose under Cartesian impedance (sampled at 1 kHz, gravity
+// compensation as feedforward) while a wrench pushes the flange: the arm of paper 004's match
+// task and drawing study. Registered as "lwr_impedance"; bench/arm_impedance runs it for 60 s.
+#pragma once
+
+#include <memory>
+
+#include "framework/diagram.h"
+
+namespace handsim {
+
+struct LwrImpedanceOptions {
+  double stiffness = 1000;        ///< translational K [N/m], each axis
+  double rotational_stiffness = 10;  ///< [N*m/rad], each axis
+  double damping = 60;            ///< translational D [N*s/m]
+  double rotational_damping = 0.1;  ///< [N*m*s/rad] (light wrist: D h / I < 2 at 1 kHz)
+  double push = 20;               ///< the push along base y [N]
+  double push_start = 1.0;        ///< [s]
+  double push_rise = 0.5;         ///< [s], half-cosine ramp
+  double period = 1e-3;           ///< controller sample period [s]
+};
+
+/// Exported outputs: "q" (7) [rad], "flange_position" (3) [m], "flange_velocity" (6),
+/// "torque" (7) [N*m], "push" (6) [N, N*m], "position_d" (3) [m].
+std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options = {});
+
+}  // namespace handsim
