@@ -11,6 +11,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
 #include <random>
+#include <tuple>
 
 #include "plants/robots/robot_model.h"
 #include "plants/robots/robot_model_impl.h"
@@ -27,6 +28,19 @@ const RobotModel& Lwr() {
 }
 const RobotModel& Allegro() {
   static const RobotModel m = RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf"));
+  return m;
+}
+const RobotModel& Wam() {
+  static const RobotModel m = RobotModel::FromUrdfFile(RobotModelPath("barrett_wam7.urdf"));
+  return m;
+}
+const RobotModel& Clash() {
+  static const RobotModel m = RobotModel::FromUrdfFile(RobotModelPath("clash_like_hand.urdf"));
+  return m;
+}
+// The CLASH-like hand on the LWR (paper 001's set-up).
+const RobotModel& LwrWithClash() {
+  static const RobotModel m = Lwr().WithMounted(Clash(), "lwr_flange");
   return m;
 }
 // The Allegro hand on the LWR's flange, its palm 2 cm out along the flange's z.
@@ -146,7 +160,10 @@ TEST_CASE("every robot's frame Jacobians equal finite differences of its forward
       {&two_link, {"tip", "link2"}},
       {&Lwr(), {"lwr_flange", "lwr_link_4"}},
       {&Allegro(), {"index_tip", "middle_tip", "ring_tip", "thumb_tip"}},
-      {&LwrWithAllegro(), {"index_tip", "thumb_tip", "palm"}}};
+      {&LwrWithAllegro(), {"index_tip", "thumb_tip", "palm"}},
+      {&Wam(), {"wam_flange", "wam_link_4"}},
+      {&Clash(), {"index_a_tip", "index_b_tip", "thumb_tip"}},
+      {&LwrWithClash(), {"thumb_tip", "index_b_tip"}}};
   std::mt19937 rng(3);
   for (const Case& c : cases) {
     for (int trial = 0; trial < 3; ++trial) {
@@ -174,10 +191,41 @@ TEST_CASE("every robot's frame Jacobians equal finite differences of its forward
   }
 }
 
-TEST_CASE("the LWR's M, C qd and g equal KDL's ChainDynParam") {
-  const RobotModel& lwr = Lwr();
+TEST_CASE("the WAM's forward kinematics equal the product of its Denavit-Hartenberg transforms") {
+  const RobotModel& wam = Wam();
+  REQUIRE(wam.num_joints() == 7);
+  // Barrett's standard DH table (a, alpha, d); theta_i = q_i.
+  const double a[7] = {0, 0, 0.045, -0.045, 0, 0, 0};
+  const double alpha[7] = {-M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, 0};
+  const double d[7] = {0, 0, 0.55, 0, 0.3, 0, 0.06};
+  auto dh = [&](const Vector& q) {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 7; ++i) {
+      const double ct = std::cos(q[i]), st = std::sin(q[i]);
+      const double ca = std::cos(alpha[i]), sa = std::sin(alpha[i]);
+      Eigen::Matrix4d A;
+      A << ct, -st * ca, st * sa, a[i] * ct, st, ct * ca, -ct * sa, a[i] * st, 0, sa, ca, d[i], 0,
+          0, 0, 1;
+      T = T * A;
+    }
+    return T;
+  };
+  std::mt19937 rng(17);
+  for (int k = 0; k < 5; ++k) {
+    const Vector q = k == 0 ? Vector::Zero(7) : RandomWithinLimits(wam, rng);
+    INFO("q = " << q.transpose());
+    CHECK((wam.FramePose(q, "wam_flange") - dh(q)).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("the LWR's and the WAM's M, C qd and g equal KDL's ChainDynParam") {
+  for (const auto& [robot, base, tip] :
+       std::vector<std::tuple<const RobotModel*, std::string, std::string>>{
+           {&Lwr(), "lwr_base", "lwr_flange"}, {&Wam(), "wam_base", "wam_flange"}}) {
+  INFO(robot->name());
+  const RobotModel& lwr = *robot;
   KDL::Chain chain;
-  REQUIRE(lwr.impl().tree.getChain("lwr_base", "lwr_flange", chain));
+  REQUIRE(lwr.impl().tree.getChain(base, tip, chain));
   REQUIRE(chain.getNrOfJoints() == 7);
   const KDL::Vector g(0.3, -1.2, -9.7);
   KDL::ChainDynParam dyn(chain, g);
@@ -200,13 +248,14 @@ TEST_CASE("the LWR's M, C qd and g equal KDL's ChainDynParam") {
     KDL::ChainFkSolverPos_recursive fk(chain);
     KDL::Frame flange;
     fk.JntToCart(kq, flange);
-    const Eigen::Matrix4d T = lwr.FramePose(q, "lwr_flange");
+    const Eigen::Matrix4d T = lwr.FramePose(q, tip);
     for (int r = 0; r < 3; ++r) CHECK(T(r, 3) == Approx(flange.p(r)).margin(1e-13));
+  }
   }
 }
 
 TEST_CASE("the hand on the arm: M qdd + C qd + g equals KDL's tree Newton-Euler") {
-  for (const RobotModel* model : {&Allegro(), &LwrWithAllegro()}) {
+  for (const RobotModel* model : {&Allegro(), &LwrWithAllegro(), &Clash(), &LwrWithClash()}) {
     INFO(model->name());
     const KDL::Tree& tree = model->impl().tree;
     const int n = model->num_joints();
@@ -247,6 +296,11 @@ TEST_CASE("the shipped robots load with their joints, limits and masses") {
   const RobotModel& allegro = Allegro();
   CHECK(allegro.num_joints() == 16);
   for (int i = 0; i < 16; ++i) CHECK(allegro.effort_limits()[i] == 0.7);
+  CHECK(Wam().num_joints() == 7);
+  CHECK(Wam().total_mass() ==
+        Approx(10.7677 + 3.8749 + 1.8023 + 2.4007 + 0.1235 + 0.4179 + 0.0691));
+  CHECK(Clash().num_joints() == 6);
+  CHECK(LwrWithClash().num_joints() == 13);
   const RobotModel& both = LwrWithAllegro();
   CHECK(both.num_joints() == 23);
   // The palm (0.4154 kg, the hand's root) is carried by the arm once mounted.

@@ -12,6 +12,7 @@
 #include "framework/simulator.h"
 #include "plants/robots/gravity_compensation.h"
 #include "plants/robots/rigid_body_tree_plant.h"
+#include "plants/robots/variable_stiffness_joints.h"
 #include "robots_test_models.h"
 
 using namespace handsim;
@@ -191,9 +192,15 @@ TEST_CASE("gravity compensation holds every robot still") {
   Eigen::Matrix4d offset = Eigen::Matrix4d::Identity();
   offset(2, 3) = 0.02;
   const TwoLinkArm arm;
+  auto clash = Shared("clash_like_hand.urdf");
   std::vector<std::shared_ptr<const RobotModel>> robots = {
       std::make_shared<const RobotModel>(RobotModel::FromUrdfString(arm.Urdf("revolute"), "arm")),
-      lwr, allegro, std::make_shared<const RobotModel>(lwr->WithMounted(*allegro, "lwr_flange", offset))};
+      lwr,
+      allegro,
+      std::make_shared<const RobotModel>(lwr->WithMounted(*allegro, "lwr_flange", offset)),
+      Shared("barrett_wam7.urdf"),
+      clash,
+      std::make_shared<const RobotModel>(lwr->WithMounted(*clash, "lwr_flange"))};
   for (const auto& robot : robots) {
     INFO(robot->name());
     const int n = robot->num_joints();
@@ -253,5 +260,46 @@ TEST_CASE("the LWR under Cartesian impedance yields to a push by F / K") {
     CHECK(p[1] - p0[1] == Approx(o.push / stiffness).epsilon(0.01));
     CHECK(std::abs(p[0] - p0[0]) < 0.02 * o.push / stiffness);
     CHECK(std::abs(p[2] - p0[2]) < 0.02 * o.push / stiffness);
+  }
+}
+
+TEST_CASE("a variable-stiffness joint deflects by tau / K(s), K interpolated from its table") {
+  // A horizontal pendulum on a series-elastic joint (motor held at theta = 0), a constant torque
+  // of 0.3 N*m at the bob: it settles where K(s) q = 0.3.
+  const double m = 0.2, l = 0.1, I = 1e-4;
+  auto model = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfString(handsim_test::PendulumUrdf(m, l, I), "pendulum"));
+  Matrix table(1, 3);
+  table << 10, 30, 100;  // at s = 0, 0.5, 1
+  for (const auto& [s, k] : std::vector<std::pair<double, double>>{{0.25, 20.0}, {0.8, 72.0}}) {
+    INFO("s = " << s);
+    DiagramBuilder b;
+    RigidBodyTreeOptions o;
+    o.gravity.setZero();
+    o.wrench_frames = {"bob"};
+    auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("plant", model, o);
+    VariableStiffnessOptions vo;
+    vo.stiffness_table = table;
+    vo.group = {0};
+    vo.damping = Vector::Constant(1, 0.02);
+    auto* joints = b.AddNamedSystem<VariableStiffnessJoints>("vsa", vo);
+    auto* theta = b.AddNamedSystem<Constant>("theta", 0.0, "rad");
+    auto* setting = b.AddNamedSystem<Constant>("s", s, "1");
+    Vector w = Vector::Zero(6);
+    w[5] = 0.3;
+    auto* load = b.AddNamedSystem<Constant>("load", w, "N*m");
+    b.Connect(*plant, "q", *joints, "q");
+    b.Connect(*plant, "qd", *joints, "qd");
+    b.Connect(*theta, "y", *joints, "theta");
+    b.Connect(*setting, "y", *joints, "s");
+    b.Connect(*joints, "torque", *plant, "torque");
+    b.Connect(*load, "y", *plant, "wrench_bob");
+    auto diagram = b.Build("vsa");
+    Simulator sim(*diagram, nullptr, Accurate());
+    sim.AdvanceTo(10.0);
+    const Context& c = sim.get_context().GetSubsystemContext(*plant);
+    CHECK(c.get_continuous_state()[0] == Approx(0.3 / k).epsilon(1e-6));
+    CHECK(joints->get_output_port("stiffness")
+              .Eval(sim.get_context().GetSubsystemContext(*joints))[0] == Approx(k));
   }
 }

@@ -1,0 +1,46 @@
+// VariableStiffnessJoints: series-elastic joints whose stiffness is set by a stiffness setting
+// s in [0, 1] through a look-up table of the stiffnesses the mechanism can realise (paper 001's
+// CLASH hand: a variable-stiffness actuator per finger, the two index fingers coupled). Each
+// joint j is driven by setting group[j]; its elastic element gives
+//
+//   tau_j = K_j(s_group[j]) (theta_j - q_j) - d_j qd_j,
+//
+// theta the motor (equilibrium) position commanded to a stiff position-controlled motor. K_j(s)
+// interpolates the table linearly between its k evenly spaced points s = 0, 1/(k-1), ..., 1.
+#pragma once
+
+#include <vector>
+
+#include "framework/leaf_system.h"
+
+namespace handsim {
+
+struct VariableStiffnessOptions {
+  /// n x k [N*m/rad]: row j is K_j at s = 0 .. 1 (k >= 2 points), nondecreasing, >= 0.
+  Matrix stiffness_table;
+  /// Setting that drives each joint (n entries, 0 .. m-1): joints sharing a setting are coupled.
+  std::vector<int> group;
+  Vector damping;  ///< [N*m*s/rad] per joint (empty: zero)
+};
+
+class VariableStiffnessJoints final : public LeafSystem {
+ public:
+  /// Inputs "q" (n) [rad], "qd" (n) [rad/s], "theta" (n) [rad], "s" (m) [1] (clamped to
+  /// [0, 1]). Outputs "torque" (n) [N*m], "stiffness" (n) [N*m/rad] = K_j(s): the passive joint
+  /// stiffness K_q(s) that is commanded. Parameters "stiffness_table" [N*m/rad], "damping"
+  /// [N*m*s/rad]. Throws DiagramError for inconsistent sizes or a decreasing table.
+  explicit VariableStiffnessJoints(const VariableStiffnessOptions& options);
+
+  /// K_j(s) for the context's table.
+  double Stiffness(const Context& context, int joint, double s) const;
+
+ private:
+  void CalcTorque(const Context& context, VectorView torque) const;
+  void CalcStiffness(const Context& context, VectorView stiffness) const;
+
+  int n_, m_, k_;
+  std::vector<int> group_;
+  int table_, damping_;
+};
+
+}  // namespace handsim
