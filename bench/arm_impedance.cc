@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstdio>
 
-#include "diagrams/lwr_impedance.h"
+#include "diagrams/paper004/lwr_impedance.h"
 #include "framework/simulator.h"
 #include "plants/robots/robot_model.h"
 
