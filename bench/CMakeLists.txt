@@ -27,3 +27,7 @@ target_link_libraries(bolt_batch PRIVATE handsim_analysis handsim_warnings)
 # plants/robots: the KUKA LWR 4 under 1 kHz Cartesian impedance for 60 s (realtime_factor).
 add_executable(arm_impedance arm_impedance.cc)
 target_link_libraries(arm_impedance PRIVATE handsim_diagrams handsim_warnings)
+
+# plants/robots: three Allegro fingers holding a free sphere for 10 s (realtime_factor).
+add_executable(allegro_grasp allegro_grasp.cc)
+target_link_libraries(allegro_grasp PRIVATE handsim_diagrams handsim_warnings)

@@ -5,7 +5,7 @@
 namespace handsim {
 
 CartesianImpedanceController::CartesianImpedanceController(int num_joints, double period)
-    : n_(num_joints) {
+    : n_(num_joints), sampled_(period > 0) {
   if (num_joints < 1)
     throw DiagramError("CartesianImpedanceController: num_joints must be >= 1, got " +
                        std::to_string(num_joints));
@@ -14,13 +14,23 @@ CartesianImpedanceController::CartesianImpedanceController(int num_joints, doubl
   DeclareVectorInputPort("stiffness", 6);
   DeclareVectorInputPort("damping", 6);
   DeclareVectorInputPort("feedforward", n_);
-  DeclareDiscreteState(n_);
-  DeclareVectorOutputPort("torque", n_, &CartesianImpedanceController::CalcTorque,
-                          DependsOn::NoInputs().Sampled());
-  DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &CartesianImpedanceController::Update);
+  if (!(period >= 0))
+    throw DiagramError("CartesianImpedanceController: period must be >= 0 s (0: continuous)");
+  if (sampled_) {
+    DeclareDiscreteState(n_);
+    DeclareVectorOutputPort("torque", n_, &CartesianImpedanceController::CalcTorque,
+                            DependsOn::NoInputs().Sampled());
+    DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &CartesianImpedanceController::Update);
+  } else {
+    DeclareVectorOutputPort("torque", n_, &CartesianImpedanceController::CalcTorque);
+  }
 }
 
 void CartesianImpedanceController::Update(const Context& context, DiscreteValues* next) const {
+  CalcLaw(context, next->get_mutable_vector(0).data());
+}
+
+void CartesianImpedanceController::CalcLaw(const Context& context, double* tau) const {
   const ConstVectorView frame = EvalVectorInput(context, 0);
   const ConstVectorView pose_d = EvalVectorInput(context, 1);
   const ConstVectorView k = EvalVectorInput(context, 2);
@@ -44,7 +54,6 @@ void CartesianImpedanceController::Update(const Context& context, DiscreteValues
     eR[2] += 0.5 * (r[0] * rd[1] - r[1] * rd[0]);
   }
   for (int i = 0; i < 3; ++i) F[3 + i] = k[3 + i] * eR[i] - d[3 + i] * v[3 + i];
-  VectorView tau = next->get_mutable_vector(0);
   for (int j = 0; j < n_; ++j) {
     double s = feedforward[j];
     for (int r = 0; r < 6; ++r) s += J[6 * j + r] * F[r];
@@ -53,7 +62,11 @@ void CartesianImpedanceController::Update(const Context& context, DiscreteValues
 }
 
 void CartesianImpedanceController::CalcTorque(const Context& context, VectorView torque) const {
-  torque = context.get_discrete_state(0);
+  if (sampled_) {
+    torque = context.get_discrete_state(0);
+  } else {
+    CalcLaw(context, torque.data());
+  }
 }
 
 }  // namespace handsim

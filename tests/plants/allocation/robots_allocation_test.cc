@@ -1,11 +1,12 @@
 // No heap allocation in the URDF robots' loops once they run (the LWR held by gravity
 // compensation and pushed at its flange; the Allegro hand on the LWR with every fingertip
-// exported), counted with a replaced global operator new: its own executable, and not under the
+// exported; the Allegro grasp with fingertip contacts and the free sphere), counted with a replaced global operator new: its own executable, and not under the
 // sanitizers, whose allocator the replacement would fight.
 #include <catch2/catch.hpp>
 
 #include "../../allocation_counter.h"
 #include "blocks/sources/constant.h"
+#include "diagrams/paper002/allegro_grasp.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 #include "plants/robots/gravity_compensation.h"
@@ -68,4 +69,16 @@ TEST_CASE("the URDF robots allocate no heap memory once they run") {
       CHECK(AllocationsWhileRunning(*d, integrator) == 0);
     }
   }
+}
+
+TEST_CASE("the Allegro grasp (contacts, free object) allocates no heap memory once it runs") {
+  const auto d = BuildAllegroGrasp();
+  SimulatorConfig config;
+  config.rtol = 1e-4;
+  config.atol = 1e-6;
+  Simulator sim(*d, nullptr, config);
+  sim.AdvanceTo(0.05);
+  const long before = g_allocations.load();
+  sim.AdvanceTo(0.3);
+  CHECK(g_allocations.load() - before == 0);
 }
