@@ -1,2 +1,2 @@
 target_sources(handsim_blocks PRIVATE pid_controller.cc discrete_pid_controller.cc
-                                      cartesian_impedance_controller.cc)
+                                      cartesian_impedance_controller.cc joint_pd_controller.cc)

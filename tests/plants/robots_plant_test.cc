@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "blocks/control/joint_pd_controller.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
@@ -275,5 +276,45 @@ TEST_CASE("a variable-stiffness joint deflects by tau / K(s), K interpolated fro
     CHECK(c.get_continuous_state()[0] == Approx(0.3 / k).epsilon(1e-6));
     CHECK(joints->get_output_port("stiffness")
               .Eval(sim.get_context().GetSubsystemContext(*joints))[0] == Approx(k));
+  }
+}
+
+TEST_CASE("a URDF joint under PD control with gains as inputs follows the second-order response") {
+  // A horizontal pendulum (no gravity): I_pivot q'' + kd q' + kp q = kp q_d.
+  const double m = 0.4, l = 0.15, I = 5e-4, Ip = I + m * l * l, q_d = 0.5;
+  auto model = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfString(handsim_test::PendulumUrdf(m, l, I), "pendulum"));
+  for (const auto& [kp, kd] : std::vector<std::pair<double, double>>{{2.0, 0.05}, {8.0, 0.2}}) {
+    INFO("kp " << kp << " kd " << kd);
+    DiagramBuilder b;
+    RigidBodyTreeOptions o;
+    o.gravity.setZero();
+    auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("plant", model, o);
+    auto* pd = b.AddNamedSystem<JointPdController>("pd", 1);
+    auto* target = b.AddNamedSystem<Constant>("q_d", q_d, "rad");
+    auto* rate = b.AddNamedSystem<Constant>("qd_d", 0.0, "rad/s");
+    auto* gain_p = b.AddNamedSystem<Constant>("kp", kp, "N*m/rad");
+    auto* gain_d = b.AddNamedSystem<Constant>("kd", kd, "N*m*s/rad");
+    auto* ff = b.AddNamedSystem<Constant>("ff", 0.0, "N*m");
+    b.Connect(*plant, "q", *pd, "q");
+    b.Connect(*plant, "qd", *pd, "qd");
+    b.Connect(*target, "y", *pd, "q_d");
+    b.Connect(*rate, "y", *pd, "qd_d");
+    b.Connect(*gain_p, "y", *pd, "kp");
+    b.Connect(*gain_d, "y", *pd, "kd");
+    b.Connect(*ff, "y", *pd, "feedforward");
+    b.Connect(*pd, "torque", *plant, "torque");
+    auto diagram = b.Build("pd");
+    Simulator sim(*diagram, nullptr, Accurate());
+    const double wn = std::sqrt(kp / Ip), zeta = kd / (2 * std::sqrt(kp * Ip));
+    const double wd = wn * std::sqrt(1 - zeta * zeta);
+    for (const double t : {0.1, 0.4, 1.0}) {
+      sim.AdvanceTo(t);
+      const double expected =
+          q_d * (1 - std::exp(-zeta * wn * t) *
+                         (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t)));
+      CHECK(sim.get_context().GetSubsystemContext(*plant).get_continuous_state()[0] ==
+            Approx(expected).margin(1e-7));
+    }
   }
 }
