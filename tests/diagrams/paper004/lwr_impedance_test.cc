@@ -2,6 +2,7 @@
 // (diagrams/paper004/lwr_impedance), against the statics of its spring.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <thread>
 
 #include "diagrams/paper004/lwr_impedance.h"
 #include "framework/simulator.h"
@@ -33,3 +34,25 @@ TEST_CASE("the LWR under Cartesian impedance yields to a push by F / K") {
   }
 }
 
+
+TEST_CASE("one built LWR diagram simulated in two threads at once gives the single-thread result") {
+  // The model's scratch space lives in each Context, not in the shared plant or model: two
+  // simultaneous runs of one diagram must not disturb each other.
+  auto diagram = BuildLwrImpedance();
+  auto run = [&] {
+    SimulatorConfig config;
+    config.integrator = "rk4";
+    config.fixed_step = 1e-3;
+    Simulator sim(*diagram, nullptr, config);
+    sim.AdvanceTo(2.0);
+    return Vector(sim.get_context().get_continuous_state());
+  };
+  const Vector alone = run();
+  Vector a, b;
+  std::thread ta([&] { a = run(); });
+  std::thread tb([&] { b = run(); });
+  ta.join();
+  tb.join();
+  CHECK(a == alone);
+  CHECK(b == alone);
+}
