@@ -644,25 +644,34 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
   if (!dynamics) return;
   // C(q, qd) qd: Newton-Euler without gravity and joint accelerations.
   NewtonEuler(m, qd, nullptr, Vector3d::Zero(), &s, out->coriolis.data());
-  // M: composite rigid bodies. Going from the leaves to the root, body i's composite inertia is
-  // final when i is reached (children have larger indices); its column is S^T of the force
-  // I_c S_i carried up to each ancestor.
-  for (int i = 0; i < n; ++i) s.composite[i] = m.bodies[i].inertia;
+  // M and g: composite rigid bodies in base coordinates about the base origin, where a subtree's
+  // inertia is a plain sum and M_ij = S_j . (I_c,i S_i) needs no transforms up the tree.
+  for (int i = 0; i < n; ++i) {
+    const RigidPose& T = s.T[i];
+    SpatialMotion& S = s.v[i];  // reused as S_i in base coordinates
+    S.w.noalias() = T.R * m.bodies[i].motion.w;
+    S.v.noalias() = T.R * m.bodies[i].motion.v;
+    S.v += T.p.cross(S.w);
+    s.composite[i] = SpatialInertia{};
+    AddToParent(T, m.bodies[i].inertia, &s.composite[i]);
+  }
+  const SpatialMotion up{-gravity, Vector3d::Zero()};
   for (int i = n - 1; i >= 0; --i) {
     const RobotBody& b = m.bodies[i];
-    if (b.parent >= 0) AddToParent(s.X[i], s.composite[i], &s.composite[b.parent]);
-    SpatialForce F = Times(s.composite[i], b.motion);
-    out->mass(i, i) = Dot(b.motion, F);
-    for (int j = i; m.bodies[j].parent >= 0;) {
-      F = ToParent(s.X[j], F);
-      j = m.bodies[j].parent;
-      out->mass(i, j) = out->mass(j, i) = Dot(m.bodies[j].motion, F);
+    const SpatialInertia& Ic = s.composite[i];
+    if (b.parent >= 0) {
+      SpatialInertia& P = s.composite[b.parent];
+      P.m += Ic.m;
+      P.h += Ic.h;
+      P.I += Ic.I;
     }
-    // g: holding everything beyond joint i still against gravity takes S_i^T I_c a, where a is
-    // the base's upward acceleration (-gravity) in body i's axes.
-    SpatialMotion a;
-    a.v.noalias() = -(s.T[i].R.transpose() * gravity);
-    out->gravity[i] = Dot(b.motion, Times(s.composite[i], a));
+    const SpatialForce F = Times(Ic, s.v[i]);
+    out->mass(i, i) = Dot(s.v[i], F);
+    for (int j = b.parent; j >= 0; j = m.bodies[j].parent)
+      out->mass(i, j) = out->mass(j, i) = Dot(s.v[j], F);
+    // g: holding everything beyond joint i still against gravity takes S_i . (I_c,i a), with a
+    // the base's upward acceleration -gravity.
+    out->gravity[i] = Dot(s.v[i], Times(Ic, up));
   }
 }
 
