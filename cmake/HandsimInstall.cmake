@@ -11,7 +11,8 @@ foreach(dir framework blocks plants diagrams analysis)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
           PATTERN "bullet_internal.h" EXCLUDE  # the one header that includes Bullet
-          PATTERN "robot_model_impl.h" EXCLUDE)  # the one that includes KDL
+          PATTERN "robot_model_impl.h" EXCLUDE  # the one that includes KDL
+          PATTERN "models" EXCLUDE)  # URDF data: installed below, under share/
 endforeach()
 # The robot descriptions (URDF) of plants/robots: RobotModelPath() finds them here when the
 # source tree is gone.
