@@ -1,6 +1,6 @@
 // Benchmark: paper 002's hand -- three Allegro fingers (URDF; thumb, index, middle) holding a
-// free 50 g sphere by fingertip impedance at 1 kHz, three fingertip contacts through
-// plants/bullet (GJK/EPA) -- the registered allegro_grasp diagram, for 10 s with its registered
+// free 50 g sphere by continuous fingertip impedance, six contact spheres (tips and distal
+// phalanges) through plants/bullet (GJK/EPA) -- the registered allegro_grasp diagram, for 10 s with its registered
 // integrator (cvode-bdf, rtol 1e-4, atol 1e-6: the contacts are stiff). Optional arguments:
 // duration [s], rtol, atol. Measures simulated time over wall time: the
 // last line is realtime_factor=<simulated s / wall s> (issue 14: target >= 20, goal >= 100).
@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
               t_final, wall, sim.statistics().steps, sim.statistics().rhs_evaluations,
               sim.statistics().jacobian_rhs_evaluations);
   std::printf("sphere moved %.2f mm; normal forces", 1e3 * (p1 - p0).norm());
-  for (const char* tip : {"thumb_tip", "index_tip", "middle_tip"})
+  for (const char* tip : {"thumb_tip", "index_tip", "middle_tip", "thumb_link_3", "index_link_3",
+                          "middle_link_3"})
     std::printf(" %s %.3f N", tip,
                 diagram->get_output_port(std::string("normal_force_") + tip)
                     .Eval(sim.get_context())[0]);

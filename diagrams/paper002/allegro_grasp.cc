@@ -22,6 +22,15 @@ const std::vector<std::string>& Tips() {
   return tips;
 }
 
+// The six contact spheres: each finger's tip and its distal phalanx (a sphere of the same
+// radius at joint 3, which touches when the finger wraps the object).
+const std::vector<std::string>& ContactFrames() {
+  static const std::vector<std::string> frames = {"thumb_tip",    "index_tip",
+                                                  "middle_tip",   "thumb_link_3",
+                                                  "index_link_3", "middle_link_3"};
+  return frames;
+}
+
 // A pre-grasp pose (chosen): index and middle flexed towards the palm normal, the thumb turned
 // into opposition; the ring finger straight.
 Vector PreGraspPose(const RobotModel& hand) {
@@ -46,19 +55,20 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
       RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf")));
   const double tip_radius = 0.012;
   const Vector q0 = PreGraspPose(*hand);
-  // The sphere sits at the tips' centroid, as large as lets the nearest tip just touch it.
+  // The sphere sits at the tips' centroid, as large as lets the nearest contact sphere just
+  // touch it.
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   for (const std::string& t : Tips()) center += hand->FramePose(q0, t).topRightCorner<3, 1>();
   center /= 3;
   double radius = 1;
-  for (const std::string& t : Tips())
+  for (const std::string& t : ContactFrames())
     radius = std::min(radius, (hand->FramePose(q0, t).topRightCorner<3, 1>() - center).norm() -
                                   tip_radius);
 
   DiagramBuilder b;
   RigidBodyTreeOptions o;
-  o.frames = Tips();
-  o.wrench_frames = Tips();
+  o.frames = ContactFrames();
+  o.wrench_frames = ContactFrames();
   o.q0 = q0;
   o.damping = Vector::Constant(hand->num_joints(), 2e-3);  // the joints' own friction (chosen)
   auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("allegro", hand, o);
@@ -69,7 +79,7 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
   fo.position = center;
   auto* object = b.AddNamedSystem<FreeBody>("object", fo);
   FingertipContactOptions co;
-  co.fingertips = Tips();
+  co.fingertips = ContactFrames();
   co.tip_radius = tip_radius;
   co.object = Shape::Sphere(radius);
   co.law.stiffness = 2e4;  // [N/m] a soft fingertip pad (chosen)
@@ -87,11 +97,13 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
   auto* stiffness = b.AddNamedSystem<Constant>("stiffness", k, "N/m");
   auto* damping = b.AddNamedSystem<Constant>("damping", d, "N*s/m");
   auto* zero = b.AddNamedSystem<Constant>("no_feedforward", Vector::Zero(hand->num_joints()), "N*m");
+  for (const std::string& frame : ContactFrames()) {
+    b.Connect(*plant, frame + "_position", *contact, frame + "_position");
+    b.Connect(*plant, frame + "_velocity", *contact, frame + "_velocity");
+    b.Connect(*contact, "wrench_" + frame, *plant, "wrench_" + frame);
+  }
   for (int i = 0; i < 3; ++i) {
     const std::string& tip = Tips()[i];
-    b.Connect(*plant, tip + "_position", *contact, tip + "_position");
-    b.Connect(*plant, tip + "_velocity", *contact, tip + "_velocity");
-    b.Connect(*contact, "wrench_" + tip, *plant, "wrench_" + tip);
     // Each fingertip is pulled towards the sphere's centre where it started: the sphere stops
     // it, so it presses with about K times the distance.
     auto* c = b.AddNamedSystem<CartesianImpedanceController>(tip + "_impedance",
@@ -106,8 +118,10 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
     b.Connect(*damping, "y", *c, "damping");
     b.Connect(*zero, "y", *c, "feedforward");
     b.Connect(c->get_output_port("torque"), sum->get_input_port(1 + i));
-    b.ExportOutput(contact->get_output_port("normal_force_" + tip), "normal_force_" + tip);
-    b.ExportOutput(contact->get_output_port("point_" + tip), "point_" + tip);
+  }
+  for (const std::string& frame : ContactFrames()) {
+    b.ExportOutput(contact->get_output_port("normal_force_" + frame), "normal_force_" + frame);
+    b.ExportOutput(contact->get_output_port("point_" + frame), "point_" + frame);
   }
   b.Connect(sum->get_output_port(0), plant->get_input_port("torque"));
   b.Connect(*object, "pose", *contact, "object_pose");
@@ -126,7 +140,8 @@ void RegisterAllegroGraspDiagrams(DiagramRegistry* registry) {
   e.name = "allegro_grasp";
   e.description =
       "paper 002's hand: thumb, index and middle fingers of the Allegro hand (URDF) holding a "
-      "free sphere by fingertip impedance, contacts through plants/bullet";
+      "free sphere by fingertip impedance, six contact spheres (tips and distal phalanges) "
+      "through plants/bullet";
   e.duration = 2.0;
   e.log_period = 1e-3;
   e.simulator.rtol = 1e-4;  // the stiff contacts; the regularised stick creeps below 1e-3 m/s
@@ -134,7 +149,7 @@ void RegisterAllegroGraspDiagrams(DiagramRegistry* registry) {
   e.build = [] { return BuildAllegroGrasp(); };
   e.units = {{"object_pose", "m"}, {"object_velocity", "m/s"}, {"q", "rad"},
              {"object_contact_wrench", "N"}};
-  for (const std::string& t : Tips()) {
+  for (const std::string& t : ContactFrames()) {
     e.units["normal_force_" + t] = "N";
     e.units["point_" + t] = "m";
   }

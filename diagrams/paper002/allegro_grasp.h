@@ -1,7 +1,8 @@
 // Paper 002's set-up in its simplest form: three fingers of the Allegro hand (thumb, index,
 // middle; URDF) holding a free sphere by their fingertips, each fingertip under a Cartesian
 // impedance that pulls it towards the sphere's centre (so it squeezes with about K times the
-// distance), gravity compensated, the contacts through plants/bullet. Registered as
+// distance), gravity compensated; six contact spheres (the three tips and the three distal
+// phalanges) against the sphere through plants/bullet. Registered as
 // "allegro_grasp"; bench/allegro_grasp runs it for 10 s.
 #pragma once
 
@@ -22,7 +23,8 @@ struct AllegroGraspOptions {
 };
 
 /// Exported outputs: "object_pose" (7) [m; w, x, y, z], "object_velocity" (6), "normal_force_<tip>"
-/// (1) [N] and "point_<tip>" (3) [m] for each of the three fingertips, "object_contact_wrench" (6)
+/// (1) [N] and "point_<tip>" (3) [m] for each of the six contact spheres (thumb_tip, index_tip,
+/// middle_tip, thumb_link_3, index_link_3, middle_link_3), "object_contact_wrench" (6)
 /// [N, N*m] (the fingertips' total on the sphere), "q" (16) [rad].
 std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options = {});
 
