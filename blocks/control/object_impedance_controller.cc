@@ -1,0 +1,105 @@
+#include "blocks/control/object_impedance_controller.h"
+
+#include <cmath>
+#include <string>
+
+namespace handsim {
+
+namespace {
+// Input indices.
+constexpr int kXr = 6, kXdr = 7, kK = 8, kD = 9, kKg = 10, kL = 11, kFeedforward = 12;
+}  // namespace
+
+ObjectImpedanceController::ObjectImpedanceController(int num_joints) : n_(num_joints) {
+  if (num_joints < 1)
+    throw DiagramError("ObjectImpedanceController: num_joints must be >= 1, got " +
+                       std::to_string(num_joints));
+  for (int i = 1; i <= 3; ++i) {
+    DeclareVectorInputPort("frame_" + std::to_string(i), 18 + 6 * n_);
+    DeclareVectorInputPort("point_" + std::to_string(i), 3);
+  }
+  DeclareVectorInputPort("x_r", 12);
+  DeclareVectorInputPort("xd_r", 6);
+  DeclareVectorInputPort("stiffness", 6);
+  DeclareVectorInputPort("damping", 6);
+  DeclareVectorInputPort("grasp_stiffness", 3);
+  DeclareVectorInputPort("grasp_distance", 3);
+  DeclareVectorInputPort("feedforward", n_);
+  DeclareVectorOutputPort("torque", n_, &ObjectImpedanceController::CalcTorque);
+  DeclareVectorOutputPort("virtual_frame", 12, &ObjectImpedanceController::CalcFrame);
+}
+
+ObjectImpedanceController::VirtualFrame ObjectImpedanceController::ComputeVirtualFrame(
+    const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3) {
+  VirtualFrame vf;
+  vf.origin = (p1 + p2 + p3) / 3;
+  const Eigen::Vector3d rx = (p3 - p1).normalized();
+  const Eigen::Vector3d rz = (p2 - p1).cross(rx).normalized();
+  vf.rotation.col(0) = rx;
+  vf.rotation.col(1) = rz.cross(rx);
+  vf.rotation.col(2) = rz;
+  return vf;
+}
+
+void ObjectImpedanceController::CalcFrame(const Context& context, VectorView frame) const {
+  const VirtualFrame vf =
+      ComputeVirtualFrame(EvalVectorInput(context, 1), EvalVectorInput(context, 3),
+                          EvalVectorInput(context, 5));
+  frame.head<3>() = vf.origin;
+  for (int c = 0; c < 3; ++c) frame.segment<3>(3 + 3 * c) = vf.rotation.col(c);
+}
+
+void ObjectImpedanceController::CalcTorque(const Context& context, VectorView tau) const {
+  Eigen::Vector3d p[3], v[3];
+  const double* J[3];
+  for (int i = 0; i < 3; ++i) {
+    const ConstVectorView frame = EvalVectorInput(context, 2 * i);
+    p[i] = EvalVectorInput(context, 2 * i + 1);
+    v[i] = frame.segment<3>(12);
+    J[i] = frame.data() + 18;
+  }
+  const VirtualFrame vf = ComputeVirtualFrame(p[0], p[1], p[2]);
+  // The VF's motion: the mean velocity, and the angular velocity of the least-squares rigid
+  // motion of the points about their centroid, A w = sum r_i x (v_i - v_o),
+  // A = sum (|r_i|^2 I - r_i r_i^T).
+  const Eigen::Vector3d vo = (v[0] + v[1] + v[2]) / 3;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r[3];
+  for (int i = 0; i < 3; ++i) {
+    r[i] = p[i] - vf.origin;
+    A += r[i].squaredNorm() * Eigen::Matrix3d::Identity() - r[i] * r[i].transpose();
+    b += r[i].cross(v[i] - vo);
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> A_factor(A);
+  const Eigen::Vector3d wo = A_factor.solve(b);
+  // Eq 4: f_o = D (xd_r - xd) + K (x_r - x); the rotation error in base axes.
+  const ConstVectorView xr = EvalVectorInput(context, kXr);
+  const ConstVectorView xdr = EvalVectorInput(context, kXdr);
+  const ConstVectorView K = EvalVectorInput(context, kK), D = EvalVectorInput(context, kD);
+  Eigen::Vector3d eR = Eigen::Vector3d::Zero();
+  for (int c = 0; c < 3; ++c)
+    eR += 0.5 * vf.rotation.col(c).cross(Eigen::Vector3d(xr[3 + 3 * c], xr[4 + 3 * c], xr[5 + 3 * c]));
+  Eigen::Vector3d force, moment;
+  for (int k = 0; k < 3; ++k) {
+    force[k] = D[k] * (xdr[k] - vo[k]) + K[k] * (xr[k] - vf.origin[k]);
+    moment[k] = D[3 + k] * (xdr[3 + k] - wo[k]) + K[3 + k] * eR[k];
+  }
+  // Least-norm sharing: f_i = force / 3 + a x r_i with A a = moment (sum r_i = 0, so the
+  // moments of force / 3 and the forces of a x r_i vanish).
+  const Eigen::Vector3d a = A_factor.solve(moment);
+  const ConstVectorView kg = EvalVectorInput(context, kKg), L = EvalVectorInput(context, kL);
+  tau = EvalVectorInput(context, kFeedforward);
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3d f = force / 3 + a.cross(r[i]);
+    const Eigen::Vector3d dp = vf.origin - p[i];
+    const double distance = dp.norm();
+    if (distance > 0) f += kg[i] * (distance - L[i]) * dp / distance;  // eq 5
+    for (int j = 0; j < n_; ++j) {
+      const double* column = J[i] + 6 * j;
+      tau[j] += column[0] * f[0] + column[1] * f[1] + column[2] * f[2];  // eq 6
+    }
+  }
+}
+
+}  // namespace handsim
