@@ -7,7 +7,8 @@ namespace handsim {
 
 namespace {
 // Input indices.
-constexpr int kXr = 6, kXdr = 7, kK = 8, kD = 9, kKg = 10, kL = 11, kFeedforward = 12;
+constexpr InputPortIndex kXr{6}, kXdr{7}, kK{8}, kD{9}, kKg{10}, kL{11}, kFeedforward{12};
+InputPortIndex In(int i) { return InputPortIndex(i); }
 }  // namespace
 
 ObjectImpedanceController::ObjectImpedanceController(int num_joints) : n_(num_joints) {
@@ -43,8 +44,8 @@ ObjectImpedanceController::VirtualFrame ObjectImpedanceController::ComputeVirtua
 
 void ObjectImpedanceController::CalcFrame(const Context& context, VectorView frame) const {
   const VirtualFrame vf =
-      ComputeVirtualFrame(EvalVectorInput(context, 1), EvalVectorInput(context, 3),
-                          EvalVectorInput(context, 5));
+      ComputeVirtualFrame(EvalVectorInput(context, In(1)), EvalVectorInput(context, In(3)),
+                          EvalVectorInput(context, In(5)));
   frame.head<3>() = vf.origin;
   for (int c = 0; c < 3; ++c) frame.segment<3>(3 + 3 * c) = vf.rotation.col(c);
 }
@@ -53,8 +54,8 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
   Eigen::Vector3d p[3], v[3];
   const double* J[3];
   for (int i = 0; i < 3; ++i) {
-    const ConstVectorView frame = EvalVectorInput(context, 2 * i);
-    p[i] = EvalVectorInput(context, 2 * i + 1);
+    const ConstVectorView frame = EvalVectorInput(context, In(2 * i));
+    p[i] = EvalVectorInput(context, In(2 * i + 1));
     v[i] = frame.segment<3>(12);
     J[i] = frame.data() + 18;
   }

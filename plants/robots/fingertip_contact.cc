@@ -34,15 +34,15 @@ FingertipContact::FingertipContact(const FingertipContactOptions& o)
 
 void FingertipContact::CalcContacts(const Context& context, VectorView y) const {
   const CompliantContactParameters law = GetLaw(context);
-  const ConstVectorView object_pose = EvalVectorInput(context, 2 * num_tips_);
-  const ConstVectorView object_velocity = EvalVectorInput(context, 2 * num_tips_ + 1);
+  const ConstVectorView object_pose = EvalVectorInput(context, InputPortIndex(2 * num_tips_));
+  const ConstVectorView object_velocity = EvalVectorInput(context, InputPortIndex(2 * num_tips_ + 1));
   const Pose object = PoseFromVector(object_pose.data());
   const Eigen::Vector3d vo = object_velocity.head<3>(), wo = object_velocity.tail<3>();
   y.setZero();
   Eigen::Vector3d object_force = Eigen::Vector3d::Zero(), object_torque = Eigen::Vector3d::Zero();
   for (int i = 0; i < num_tips_; ++i) {
-    const ConstVectorView p = EvalVectorInput(context, 2 * i);
-    const ConstVectorView v = EvalVectorInput(context, 2 * i + 1);
+    const ConstVectorView p = EvalVectorInput(context, InputPortIndex(2 * i));
+    const ConstVectorView v = EvalVectorInput(context, InputPortIndex(2 * i + 1));
     Pose tip;
     tip.position = p;
     const Eigen::Vector3d vt = v.head<3>(), wt = v.tail<3>();

@@ -30,7 +30,7 @@ void FreeBody::DoCalcTimeDerivatives(const Context& context, VectorView d) const
   const ConstVectorView x = context.get_continuous_state();
   const Eigen::Quaterniond q = Eigen::Quaterniond(x[3], x[4], x[5], x[6]).normalized();
   const Eigen::Vector3d v = x.segment<3>(7), w = x.segment<3>(10);
-  const ConstVectorView a = EvalVectorInput(context, 0), b = EvalVectorInput(context, 1);
+  const ConstVectorView a = EvalVectorInput(context, InputPortIndex(0)), b = EvalVectorInput(context, InputPortIndex(1));
   const double m = context.get_numeric_parameter_scalar(mass_);
   const ConstVectorView Ib = context.get_numeric_parameter(inertia_);
   const ConstVectorView g = context.get_numeric_parameter(gravity_);

@@ -30,7 +30,7 @@ class FreeBody final : public LeafSystem {
  private:
   void CalcPose(const Context& context, VectorView pose) const;
   void CalcVelocity(const Context& context, VectorView velocity) const;
-  int mass_, inertia_, gravity_;
+  ParameterIndex mass_, inertia_, gravity_;
 };
 
 }  // namespace handsim

@@ -17,7 +17,7 @@ GravityCompensation::GravityCompensation(std::shared_ptr<const RobotModel> model
 
 void GravityCompensation::CalcTorque(const Context& context, VectorView torque) const {
   Workspace& w = context.get_mutable_record<Workspace>(workspace_);
-  const ConstVectorView q = EvalVectorInput(context, 0);
+  const ConstVectorView q = EvalVectorInput(context, InputPortIndex(0));
   const ConstVectorView g = context.get_numeric_parameter(gravity_);
   model_->InverseDynamics(q.data(), w.zeros.data(), w.zeros.data(),
                           Eigen::Vector3d(g[0], g[1], g[2]), &w.scratch, torque.data());

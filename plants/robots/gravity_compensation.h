@@ -26,8 +26,8 @@ class GravityCompensation final : public LeafSystem {
   void CalcTorque(const Context& context, VectorView torque) const;
 
   std::shared_ptr<const RobotModel> model_;
-  int gravity_;
-  int workspace_;  ///< a per-Context record: scratch space, not state
+  ParameterIndex gravity_;
+  RecordIndex workspace_;  ///< a per-Context record: scratch space, not state
 };
 
 }  // namespace handsim

@@ -138,7 +138,7 @@ void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
   const double* qd = x + n;
   const RigidBodyTreeTerms& terms = Terms(context);
   const RobotEvaluation& e = terms.evaluation;
-  const ConstVectorView tau = EvalVectorInput(context, 0);
+  const ConstVectorView tau = EvalVectorInput(context, InputPortIndex(0));
   const ConstVectorView damping = context.get_numeric_parameter(damping_);
   const ConstVectorView effort = context.get_numeric_parameter(effort_);
   double* qdd = derivatives.data() + n;
@@ -149,7 +149,7 @@ void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
     derivatives[i] = qd[i];
   }
   for (std::size_t w = 0; w < wrench_frame_.size(); ++w) {
-    const ConstVectorView wrench = EvalVectorInput(context, 1 + static_cast<int>(w));
+    const ConstVectorView wrench = EvalVectorInput(context, InputPortIndex(1 + static_cast<int>(w)));
     const Matrix& J = e.frames[wrench_frame_[w]].jacobian;
     for (int i = 0; i < n; ++i) {
       double s = 0;

@@ -82,8 +82,8 @@ class RigidBodyTreePlant final : public LeafSystem {
   std::vector<std::string> evaluation_links_;  ///< frames, then wrench-only frames
   std::vector<int> wrench_frame_;              ///< per wrench input: its evaluation frame
   bool saturate_effort_;
-  int terms_port_ = -1;
-  int gravity_, damping_, lower_, upper_, limit_stiffness_, limit_damping_, effort_;
+  OutputPortIndex terms_port_;
+  ParameterIndex gravity_, damping_, lower_, upper_, limit_stiffness_, limit_damping_, effort_;
 };
 
 }  // namespace handsim

@@ -52,17 +52,17 @@ double VariableStiffnessJoints::Stiffness(const Context& context, int joint, dou
 }
 
 void VariableStiffnessJoints::CalcTorque(const Context& context, VectorView torque) const {
-  const ConstVectorView q = EvalVectorInput(context, 0);
-  const ConstVectorView qd = EvalVectorInput(context, 1);
-  const ConstVectorView theta = EvalVectorInput(context, 2);
-  const ConstVectorView s = EvalVectorInput(context, 3);
+  const ConstVectorView q = EvalVectorInput(context, InputPortIndex(0));
+  const ConstVectorView qd = EvalVectorInput(context, InputPortIndex(1));
+  const ConstVectorView theta = EvalVectorInput(context, InputPortIndex(2));
+  const ConstVectorView s = EvalVectorInput(context, InputPortIndex(3));
   const ConstVectorView d = context.get_numeric_parameter(damping_);
   for (int j = 0; j < n_; ++j)
     torque[j] = Stiffness(context, j, s[group_[j]]) * (theta[j] - q[j]) - d[j] * qd[j];
 }
 
 void VariableStiffnessJoints::CalcStiffness(const Context& context, VectorView stiffness) const {
-  const ConstVectorView s = EvalVectorInput(context, 3);
+  const ConstVectorView s = EvalVectorInput(context, InputPortIndex(3));
   for (int j = 0; j < n_; ++j) stiffness[j] = Stiffness(context, j, s[group_[j]]);
 }
 

@@ -40,7 +40,7 @@ class VariableStiffnessJoints final : public LeafSystem {
 
   int n_, m_, k_;
   std::vector<int> group_;
-  int table_, damping_;
+  ParameterIndex table_, damping_;
 };
 
 }  // namespace handsim
