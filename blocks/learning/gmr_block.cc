@@ -47,8 +47,8 @@ std::unique_ptr<GaussianMixtureRegressionBlock> GaussianMixtureRegressionBlock::
 }
 
 void GaussianMixtureRegressionBlock::CalcOutput(const Context& context, VectorView y) const {
-  const ConstVectorView x = EvalVectorInput(context, 0);
-  if (c_ >= 0) {
+  const ConstVectorView x = EvalVectorInput(context, InputPortIndex(0));
+  if (c_.value() >= 0) {
     regression_.PredictLimited(x, context.get_numeric_parameter_scalar(c_),
                                model_->regression->default_output, y);  // paper 004, eq 26
   } else {
