@@ -27,15 +27,15 @@ CartesianImpedanceController::CartesianImpedanceController(int num_joints, doubl
 }
 
 void CartesianImpedanceController::Update(const Context& context, DiscreteValues* next) const {
-  CalcLaw(context, next->get_mutable_vector(0).data());
+  CalcLaw(context, next->get_mutable_vector(DiscreteStateIndex{0}).data());
 }
 
 void CartesianImpedanceController::CalcLaw(const Context& context, double* tau) const {
-  const ConstVectorView frame = EvalVectorInput(context, 0);
-  const ConstVectorView pose_d = EvalVectorInput(context, 1);
-  const ConstVectorView k = EvalVectorInput(context, 2);
-  const ConstVectorView d = EvalVectorInput(context, 3);
-  const ConstVectorView feedforward = EvalVectorInput(context, 4);
+  const ConstVectorView frame = EvalVectorInput(context, InputPortIndex{0});
+  const ConstVectorView pose_d = EvalVectorInput(context, InputPortIndex{1});
+  const ConstVectorView k = EvalVectorInput(context, InputPortIndex{2});
+  const ConstVectorView d = EvalVectorInput(context, InputPortIndex{3});
+  const ConstVectorView feedforward = EvalVectorInput(context, InputPortIndex{4});
   const double* p = frame.data();
   const double* R = frame.data() + 3;
   const double* v = frame.data() + 12;
@@ -63,7 +63,7 @@ void CartesianImpedanceController::CalcLaw(const Context& context, double* tau) 
 
 void CartesianImpedanceController::CalcTorque(const Context& context, VectorView torque) const {
   if (sampled_) {
-    torque = context.get_discrete_state(0);
+    torque = context.get_discrete_state(DiscreteStateIndex{0});
   } else {
     CalcLaw(context, torque.data());
   }

@@ -14,10 +14,13 @@ JointPdController::JointPdController(int num_joints) : n_(num_joints) {
 }
 
 void JointPdController::CalcTorque(const Context& context, VectorView torque) const {
-  const ConstVectorView q = EvalVectorInput(context, 0), qd = EvalVectorInput(context, 1);
-  const ConstVectorView q_d = EvalVectorInput(context, 2), qd_d = EvalVectorInput(context, 3);
-  const ConstVectorView kp = EvalVectorInput(context, 4), kd = EvalVectorInput(context, 5);
-  const ConstVectorView ff = EvalVectorInput(context, 6);
+  const ConstVectorView q = EvalVectorInput(context, InputPortIndex{0}),
+                        qd = EvalVectorInput(context, InputPortIndex{1});
+  const ConstVectorView q_d = EvalVectorInput(context, InputPortIndex{2}),
+                        qd_d = EvalVectorInput(context, InputPortIndex{3});
+  const ConstVectorView kp = EvalVectorInput(context, InputPortIndex{4}),
+                        kd = EvalVectorInput(context, InputPortIndex{5});
+  const ConstVectorView ff = EvalVectorInput(context, InputPortIndex{6});
   for (int i = 0; i < n_; ++i)
     torque[i] = kp[i] * (q_d[i] - q[i]) + kd[i] * (qd_d[i] - qd[i]) + ff[i];
 }

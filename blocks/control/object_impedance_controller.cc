@@ -42,9 +42,9 @@ ObjectImpedanceController::VirtualFrame ObjectImpedanceController::ComputeVirtua
 }
 
 void ObjectImpedanceController::CalcFrame(const Context& context, VectorView frame) const {
-  const VirtualFrame vf =
-      ComputeVirtualFrame(EvalVectorInput(context, 1), EvalVectorInput(context, 3),
-                          EvalVectorInput(context, 5));
+  const VirtualFrame vf = ComputeVirtualFrame(EvalVectorInput(context, InputPortIndex{1}),
+                                              EvalVectorInput(context, InputPortIndex{3}),
+                                              EvalVectorInput(context, InputPortIndex{5}));
   frame.head<3>() = vf.origin;
   for (int c = 0; c < 3; ++c) frame.segment<3>(3 + 3 * c) = vf.rotation.col(c);
 }
@@ -53,8 +53,8 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
   Eigen::Vector3d p[3], v[3];
   const double* J[3];
   for (int i = 0; i < 3; ++i) {
-    const ConstVectorView frame = EvalVectorInput(context, 2 * i);
-    p[i] = EvalVectorInput(context, 2 * i + 1);
+    const ConstVectorView frame = EvalVectorInput(context, InputPortIndex{2 * i});
+    p[i] = EvalVectorInput(context, InputPortIndex{2 * i + 1});
     v[i] = frame.segment<3>(12);
     J[i] = frame.data() + 18;
   }
@@ -74,9 +74,10 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
   const Eigen::LDLT<Eigen::Matrix3d> A_factor(A);
   const Eigen::Vector3d wo = A_factor.solve(b);
   // Eq 4: f_o = D (xd_r - xd) + K (x_r - x); the rotation error in base axes.
-  const ConstVectorView xr = EvalVectorInput(context, kXr);
-  const ConstVectorView xdr = EvalVectorInput(context, kXdr);
-  const ConstVectorView K = EvalVectorInput(context, kK), D = EvalVectorInput(context, kD);
+  const ConstVectorView xr = EvalVectorInput(context, InputPortIndex{kXr});
+  const ConstVectorView xdr = EvalVectorInput(context, InputPortIndex{kXdr});
+  const ConstVectorView K = EvalVectorInput(context, InputPortIndex{kK}),
+                        D = EvalVectorInput(context, InputPortIndex{kD});
   Eigen::Vector3d eR = Eigen::Vector3d::Zero();
   for (int c = 0; c < 3; ++c)
     eR += 0.5 * vf.rotation.col(c).cross(Eigen::Vector3d(xr[3 + 3 * c], xr[4 + 3 * c], xr[5 + 3 * c]));
@@ -88,8 +89,9 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
   // Least-norm sharing: f_i = force / 3 + a x r_i with A a = moment (sum r_i = 0, so the
   // moments of force / 3 and the forces of a x r_i vanish).
   const Eigen::Vector3d a = A_factor.solve(moment);
-  const ConstVectorView kg = EvalVectorInput(context, kKg), L = EvalVectorInput(context, kL);
-  tau = EvalVectorInput(context, kFeedforward);
+  const ConstVectorView kg = EvalVectorInput(context, InputPortIndex{kKg}),
+                        L = EvalVectorInput(context, InputPortIndex{kL});
+  tau = EvalVectorInput(context, InputPortIndex{kFeedforward});
   for (int i = 0; i < 3; ++i) {
     Eigen::Vector3d f = force / 3 + a.cross(r[i]);
     const Eigen::Vector3d dp = vf.origin - p[i];

@@ -30,10 +30,10 @@ GaussianMixtureRegressionBlock::GaussianMixtureRegressionBlock(
                                   true, false});
   }
   DeclareVectorInputPort("x", regression_.input_size());
-  const OutputPort& y = DeclareVectorOutputPort("y", regression_.output_size(),
-                                                &GaussianMixtureRegressionBlock::CalcOutput,
-                                                DependsOn::AllInputs().Sampled());
-  (void)y;
+  y_ = DeclareVectorOutputPort("y", regression_.output_size(),
+                               &GaussianMixtureRegressionBlock::CalcOutput,
+                               DependsOn::AllInputs().Sampled())
+           .index();
   if (spec.output_kind == learning::RegressionOutputKind::kCholeskyStiffness) {
     DeclareVectorOutputPort("stiffness", 9, &GaussianMixtureRegressionBlock::CalcStiffness,
                             DependsOn::AllInputs().Sampled());
@@ -47,8 +47,8 @@ std::unique_ptr<GaussianMixtureRegressionBlock> GaussianMixtureRegressionBlock::
 }
 
 void GaussianMixtureRegressionBlock::CalcOutput(const Context& context, VectorView y) const {
-  const ConstVectorView x = EvalVectorInput(context, 0);
-  if (c_ >= 0) {
+  const ConstVectorView x = EvalVectorInput(context, InputPortIndex{0});
+  if (c_.is_valid()) {
     regression_.PredictLimited(x, context.get_numeric_parameter_scalar(c_),
                                model_->regression->default_output, y);  // paper 004, eq 26
   } else {
@@ -58,7 +58,7 @@ void GaussianMixtureRegressionBlock::CalcOutput(const Context& context, VectorVi
 
 void GaussianMixtureRegressionBlock::CalcStiffness(const Context& context, VectorView k) const {
   // The Cholesky vector through the block's own output "y" (computed once per input, cached).
-  const ConstVectorView l = get_output_port(0).Eval(context);
+  const ConstVectorView l = get_output_port(y_).Eval(context);
   const Eigen::Matrix3d stiffness = learning::StiffnessFromCholeskyVector(l);  // eq 15
   for (int i = 0; i < 9; ++i) k[i] = stiffness.data()[i];
 }

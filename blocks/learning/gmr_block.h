@@ -34,7 +34,8 @@ class GaussianMixtureRegressionBlock final : public LeafSystem {
 
   std::shared_ptr<const learning::LearnedModel> model_;
   learning::GaussianMixtureRegression regression_;
-  int c_ = -1;  // parameter index of c, -1 for plain GMR
+  ParameterIndex c_;  // the parameter c; invalid for plain GMR
+  OutputPortIndex y_;
 };
 
 }  // namespace handsim
