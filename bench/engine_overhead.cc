@@ -19,7 +19,7 @@
 #include "blocks/math/sum.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
-#include "framework/serial_vector_kernels.h"
+#include "framework/internal/serial_vector_kernels.h"
 #include "framework/simulator.h"
 
 namespace {

@@ -10,7 +10,9 @@ install(TARGETS handsim_framework handsim_blocks handsim_plants handsim_diagrams
 foreach(dir framework blocks plants diagrams analysis)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
-          PATTERN "bullet_internal.h" EXCLUDE)  # the one header that includes Bullet
+          PATTERN "bullet_internal.h" EXCLUDE  # the one header that includes Bullet
+          # The engine's internals (plan, solvers, the attorney to LeafSystem): not public API.
+          PATTERN "internal" EXCLUDE)
 endforeach()
 install(EXPORT handsimTargets NAMESPACE handsim:: FILE handsimTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handsim)

@@ -5,7 +5,7 @@
 
 #include <cstdlib>
 
-#include "framework/ode_solver.h"
+#include "framework/internal/ode_solver.h"
 
 namespace handsim {
 

@@ -2,7 +2,9 @@
 
 #include <sstream>
 
-#include "framework/plan.h"
+#include "framework/check.h"
+#include "framework/internal/leaf_system_attorney.h"
+#include "framework/internal/plan.h"
 #include "framework/system.h"
 
 namespace handsim {
@@ -52,10 +54,10 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   for (size_t i = 0; i < plan->entries.size(); ++i) {
     const SubsystemEntry& e = plan->entries[i];
     if (e.leaf != nullptr) {
-      s.xc.segment(e.xc.offset, e.xc.size) = e.leaf->initial_continuous_state();
+      s.xc.segment(e.xc.offset, e.xc.size) = LeafSystemAttorney::initial_continuous_state(*e.leaf);
       for (int g = 0; g < e.leaf->num_discrete_groups(); ++g)
         s.xd.segment(e.xd_groups[g].offset, e.xd_groups[g].size) =
-            e.leaf->initial_discrete_state(g);
+            LeafSystemAttorney::initial_discrete_state(*e.leaf, g);
       for (int p = 0; p < e.leaf->num_parameters(); ++p) {
         const Matrix& v = e.leaf->get_parameter_spec(ParameterIndex(p)).default_value;
         s.parameters.segment(e.parameter_offset[p], v.size()) =
@@ -180,10 +182,8 @@ void Context::SetNumericParameter(ParameterIndex index, const Matrix& value) {
   for (Eigen::Index i = 0; i < value.size(); ++i) {
     const double x = value.data()[i];
     if (!spec.Contains(x)) {
-      std::ostringstream msg;
-      msg << "parameter '" << name << "'" << unit << ": " << x << " is outside its valid range "
-          << spec.RangeText();
-      throw DiagramError(msg.str());
+      throw DiagramError("parameter '" + name + "'" + unit + ": " + FormatNumber(x) +
+                         " is outside its valid range " + spec.RangeText());
     }
   }
   Eigen::Map<Vector>(const_cast<double*>(v.data()), v.size()) =

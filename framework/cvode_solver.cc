@@ -8,7 +8,7 @@
 
 #include <cstdlib>
 
-#include "framework/ode_solver.h"
+#include "framework/internal/ode_solver.h"
 
 namespace handsim {
 

@@ -1,6 +1,6 @@
 #include "framework/diagram.h"
 
-#include "framework/plan.h"
+#include "framework/internal/plan.h"
 
 namespace handsim {
 

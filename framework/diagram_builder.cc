@@ -3,7 +3,7 @@
 #include <set>
 
 #include "framework/abstract_value.h"
-#include "framework/plan.h"
+#include "framework/internal/plan.h"
 
 namespace handsim {
 

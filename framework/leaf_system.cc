@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "framework/check.h"
-#include "framework/plan.h"
+#include "framework/internal/plan.h"
 
 namespace handsim {
 
@@ -12,6 +12,17 @@ LeafSystem::~LeafSystem() = default;
 std::shared_ptr<const Plan> LeafSystem::GetPlan() const {
   std::call_once(plan_once_, [this] { plan_ = Plan::Compile(*this); });
   return plan_;
+}
+
+void LeafSystem::CalcTimeDerivatives(const Context& context, VectorView derivatives) const {
+  if (&context.system() != this)
+    throw DiagramError("CalcTimeDerivatives of '" + GetDisplayName() +
+                       "' was given a context of '" + context.system().GetDisplayName() + "'");
+  if (derivatives.size() != num_continuous_states())
+    throw DiagramError("CalcTimeDerivatives of '" + GetDisplayName() + "': it has " +
+                       std::to_string(num_continuous_states()) + " continuous states, not " +
+                       std::to_string(derivatives.size()));
+  DoCalcTimeDerivatives(context, derivatives);
 }
 
 void LeafSystem::DoCalcTimeDerivatives(const Context&, VectorView derivatives) const {

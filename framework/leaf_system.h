@@ -9,8 +9,8 @@
 //       DeclareContinuousState(2);
 //       DeclareVectorOutputPort("angle", 1, &Motor::CalcAngle, DependsOn::NoInputs());
 //     }
-//     void DoCalcTimeDerivatives(const Context& c, VectorView xdot) const override { ... }
 //    private:
+//     void DoCalcTimeDerivatives(const Context& c, VectorView xdot) const override { ... }
 //     void CalcAngle(const Context& c, VectorView y) const { y[0] = c.get_continuous_state()[0]; }
 //   };
 #pragma once
@@ -64,42 +64,22 @@ class LeafSystem : public System {
   bool is_diagram() const final { return false; }
   std::shared_ptr<const Plan> GetPlan() const override;
 
-  // ---- What the framework calls (public so the engine and tests can reach them) ----
-  /// d/dt of the continuous state. The default is for systems without continuous state.
-  virtual void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const;
+  /// d/dt of the continuous state into `derivatives` (num_continuous_states() doubles), for a
+  /// `context` of this leaf. Throws DiagramError for another system's context or a wrong size,
+  /// then calls DoCalcTimeDerivatives. (The engine calls the hook directly, through
+  /// LeafSystemAttorney: its contexts and sizes are right by construction.)
+  void CalcTimeDerivatives(const Context& context, VectorView derivatives) const;
 
   int num_continuous_states() const { return static_cast<int>(initial_continuous_.size()); }
-  const Vector& initial_continuous_state() const { return initial_continuous_; }
   int num_discrete_groups() const { return static_cast<int>(initial_discrete_.size()); }
-  const Vector& initial_discrete_state(int group) const { return initial_discrete_.at(group); }
   int num_abstract_states() const { return static_cast<int>(initial_abstract_.size()); }
-  const AbstractValue& initial_abstract_state(int i) const { return *initial_abstract_.at(i); }
   int num_records() const { return static_cast<int>(initial_records_.size()); }
-  const AbstractValue& initial_record(int i) const { return *initial_records_.at(i); }
-
-  const VectorOutputCalc& vector_output_calc(int port) const { return output_calcs_[port].vector; }
-  /// For an output declared by DeclareVectorOutputSlice: the output that computes it (never a
-  /// slice itself) and where in it the slice starts. -1 and 0 for every other output.
-  int output_slice_of(int port) const { return output_calcs_[port].slice_of; }
-  int output_slice_start(int port) const { return output_calcs_[port].slice_start; }
-  const AbstractOutputCalc& abstract_output_calc(int port) const {
-    return output_calcs_[port].abstract;
-  }
-  const AbstractValue* abstract_output_model(int port) const {
-    return output_calcs_[port].model.get();
-  }
-  /// For an abstract input port: a model of the value type, to allocate fixed values.
-  const std::vector<EventSpec>& events() const { return events_; }
-  const std::vector<WitnessSpec>& witnesses() const { return witnesses_; }
-  const DiscreteUpdateHandler& discrete_handler(int i) const { return discrete_handlers_[i]; }
-  const UnrestrictedUpdateHandler& unrestricted_handler(int i) const {
-    return unrestricted_handlers_[i];
-  }
-  const PublishHandler& publish_handler(int i) const { return publish_handlers_[i]; }
-  const JacobianCalc& jacobian_calc() const { return jacobian_; }
 
  protected:
   LeafSystem() = default;
+
+  /// The hook behind CalcTimeDerivatives. The default is for systems without continuous state.
+  virtual void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const;
 
   // ---- Ports ----
   const InputPort& DeclareVectorInputPort(std::string name, int size);
@@ -232,6 +212,7 @@ class LeafSystem : public System {
   }
 
  private:
+  friend class LeafSystemAttorney;  // the engine's access (framework/internal/)
   struct OutputCalcEntry {
     VectorOutputCalc vector;
     AbstractOutputCalc abstract;

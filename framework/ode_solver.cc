@@ -1,4 +1,4 @@
-#include "framework/ode_solver.h"
+#include "framework/internal/ode_solver.h"
 
 namespace handsim {
 

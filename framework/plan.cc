@@ -1,4 +1,4 @@
-#include "framework/plan.h"
+#include "framework/internal/plan.h"
 
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
@@ -12,6 +12,7 @@
 
 #include "framework/context.h"
 #include "framework/diagram.h"
+#include "framework/internal/leaf_system_attorney.h"
 
 namespace handsim {
 
@@ -68,7 +69,7 @@ class Compiler {
       e.leaf = &leaf;
       plan_->num_xc += leaf.num_continuous_states();
       for (int g = 0; g < leaf.num_discrete_groups(); ++g) {
-        const int n = static_cast<int>(leaf.initial_discrete_state(g).size());
+        const int n = static_cast<int>(LeafSystemAttorney::initial_discrete_state(leaf, g).size());
         e.xd_groups.push_back({plan_->num_xd, n});
         plan_->num_xd += n;
       }
@@ -80,19 +81,20 @@ class Compiler {
       }
       e.abstract_state_begin = plan_->num_abstract_states;
       for (int i = 0; i < leaf.num_abstract_states(); ++i)
-        plan_->abstract_state_models.push_back(&leaf.initial_abstract_state(i));
+        plan_->abstract_state_models.push_back(
+            &LeafSystemAttorney::initial_abstract_state(leaf, i));
       plan_->num_abstract_states += leaf.num_abstract_states();
       e.record_begin = plan_->num_records;
       for (int i = 0; i < leaf.num_records(); ++i)
-        plan_->record_models.push_back(&leaf.initial_record(i));
+        plan_->record_models.push_back(&LeafSystemAttorney::initial_record(leaf, i));
       plan_->num_records += leaf.num_records();
       for (int p = 0; p < leaf.num_output_ports(); ++p) {
         const OutputPort& port = leaf.get_output_port(p);
         PortSource& src = e.outputs[p];
-        if (const int whole = leaf.output_slice_of(p); whole >= 0) {
+        if (const int whole = LeafSystemAttorney::output_slice_of(leaf, p); whole >= 0) {
           // A view into its whole output (declared before it): same node, same cache.
           src = e.outputs[whole];
-          src.offset += leaf.output_slice_start(p);
+          src.offset += LeafSystemAttorney::output_slice_start(leaf, p);
           src.size = port.size();
           continue;
         }
@@ -107,7 +109,8 @@ class Compiler {
         } else {
           src.vector = false;
           src.abstract = plan_->num_abstract_outputs++;
-          plan_->abstract_output_models.push_back(leaf.abstract_output_model(p));
+          plan_->abstract_output_models.push_back(
+              LeafSystemAttorney::abstract_output_model(leaf, p));
         }
       }
       if (leaf.num_continuous_states() > 0) plan_->derivative_entries.push_back(index);
@@ -189,7 +192,8 @@ class Compiler {
       if (e.leaf == nullptr) continue;
       const LeafSystem& leaf = *e.leaf;
       for (int p = 0; p < leaf.num_output_ports(); ++p) {
-        if (leaf.output_slice_of(p) >= 0) continue;  // its whole output's node has the edges
+        if (LeafSystemAttorney::output_slice_of(leaf, p) >= 0)
+          continue;  // its whole output's node has the edges
         const DependsOn& deps = leaf.get_output_port(p).depends_on();
         std::vector<int> inputs;
         if (deps.all()) {
@@ -239,10 +243,10 @@ class Compiler {
       sampled_node[*it] = sampled;
       continuous_node[*it] = continuous_only;
       time_node[*it] = time_only;
-      plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
-                                   src.size, src.vector, static_cast<int>(*it), sampled,
-                                   continuous_only, time_only,
-                                   src.vector ? &leaf.vector_output_calc(n.port) : nullptr});
+      plan_->eval_order.push_back(
+          {n.entry, n.port, src.vector ? src.offset : src.abstract, src.size, src.vector,
+           static_cast<int>(*it), sampled, continuous_only, time_only,
+           src.vector ? &LeafSystemAttorney::vector_output_calc(leaf, n.port) : nullptr});
     }
     plan_->output_nodes.resize(nodes_.size());
     for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
@@ -271,7 +275,8 @@ class Compiler {
     for (int e : plan_->derivative_entries) start(e);
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const LeafSystem* leaf = plan_->entries[i].leaf;
-      if (leaf != nullptr && !leaf->witnesses().empty()) start(static_cast<int>(i));
+      if (leaf != nullptr && !LeafSystemAttorney::witnesses(*leaf).empty())
+        start(static_cast<int>(i));
     }
     while (!stack.empty()) {
       const int node = stack.back();
@@ -352,7 +357,7 @@ class Compiler {
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const LeafSystem* leaf = plan_->entries[i].leaf;
       if (leaf == nullptr) continue;
-      for (const EventSpec& ev : leaf->events()) {
+      for (const EventSpec& ev : LeafSystemAttorney::events(*leaf)) {
         EventEntry entry{static_cast<int>(i), ev};
         switch (ev.trigger) {
           case EventTrigger::kPeriodic:
@@ -366,7 +371,7 @@ class Compiler {
             break;
         }
       }
-      for (size_t w = 0; w < leaf->witnesses().size(); ++w)
+      for (size_t w = 0; w < LeafSystemAttorney::witnesses(*leaf).size(); ++w)
         plan_->witnesses.push_back({static_cast<int>(i), static_cast<int>(w)});
     }
   }
@@ -410,7 +415,7 @@ void ComputeOutput(ContextStorage& s, int node) {
   const EvalStep& step = s.plan->output_nodes[node];
   const Context& view = *s.views[step.entry];
   if (!step.vector) {
-    s.plan->entries[step.entry].leaf->abstract_output_calc(step.port)(
+    LeafSystemAttorney::abstract_output_calc(*s.plan->entries[step.entry].leaf, step.port)(
         view, s.abstract_outputs[step.offset].get());
     s.port_versions[node] = s.version;
     return;
@@ -427,8 +432,8 @@ void ComputeTimeDerivatives(ContextStorage& s) {
   const Plan& plan = *s.plan;
   for (int e : plan.derivative_entries) {
     const SubsystemEntry& entry = plan.entries[e];
-    entry.leaf->DoCalcTimeDerivatives(*s.views[e],
-                                      VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
+    LeafSystemAttorney::DoCalcTimeDerivatives(
+        *entry.leaf, *s.views[e], VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
   }
   ConstVectorView all(s.xcdot_active, plan.num_xc);
   if (!all.allFinite()) {

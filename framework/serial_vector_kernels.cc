@@ -1,4 +1,4 @@
-#include "framework/serial_vector_kernels.h"
+#include "framework/internal/serial_vector_kernels.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "framework/ode_solver.h"
-#include "framework/plan.h"
-#include "framework/serial_vector_kernels.h"
+#include "framework/internal/leaf_system_attorney.h"
+#include "framework/internal/ode_solver.h"
+#include "framework/internal/plan.h"
+#include "framework/internal/serial_vector_kernels.h"
 
 namespace handsim {
 
@@ -144,7 +145,7 @@ class Simulator::Impl {
     scratch_ = N_VNew_Serial(plan_.num_xc, sunctx_);
     std::vector<int> directions;
     for (const WitnessEntry& w : plan_.witnesses) {
-      switch (plan_.entries[w.entry].leaf->witnesses()[w.witness].direction) {
+      switch (LeafSystemAttorney::witnesses(*plan_.entries[w.entry].leaf)[w.witness].direction) {
         case WitnessDirection::kRising:
           directions.push_back(1);
           break;
@@ -156,8 +157,9 @@ class Simulator::Impl {
           break;
       }
     }
-    const bool jacobian = plan_.entries[0].leaf != nullptr &&
-                          static_cast<bool>(plan_.entries[0].leaf->jacobian_calc());
+    const bool jacobian =
+        plan_.entries[0].leaf != nullptr &&
+        static_cast<bool>(LeafSystemAttorney::jacobian_calc(*plan_.entries[0].leaf));
     integrator_ = MakeOdeSolver(config_, &hooks_, y_, sunctx_, s_.time, directions, jacobian);
   }
 
@@ -247,7 +249,7 @@ class Simulator::Impl {
   void RunDiscrete(const EventEntry& e) {
     const SubsystemEntry& entry = plan_.entries[e.entry];
     DiscreteValues next(s_.xd_next.data(), &entry.xd_groups);
-    entry.leaf->discrete_handler(e.spec.handler)(*s_.views[e.entry], &next);
+    LeafSystemAttorney::discrete_handler(*entry.leaf, e.spec.handler)(*s_.views[e.entry], &next);
     ++stats_.discrete_updates;
   }
 
@@ -266,12 +268,13 @@ class Simulator::Impl {
     const SubsystemEntry& entry = plan_.entries[entry_index];
     Context& view = *s_.views[entry_index];
     State state(&view);
-    entry.leaf->unrestricted_handler(handler)(view, &state);
+    LeafSystemAttorney::unrestricted_handler(*entry.leaf, handler)(view, &state);
     ++stats_.unrestricted_updates;
   }
 
   void RunPublish(const EventEntry& e) {
-    plan_.entries[e.entry].leaf->publish_handler(e.spec.handler)(*s_.views[e.entry]);
+    LeafSystemAttorney::publish_handler(*plan_.entries[e.entry].leaf,
+                                        e.spec.handler)(*s_.views[e.entry]);
     ++stats_.publishes;
   }
 
@@ -319,7 +322,8 @@ class Simulator::Impl {
       if (roots_[i] == 0) continue;
       ++stats_.witness_triggers;
       const WitnessEntry& w = plan_.witnesses[i];
-      const int handler = plan_.entries[w.entry].leaf->witnesses()[w.witness].handler;
+      const int handler =
+          LeafSystemAttorney::witnesses(*plan_.entries[w.entry].leaf)[w.witness].handler;
       if (handler >= 0) RunUnrestricted(w.entry, handler);
     }
   }

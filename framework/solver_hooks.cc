@@ -1,7 +1,8 @@
 #include <algorithm>
 
-#include "framework/ode_solver.h"
-#include "framework/plan.h"
+#include "framework/internal/leaf_system_attorney.h"
+#include "framework/internal/ode_solver.h"
+#include "framework/internal/plan.h"
 
 namespace handsim {
 
@@ -58,7 +59,8 @@ int SolverHooks::Roots(double t, N_Vector y, double* g) {
     const Plan& plan = *storage->plan;
     for (size_t i = 0; i < plan.witnesses.size(); ++i) {
       const WitnessEntry& w = plan.witnesses[i];
-      g[i] = plan.entries[w.entry].leaf->witnesses()[w.witness].guard(*storage->views[w.entry]);
+      g[i] = LeafSystemAttorney::witnesses(*plan.entries[w.entry].leaf)[w.witness].guard(
+          *storage->views[w.entry]);
     }
     return 0;
   } catch (...) {
@@ -71,7 +73,8 @@ int SolverHooks::Jacobian(double t, N_Vector y, double* J, int n) {
   try {
     ActiveState active(*storage, t, y, nullptr);
     const Plan& plan = *storage->plan;
-    plan.entries[0].leaf->jacobian_calc()(*storage->views[0], Eigen::Map<Matrix>(J, n, n));
+    LeafSystemAttorney::jacobian_calc (*plan.entries[0].leaf)(*storage->views[0],
+                                                              Eigen::Map<Matrix>(J, n, n));
     return 0;
   } catch (...) {
     error = std::current_exception();

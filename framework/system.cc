@@ -9,7 +9,7 @@
 #include "framework/check.h"
 #include "framework/context.h"
 #include "framework/diagram.h"
-#include "framework/plan.h"
+#include "framework/internal/plan.h"
 
 namespace handsim {
 

@@ -22,9 +22,9 @@ class MassSpringDamper final : public LeafSystem {
   const InputPort& get_force_input_port() const { return get_input_port("force"); }
   const OutputPort& get_position_output_port() const { return get_output_port("position"); }
   const OutputPort& get_velocity_output_port() const { return get_output_port("velocity"); }
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcPosition(const Context& context, VectorView y) const;
   void CalcVelocity(const Context& context, VectorView y) const;
   ParameterIndex mass_, stiffness_, damping_;

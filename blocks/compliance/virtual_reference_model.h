@@ -46,8 +46,6 @@ class VirtualReferenceModel final : public LeafSystem {
                                  double initial_r_r_dot = 0, bool demand_derivative_inputs = false,
                                  bool G_f_input = false);
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
   bool has_G_f_input() const { return g_f_input_.is_valid(); }
   ParameterIndex K_s_index() const { return k_s_; }
@@ -72,6 +70,7 @@ class VirtualReferenceModel final : public LeafSystem {
       double sensor_newtons_per_volt = kPaperSensorNewtonsPerVolt);
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcRr(const Context& context, VectorView y) const;
   void CalcRrDot(const Context& context, VectorView y) const;
 

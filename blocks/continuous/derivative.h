@@ -14,10 +14,10 @@ class Derivative final : public LeafSystem {
   /// start without that kick. The parameter "tau" [s] must be > 0.
   explicit Derivative(double tau, int size = 1);
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   ParameterIndex tau_index() const { return tau_; }
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcOutput(const Context& context, VectorView y) const;
   ParameterIndex tau_;
 };

@@ -10,9 +10,9 @@ class Integrator final : public LeafSystem {
  public:
   explicit Integrator(int size = 1);
   explicit Integrator(const Vector& initial_value);
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcOutput(const Context& context, VectorView y) const;
 };
 

@@ -20,8 +20,6 @@ class LinearSystem final : public LeafSystem {
   LinearSystem(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D,
                const Vector& initial_state = Vector());
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-
   int num_states() const { return num_states_; }
   int num_inputs() const { return num_inputs_; }
   int num_outputs() const { return num_outputs_; }
@@ -33,6 +31,7 @@ class LinearSystem final : public LeafSystem {
   ParameterIndex d_index() const { return d_; }
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcOutput(const Context& context, VectorView y) const;
   void CalcJacobian(const Context& context, Eigen::Ref<Matrix> jacobian) const;
 

@@ -21,8 +21,6 @@ class TransferFunction final : public LeafSystem {
   /// For tunable dynamics use LinearSystem. The state starts at zero (the zero-state response).
   TransferFunction(std::vector<double> numerator, std::vector<double> denominator);
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-
   /// The degree n of the denominator: the number of states.
   int order() const { return static_cast<int>(alpha_.size()); }
   bool has_direct_feedthrough() const { return feedthrough_; }
@@ -30,6 +28,7 @@ class TransferFunction final : public LeafSystem {
   const std::vector<double>& denominator() const { return denominator_; }
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcOutput(const Context& context, VectorView y) const;
 
   std::vector<double> numerator_, denominator_;  // as given, leading numerator zeros removed

@@ -60,13 +60,12 @@ class PidController final : public LeafSystem {
   /// saturated, so the integral does not wind up.
   explicit PidController(const PidGains& gains, const PidUnits& units = {});
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-
   static constexpr int kIntegralState = 0;
   static constexpr int kFilterState = 1;
   const internal::PidParameterIndices& parameter_indices() const { return p_; }
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   double Unsaturated(const Context& context, double error) const;
   double Saturated(const Context& context, double v) const;
   void CalcOutput(const Context& context, VectorView u) const;

@@ -4,5 +4,13 @@ cmake_minimum_required(VERSION 3.25)
 project(handsim_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(handsim 0.1 REQUIRED)
+# The installed package is the public API only: the engine's internal headers
+# (framework/internal/) are not installed. Fail if this project could include one.
+get_target_property(handsim_include_dirs handsim::framework INTERFACE_INCLUDE_DIRECTORIES)
+foreach(dir IN LISTS handsim_include_dirs)
+  if(EXISTS "${dir}/framework/internal")
+    message(FATAL_ERROR "handsim's internal headers are visible in ${dir}/framework/internal")
+  endif()
+endforeach()
 add_executable(handsim_consumer main.cc)
 target_link_libraries(handsim_consumer PRIVATE handsim::framework handsim::blocks)

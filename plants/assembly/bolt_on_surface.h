@@ -78,11 +78,10 @@ class BoltOnSurface final : public LeafSystem {
   /// Throws DiagramError for contact parameters outside their ranges.
   explicit BoltOnSurface(const BoltOnSurfaceOptions& options = {});
 
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
-
   static constexpr int kX = 0, kY = 1, kVx = 2, kVy = 3, kDepth = 4, kRotation = 5;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   Eigen::Vector2d Hole(const Context& context) const;
   HoleContactParameters Contact(const Context& context, double pressing_force) const;
   double SurfaceForce(const Context& context) const;

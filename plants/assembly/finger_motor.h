@@ -49,12 +49,12 @@ class FingerMotor final : public LeafSystem {
   const InputPort& get_voltage_input_port() const { return get_input_port("voltage"); }
   const OutputPort& get_angle_output_port() const { return get_output_port("angle"); }
   const OutputPort& get_speed_output_port() const { return get_output_port("speed"); }
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The parameters as set in `context` (the initial state fields are the block's defaults).
   FingerMotorParameters GetParameters(const Context& context) const;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcAngle(const Context& context, VectorView y) const;
   void CalcSpeed(const Context& context, VectorView y) const;
   void CalcCurrent(const Context& context, VectorView y) const;

@@ -61,7 +61,6 @@ class BerulFinger final : public LeafSystem {
   const OutputPort& get_qd_output_port() const { return get_output_port("qd"); }
   const OutputPort& get_r_output_port() const { return get_output_port("r"); }
   const OutputPort& get_r_dot_output_port() const { return get_output_port("r_dot"); }
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
   /// The model as set in `context` (parameters may differ from the constructor's).
   berul::PlanarChain GetChain(const Context& context) const;
@@ -76,6 +75,7 @@ class BerulFinger final : public LeafSystem {
   berul::CoupledChainView GetChainView(const Context& context) const;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcQ(const Context& context, VectorView y) const;
   void CalcQd(const Context& context, VectorView y) const;
   void CalcLinkAngles(const Context& context, VectorView y) const;

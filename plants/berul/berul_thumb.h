@@ -127,7 +127,6 @@ class BerulThumb final : public LeafSystem {
   const OutputPort& get_qd_output_port() const { return get_output_port("qd"); }
   const OutputPort& get_r_output_port() const { return get_output_port("r"); }
   const OutputPort& get_r_dot_output_port() const { return get_output_port("r_dot"); }
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   /// The model as set in `context`.
   berul::ThumbModel GetModel(const Context& context) const;
   /// The same read in place from the context's parameters (valid while `context` lives).
@@ -135,6 +134,7 @@ class BerulThumb final : public LeafSystem {
   berul::FrictionParameters GetFriction(const Context& context, int dof) const;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcQ(const Context& context, VectorView y) const;
   void CalcQd(const Context& context, VectorView y) const;
   void CalcLinkAngles(const Context& context, VectorView y) const;

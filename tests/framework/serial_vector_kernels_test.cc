@@ -2,7 +2,7 @@
 // (N_V*_Serial, called directly), on random vectors: the same values to the last bit for every
 // operation the kernels replace, with the coefficients the library treats specially (1, -1,
 // a = b, a = -b) and outputs that are also inputs.
-#include "framework/serial_vector_kernels.h"
+#include "framework/internal/serial_vector_kernels.h"
 
 #include <catch2/catch.hpp>
 #include <random>

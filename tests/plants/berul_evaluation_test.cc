@@ -261,7 +261,7 @@ TEST_CASE("the finger's derivatives follow a gravity changed in the context") {
     const JointVector expected =
         -JointVector(MassMatrix(chain, q).llt().solve(GravityTorque(chain, q)));
     Vector xdot(4);
-    finger.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 4));
+    finger.CalcTimeDerivatives(*context, VectorView(xdot.data(), 4));
     CHECK(xdot[0] == 0.0);
     CHECK(xdot[1] == 0.0);
     CHECK((xdot.tail<2>() - expected).norm() <= 1e-12 * expected.norm());

@@ -268,7 +268,7 @@ TEST_CASE("with environment inputs the bolt drops in when the force falls below 
   for (const Case& k : {Case{f, 0.0}, Case{0.6 * f, 0.0}, Case{0.25 * f, 0.5}, Case{0.0, 1.0}}) {
     INFO("environment force " << k.environment_force);
     FixEnvironment(plant, context.get(), k.environment_force, Eigen::Vector2d::Zero());
-    plant.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 6));
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 6));
     CHECK(xdot[BoltOnSurface::kDepth] == Approx(k.unsupported * f / c_z).margin(1e-15));
     CHECK(plant.get_output_port("force").Eval(*context)[0] == Approx(k.environment_force));
   }

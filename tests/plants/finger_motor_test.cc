@@ -125,7 +125,7 @@ TEST_CASE("at a constant voltage the free joint settles at the no-load speed of 
     context->FixInputPort(0, Vector::Constant(1, V));
     context->FixInputPort(1, Vector::Zero(1));
     Vector xdot(3);
-    alone.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 3));
+    alone.CalcTimeDerivatives(*context, VectorView(xdot.data(), 3));
     CHECK(std::abs(xdot[0]) < 1e-12 * V / p.inductance);
     CHECK(xdot[1] == speed);
     CHECK(std::abs(xdot[2]) < 1e-12 * TorquePerAmpere(p) * current / ReflectedInertia(p));
@@ -266,7 +266,7 @@ TEST_CASE("the servoed joint is a spring of the commanded stiffness about the co
       mc->FixInputPort(0, Vector::Constant(1, V));
       mc->FixInputPort(1, Vector::Constant(1, loads[run]));
       Vector xdot(3);
-      motor.DoCalcTimeDerivatives(*mc, VectorView(xdot.data(), 3));
+      motor.CalcTimeDerivatives(*mc, VectorView(xdot.data(), 3));
       CHECK(std::abs(xdot[0]) < 1e-12 * std::abs(V) / p.inductance);
       CHECK(std::abs(xdot[2]) < 1e-12);
 
