@@ -12,7 +12,9 @@ foreach(dir framework solvers blocks plants learning diagrams analysis)
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
           PATTERN "bullet_internal.h" EXCLUDE  # the one header that includes Bullet
           PATTERN "robot_model_impl.h" EXCLUDE  # the one that includes KDL
-          PATTERN "models" EXCLUDE)  # URDF data: installed below, under share/
+          PATTERN "models" EXCLUDE  # URDF data: installed below, under share/
+          # The engine's internals (plan, solvers, the attorney to LeafSystem): not public API.
+          PATTERN "internal" EXCLUDE)
 endforeach()
 # The robot descriptions (URDF) of plants/robots: RobotModelPath() finds them here when the
 # source tree is gone.
