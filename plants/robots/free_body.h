@@ -25,9 +25,9 @@ class FreeBody final : public LeafSystem {
   /// (6) = [v; w]. Parameters "mass" [kg], "inertia" [kg*m^2] (principal moments, body axes,
   /// triangle inequality checked at construction), "gravity" [m/s^2].
   explicit FreeBody(const FreeBodyOptions& options = {});
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcPose(const Context& context, VectorView pose) const;
   void CalcVelocity(const Context& context, VectorView velocity) const;
   ParameterIndex mass_, inertia_, gravity_;

@@ -63,7 +63,6 @@ class RigidBodyTreePlant final : public LeafSystem {
 
   const RobotModel& model() const { return *model_; }
   int num_joints() const { return n_; }
-  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   /// The terms at the context's state (computed once per state).
   const RigidBodyTreeTerms& Terms(const Context& context) const;
   /// Index of a frame link in RigidBodyTreeTerms::evaluation.frames.
@@ -72,6 +71,7 @@ class RigidBodyTreePlant final : public LeafSystem {
   void LimitTorque(const Context& context, const double* q, const double* qd, double* tau) const;
 
  private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcTerms(const Context& context, RigidBodyTreeTerms* terms) const;
   void CalcState(const Context& context, VectorView y) const;
   void CalcGravityTorque(const Context& context, VectorView y) const;

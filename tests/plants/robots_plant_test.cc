@@ -161,10 +161,10 @@ TEST_CASE("joint damping, limit springs, saturation and wrenches act as their pa
     context->FixInputPort(0, Vector::Constant(1, 5.0));
     context->FixInputPort(1, Vector::Zero(6));
     Vector xdot(2);
-    plant.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
     CHECK(xdot[1] == Approx(0.3 / Ip).epsilon(1e-12));
     context->SetNumericParameter(plant.GetParameterIndex("effort_limits"), 10.0);
-    plant.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
     CHECK(xdot[1] == Approx(5.0 / Ip).epsilon(1e-12));
   }
   SECTION("a force at the bob turns the pendulum by its lever arm, a torque directly") {
@@ -177,7 +177,7 @@ TEST_CASE("joint damping, limit springs, saturation and wrenches act as their pa
     w[5] = 0.02;  // a pure torque about z
     context->FixInputPort(1, w);
     Vector xdot(2);
-    plant.DoCalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 2));
     CHECK(xdot[1] == Approx((l * std::sin(0.4) * 1.5 + 0.02) / Ip).epsilon(1e-12));
     // The exported frame: position by trigonometry, velocity zero at rest.
     const ConstVectorView p = plant.get_output_port("bob_position").Eval(*context);
