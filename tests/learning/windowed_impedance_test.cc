@@ -102,7 +102,7 @@ TEST_CASE("windowed estimation respects the bounds of eq 14 when the truth viola
   CHECK(w.stiffness(0, 0) == Approx(200.0).epsilon(1e-6));
 }
 
-TEST_CASE("a window without motion keeps the previous K and recovers x_r; bad windows are refused") {
+TEST_CASE("a window without motion keeps the previous K and recovers x_r, and bad windows are refused") {
   const Piece truth{Eigen::Vector3d(100, 200, 300).asDiagonal(), {0.1, 0.0, 0.05}};
   Eigen::MatrixXd x, f;
   Synthesise({truth}, 50, 0.0, x, f, 9);
