@@ -246,6 +246,9 @@ int AgreeOnCode(const Ranks& r, int code) {
   return code;
 }
 
+// Every run is done, some with status "failed".
+constexpr int kSomeRunsFailed = 3;
+
 int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
   const bool speaker = ranks.rank == 0;
   auto report = [&](const std::string& what) {
@@ -296,8 +299,22 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
       for (const SimulatorConfigField& f : SimulatorConfigFields())
         settings += " " + std::string(f.key) + "=" + f.Text(plan.base.simulator);
       settings += "\n";
-      journal =
-          std::make_unique<Journal>(journal_path, HashText(spec.Normalized() + settings), runs);
+      journal = std::make_unique<Journal>(journal_path, HashText(spec.Normalized() + settings),
+                                          runs, options.retry_failed);
+      // A new journal starts a new batch in this folder: what an earlier one left (its summary,
+      // its runs' logs) is not this batch's and goes.
+      if (journal->created() && std::filesystem::exists(summary_path)) {
+        std::filesystem::remove(summary_path);
+        std::filesystem::remove_all(out_dir + "/runs");
+      }
+      if (!journal->retried().empty()) {
+        std::string ids;
+        for (std::size_t i = 0; i < journal->retried().size() && i < 20; ++i)
+          ids += (i ? ", " : "") + std::to_string(journal->retried()[i]);
+        if (journal->retried().size() > 20) ids += ", ...";
+        report("retrying " + std::to_string(journal->retried().size()) + " failed runs (" + ids +
+               ")");
+      }
     } catch (const JournalMismatch& e) {
       report(e.what());
       code = 2;
@@ -410,6 +427,19 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
       report("interrupted: " + std::to_string(journal->done_count()) + " of " +
              std::to_string(runs) + " runs done, in " + summary_path +
              "; rerun the same command to resume");
+    const long long failed = journal->failed_count();
+    std::string line = std::to_string(journal->done_count()) + " runs done, " +
+                       std::to_string(failed) + " failed";
+    if (!journal->retried().empty()) {
+      long long again = 0;
+      for (long long id : journal->retried()) again += journal->done()[id] == Journal::kFailed;
+      line += " (of the " + std::to_string(journal->retried().size()) + " retried, " +
+              std::to_string(again) + " failed again)";
+    }
+    report(line + (failed ? "; see the status and error columns of " + summary_path
+                          : "; summary in " + summary_path) +
+           (failed && !options.retry_failed ? " (--retry-failed runs them again)" : ""));
+    if (code == 0 && !interrupted && failed > 0) code = kSomeRunsFailed;
   }
   code = AgreeOnCode(ranks, code);
   if (code == 0 && interrupted) code = 128 + interrupted;

@@ -1,6 +1,7 @@
 #include "analysis/journal.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -98,10 +99,38 @@ long long RowRunId(const std::string& row) {
   return id;
 }
 
-Journal::Journal(std::string path, const std::string& spec_hash, long long runs)
-    : path_(std::move(path)), done_(static_cast<std::size_t>(runs), 0) {
+std::string RowStatus(const std::string& row) {
+  // Fields are numbers except the error, which is quoted (with doubled quotes) when not empty.
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (char c : row) {
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      fields.emplace_back();
+    else
+      fields.back() += c;
+  }
+  return fields.size() >= 2 ? fields[fields.size() - 2] : std::string();
+}
+
+Journal::Journal(std::string path, const std::string& spec_hash, long long runs,
+                 bool retry_failed)
+    : path_(std::move(path)), done_(static_cast<std::size_t>(runs), kNotDone) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) IoError("cannot open", path_);
+  // Two batches in one folder would run the same runs twice: the second is refused.
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (error == EWOULDBLOCK)
+      throw JournalMismatch("another handsim batch is writing " + path_ +
+                            " (it holds the journal's lock): wait until it ends, or give this "
+                            "batch another out folder");
+    errno = error;
+    IoError("cannot lock", path_);
+  }
   const std::string header =
       std::string(kMagic) + " spec=" + spec_hash + " runs=" + std::to_string(runs);
   bool first = true, header_ok = false;
@@ -121,8 +150,10 @@ Journal::Journal(std::string path, const std::string& spec_hash, long long runs)
       if (bad_line == 0) bad_line = line_number;
       return;
     }
-    if (!done_[id]) ++done_count_;
-    done_[id] = 1;
+    if (done_[id] == kNotDone) ++done_count_;
+    if (done_[id] == kFailed) --failed_count_;
+    done_[id] = RowStatus(text) == "failed" ? kFailed : kOk;
+    if (done_[id] == kFailed) ++failed_count_;
   });
   if (!first && !header_ok) {
     ::close(fd_);
@@ -143,6 +174,16 @@ Journal::Journal(std::string path, const std::string& spec_hash, long long runs)
     const std::string line = header + "\n";
     WriteAll(fd_, line.data(), line.size(), path_);
     if (::fsync(fd_) != 0) IoError("cannot sync", path_);
+    created_ = true;
+  }
+  if (retry_failed) {
+    for (long long id = 0; id < runs; ++id) {
+      if (done_[id] != kFailed) continue;
+      done_[id] = kNotDone;
+      retried_.push_back(id);
+    }
+    done_count_ -= failed_count_;
+    failed_count_ = 0;
   }
   last_sync_ = std::chrono::steady_clock::now();
 }
@@ -161,9 +202,11 @@ void Journal::Append(const std::string& row) {
   WriteAll(fd_, line.data(), line.size(), path_);
   dirty_ = true;
   const long long id = RowRunId(row);
-  if (id >= 0 && id < static_cast<long long>(done_.size()) && !done_[id]) {
-    done_[id] = 1;
-    ++done_count_;
+  if (id >= 0 && id < static_cast<long long>(done_.size())) {
+    if (done_[id] == kNotDone) ++done_count_;
+    if (done_[id] == kFailed) --failed_count_;
+    done_[id] = RowStatus(row) == "failed" ? kFailed : kOk;
+    if (done_[id] == kFailed) ++failed_count_;
   }
   const auto now = std::chrono::steady_clock::now();
   if (now - last_sync_ > std::chrono::seconds(1)) {
@@ -201,7 +244,8 @@ void WriteSummary(const std::string& journal_path, const std::string& summary_pa
     ::close(in);
     throw;
   }
-  // Stable: of two rows of one id (two ranks racing a resume), the first written wins.
+  // Stable: of two rows of one id the latest written wins (a retried run; two ranks racing a
+  // resume write equal rows).
   std::stable_sort(index.begin(), index.end(),
                    [](const Entry& a, const Entry& b) { return a.id < b.id; });
   const std::string temp = summary_path + ".tmp-" + std::to_string(::getpid());
@@ -212,11 +256,10 @@ void WriteSummary(const std::string& journal_path, const std::string& summary_pa
   }
   bool ok = std::fputs((header + "\n").c_str(), out) >= 0;
   std::string row;
-  long long previous = -1;
-  for (const Entry& e : index) {
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    const Entry& e = index[i];
     if (!ok) break;
-    if (e.id == previous) continue;
-    previous = e.id;
+    if (i + 1 < index.size() && index[i + 1].id == e.id) continue;  // a later row follows
     row.resize(static_cast<std::size_t>(e.length) + 1);
     ok = ::pread(in, row.data(), e.length + 1, e.offset) == e.length + 1;
     ok = ok && std::fwrite(row.data(), 1, row.size(), out) == row.size();

@@ -15,7 +15,8 @@
 
 namespace handsim::batch {
 
-/// An existing journal written for another spec (or another run count).
+/// An existing journal written for another spec (or another run count), or one that another
+/// batch is writing now (it holds the journal's lock).
 class JournalMismatch : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -30,21 +31,33 @@ std::string CsvField(const std::string& text);
 std::string SummaryHeader(const BatchSpec& spec);
 /// The run id at the start of a journal row, or -1 when the row does not start with one.
 long long RowRunId(const std::string& row);
+/// The status field of a row ("ok" or "failed"): the last field but one (the error is last).
+std::string RowStatus(const std::string& row);
 
 class Journal {
  public:
-  /// Opens (creating when absent) `path` for a spec of hash `spec_hash` with `runs` runs. An
-  /// existing journal's completed rows are marked done; a trailing partial line (a write cut by
-  /// a kill) is cut off. Throws JournalMismatch for another spec's journal, std::runtime_error
-  /// for I/O errors.
-  Journal(std::string path, const std::string& spec_hash, long long runs);
+  /// Opens (creating when absent) `path` for a spec of hash `spec_hash` with `runs` runs, and
+  /// locks it (an advisory flock, released when the journal is closed or the process ends). An
+  /// existing journal's completed rows are marked done -- except failed ones when
+  /// `retry_failed`, which are then run again (their new row supersedes the old); a trailing
+  /// partial line (a write cut by a kill) is cut off. Throws JournalMismatch for another spec's
+  /// journal or one locked by another batch, std::runtime_error for I/O errors.
+  Journal(std::string path, const std::string& spec_hash, long long runs,
+          bool retry_failed = false);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
-  /// One byte per run id: 1 when a row for it is in the journal.
+  /// One byte per run id: kNotDone, kOk or kFailed (its latest row's status).
   const std::vector<std::uint8_t>& done() const { return done_; }
+  static constexpr std::uint8_t kNotDone = 0, kOk = 1, kFailed = 2;
   long long done_count() const { return done_count_; }
+  /// Runs whose latest row has status "failed".
+  long long failed_count() const { return failed_count_; }
+  /// The failed runs that `retry_failed` reopened, in id order.
+  const std::vector<long long>& retried() const { return retried_; }
+  /// True when this journal was created now (there was none, or an empty one).
+  bool created() const { return created_; }
   /// Appends `row` (no line break) as one line with one write(); thread-safe. fsyncs at most
   /// once a second. Throws std::runtime_error on I/O errors.
   void Append(const std::string& row);
@@ -57,13 +70,16 @@ class Journal {
   int fd_ = -1;
   std::vector<std::uint8_t> done_;
   long long done_count_ = 0;
+  long long failed_count_ = 0;
+  std::vector<long long> retried_;
+  bool created_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point last_sync_;
   bool dirty_ = false;
 };
 
 /// Writes `summary_path` atomically (a temporary file renamed onto it) from the rows of the
-/// journal at `journal_path`: `header`, then the first row of each run id, sorted by id.
+/// journal at `journal_path`: `header`, then the latest row of each run id, sorted by id.
 /// Throws std::runtime_error on I/O errors.
 void WriteSummary(const std::string& journal_path, const std::string& summary_path,
                   const std::string& header);

@@ -34,7 +34,7 @@ const DiagramEntry& DiagramRegistry::Find(std::string_view name) const {
     if (e.name == name) return e;
     names.push_back(e.name);
   }
-  std::string message = "unknown diagram '" + std::string(name) + "'";
+  std::string message = "unknown diagram '" + ShortenForMessage(name) + "'";
   const auto closest = ClosestNames(name, names);
   if (!closest.empty()) {
     message += "; closest: ";

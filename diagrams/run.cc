@@ -50,12 +50,17 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   const double t_final = request.t_final > 0 ? request.t_final : entry_.duration;
   const Context* model_context = &context->GetSubsystemContext(*model_);
   Simulator simulator(*root_, std::move(context), request.simulator);
+  const std::atomic<bool>* interrupt = request.interrupt;
   if (stop_output_ >= 0 && request.use_stop_condition) {
     const OutputPort& port = model_->get_output_port(stop_output_);
     const double at_least = entry_.stop.at_least;
-    simulator.set_monitor([&port, model_context, at_least](const Context&) {
-      return port.Eval(*model_context)[0] >= at_least;
+    simulator.set_monitor([&port, model_context, at_least, interrupt](const Context&) {
+      return (interrupt && interrupt->load(std::memory_order_relaxed)) ||
+             port.Eval(*model_context)[0] >= at_least;
     });
+  } else if (interrupt) {
+    simulator.set_monitor(
+        [interrupt](const Context&) { return interrupt->load(std::memory_order_relaxed); });
   }
   try {
     simulator.AdvanceTo(t_final);
@@ -65,9 +70,10 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   }
   result.statistics = simulator.statistics();
   result.t_reached = simulator.get_context().get_time();
-  result.stopped = simulator.reached_termination();
+  result.interrupted = interrupt && interrupt->load() && simulator.reached_termination();
+  result.stopped = simulator.reached_termination() && !result.interrupted;
   // The stop falls between log times in general: the last row is the state it stopped in.
-  if (result.stopped) logger_->LogNow(simulator.get_context());
+  if (simulator.reached_termination()) logger_->LogNow(simulator.get_context());
   result.log = logger_->GetLog(simulator.get_context());
   return result;
 }

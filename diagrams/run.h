@@ -3,6 +3,7 @@
 // a Context of its own -- with parameters set by dotted path.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ struct RunRequest {
   SimulatorConfig simulator;
   /// false: ignore the entry's stop condition and simulate to t_final.
   bool use_stop_condition = true;
+  /// When not null, the run ends after the first step or event at which it is true (Ctrl-C):
+  /// the result keeps the log so far, with `interrupted` set.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 struct RunResult {
@@ -28,6 +32,7 @@ struct RunResult {
   SimulatorStatistics statistics;
   double t_reached = 0;
   bool stopped = false;                   ///< ended before t_final by the entry's stop condition
+  bool interrupted = false;               ///< ended by RunRequest::interrupt
   std::vector<ParameterInfo> parameters;  ///< every parameter, for reporting values used
   std::vector<Matrix> parameter_values;   ///< the value of each, as used
 };

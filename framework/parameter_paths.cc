@@ -48,6 +48,12 @@ std::vector<ParameterInfo> ListParameters(const System& root) {
   return out;
 }
 
+std::string ShortenForMessage(std::string_view text, std::size_t max_length) {
+  if (text.size() <= max_length) return std::string(text);
+  return std::string(text.substr(0, max_length)) + "... (" + std::to_string(text.size()) +
+         " characters)";
+}
+
 std::vector<std::string> ClosestNames(std::string_view name,
                                       const std::vector<std::string>& candidates, int count) {
   std::vector<std::pair<size_t, std::string>> scored;
@@ -73,7 +79,7 @@ const ParameterInfo& FindParameter(const std::vector<ParameterInfo>& parameters,
     if (p.path == path) return p;
   std::vector<std::string> names;
   for (const ParameterInfo& p : parameters) names.push_back(p.path);
-  std::string message = "unknown parameter '" + std::string(path) + "'";
+  std::string message = "unknown parameter '" + ShortenForMessage(path) + "'";
   const std::vector<std::string> closest = ClosestNames(path, names);
   if (closest.empty()) {
     message += "; this diagram has no parameters";
@@ -98,7 +104,16 @@ void CheckParameterValue(const ParameterInfo& parameter, const Matrix& value) {
     const double x = value.data()[i];
     if (!spec.Contains(x)) {
       std::ostringstream m;
-      m << what << x << " is " << (std::isnan(x) ? "not a number" : "out of range");
+      m << what;
+      // Which element: (row, column), counting from 0, as in the value's text.
+      if (value.size() > 1) {
+        const Eigen::Index r = i % value.rows(), c = i / value.rows();
+        m << "element " << (value.cols() == 1 ? std::to_string(r)
+                                               : "(" + std::to_string(r) + ", " +
+                                                     std::to_string(c) + ")")
+          << " = ";
+      }
+      m << x << " is " << (std::isnan(x) ? "not a number" : "out of range");
       throw DiagramError(m.str());
     }
   }

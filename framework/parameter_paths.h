@@ -23,6 +23,10 @@ struct ParameterInfo {
 /// Every numeric parameter under `root`, in depth-first order of the blocks.
 std::vector<ParameterInfo> ListParameters(const System& root);
 
+/// `text` as a message quotes it: whole up to `max_length` characters, else its start, "..." and
+/// its length (a 100,000-character name is not echoed whole).
+std::string ShortenForMessage(std::string_view text, std::size_t max_length = 80);
+
 /// Up to `count` of `candidates` nearest to `name` by edit distance, nearest first.
 std::vector<std::string> ClosestNames(std::string_view name,
                                       const std::vector<std::string>& candidates, int count = 3);

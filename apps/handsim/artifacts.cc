@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "external_tools.h"
@@ -43,6 +45,18 @@ std::vector<std::string> PlotFileNames(const DiagramEntry& entry, const SignalLo
   return files;
 }
 
+bool IsCompletePng(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The signature, and the IEND chunk (length 0, type, CRC) that ends every PNG.
+  static const std::string signature = "\x89PNG\r\n\x1a\n";
+  static const std::string end("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  return bytes.size() >= signature.size() + end.size() &&
+         bytes.compare(0, signature.size(), signature) == 0 &&
+         bytes.compare(bytes.size() - end.size(), end.size(), end) == 0;
+}
+
 bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path& dir,
                 const std::string& command, std::ostream& err) {
   if (!FindExecutable("gnuplot")) {
@@ -54,6 +68,8 @@ bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path&
   std::string script =
       "# Plots of signals.csv, one PNG per signal. Redraw with: cd <this folder>; gnuplot "
       "plots.gp\n"
+      "# handsim draws into temporary files first (prefix), checks them and renames them.\n"
+      "if (!exists('prefix')) prefix = ''\n"
       "set datafile separator ','\n"
       "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
       "  set terminal pngcairo noenhanced size 800,500\n"
@@ -67,7 +83,7 @@ bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path&
   if (entry.figures.empty()) {
     for (int c = 0; c < log.cols(); ++c) {
       const std::string& signal = log.columns[static_cast<size_t>(c)];
-      script += "set output " + GnuplotQuoted(SignalFileName(signal)) + "\n";
+      script += "set output prefix." + GnuplotQuoted(SignalFileName(signal)) + "\n";
       script += "set title " + GnuplotQuoted(entry.name + ": " + signal) + "\n";
       script += "set ylabel " + GnuplotQuoted(signal + " [" + UnitOf(entry, signal) + "]") + "\n";
       script += "plot 'signals.csv' using 1:" + std::to_string(c + 2) + " with lines lw 1.5\n";
@@ -85,7 +101,7 @@ bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path&
                 std::to_string(it - log.columns.begin() + 2) + " with lines lw 1.5 title " +
                 GnuplotQuoted(signal);
       }
-      script += "set output " + GnuplotQuoted(SignalFileName(figure.name)) + "\n";
+      script += "set output prefix." + GnuplotQuoted(SignalFileName(figure.name)) + "\n";
       script += "set title " + GnuplotQuoted(entry.name + ": " + figure.title) + "\n";
       script += "set ylabel " + GnuplotQuoted("[" + figure.unit + "]") + "\n";
       script += plot + "\n";
@@ -94,11 +110,40 @@ bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const fs::path&
   script += "unset output\n";
   const fs::path script_path = fs::absolute(dir / "plots.gp");
   WriteFileAtomically(script_path.string(), script);
-  const ToolResult r = RunTool(
-      {"gnuplot", "-e", "cd " + GnuplotQuoted(fs::absolute(dir).string()), script_path.string()});
-  if (!r.started || r.exit_code != 0)
+  const std::string prefix = ".tmp-" + std::to_string(getpid()) + "-";
+  const std::vector<std::string> files = PlotFileNames(entry, log);
+  std::error_code ignored;
+  auto remove_temporaries = [&] {
+    for (const std::string& f : files) fs::remove(dir / (prefix + f), ignored);
+  };
+  const ToolResult r = RunTool({"gnuplot", "-e",
+                                "prefix = " + GnuplotQuoted(prefix) + "; cd " +
+                                    GnuplotQuoted(fs::absolute(dir).string()),
+                                script_path.string()});
+  if (!r.started || r.exit_code != 0) {
+    remove_temporaries();
     throw std::runtime_error("gnuplot failed (exit status " + std::to_string(r.exit_code) +
                              ") on " + script_path.string() + ": " + r.output);
+  }
+  // gnuplot exits 0 even when the disk is full: every plot must be a whole PNG before it replaces
+  // the old one.
+  for (const std::string& f : files) {
+    const fs::path temp = dir / (prefix + f);
+    if (!IsCompletePng(temp)) {
+      remove_temporaries();
+      throw std::runtime_error("cannot write the plot " + (dir / f).string() +
+                               ": gnuplot's output is missing or incomplete (is the disk full?)");
+    }
+  }
+  for (const std::string& f : files) {
+    std::error_code ec;
+    fs::rename(dir / (prefix + f), dir / f, ec);
+    if (ec) {
+      remove_temporaries();
+      throw std::runtime_error("cannot write the plot " + (dir / f).string() + ": " +
+                               ec.message());
+    }
+  }
   return true;
 }
 

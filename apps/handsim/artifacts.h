@@ -21,10 +21,14 @@ std::string SignalFileName(const std::string& signal);
 /// The PNG files WritePlots draws, in order.
 std::vector<std::string> PlotFileNames(const DiagramEntry& entry, const SignalLog& log);
 
+/// True when `file` is a whole PNG (its signature first and the IEND chunk last).
+bool IsCompletePng(const std::filesystem::path& file);
+
 /// One PNG per logged signal (or per figure, when the entry has figures) in `dir` (which holds
 /// signals.csv), titled and with units on the axes, drawn by one gnuplot process; the script stays
-/// as dir/plots.gp. Without gnuplot, warns on `err` (prefixed by `command`) and returns false;
-/// throws if gnuplot fails.
+/// as dir/plots.gp. The plots are drawn into temporary files, checked to be whole PNGs and then
+/// renamed, so a full disk never leaves a truncated plot. Without gnuplot, warns on `err`
+/// (prefixed by `command`) and returns false; throws if gnuplot fails or a plot is incomplete.
 bool WritePlots(const DiagramEntry& entry, const SignalLog& log, const std::filesystem::path& dir,
                 const std::string& command, std::ostream& err);
 

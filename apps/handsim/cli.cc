@@ -1,11 +1,17 @@
 #include "cli.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -19,6 +25,7 @@
 #include "external_tools.h"
 #include "framework/parameter_paths.h"
 #include "framework/simulator.h"
+#include "framework/simulator_config.h"
 #include "reproduce.h"
 #include "run_config.h"
 
@@ -32,6 +39,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+// More worker threads than this is a typo, not a machine.
+constexpr int kMostThreads = 4096;
 
 // Bad input found after the command line parsed (a value, a file, a name): exit code 2.
 class UsageError : public std::runtime_error {
@@ -125,9 +135,17 @@ struct RunOptions {
 
 bool Given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
 
-void CheckPositive(const char* name, double x) {
-  if (!(x > 0) || !std::isfinite(x))
-    throw UsageError(std::string(name) + " must be a positive number, not " + ShortNumber(x));
+// The durations a run may have. Below 1 ns a run ends before its first step (the simulator
+// treats event times that close as reached); above 1e9 s (31.7 years) the clock's resolution,
+// 2.2e-16 t, exceeds 1e-4 of a 1 kHz controller's period, so sampled blocks no longer run at
+// their times.
+constexpr double kShortestDuration = 1e-9, kLongestDuration = 1e9;
+
+void CheckDuration(double t_final) {
+  if (!(t_final >= kShortestDuration && t_final <= kLongestDuration))
+    throw UsageError("t_final must be between " + ShortNumber(kShortestDuration) + " s and " +
+                     ShortNumber(kLongestDuration) + " s, not " + ShortNumber(t_final) +
+                     " s (the simulator's clock cannot represent steps of that run)");
 }
 
 // The request a run is made with: the diagram's defaults, then the run config, then the command
@@ -154,7 +172,7 @@ RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
     }
   }
   request.use_stop_condition = !o.full_duration;
-  CheckPositive("t_final", request.t_final);
+  CheckDuration(request.t_final);
   for (const ParameterAssignment& a : request.parameters)
     CheckParameterValue(FindParameter(prepared.parameters(), a.path), a.value);
   return request;
@@ -175,8 +193,16 @@ nlohmann::ordered_json ValueJson(const Matrix& value) {
   return rows;
 }
 
+// Why a run ended, for run.json and the summary line.
+std::string EndOf(const RunResult& result) {
+  if (result.interrupted) return "interrupted";
+  if (!result.ok) return "failed";
+  return result.stopped ? "stopped" : "completed";
+}
+
 std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
-                    const RunResult& result, double wall_time) {
+                    const RunResult& result, double wall_time,
+                    const std::vector<std::string>& files) {
   nlohmann::ordered_json j;
   j["handsim_version"] = HANDSIM_VERSION;
   j["diagram"] = prepared.entry().name;
@@ -204,7 +230,8 @@ std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
   j["t_reached"] = result.t_reached;
   j["stopped"] = result.stopped;
   j["stop_condition"] = result.stopped ? prepared.entry().stop.description : "";
-  j["ok"] = result.ok;
+  j["end"] = EndOf(result);
+  j["ok"] = result.ok && !result.interrupted;
   j["error"] = result.error;
   const SimulatorStatistics& s = result.statistics;
   j["statistics"] = {{"steps", s.steps},
@@ -223,41 +250,130 @@ std::string RunJson(const PreparedDiagram& prepared, const RunRequest& request,
   j["signals"] = std::move(signals);
   j["rows"] = result.log.rows();
   j["wall_time"] = wall_time;
+  j["files"] = files;  // what this run wrote; the next run into the folder removes the rest
   return j.dump(2) + '\n';
+}
+
+// Set by SIGINT while a run simulates: the run ends at its next step and keeps its log.
+std::atomic<bool> g_interrupted{false};
+void OnRunInterrupt(int) { g_interrupted.store(true); }
+
+// SIGINT (and SIGTERM) set g_interrupted while this lives; the previous handlers come back after.
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = OnRunInterrupt;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~InterruptHandler() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+
+ private:
+  struct sigaction previous_int_ {}, previous_term_ {};
+};
+
+// The output folder, created and known writable before anything is simulated.
+void PrepareOutputFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw UsageError("cannot create the output folder '" + dir.string() +
+                     "': " + (ec ? ec.message() : std::string("not a folder")));
+  const fs::path probe = dir / (".handsim-write-test-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr)
+    throw UsageError("cannot write in the output folder '" + dir.string() +
+                     "': " + std::strerror(errno) + "; choose another --out");
+  std::fclose(f);
+  fs::remove(probe, ec);
+}
+
+// The files the previous run into `dir` wrote (run.json's "files"); none when it is not a run's.
+std::vector<std::string> PreviousRunFiles(const fs::path& dir) {
+  std::ifstream in(dir / "run.json");
+  if (!in) return {};
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    std::vector<std::string> files;
+    if (j.contains("files"))
+      for (const auto& f : j.at("files")) files.push_back(f.get<std::string>());
+    return files;
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const Clock::time_point start = Clock::now();
   const PreparedDiagram prepared(BuiltinDiagrams().Find(o.diagram));
-  const RunRequest request = BuildRequest(o, prepared);
+  RunRequest request = BuildRequest(o, prepared);
 
   const fs::path dir(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw UsageError("cannot create the output folder '" + o.out_dir +
-                     "': " + (ec ? ec.message() : std::string("not a folder")));
+  PrepareOutputFolder(dir);
+  const std::vector<std::string> previous_files = PreviousRunFiles(dir);
 
-  const RunResult result = prepared.Run(request);
+  RunResult result;
+  {
+    const InterruptHandler interrupts;
+    request.interrupt = &g_interrupted;
+    result = prepared.Run(request);
+  }
+  std::vector<std::string> files = {"signals.csv", "run.json"};
   result.log.WriteCsv((dir / "signals.csv").string());
-  const double run_wall_time = std::chrono::duration<double>(Clock::now() - start).count();
-  WriteFileAtomically((dir / "run.json").string(),
-                      RunJson(prepared, request, result, run_wall_time));
+  bool plotted = false;
+  std::string plot_error;
   if (!result.ok) {
     err << "handsim run: simulation failed at t = " << Display(result.t_reached)
         << " s: " << result.error << '\n';
+  } else if (result.interrupted) {
+    err << "handsim run: interrupted at t = " << Display(result.t_reached) << " s; the "
+        << result.log.rows() << " rows logged so far are in " << (dir / "signals.csv").string()
+        << '\n';
   } else if (!o.no_plots && result.log.rows() > 0) {
-    WritePlots(prepared.entry(), result.log, dir, "handsim run", err);
+    try {
+      plotted = WritePlots(prepared.entry(), result.log, dir, "handsim run", err);
+    } catch (const std::exception& e) {
+      plot_error = e.what();  // reported after run.json is written: the data are kept
+    }
+  }
+  if (plotted) {
+    files.push_back("plots.gp");
+    for (const std::string& f : PlotFileNames(prepared.entry(), result.log)) files.push_back(f);
+  }
+  const double run_wall_time = std::chrono::duration<double>(Clock::now() - start).count();
+  WriteFileAtomically((dir / "run.json").string(),
+                      RunJson(prepared, request, result, run_wall_time, files));
+  // The folder is this run's: what the previous run wrote and this one did not goes (no stale
+  // plots beside new signals). Only files the previous run.json names are touched.
+  for (const std::string& f : previous_files) {
+    if (std::find(files.begin(), files.end(), f) != files.end()) continue;
+    if (f.find('/') != std::string::npos || f.empty() || f[0] == '.') continue;
+    std::error_code ignored;
+    fs::remove(dir / f, ignored);
   }
   const double wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   std::ostringstream summary;
   summary.precision(3);
-  summary << prepared.entry().name << ": " << (result.ok ? "ok" : "FAILED") << ", "
+  summary << prepared.entry().name << ": "
+          << (result.interrupted ? "INTERRUPTED" : result.ok ? "ok" : "FAILED") << ", "
           << result.log.rows() << " rows, " << result.statistics.steps
           << " steps, t = " << Display(result.t_reached) << " s"
           << (result.stopped ? " (stopped: " + prepared.entry().stop.description + ")" : "") << ", "
           << std::fixed << wall_time * 1e3 << " ms wall, output in " << o.out_dir << '\n';
   out << summary.str();
+  if (!plot_error.empty()) {
+    err << "handsim run: error: " << plot_error << '\n';
+    return kExitFailure;
+  }
+  if (result.interrupted) return kExitInterrupted;
   return result.ok ? kExitOk : kExitFailure;
 }
 
@@ -281,7 +397,9 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
                "handsim");
   app.set_version_flag("--version", HANDSIM_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 success, 1 simulation failure, 2 bad usage or bad input.");
+  app.footer(
+      "Exit codes: 0 success, 1 simulation failure (or I/O error), 2 bad usage or bad input, 3 "
+      "batch done with failed runs, 130 interrupted (Ctrl-C).");
 
   CLI::App* list = app.add_subcommand("list",
                                       "List the registered diagrams: name, default "
@@ -356,10 +474,26 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
                             "Output folder (default: the spec's 'out')");
   batch_command
       ->add_option("--threads", batch_options.threads, "Worker threads (default 0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, kMostThreads));
+  batch_command->add_flag("--retry-failed", batch_options.retry_failed,
+                          "Run again the runs that failed in an earlier try of this batch (e.g. "
+                          "after a full disk was freed); their new rows replace the old");
   bool no_progress = false;
   batch_command->add_flag("--no-progress", no_progress, "Print no progress");
 
+  // A mistyped command: name the closest (CLI11 would say only that a subcommand is required).
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::vector<std::string> commands;
+    for (const CLI::App* c : app.get_subcommands({})) commands.push_back(c->get_name());
+    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      std::string names;
+      for (const std::string& c : commands) names += (names.empty() ? "" : ", ") + c;
+      err << "handsim: unknown command '" << ShortenForMessage(argv[1]) << "'; did you mean '"
+          << ClosestNames(argv[1], commands, 1).front() << "'? (commands: " << names
+          << "; handsim --help)\n";
+      return kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@ namespace handsim::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
 
 /// Parses the command line and runs the subcommand; normal output goes to `out`, errors and
 /// warnings to `err`. Never throws.

@@ -321,7 +321,8 @@ TEST_CASE("A run with a parameter out of range fails alone with the parameter's 
                                  "    plant.mass: {distribution: uniform, min: -1, max: 1}\n"
                                  "metrics:\n"
                                  "  - {name: final_position, signal: position, kind: final}\n");
-  REQUIRE(Batch(spec, dir / "out", 2) == 0);
+  std::string err;
+  REQUIRE(Batch(spec, dir / "out", 2, &err) == 3);  // done, with failed runs
   const std::vector<std::string> lines = Lines(Read(dir / "out/summary.csv"));
   REQUIRE(lines.size() == 13);
   int failed = 0, ok = 0;
@@ -344,6 +345,7 @@ TEST_CASE("A run with a parameter out of range fails alone with the parameter's 
   }
   CHECK(failed > 0);
   CHECK(ok > 0);
+  CHECK_THAT(err, Catch::Contains("12 runs done, " + std::to_string(failed) + " failed"));
 }
 
 // Rows of the journal after its first line, by run id.
@@ -495,6 +497,81 @@ TEST_CASE("The example specs are valid and the grid example runs", "[batch]") {
 }
 
 #ifdef HANDSIM_EXECUTABLE
+TEST_CASE("Failed runs retried (--retry-failed) run again and their new rows replace the old",
+          "[batch]") {
+  TempDir dir;
+  const std::string spec = Write(dir / "spec.yaml",
+                                 "diagram: mass_spring_pid\n"
+                                 "duration: 0.05\n"
+                                 "save_signals: true\n"
+                                 "grid:\n"
+                                 "  plant.mass: [1.0, 2.0, 3.0]\n"
+                                 "metrics:\n"
+                                 "  - {name: final_position, signal: position, kind: final}\n");
+  // Run 1's log cannot be written (a file where its folder goes), as on a full disk.
+  fs::create_directories(dir / "out/runs");
+  Write(dir / "out/runs/1", "in the way");
+  std::string err;
+  REQUIRE(Batch(spec, dir / "out", 1, &err) == 3);
+  CHECK_THAT(err, Catch::Contains("3 runs done, 1 failed") && Catch::Contains("--retry-failed"));
+  CHECK(Fields(Lines(Read(dir / "out/summary.csv"))[2])[3] == "failed");
+  // A plain rerun keeps it failed and runs nothing.
+  REQUIRE(Batch(spec, dir / "out", 1) == 3);
+  CHECK(JournalRows(dir / "out/summary.journal") == 3);
+  // Freed, and retried: the run is done now, and its new row is the one in the summary.
+  fs::remove(dir / "out/runs/1");
+  BatchOptions o;
+  o.spec_path = spec;
+  o.out_dir = dir / "out";
+  o.threads = 1;
+  o.progress = false;
+  o.retry_failed = true;
+  int code = -1;
+  err = CaptureStderr([&] { code = RunBatch(o); });
+  CHECK(code == 0);
+  CHECK_THAT(err, Catch::Contains("retrying 1 failed runs (1)") &&
+                      Catch::Contains("3 runs done, 0 failed (of the 1 retried, 0 failed again)"));
+  CHECK(JournalRows(dir / "out/summary.journal") == 4);
+  const std::vector<std::string> lines = Lines(Read(dir / "out/summary.csv"));
+  REQUIRE(lines.size() == 4);
+  for (int run = 0; run < 3; ++run) CHECK(Fields(lines[run + 1])[3] == "ok");
+  CHECK(fs::exists(dir / "out/runs/1/signals.csv"));
+}
+
+TEST_CASE("A second batch in a folder another batch is writing is refused", "[batch]") {
+  TempDir dir;
+  const std::string spec = Write(dir / "spec.yaml", kSmallSpec);
+  fs::create_directories(dir / "out");
+  // The first batch, as far as the lock goes.
+  Journal first(dir / "out/summary.journal", "x", 6);
+  std::string err;
+  CHECK(Batch(spec, dir / "out", 1, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("another handsim batch is writing"));
+  CHECK_THROWS_WITH(Journal(dir / "out/summary.journal", "x", 6),
+                    Catch::Contains("another handsim batch"));
+  CHECK_FALSE(fs::exists(dir / "out/summary.csv"));
+}
+
+TEST_CASE("A new batch in an old batch's folder removes the old summary and logs", "[batch]") {
+  TempDir dir;
+  const std::string first = Write(dir / "first.yaml",
+                                  "diagram: mass_spring_pid\nduration: 0.05\nsave_signals: true\n"
+                                  "grid:\n  plant.mass: [1.0, 2.0, 3.0, 4.0]\n"
+                                  "metrics:\n  - {name: p, signal: position, kind: final}\n");
+  REQUIRE(Batch(first, dir / "out", 1) == 0);
+  REQUIRE(fs::exists(dir / "out/runs/3/signals.csv"));
+  fs::remove(dir / "out/summary.journal");  // as the mismatch message advises
+  const std::string second = Write(dir / "second.yaml",
+                                   "diagram: mass_spring_pid\nduration: 0.05\n"
+                                   "grid:\n  plant.mass: [5.0, 6.0]\n"
+                                   "metrics:\n  - {name: p, signal: position, kind: final}\n");
+  REQUIRE(Batch(second, dir / "out", 1) == 0);
+  CHECK_FALSE(fs::exists(dir / "out/runs"));
+  const std::vector<std::string> lines = Lines(Read(dir / "out/summary.csv"));
+  REQUIRE(lines.size() == 3);
+  CHECK(Fields(lines[1])[1] == "5");
+}
+
 TEST_CASE("The handsim command killed mid-batch resumes to the uninterrupted summary", "[batch]") {
   TempDir dir;
   const std::string spec = Write(dir / "spec.yaml", kResumeSpec);

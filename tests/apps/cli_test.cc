@@ -2,6 +2,8 @@
 // usage or input), the messages that tell a user what to fix, and the files a run writes, checked
 // against hand-known truths (the set-point's closed form, the number of log rows at 1 kHz, the PNG
 // signature). Also the value parser of --set directly.
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "run_config.h"
@@ -458,4 +461,123 @@ TEST_CASE("handsim batch runs an example spec and its summary has one row per ru
   REQUIRE(lines.size() == 7);  // header + 3 masses x 2 gains
   CHECK(lines[0].rfind("run,plant.mass,controller.Kp,", 0) == 0);
   for (size_t i = 1; i < lines.size(); ++i) CHECK(lines[i].find(",ok,") != std::string::npos);
+}
+
+namespace {
+
+// A fake gnuplot ahead of the real one on PATH: it draws as gnuplot does, then cuts every plot it
+// wrote to 100 bytes, as a disk that filled up while gnuplot wrote would (gnuplot still exits 0).
+std::string TruncatingGnuplot(const TempDir& bin, const std::string& plots_dir) {
+  const std::string script = bin / "gnuplot";
+  WriteFile(script,
+            "#!/bin/sh\n"
+            "PATH=" + std::string(std::getenv("PATH")) + " gnuplot \"$@\" || exit $?\n"
+            "for f in '" + plots_dir + "'/.tmp-*.png; do truncate -s 100 \"$f\"; done\n"
+            "exit 0\n");
+  fs::permissions(script, fs::perms::owner_all);
+  return "PATH='" + bin.path().string() + "':\"$PATH\"";
+}
+
+}  // namespace
+
+TEST_CASE("a plot cut short by a full disk is an error naming the file, and no plot is left") {
+  if (!ProgramInstalled("gnuplot") || !ProgramInstalled("truncate")) {
+    WARN("gnuplot or truncate is not installed: not tested");
+    return;
+  }
+  TempDir dir, bin;
+  const Outcome r = Handsim("run mass_spring_pid --t-final 0.1 --out '" + dir.path().string() + "'",
+                            TruncatingGnuplot(bin, dir.path().string()));
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("setpoint.png") && Catch::Contains("incomplete"));
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    CHECK(entry.path().extension() != ".png");  // neither a truncated plot nor a temporary
+  // The data are kept.
+  CHECK(Lines(ReadFile(dir / "signals.csv")).size() == 102);
+  CHECK(nlohmann::json::parse(ReadFile(dir / "run.json"))["end"] == "completed");
+}
+
+TEST_CASE("a rerun into a run's folder removes what the previous run wrote and this one did not") {
+  if (!ProgramInstalled("gnuplot")) {
+    WARN("gnuplot is not installed: not tested");
+    return;
+  }
+  TempDir dir;
+  REQUIRE(Handsim("run mass_spring_pid --t-final 0.1 --out '" + dir.path().string() + "'")
+              .exit_code == 0);
+  REQUIRE(fs::exists(dir / "position.png"));
+  WriteFile(dir / "notes.txt", "mine");
+  const Outcome r =
+      Handsim("run mass_spring_pid --t-final 0.1 --no-plots --out '" + dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_FALSE(fs::exists(dir / "position.png"));
+  CHECK_FALSE(fs::exists(dir / "plots.gp"));
+  CHECK(fs::exists(dir / "signals.csv"));
+  CHECK(ReadFile(dir / "notes.txt") == "mine");  // not written by a run: left alone
+  const auto files = nlohmann::json::parse(ReadFile(dir / "run.json"))["files"];
+  CHECK(files == nlohmann::json::array({"signals.csv", "run.json"}));
+}
+
+TEST_CASE("an output folder that cannot be written is refused with 2 before anything runs") {
+  // /proc/self is a folder in which nobody, root included, can create a file.
+  const Outcome r = Handsim("run mass_spring_pid --out /proc/self --no-plots");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("cannot write in the output folder '/proc/self'"));
+  CHECK(r.output.find("steps") == std::string::npos);  // no run summary: nothing simulated
+}
+
+TEST_CASE("durations the clock cannot step through are refused with 2") {
+  for (const char* t : {"1e-14", "1e300", "0", "-1", "inf"}) {
+    INFO(t);
+    const Outcome r = Handsim(std::string("run mass_spring_pid --out /tmp/x --t-final ") + t);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::Contains("t_final must be between 1e-09 s and 1e+09 s"));
+  }
+}
+
+TEST_CASE("messages stay short and name the closest command") {
+  const Outcome threads = Handsim("batch spec.yaml --threads -1");
+  CHECK(threads.exit_code == 2);
+  CHECK(threads.output.size() < 300);  // no 309-digit range
+  CHECK_THAT(threads.output, Catch::Contains("4096"));
+  const Outcome typo = Handsim("runn mass_spring_pid");
+  CHECK(typo.exit_code == 2);
+  CHECK_THAT(typo.output, Catch::Contains("unknown command 'runn'; did you mean 'run'?"));
+  const Outcome long_name = Handsim("params " + std::string(100000, 'x'));
+  CHECK(long_name.exit_code == 2);
+  CHECK(long_name.output.size() < 1000);
+  CHECK_THAT(long_name.output, Catch::Contains("(100000 characters)"));
+}
+
+TEST_CASE("Ctrl-C during a run keeps the rows so far, says so in run.json and exits 130") {
+  TempDir dir;
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    const std::string out = dir.path().string();
+    execl(HANDSIM_EXECUTABLE, "handsim", "run", "mass_spring_pid", "--t-final", "1e6",
+          "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "run.json"));
+  CHECK(j["end"] == "interrupted");
+  CHECK(j["ok"] == false);
+  const double t = j["t_reached"].get<double>();
+  CHECK(t > 0);
+  CHECK(t < 1e6);
+  // One row per millisecond up to where it stopped, plus the state it stopped in.
+  const auto rows = static_cast<double>(Lines(ReadFile(dir / "signals.csv")).size() - 1);
+  CHECK(rows == Approx(std::floor(t / 1e-3) + 2).margin(1));
 }

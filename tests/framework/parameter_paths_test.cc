@@ -86,3 +86,32 @@ TEST_CASE("closest names rank by edit distance") {
   CHECK(ClosestNames("betta", names, 1) == std::vector<std::string>{"beta"});
   CHECK(ClosestNames("dalta", names, 2).front() == "delta");
 }
+
+TEST_CASE("a vector or matrix element out of range is named by its position") {
+  ParameterSpec column = MakeParameterSpec("q0", Matrix::Zero(3, 1), "rad", -1.0, 1.0, "start");
+  ParameterSpec square = MakeParameterSpec("K", Matrix::Zero(2, 2), "N/m", 0.0, 10.0, "gains");
+  const ParameterInfo q0{"arm.q0", nullptr, ParameterIndex{0}, &column};
+  const ParameterInfo k{"arm.K", nullptr, ParameterIndex{1}, &square};
+  Matrix q(3, 1);
+  q << 0.5, 0.2, 7.0;
+  CHECK_THROWS_WITH(CheckParameterValue(q0, q), Contains("element 2 = 7 is out of range"));
+  Matrix m(2, 2);
+  m << 1, 2, -3, 4;  // row-major text [[1, 2], [-3, 4]]: the bad one is row 1, column 0
+  CHECK_THROWS_WITH(CheckParameterValue(k, m), Contains("element (1, 0) = -3 is out of range"));
+}
+
+TEST_CASE("a very long name is shortened in messages, with its length") {
+  const std::string name(100000, 'x');
+  const std::string shown = ShortenForMessage(name);
+  CHECK(shown.size() < 120);
+  CHECK_THAT(shown, Contains("(100000 characters)"));
+  CHECK(ShortenForMessage("plant.mass") == "plant.mass");
+  auto d = Hand();
+  const auto params = ListParameters(*d);
+  try {
+    FindParameter(params, name);
+    FAIL("no error");
+  } catch (const DiagramError& e) {
+    CHECK(std::string(e.what()).size() < 400);
+  }
+}
