@@ -4,16 +4,18 @@
 // limited generalisation of eq 24-26 equals plain GMR at a component mean and as c grows, returns
 // to m_b far from the data, matches eq 24 written out by hand, and is not unit-invariant while
 // plain GMR is.
-#include <catch2/catch.hpp>
-#include <cmath>
+#include "learning/gmr.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <utility>
 
 #include "learning/cholesky_stiffness.h"
-#include "learning/gmr.h"
 #include "sampling.h"
 
 using namespace handsim::learning;
@@ -171,22 +173,23 @@ TEST_CASE("plain GMR is unit-invariant, the limited regression is not: its input
   CHECK(std::abs(a[0] - b[0]) > 0.1);
 }
 
-TEST_CASE("a stiffness regressed through Cholesky vectors is symmetric positive definite") {
+TEST_CASE("a stiffness regressed through Cholesky vectors is SPD and recovers K(x) near the data") {
   // Stiffness that grows steeply with x (the kind of trend plain GMR carries far out): data
-  // (x, l(x)) with l of K(x) = diag(100 + 4000 x, 200, 300) rotated.
+  // (x, l(x)) with l of K(x) = R diag(max(500 + 4000 x, 50), 200, 300) R^T [N/m], x [m].
   std::mt19937_64 rng(4);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = 400;
   Eigen::MatrixXd data(n, 7);
   const Eigen::Matrix3d rotation =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  auto true_stiffness = [&](double x) -> Eigen::Matrix3d {
+    return rotation * Eigen::Vector3d(500 + 4000 * x, 200, 300).cwiseMax(50.0).asDiagonal() *
+           rotation.transpose();
+  };
   for (int i = 0; i < n; ++i) {
     const double x = 0.1 * normal(rng);
-    const Eigen::Matrix3d k =
-        rotation * Eigen::Vector3d(500 + 4000 * x, 200, 300).cwiseMax(50.0).asDiagonal() *
-        rotation.transpose();
     data(i, 0) = x;
-    data.row(i).tail(6) = CholeskyVectorFromStiffness(k).transpose();
+    data.row(i).tail(6) = CholeskyVectorFromStiffness(true_stiffness(x)).transpose();
   }
   EmOptions options;
   options.components = 2;
@@ -197,5 +200,19 @@ TEST_CASE("a stiffness regressed through Cholesky vectors is symmetric positive 
     const Eigen::Matrix3d k = StiffnessFromCholeskyVector(l);
     CHECK((k - k.transpose()).norm() == 0.0);
     CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(k).eigenvalues().minCoeff() > 0.0);
+  }
+  // The independent truth: within one standard deviation of the data (|x| <= 0.1 m) the regressed
+  // K(x) is the K(x) the data came from. Two linear pieces in l approximate l(x), which is not
+  // linear in x (square roots of K's entries): the stated bound on |K - K(x)| / |K(x)|
+  // (Frobenius) is 5 %, and 15 % at x = -0.1 m, where K's first eigenvalue falls to 100 N/m and
+  // l(x) curves most.
+  for (const auto& [x, tolerance] :
+       {std::pair{-0.1, 0.15}, std::pair{-0.05, 0.05}, std::pair{0.0, 0.05}, std::pair{0.03, 0.05},
+        std::pair{0.07, 0.05}, std::pair{0.1, 0.05}}) {
+    gmr.Predict(Vec({x}), l);
+    const Eigen::Matrix3d truth = true_stiffness(x);
+    const double error = (StiffnessFromCholeskyVector(l) - truth).norm() / truth.norm();
+    INFO("x = " << x << " m: relative error " << error);
+    CHECK(error < tolerance);
   }
 }
