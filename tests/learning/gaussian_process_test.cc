@@ -1,14 +1,18 @@
 // Gaussian process regression (paper 004 eq 17) against independent truths: noise-free samples
 // of sin(t) are interpolated and sin(t) is matched between them to a stated bound; the posterior
 // mean for two training points equals the 2 x 2 closed form with the kernel exactly as printed
-// (exp(-(t - t')^2 / l^2), which a 2 l^2 kernel would fail); the fitted hyperparameters maximise
-// the marginal likelihood (no better value nearby) and recover the noise level.
+// (exp(-(t - t')^2 / l^2), which a 2 l^2 kernel would fail); the log marginal likelihood for
+// one and two training points equals its closed form (2 x 2 determinant and inverse by hand); the
+// fitted hyperparameters maximise the marginal likelihood (no better value nearby) and recover the
+// noise level.
+#include "learning/gaussian_process.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
-#include "learning/gaussian_process.h"
 #include "sampling.h"
 
 using namespace handsim::learning;
@@ -57,6 +61,33 @@ TEST_CASE("the GP posterior mean for two training points equals the closed form"
     CHECK(mean[0] == Approx(c1 * w1 + c2 * w2).epsilon(1e-13).margin(1e-15));
   }
   CHECK(SquaredExponential(0.0, 0.8, {2.0, 0.8, 0.1}) == Approx(2.0 * std::exp(-1.0)));
+}
+
+TEST_CASE("the GP log marginal likelihood equals the closed form for one and two training points") {
+  // log p(q | t) = -1/2 q^T A^-1 q - 1/2 log det A - N/2 log(2 pi), A = C + sigma_q I, summed over
+  // the outputs. sigma_n = 2, l = 0.8 s, sigma_q = 0.1.
+  const GaussianProcessHyperparameters h{2.0, 0.8, 0.1};
+  const double log_2pi = std::log(2.0 * std::numbers::pi);
+  // N = 1: A = sigma_n + sigma_q = 2.1 (a scalar); q = 0.7 and -1.2 (two outputs).
+  Eigen::MatrixXd one(1, 2);
+  one << 0.7, -1.2;
+  const double a1 = 2.1;
+  const double expected1 = (-0.5 * 0.7 * 0.7 / a1 - 0.5 * std::log(a1) - 0.5 * log_2pi) +
+                           (-0.5 * 1.2 * 1.2 / a1 - 0.5 * std::log(a1) - 0.5 * log_2pi);
+  CHECK(GaussianProcess(Vec({0.3}), one, h).LogMarginalLikelihood() ==
+        Approx(expected1).epsilon(1e-13));
+  // N = 2 at t = (0, 1) s: A = [a b; b a], a = 2.1, b = 2 exp(-1 / 0.64); det A = a^2 - b^2,
+  // A^-1 = [a -b; -b a] / det A. Outputs (1, -0.5) and (0.2, 0.4).
+  const double a = 2.1, b = 2.0 * std::exp(-1.0 / 0.64), det = a * a - b * b;
+  auto quadratic = [&](double q1, double q2) {
+    return (a * q1 * q1 - 2 * b * q1 * q2 + a * q2 * q2) / det;
+  };
+  Eigen::MatrixXd two(2, 2);
+  two << 1.0, 0.2, -0.5, 0.4;
+  const double expected2 = (-0.5 * quadratic(1.0, -0.5) - 0.5 * std::log(det) - log_2pi) +
+                           (-0.5 * quadratic(0.2, 0.4) - 0.5 * std::log(det) - log_2pi);
+  CHECK(GaussianProcess(Vec({0.0, 1.0}), two, h).LogMarginalLikelihood() ==
+        Approx(expected2).epsilon(1e-13));
 }
 
 TEST_CASE("fitted GP hyperparameters maximise the marginal likelihood and find the noise level") {
