@@ -1,11 +1,14 @@
 #include "learning/stable_ds.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlopt.hpp>
 #include <string>
+#include <vector>
 
-#include "learning/gmr.h"
+#include "learning/gradient_testing.h"
 #include "learning/validation.h"
 
 namespace handsim::learning {
@@ -144,6 +147,29 @@ double Objective(unsigned, const double* z, double* gradient, void* data) {
   return residual.squaredNorm() * p.scale;
 }
 
+// The training problem for fixed gating covariances S_k (their inverses and log-determinants).
+Problem MakeProblem(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                    const Eigen::Ref<const Eigen::MatrixXd>& velocities,
+                    const Eigen::Ref<const Eigen::VectorXd>& target,
+                    const std::vector<Eigen::MatrixXd>& covariances, double epsilon) {
+  const auto d = static_cast<int>(positions.cols());
+  Problem problem;
+  problem.d = d;
+  problem.components = static_cast<int>(covariances.size());
+  problem.epsilon = epsilon;
+  problem.positions = positions.transpose();
+  problem.offsets = (positions.rowwise() - target.transpose()).transpose();
+  problem.velocities = velocities.transpose();
+  for (const Eigen::MatrixXd& covariance : covariances) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(covariance);
+    problem.inverse_covariances.push_back(llt.solve(Eigen::MatrixXd::Identity(d, d)));
+    problem.log_determinants.push_back(
+        2.0 * Eigen::MatrixXd(llt.matrixL()).diagonal().array().log().sum());
+  }
+  problem.scale = 1.0 / std::max(1e-300, velocities.squaredNorm());
+  return problem;
+}
+
 }  // namespace
 
 StableDynamicalSystem::StableDynamicalSystem(GaussianMixture gating,
@@ -211,33 +237,26 @@ StableDynamicalSystem FitStableDynamicalSystem(const Eigen::Ref<const Eigen::Mat
   std::vector<double> weights;
   std::vector<Eigen::VectorXd> means;
   std::vector<Eigen::MatrixXd> covariances;
-  const GaussianMixtureRegression regression(mixture, d);
   const int per = d * d;
   std::vector<double> z(static_cast<std::size_t>(per * options.components));
   for (int k = 0; k < options.components; ++k) {
     weights.push_back(mixture.weight(k));
     means.push_back(mixture.mean(k).head(d));
     covariances.push_back(mixture.covariance(k).topLeftCorner(d, d));
-    // GMR's local linear model, A_k = C_x'x C_x^-1, projected onto A + A^T <= -2 epsilon I.
-    const Eigen::MatrixXd c = mixture.covariance(k);
-    const Eigen::MatrixXd a_start = c.bottomLeftCorner(d, d) * c.topLeftCorner(d, d).inverse();
+    // GMR's local linear model, A_k = C_x'x C_x^-1, projected onto A + A^T <= -2 epsilon I; by
+    // a solve, A_k^T = C_x^-1 C_xx' (C symmetric positive definite).
+    const Eigen::MatrixXd& c = mixture.covariance(k);
+    const Eigen::MatrixXd a_start =
+        c.topLeftCorner(d, d).llt().solve(c.topRightCorner(d, d)).transpose();
     ParametersFromMatrix(a_start, options.min_contraction, z.data() + k * per);
   }
-  Problem problem;
-  problem.d = d;
-  problem.components = options.components;
-  problem.epsilon = options.min_contraction;
-  problem.positions = positions.transpose();
-  problem.offsets = (positions.rowwise() - target.transpose()).transpose();
-  problem.velocities = velocities.transpose();
+  Problem problem =
+      MakeProblem(positions, velocities, target, covariances, options.min_contraction);
   for (int k = 0; k < options.components; ++k) {
-    const Eigen::LLT<Eigen::MatrixXd> llt(covariances[static_cast<std::size_t>(k)]);
-    problem.inverse_covariances.push_back(llt.solve(Eigen::MatrixXd::Identity(d, d)));
-    problem.log_determinants.push_back(2.0 * Eigen::MatrixXd(llt.matrixL()).diagonal().array().log().sum());
     for (int i = 0; i < d; ++i) z.push_back(means[static_cast<std::size_t>(k)][i]);
   }
-  for (int k = 0; k < options.components; ++k) z.push_back(std::log(weights[static_cast<std::size_t>(k)]));
-  problem.scale = 1.0 / std::max(1e-300, velocities.squaredNorm());
+  for (int k = 0; k < options.components; ++k)
+    z.push_back(std::log(weights[static_cast<std::size_t>(k)]));
   nlopt::opt optimiser(nlopt::LD_LBFGS, static_cast<unsigned>(z.size()));
   optimiser.set_min_objective(Objective, &problem);
   optimiser.set_ftol_rel(1e-12);
@@ -262,6 +281,26 @@ StableDynamicalSystem FitStableDynamicalSystem(const Eigen::Ref<const Eigen::Mat
   for (double& w : weights) w /= prior_total;
   return StableDynamicalSystem(GaussianMixture(weights, means, covariances), std::move(matrices),
                                target);
+}
+
+double testing::StableDsObjective(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& velocities,
+                                  const Eigen::Ref<const Eigen::VectorXd>& target,
+                                  const std::vector<Eigen::MatrixXd>& gating_covariances,
+                                  double min_contraction,
+                                  const Eigen::Ref<const Eigen::VectorXd>& parameters,
+                                  Eigen::Ref<Eigen::VectorXd> gradient) {
+  Problem problem = MakeProblem(positions, velocities, target, gating_covariances, min_contraction);
+  const Eigen::Index size = PriorOffset(problem) + problem.components;
+  if (parameters.size() != size || gradient.size() != size) {
+    ThrowInvalidInput(kLearner, "testing::StableDsObjective",
+                      "needs " + std::to_string(size) + " parameters");
+  }
+  const Eigen::VectorXd z = parameters;
+  Eigen::VectorXd g(size);
+  const double value = Objective(static_cast<unsigned>(size), z.data(), g.data(), &problem);
+  gradient = g;
+  return value;
 }
 
 }  // namespace handsim::learning

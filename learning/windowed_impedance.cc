@@ -5,6 +5,7 @@
 #include <nlopt.hpp>
 #include <string>
 
+#include "learning/gradient_testing.h"
 #include "learning/validation.h"
 
 namespace handsim::learning {
@@ -419,6 +420,67 @@ std::vector<ImpedanceWindow> EstimateWindowedImpedance(const Eigen::Ref<const Ei
                                                        const WindowedImpedanceOptions& options) {
   const Eigen::MatrixXd v = velocities;
   return Estimate(positions, &v, forces, options);
+}
+
+namespace {
+
+// A BoundedProblem over the testing problem's matrices (which must outlive it).
+BoundedProblem TestingProblem(const testing::ImpedanceProblem& t, Eigen::Index z_size) {
+  BoundedProblem p;
+  p.x = &t.positions;
+  p.v = t.velocities.size() > 0 ? &t.velocities : nullptr;
+  p.f = &t.forces;
+  p.d = static_cast<int>(t.positions.cols());
+  p.positive_semidefinite = t.positive_semidefinite;
+  p.k_scale = t.k_scale;
+  p.d_scale = t.d_scale;
+  p.x_scale = t.x_scale;
+  p.centre = t.centre;
+  p.v_r = t.reference_velocity;
+  p.objective_scale = t.objective_scale;
+  if (z_size != p.reference_offset() + p.d) {
+    ThrowInvalidInput(kLearner, "testing problem",
+                      "needs " + std::to_string(p.reference_offset() + p.d) + " variables");
+  }
+  return p;
+}
+
+}  // namespace
+
+double testing::ImpedanceObjective(const ImpedanceProblem& problem,
+                                   const Eigen::Ref<const Eigen::VectorXd>& z,
+                                   Eigen::Ref<Eigen::VectorXd> gradient) {
+  BoundedProblem p = TestingProblem(problem, z.size());
+  const Eigen::VectorXd variables = z;
+  Eigen::VectorXd g(z.size());
+  const double value = Objective(static_cast<unsigned>(z.size()), variables.data(), g.data(), &p);
+  gradient = g;
+  return value;
+}
+
+double testing::ImpedanceDistanceConstraint(const ImpedanceProblem& problem, int sample,
+                                            double limit,
+                                            const Eigen::Ref<const Eigen::VectorXd>& z,
+                                            Eigen::Ref<Eigen::VectorXd> gradient) {
+  BoundedProblem p = TestingProblem(problem, z.size());
+  DistanceConstraint c{&p, sample, limit};
+  const Eigen::VectorXd variables = z;
+  Eigen::VectorXd g(z.size());
+  const double value = Distance(static_cast<unsigned>(z.size()), variables.data(), g.data(), &c);
+  gradient = g;
+  return value;
+}
+
+double testing::ImpedanceEntryConstraint(const ImpedanceProblem& problem, int row, int col,
+                                         double limit, const Eigen::Ref<const Eigen::VectorXd>& z,
+                                         Eigen::Ref<Eigen::VectorXd> gradient) {
+  BoundedProblem p = TestingProblem(problem, z.size());
+  EntryConstraint c{&p, row, col, limit};
+  const Eigen::VectorXd variables = z;
+  Eigen::VectorXd g(z.size());
+  const double value = Entry(static_cast<unsigned>(z.size()), variables.data(), g.data(), &c);
+  gradient = g;
+  return value;
 }
 
 }  // namespace handsim::learning
