@@ -325,10 +325,10 @@ BicSelection SelectComponentsByBic(const Eigen::Ref<const Eigen::MatrixXd>& samp
   return selection;
 }
 
-double CoverageDensityThreshold(const GaussianMixture& model,
-                                const Eigen::Ref<const Eigen::MatrixXd>& training_samples,
-                                double coverage) {
-  constexpr const char* kLearner = "CoverageDensityThreshold";
+double CoverageLogDensityThreshold(const GaussianMixture& model,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& training_samples,
+                                   double coverage) {
+  constexpr const char* kLearner = "CoverageDensityThreshold";  // both entries share it
   if (!(coverage > 0.0 && coverage <= 1.0)) {
     ThrowInvalidInput(kLearner, "coverage", std::to_string(coverage) + " is outside (0, 1]");
   }
@@ -340,7 +340,13 @@ double CoverageDensityThreshold(const GaussianMixture& model,
   // The ceil(coverage n)-th largest density: that many samples have p >= it.
   const auto count = static_cast<std::size_t>(
       std::ceil(coverage * static_cast<double>(sorted.size()) - 1e-9));
-  return std::exp(sorted[std::max<std::size_t>(count, 1) - 1]);
+  return sorted[std::max<std::size_t>(count, 1) - 1];
+}
+
+double CoverageDensityThreshold(const GaussianMixture& model,
+                                const Eigen::Ref<const Eigen::MatrixXd>& training_samples,
+                                double coverage) {
+  return std::exp(CoverageLogDensityThreshold(model, training_samples, coverage));
 }
 
 }  // namespace handsim::learning

@@ -91,11 +91,26 @@ struct BicSelection {
 BicSelection SelectComponentsByBic(const Eigen::Ref<const Eigen::MatrixXd>& samples,
                                    int min_components, int max_components, EmOptions options = {});
 
-/// The density threshold L_thresh of paper 002 (section IV.A): the largest L such that at least
-/// `coverage` of the training samples have p(x) >= L ("about 95 %": 0.9545, two standard
-/// deviations). A point x is inside the workspace if p(x) >= L_thresh. coverage in (0, 1].
+/// The density threshold L_thresh of paper 002 (section IV.A) as a log-density: the largest
+/// log L such that at least `coverage` of the training samples have log p(x) >= log L ("about
+/// 95 %": 0.9545, two standard deviations). coverage in (0, 1]. Prefer it to
+/// CoverageDensityThreshold: in many dimensions, or in small units, p(x) itself under- or
+/// overflows a double while log p(x) does not.
+double CoverageLogDensityThreshold(const GaussianMixture& model,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& training_samples,
+                                   double coverage = 0.9545);
+
+/// exp(CoverageLogDensityThreshold(...)): L_thresh itself. A point x is inside the workspace if
+/// p(x) >= L_thresh. Can be 0 or inf where the log-density is not representable as a density.
 double CoverageDensityThreshold(const GaussianMixture& model,
                                 const Eigen::Ref<const Eigen::MatrixXd>& training_samples,
                                 double coverage = 0.9545);
+
+/// Paper 002's "inside the workspace" test in log-densities: log p(x) >= log_threshold (from
+/// CoverageLogDensityThreshold). No allocation.
+inline bool InsideWorkspace(const GaussianMixture& model,
+                            const Eigen::Ref<const Eigen::VectorXd>& x, double log_threshold) {
+  return model.LogDensity(x) >= log_threshold;
+}
 
 }  // namespace handsim::learning

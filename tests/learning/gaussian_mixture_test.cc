@@ -3,7 +3,9 @@
 // per-component sample statistics); the log-likelihood never decreases (EM's monotonicity, with
 // the covariance floor at 0); the density equals the hand-written Gaussian formula; BIC picks
 // the true number of components; the coverage threshold matches the chi-square quantile of a
-// Gaussian; bad input is refused with a message naming the learner and the data.
+// Gaussian, and its log form moves by -d log s under a change of units by s (32 dimensions, where
+// the density itself overflows); bad input is refused with a message naming the learner and the
+// data.
 #include <catch2/catch.hpp>
 #include <Eigen/LU>
 #include <cmath>
@@ -163,19 +165,54 @@ TEST_CASE("the workspace threshold covers 95.45 % of the samples, as the chi-squ
   const std::vector<TrueComponent> truth = {{1.0, Vec({0.1, 0.2}), c}};
   const Eigen::MatrixXd train = handsim_test::SampleMixture(truth, 20000, 1);
   const GaussianMixture model({1.0}, {Vec({0.1, 0.2})}, {c});
-  const double threshold = CoverageDensityThreshold(model, train, 0.9545);
+  const double log_threshold = CoverageLogDensityThreshold(model, train, 0.9545);
+  const double threshold = CoverageDensityThreshold(model, train, 0.9545);  // the density itself
   const double expected = (1 - 0.9545) / (2 * std::numbers::pi * std::sqrt(c.determinant()));
   // The empirical quantile's error: sd of the covered fraction sqrt(0.9545 0.0455 / n) = 0.0015,
   // i.e. a relative error in L of 0.0015 / 0.0455 = 3.3 % per sd; allow 4 sd.
   CHECK(threshold == Approx(expected).epsilon(0.13));
-  const Eigen::VectorXd log_p = model.LogDensities(train);
-  const double inside = (log_p.array() >= std::log(threshold)).cast<double>().mean();
+  CHECK(std::abs(log_threshold - std::log(expected)) < std::log(1.13));
+  auto fraction_inside = [&](const Eigen::MatrixXd& samples) {
+    int count = 0;
+    for (Eigen::Index i = 0; i < samples.rows(); ++i) {
+      count += InsideWorkspace(model, samples.row(i).transpose(), log_threshold) ? 1 : 0;
+    }
+    return count / static_cast<double>(samples.rows());
+  };
+  const double inside = fraction_inside(train);
   CHECK(inside >= 0.9545);
   CHECK(inside < 0.9545 + 1.0 / 20000 + 1e-12);
   // Fresh samples: inside with probability 0.9545 (+- 4 sd of a binomial proportion).
   const Eigen::MatrixXd test = handsim_test::SampleMixture(truth, 20000, 2);
-  const double fresh = (model.LogDensities(test).array() >= std::log(threshold)).cast<double>().mean();
+  const double fresh = fraction_inside(test);
   CHECK(std::abs(fresh - 0.9545) < 4 * std::sqrt(0.9545 * 0.0455 / 20000) + 4 * 0.0015);
+}
+
+TEST_CASE("the log-density threshold stays finite where the density overflows a double") {
+  // 32 dimensions in units 1e-12 of the data's (x' = s x, s = 1e-12): by the change of variables
+  // log p'(x') = log p(x) - d log s, so the threshold moves by -d log s = +884 and exp of it
+  // overflows; the set of points inside the workspace is the same.
+  const int d = 32;
+  const double s = 1e-12;
+  Eigen::MatrixXd c = 0.01 * Eigen::MatrixXd::Identity(d, d);  // [m^2]
+  c.diagonal().head(d / 2) *= 4.0;
+  const Eigen::VectorXd mean = Eigen::VectorXd::LinSpaced(d, -0.5, 0.5);  // [m]
+  const Eigen::MatrixXd train = handsim_test::SampleMixture({{1.0, mean, c}}, 2000, 5);
+  const GaussianMixture model({1.0}, {mean}, {c});
+  const GaussianMixture scaled({1.0}, {s * mean}, {s * s * c});
+  const Eigen::MatrixXd scaled_train = s * train;
+  const double log_threshold = CoverageLogDensityThreshold(model, train);
+  const double scaled_log_threshold = CoverageLogDensityThreshold(scaled, scaled_train);
+  CHECK(scaled_log_threshold == Approx(log_threshold - d * std::log(s)).epsilon(1e-10));
+  CHECK(std::isinf(CoverageDensityThreshold(scaled, scaled_train)));  // why the log form exists
+  int inside = 0, scaled_inside = 0;
+  for (Eigen::Index i = 0; i < train.rows(); ++i) {
+    inside += InsideWorkspace(model, train.row(i).transpose(), log_threshold) ? 1 : 0;
+    scaled_inside +=
+        InsideWorkspace(scaled, scaled_train.row(i).transpose(), scaled_log_threshold) ? 1 : 0;
+  }
+  CHECK(inside == 1909);  // ceil(0.9545 * 2000) of the 2000 (their densities are distinct)
+  CHECK(std::abs(scaled_inside - inside) <= 1);  // rounding may move the boundary sample
 }
 
 TEST_CASE("k-means++ finds the centers of well-separated clusters, the same for the same seed") {
