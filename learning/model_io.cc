@@ -81,6 +81,85 @@ Eigen::VectorXd VectorFrom(const Json& j, const std::string& what, const std::st
   return v;
 }
 
+Json MatrixToJson(const Eigen::MatrixXd& m) {
+  Json rows = Json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) rows.push_back(ToJson(m.row(i).transpose()));
+  return rows;
+}
+
+// A square matrix from an array of rows.
+Eigen::MatrixXd SquareFrom(const Json& rows, const std::string& what, const std::string& source) {
+  if (!rows.is_array()) ThrowInvalidInput("ReadModel " + source, what, "must be an array of rows");
+  const auto d = static_cast<Eigen::Index>(rows.size());
+  Eigen::MatrixXd m(d, d);
+  for (Eigen::Index i = 0; i < d; ++i) {
+    const Eigen::VectorXd row = VectorFrom(rows.at(static_cast<std::size_t>(i)), what, source);
+    if (row.size() != d) ThrowInvalidInput("ReadModel " + source, what, "must be square");
+    m.row(i) = row.transpose();
+  }
+  return m;
+}
+
+Json MixtureToJson(const GaussianMixture& mixture) {
+  Json j;
+  j["weights"] = Json::array();
+  for (int k = 0; k < mixture.num_components(); ++k) {
+    j["weights"].push_back(mixture.weight(k));
+    j["means"].push_back(ToJson(mixture.mean(k)));
+    j["covariances"].push_back(MatrixToJson(mixture.covariance(k)));
+  }
+  return j;
+}
+
+GaussianMixture MixtureFromJson(const Json& mixture, const std::string& source) {
+  std::vector<double> weights = mixture.at("weights").get<std::vector<double>>();
+  std::vector<Eigen::VectorXd> means;
+  std::vector<Eigen::MatrixXd> covariances;
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    const std::string which = "mixture component " + std::to_string(k);
+    means.push_back(VectorFrom(mixture.at("means").at(k), which + " mean", source));
+    covariances.push_back(
+        SquareFrom(mixture.at("covariances").at(k), which + " covariance", source));
+  }
+  return GaussianMixture(weights, means, covariances);
+}
+
+std::vector<ModelVariable> VariablesFromJson(const Json& variables) {
+  std::vector<ModelVariable> out;
+  for (const Json& v : variables)
+    out.push_back({v.at("name").get<std::string>(), v.at("unit").get<std::string>()});
+  return out;
+}
+
+void CheckHeader(const Json& j, const std::string& learner) {
+  if (j.value("format", "") != kFormat) {
+    ThrowInvalidInput(learner, "format", std::string("is not \"") + kFormat + "\"");
+  }
+  if (j.value("version", 0) != 1) ThrowInvalidInput(learner, "version", "only version 1 is known");
+}
+
+Json ParseOrThrow(const std::string& text, const std::string& learner) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& error) {
+    ThrowInvalidInput(learner, "JSON", std::string("does not parse: ") + error.what());
+  }
+}
+
+std::string ReadText(const std::string& path, const std::string& reader) {
+  std::ifstream in(path);
+  if (!in) ThrowInvalidInput(reader, path, "cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const std::string& path, const std::string& text, const std::string& writer) {
+  std::ofstream out(path);
+  out << text << '\n';
+  if (!out) ThrowInvalidInput(writer, path, "cannot write the file");
+}
+
 }  // namespace
 
 std::string ModelToJson(const LearnedModel& model) {
@@ -90,16 +169,7 @@ std::string ModelToJson(const LearnedModel& model) {
   j["version"] = 1;
   j["description"] = model.description;
   for (const ModelVariable& v : model.variables) j["variables"].push_back({{"name", v.name}, {"unit", v.unit}});
-  Json& mixture = j["mixture"];
-  mixture["weights"] = Json::array();
-  for (int k = 0; k < model.mixture.num_components(); ++k) {
-    mixture["weights"].push_back(model.mixture.weight(k));
-    mixture["means"].push_back(ToJson(model.mixture.mean(k)));
-    Json rows = Json::array();
-    const Eigen::MatrixXd& c = model.mixture.covariance(k);
-    for (Eigen::Index i = 0; i < c.rows(); ++i) rows.push_back(ToJson(c.row(i).transpose()));
-    mixture["covariances"].push_back(rows);
-  }
+  j["mixture"] = MixtureToJson(model.mixture);
   if (model.regression) {
     const RegressionSpec& r = *model.regression;
     Json& reg = j["regression"];
@@ -115,46 +185,18 @@ std::string ModelToJson(const LearnedModel& model) {
 }
 
 void WriteModel(const std::string& path, const LearnedModel& model) {
-  const std::string text = ModelToJson(model);
-  std::ofstream out(path);
-  out << text << '\n';
-  if (!out) ThrowInvalidInput("WriteModel", path, "cannot write the file");
+  WriteText(path, ModelToJson(model), "WriteModel");
 }
 
 LearnedModel ModelFromJson(const std::string& text, const std::string& source) {
   const std::string learner = "ReadModel " + source;
-  Json j;
+  const Json j = ParseOrThrow(text, learner);
   try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& error) {
-    ThrowInvalidInput(learner, "JSON", std::string("does not parse: ") + error.what());
-  }
-  try {
-    if (j.value("format", "") != kFormat) {
-      ThrowInvalidInput(learner, "format", std::string("is not \"") + kFormat + "\"");
-    }
-    if (j.value("version", 0) != 1) ThrowInvalidInput(learner, "version", "only version 1 is known");
-    const Json& mixture = j.at("mixture");
-    std::vector<double> weights = mixture.at("weights").get<std::vector<double>>();
-    std::vector<Eigen::VectorXd> means;
-    std::vector<Eigen::MatrixXd> covariances;
-    for (std::size_t k = 0; k < weights.size(); ++k) {
-      const std::string which = "mixture component " + std::to_string(k);
-      means.push_back(VectorFrom(mixture.at("means").at(k), which + " mean", source));
-      const Json& rows = mixture.at("covariances").at(k);
-      const auto d = static_cast<Eigen::Index>(rows.size());
-      Eigen::MatrixXd c(d, d);
-      for (Eigen::Index i = 0; i < d; ++i) {
-        const Eigen::VectorXd row = VectorFrom(rows.at(static_cast<std::size_t>(i)), which + " covariance", source);
-        if (row.size() != d) ThrowInvalidInput(learner, which + " covariance", "must be square");
-        c.row(i) = row.transpose();
-      }
-      covariances.push_back(c);
-    }
-    LearnedModel model{GaussianMixture(weights, means, covariances), {}, j.value("description", ""), {}};
-    for (const Json& v : j.at("variables")) {
-      model.variables.push_back({v.at("name").get<std::string>(), v.at("unit").get<std::string>()});
-    }
+    CheckHeader(j, learner);
+    LearnedModel model{MixtureFromJson(j.at("mixture"), source),
+                       VariablesFromJson(j.at("variables")),
+                       j.value("description", ""),
+                       {}};
     if (j.contains("regression")) {
       const Json& reg = j.at("regression");
       RegressionSpec r;
@@ -181,11 +223,79 @@ LearnedModel ModelFromJson(const std::string& text, const std::string& source) {
 }
 
 LearnedModel ReadModel(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) ThrowInvalidInput("ReadModel", path, "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ModelFromJson(text.str(), path);
+  return ModelFromJson(ReadText(path, "ReadModel"), path);
+}
+
+std::string DynamicalSystemToJson(const LearnedDynamicalSystem& model) {
+  const StableDynamicalSystem& ds = model.system;
+  if (static_cast<int>(model.variables.size()) != ds.dimension()) {
+    ThrowInvalidInput("WriteDynamicalSystem", "variables",
+                      std::to_string(model.variables.size()) +
+                          " names/units for a system of dimension " +
+                          std::to_string(ds.dimension()) + "; give one per position");
+  }
+  Json j;
+  j["format"] = kFormat;
+  j["version"] = 1;
+  j["description"] = model.description;
+  for (const ModelVariable& v : model.variables) {
+    if (v.name.empty() || v.unit.empty()) {
+      ThrowInvalidInput("WriteDynamicalSystem", "variables",
+                        "every position needs a name and a unit");
+    }
+    j["variables"].push_back({{"name", v.name}, {"unit", v.unit}});
+  }
+  j["mixture"] = MixtureToJson(ds.gating());  // the gating h_k(x): a mixture over the positions
+  Json& system = j["dynamical_system"];
+  system["kind"] = "seds";
+  system["target"] = ToJson(ds.target());
+  system["matrices"] = Json::array();
+  for (const Eigen::MatrixXd& a : ds.matrices()) system["matrices"].push_back(MatrixToJson(a));
+  // x'_i = sum_k h_k sum_j A_k,ij (x_j - x*_j): A_k,ij is in (unit_i / unit_j) / s.
+  for (const ModelVariable& v : model.variables) {
+    system["velocities"].push_back({{"name", v.name + "'"}, {"unit", v.unit + "/s"}});
+  }
+  return j.dump(2);
+}
+
+void WriteDynamicalSystem(const std::string& path, const LearnedDynamicalSystem& model) {
+  WriteText(path, DynamicalSystemToJson(model), "WriteDynamicalSystem");
+}
+
+LearnedDynamicalSystem DynamicalSystemFromJson(const std::string& text, const std::string& source) {
+  const std::string learner = "ReadDynamicalSystem " + source;
+  const Json j = ParseOrThrow(text, learner);
+  try {
+    CheckHeader(j, learner);
+    if (!j.contains("dynamical_system")) {
+      ThrowInvalidInput(
+          learner, "dynamical_system",
+          "is missing: the file holds no stable dynamical system (a GMR model? use ReadModel)");
+    }
+    const Json& system = j.at("dynamical_system");
+    if (system.value("kind", "") != "seds")
+      ThrowInvalidInput(learner, "dynamical_system.kind", "is not \"seds\"");
+    GaussianMixture gating = MixtureFromJson(j.at("mixture"), source);
+    std::vector<Eigen::MatrixXd> matrices;
+    for (std::size_t k = 0; k < system.at("matrices").size(); ++k) {
+      matrices.push_back(SquareFrom(system.at("matrices").at(k),
+                                    "dynamical_system A_" + std::to_string(k), source));
+    }
+    Eigen::VectorXd target = VectorFrom(system.at("target"), "dynamical_system.target", source);
+    LearnedDynamicalSystem model{
+        StableDynamicalSystem(std::move(gating), std::move(matrices), std::move(target)),
+        VariablesFromJson(j.at("variables")), j.value("description", "")};
+    if (static_cast<int>(model.variables.size()) != model.system.dimension()) {
+      ThrowInvalidInput(learner, "variables", "need one name and unit per position");
+    }
+    return model;
+  } catch (const Json::exception& error) {
+    ThrowInvalidInput(learner, "contents", std::string("missing or mistyped key: ") + error.what());
+  }
+}
+
+LearnedDynamicalSystem ReadDynamicalSystem(const std::string& path) {
+  return DynamicalSystemFromJson(ReadText(path, "ReadDynamicalSystem"), path);
 }
 
 }  // namespace handsim::learning

@@ -3,24 +3,27 @@
 // limited generalisation eq 24 for one component by hand, and its "stiffness" output is L^T L of
 // that l; the block reads a model file; the parameter c is range-checked. End to end (the README's
 // workflow): signals.csv -> EM -> model file -> block in a diagram gives the demonstrated local
-// stiffening at the glass and the default stiffness far away, SPD everywhere.
+// stiffening at the glass and the default stiffness far away, SPD everywhere. The stable
+// dynamical system block outputs A (x - x*) written out for a one-component model, and a model
+// written to a file and read back predicts the same velocities (two components).
+#include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
-
-#include <Eigen/Eigenvalues>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "blocks/learning/gmr_block.h"
+#include "blocks/learning/stable_ds_block.h"
 #include "blocks/sources/constant.h"
 #include "framework/diagram_builder.h"
 #include "learning/cholesky_stiffness.h"
 #include "learning/gaussian_mixture.h"
 #include "learning/model_io.h"
 #include "learning/signal_table.h"
+#include "learning/stable_ds.h"
 
 using namespace handsim;
 using Catch::Contains;
@@ -163,5 +166,72 @@ TEST_CASE("fit from signals, save, use in a diagram: the learned stiffness is lo
   for (const Eigen::Matrix3d& k : {at_glass, far_away}) {
     CHECK((k - k.transpose()).norm() < 1e-12);
     CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(k).eigenvalues().minCoeff() > 0.0);
+  }
+}
+
+TEST_CASE("the stable dynamical system block outputs A (x - x*) for one component") {
+  // One component: h_1 = 1 everywhere, so f(x) = A (x - x*). A + A^T = diag(-2, -1) < 0.
+  Eigen::MatrixXd a(2, 2);
+  a << -1.0, 2.0, -2.0, -0.5;  // [1/s]
+  Eigen::VectorXd target(2);
+  target << 0.3, -0.1;  // [m]
+  const learning::GaussianMixture gating(
+      {1.0}, {Eigen::Vector2d(0.5, 0.2)},
+      {Eigen::Matrix2d(Eigen::Vector2d(0.04, 0.09).asDiagonal())});
+  StableDynamicalSystemBlock block(std::make_shared<const learning::StableDynamicalSystem>(
+      gating, std::vector<Eigen::MatrixXd>{a}, target));
+  CHECK(block.get_input_port("x").size() == 2);
+  auto context = block.CreateDefaultContext();
+  context->FixInputPort(0, Eigen::VectorXd(Eigen::Vector2d(0.7, 0.4)));
+  // x - x* = (0.4, 0.5): x' = (-0.4 + 1.0, -0.8 - 0.25) = (0.6, -1.05) m/s.
+  const Eigen::VectorXd xdot = block.get_output_port("xdot").Eval(*context);
+  CHECK(xdot[0] == Approx(0.6).epsilon(1e-14));
+  CHECK(xdot[1] == Approx(-1.05).epsilon(1e-14));
+  context->FixInputPort(0, target);  // at the target: at rest
+  CHECK(block.get_output_port(0).Eval(*context).norm() == 0.0);
+}
+
+TEST_CASE("a stable dynamical system written to a model file and read back predicts the same") {
+  // Two components gated by Gaussians at (0.5, 0.1) and (0, 0.5) m: off the target the weights
+  // mix, so the file must carry gating, matrices and target exactly.
+  const learning::GaussianMixture gating(
+      {0.3, 0.7}, {Eigen::Vector2d(0.5, 0.1), Eigen::Vector2d(0.0, 0.5)},
+      {Eigen::Matrix2d(Eigen::Vector2d(0.04, 0.02).asDiagonal()),
+       (Eigen::Matrix2d() << 0.05, 0.01, 0.01, 0.03).finished()});
+  Eigen::MatrixXd a0(2, 2), a1(2, 2);
+  a0 << -1.0, 3.0, -3.0, -1.0;
+  a1 << -2.0, 0.1, 0.0, -0.7;
+  const learning::StableDynamicalSystem ds(gating, {a0, a1}, Eigen::Vector2d(0.2, 0.1));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "handsim_seds_block_test.json").string();
+  learning::WriteDynamicalSystem(path, {ds, {{"x", "m"}, {"y", "m"}}, "two-region motion"});
+  const learning::LearnedDynamicalSystem read = learning::ReadDynamicalSystem(path);
+  const auto block = StableDynamicalSystemBlock::FromFile(path);
+  const learning::LearnedModel gating_only = learning::ReadModel(path);  // the GMM part, reused
+  std::remove(path.c_str());
+  CHECK(read.variables[1].unit == "m");
+  CHECK(read.description == "two-region motion");
+  CHECK(gating_only.mixture.weight(1) == gating.weight(1));
+  auto context = block->CreateDefaultContext();
+  for (const Eigen::Vector2d& x :
+       {Eigen::Vector2d(0.7, 0.4), Eigen::Vector2d(-0.3, 0.6), Eigen::Vector2d(0.25, 0.2)}) {
+    // The truth by hand: h_k = pi_k N(x; mu_k, S_k) / sum, f = sum_k h_k A_k (x - x*).
+    double h[2];
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Matrix2d s = gating.covariance(k);
+      const Eigen::Vector2d e = x - gating.mean(k);
+      h[k] = gating.weight(k) * std::exp(-0.5 * e.dot(s.inverse() * e)) /
+             (2 * std::numbers::pi * std::sqrt(s.determinant()));
+    }
+    const Eigen::Vector2d offset = x - Eigen::Vector2d(0.2, 0.1);
+    const Eigen::Vector2d expected = (h[0] * a0 * offset + h[1] * a1 * offset) / (h[0] + h[1]);
+    Eigen::VectorXd before(2), after(2);
+    ds.Velocity(x, before);
+    read.system.Velocity(x, after);
+    CHECK(after == before);  // round-trip precision: bit for bit
+    CHECK((before - expected).norm() < 1e-12 * (1 + expected.norm()));
+    context->FixInputPort(0, Eigen::VectorXd(x));
+    CHECK((block->get_output_port(0).Eval(*context) - expected).norm() <
+          1e-12 * (1 + expected.norm()));
   }
 }
