@@ -100,6 +100,7 @@ Plan CheckAgainstDiagram(const BatchSpec& spec, const PreparedDiagram& prepared)
   }
   plan.base = prepared.DefaultRequest();
   if (spec.duration > 0) plan.base.t_final = spec.duration;
+  plan.base.timeout = spec.timeout;
   for (const SimulatorSetting& setting : spec.simulator)  // checked when the spec was read
     setting.field->Set(&plan.base.simulator, setting.text);
   return plan;

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -271,8 +272,8 @@ std::string HashText(const std::string& text) {
 
 // The keys a batch spec may have: its own and the simulator settings.
 std::set<std::string> SpecKeys() {
-  std::set<std::string> keys = {"diagram", "duration", "out", "seed", "save_signals", "grid",
-                                "monte_carlo", "metrics"};
+  std::set<std::string> keys = {"diagram", "duration", "timeout", "out", "seed", "save_signals",
+                                "grid", "monte_carlo", "metrics"};
   for (const SimulatorConfigField& f : SimulatorConfigFields()) keys.emplace(f.key);
   return keys;
 }
@@ -281,7 +282,10 @@ BatchSpec ParseSpec(const std::string& text, const std::string& file) {
   const Reader r(file);
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1)
+      Fail(file, LineOf(documents[1]), "a second YAML document ('---'); a batch spec is one map");
+    if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
     Fail(file, e.mark.line + 1, "malformed YAML: " + e.msg);
   }
@@ -294,6 +298,7 @@ BatchSpec ParseSpec(const std::string& text, const std::string& file) {
   spec.diagram = r.String(root["diagram"], "diagram");
   spec.diagram_line = LineOf(root["diagram"]);
   if (root["duration"]) spec.duration = r.Positive(root["duration"], "duration");
+  if (root["timeout"]) spec.timeout = r.Positive(root["timeout"], "timeout");
   for (const SimulatorConfigField& field : SimulatorConfigFields()) {
     const YAML::Node node = root[std::string(field.key)];
     if (!node) continue;
@@ -363,6 +368,9 @@ BatchSpec ParseSpec(const std::string& text, const std::string& file) {
 }
 
 BatchSpec LoadSpec(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SpecError(path + ": a folder, not a batch spec (a YAML file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SpecError(path + ": cannot read the batch spec");
   std::ostringstream text;

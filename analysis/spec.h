@@ -12,6 +12,7 @@
 //   out: out/batch_msd         # output directory, relative to the current directory
 //   seed: 42                   # base seed of the Monte Carlo draws (unsigned integer; 0)
 //   save_signals: false        # true: each run's log in <out>/runs/<id>/signals.csv
+//   timeout: 60                # wall-time limit per run [s]; a run past it is a failed row
 //   grid:                      # full factorial over the lists, first key outermost
 //     plant.mass: [0.5, 1.0, 2.0]
 //     controller.Kp: [1000, 2000]
@@ -85,6 +86,10 @@ struct BatchSpec {
   std::string diagram;
   int diagram_line = 0;
   double duration = 0;     ///< <= 0: the diagram's
+  /// [s] of wall time per run; a run past it is a failed row ("timed out") and the batch goes on.
+  /// 0: no limit. Not part of Normalized(): it changes no completed run's result, so a resume may
+  /// raise it (and --retry-failed rerun the runs that timed out).
+  double timeout = 0;
   /// The simulator settings the spec gives (keys of SimulatorConfigFields: integrator, rtol,
   /// atol, max_step, fixed_step, max_steps), each checked; the others are the diagram's.
   std::vector<SimulatorSetting> simulator;

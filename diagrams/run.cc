@@ -1,8 +1,74 @@
 #include "diagrams/run.h"
 
+#include <chrono>
+#include <sstream>
+
 #include "framework/diagram_builder.h"
 
 namespace handsim {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What ends a run besides t_final: the entry's stop condition, an interrupt, a wall-time limit;
+// and the progress callback. Consulted after every step; the clock is read every 16th.
+class RunMonitor {
+ public:
+  RunMonitor(const RunRequest& request, const OutputPort* stop_port, const Context* model_context,
+             double stop_at_least)
+      : request_(request),
+        stop_port_(stop_port),
+        model_context_(model_context),
+        stop_at_least_(stop_at_least),
+        start_(Clock::now()),
+        next_progress_(start_ + Seconds(request.progress_interval)) {}
+
+  bool needed() const {
+    return stop_port_ || request_.interrupt || request_.timeout > 0 || request_.progress;
+  }
+
+  bool operator()(const Context& context) {
+    if (request_.interrupt && request_.interrupt->load(std::memory_order_relaxed)) {
+      interrupted_ = true;
+      return true;
+    }
+    if ((request_.timeout > 0 || request_.progress) && (++calls_ & 15) == 0) {
+      const Clock::time_point now = Clock::now();
+      if (request_.timeout > 0 && now - start_ > Seconds(request_.timeout)) {
+        timed_out_ = true;
+        return true;
+      }
+      if (request_.progress && now >= next_progress_) {
+        request_.progress(context.get_time());
+        next_progress_ = now + Seconds(request_.progress_interval);
+      }
+    }
+    return stop_port_ && stop_port_->Eval(*model_context_)[0] >= stop_at_least_;
+  }
+
+  bool interrupted() const { return interrupted_; }
+  bool timed_out() const { return timed_out_; }
+
+ private:
+  static Clock::duration Seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  }
+  const RunRequest& request_;
+  const OutputPort* stop_port_;
+  const Context* model_context_;
+  double stop_at_least_;
+  Clock::time_point start_, next_progress_;
+  unsigned calls_ = 0;
+  bool interrupted_ = false, timed_out_ = false;
+};
+
+}  // namespace
+
+double EstimatedLogBytes(double t_final, double period, std::size_t columns) {
+  if (!(period > 0)) return 0;
+  return (t_final / period + 2) * static_cast<double>(columns + 1) * sizeof(double);
+}
 
 PreparedDiagram::PreparedDiagram(const DiagramEntry& entry) : entry_(entry) {
   std::unique_ptr<Diagram> model = entry_.build();
@@ -50,18 +116,11 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   const double t_final = request.t_final > 0 ? request.t_final : entry_.duration;
   const Context* model_context = &context->GetSubsystemContext(*model_);
   Simulator simulator(*root_, std::move(context), request.simulator);
-  const std::atomic<bool>* interrupt = request.interrupt;
-  if (stop_output_ >= 0 && request.use_stop_condition) {
-    const OutputPort& port = model_->get_output_port(stop_output_);
-    const double at_least = entry_.stop.at_least;
-    simulator.set_monitor([&port, model_context, at_least, interrupt](const Context&) {
-      return (interrupt && interrupt->load(std::memory_order_relaxed)) ||
-             port.Eval(*model_context)[0] >= at_least;
-    });
-  } else if (interrupt) {
-    simulator.set_monitor(
-        [interrupt](const Context&) { return interrupt->load(std::memory_order_relaxed); });
-  }
+  const bool use_stop = stop_output_ >= 0 && request.use_stop_condition;
+  auto monitor = std::make_shared<RunMonitor>(
+      request, use_stop ? &model_->get_output_port(stop_output_) : nullptr, model_context,
+      entry_.stop.at_least);
+  if (monitor->needed()) simulator.set_monitor([monitor](const Context& c) { return (*monitor)(c); });
   try {
     simulator.AdvanceTo(t_final);
     result.ok = true;
@@ -70,8 +129,16 @@ RunResult PreparedDiagram::Run(const RunRequest& request) const {
   }
   result.statistics = simulator.statistics();
   result.t_reached = simulator.get_context().get_time();
-  result.interrupted = interrupt && interrupt->load() && simulator.reached_termination();
-  result.stopped = simulator.reached_termination() && !result.interrupted;
+  result.interrupted = monitor->interrupted();
+  result.timed_out = monitor->timed_out();
+  result.stopped = simulator.reached_termination() && !result.interrupted && !result.timed_out;
+  if (result.timed_out) {
+    std::ostringstream m;
+    m << "timed out: the wall-time limit of " << request.timeout << " s was reached at t = "
+      << result.t_reached << " s of " << t_final << " s";
+    result.ok = false;
+    result.error = m.str();
+  }
   // The stop falls between log times in general: the last row is the state it stopped in.
   if (simulator.reached_termination()) logger_->LogNow(simulator.get_context());
   result.log = logger_->GetLog(simulator.get_context());

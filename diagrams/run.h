@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,13 @@ struct RunRequest {
   /// When not null, the run ends after the first step or event at which it is true (Ctrl-C):
   /// the result keeps the log so far, with `interrupted` set.
   const std::atomic<bool>* interrupt = nullptr;
+  /// [s] of wall time; > 0: the run ends after the first step or event past it, as a failure
+  /// ("timed out") that keeps the log so far. 0: no limit.
+  double timeout = 0;
+  /// When set, called with the simulated time [s] about every `progress_interval` s of wall time
+  /// (for a progress line on a terminal).
+  std::function<void(double)> progress;
+  double progress_interval = 0.5;  ///< [s] of wall time
 };
 
 struct RunResult {
@@ -33,6 +41,7 @@ struct RunResult {
   double t_reached = 0;
   bool stopped = false;                   ///< ended before t_final by the entry's stop condition
   bool interrupted = false;               ///< ended by RunRequest::interrupt
+  bool timed_out = false;                 ///< ended by RunRequest::timeout (then !ok)
   std::vector<ParameterInfo> parameters;  ///< every parameter, for reporting values used
   std::vector<Matrix> parameter_values;   ///< the value of each, as used
 };
@@ -60,6 +69,10 @@ class PreparedDiagram {
   std::vector<ParameterInfo> parameters_;
   int stop_output_ = -1;  ///< the model's output port of the stop condition, or -1
 };
+
+/// The bytes a log of `columns` signals every `period` s over `t_final` s takes (time and values
+/// as doubles); a period of 0 (a row per step) is not estimated and gives 0.
+double EstimatedLogBytes(double t_final, double period, std::size_t columns);
 
 /// Runs `registry`'s entry `name` once with its defaults; throws SimulationError naming the entry
 /// if the run fails (for studies, which compare successful runs only).

@@ -40,6 +40,30 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// The handsim command's step budget when nothing else sets one: about 1e8 steps is minutes to
+// hours of wall time for the registered diagrams, far beyond any of their runs (the longest,
+// bolt_insertion_bullet, takes ~4e4).
+constexpr long kDefaultMaxSteps = 100'000'000;
+
+// The index of max_steps in SimulatorConfigFields().
+std::size_t MaxStepsField() {
+  const auto& fields = SimulatorConfigFields();
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (std::string(fields[i].key) == "max_steps") return i;
+  throw std::logic_error("SimulatorConfigFields() has no max_steps");
+}
+
+// The memory this machine has free [bytes] (MemAvailable), or 0 if unknown.
+double AvailableMemory() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024;
+  return 0;
+}
+
 // More worker threads than this is a typo, not a machine.
 constexpr int kMostThreads = 4096;
 
@@ -129,6 +153,7 @@ struct RunOptions {
   std::string out_dir;
   bool no_plots = false;
   bool full_duration = false;
+  double timeout = 0;
   // The options given on the command line, which override the run config.
   CLI::Option* t_final_option = nullptr;
 };
@@ -153,6 +178,15 @@ void CheckDuration(double t_final) {
 RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
   RunSettings settings;
   if (!o.config.empty()) settings = LoadRunConfig(o.config);
+  // The config's parameters are checked here, where a message can still name its file and line.
+  for (std::size_t i = 0; i < settings.parameters.size(); ++i) {
+    try {
+      CheckParameterValue(FindParameter(prepared.parameters(), settings.parameters[i].path),
+                          settings.parameters[i].value);
+    } catch (const DiagramError& e) {
+      throw UsageError(settings.parameter_places[i] + ": " + e.what());
+    }
+  }
   std::vector<ParameterAssignment> sets;
   for (const std::string& s : o.sets) sets.push_back(ParseAssignment(s));
 
@@ -173,6 +207,18 @@ RunRequest BuildRequest(const RunOptions& o, const PreparedDiagram& prepared) {
   }
   request.use_stop_condition = !o.full_duration;
   CheckDuration(request.t_final);
+  // A budget, so that a run that would take hours stops with a message: the default step limit
+  // unless the diagram, the config or the command line gives one (0 there means none).
+  const bool steps_given =
+      sim.max_steps > 0 ||
+      std::any_of(settings.simulator.begin(), settings.simulator.end(),
+                  [](const auto& setting) { return std::string(setting.first->key) == "max_steps"; }) ||
+      Given(o.simulator_options[MaxStepsField()]);
+  if (!steps_given) sim.max_steps = kDefaultMaxSteps;
+  if (!(o.timeout >= 0) || !std::isfinite(o.timeout))
+    throw UsageError("--timeout must be a wall time >= 0 s (0: no limit), not " +
+                     ShortNumber(o.timeout));
+  request.timeout = o.timeout;
   for (const ParameterAssignment& a : request.parameters)
     CheckParameterValue(FindParameter(prepared.parameters(), a.path), a.value);
   return request;
@@ -196,6 +242,7 @@ nlohmann::ordered_json ValueJson(const Matrix& value) {
 // Why a run ended, for run.json and the summary line.
 std::string EndOf(const RunResult& result) {
   if (result.interrupted) return "interrupted";
+  if (result.timed_out) return "timed out";
   if (!result.ok) return "failed";
   return result.stopped ? "stopped" : "completed";
 }
@@ -316,6 +363,18 @@ int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
   const PreparedDiagram prepared(BuiltinDiagrams().Find(o.diagram));
   RunRequest request = BuildRequest(o, prepared);
 
+  // A log that cannot fit is refused before it is simulated (it is held, then copied once).
+  const double log_bytes = EstimatedLogBytes(request.t_final, prepared.entry().log_period,
+                                             prepared.signal_names().size());
+  const double available = AvailableMemory();
+  if (available > 0 && 2 * log_bytes > available)
+    throw UsageError("the log of " + ShortNumber(request.t_final) + " s would take " +
+                     Display(log_bytes / 1e9) + " GB (" +
+                     std::to_string(prepared.signal_names().size()) + " signals every " +
+                     ShortNumber(prepared.entry().log_period) +
+                     " s), twice that while it is written, and " + Display(available / 1e9) +
+                     " GB are free: give a shorter --t-final");
+
   const fs::path dir(o.out_dir);
   PrepareOutputFolder(dir);
   const std::vector<std::string> previous_files = PreviousRunFiles(dir);
@@ -324,7 +383,19 @@ int RunCommand(const RunOptions& o, std::ostream& out, std::ostream& err) {
   {
     const InterruptHandler interrupts;
     request.interrupt = &g_interrupted;
+    // Progress on a terminal, for runs longer than a few seconds.
+    bool progress_shown = false;
+    if (isatty(STDERR_FILENO)) {
+      const double t_final = request.t_final;
+      request.progress = [&err, &progress_shown, start, t_final](double t) {
+        if (Clock::now() - start < std::chrono::seconds(2)) return;
+        err << "\rhandsim run: t = " << Display(t) << " s of " << Display(t_final) << " s ("
+            << static_cast<int>(100 * t / t_final) << " %)   " << std::flush;
+        progress_shown = true;
+      };
+    }
     result = prepared.Run(request);
+    if (progress_shown) err << '\n';
   }
   std::vector<std::string> files = {"signals.csv", "run.json"};
   result.log.WriteCsv((dir / "signals.csv").string());
@@ -451,6 +522,9 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
   }
   run->add_option("-o,--out", run_options.out_dir, "Output folder (created if needed)")->required();
   run->add_flag("--no-plots", run_options.no_plots, "Do not draw plots (faster)");
+  run->add_option("--timeout", run_options.timeout,
+                  "Wall-time limit [s]: the run ends there as a failure that keeps its log "
+                  "(default 0: none; the step limit --max-steps defaults to 1e8)");
   run->add_flag("--full-duration", run_options.full_duration,
                 "Simulate to t_final even when the diagram's stop condition (e.g. bolt_insertion: "
                 "the strategy is done) ends the run earlier");

@@ -1,5 +1,7 @@
 #include "reproduce.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -159,16 +161,27 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
 
   bool all_ok = true;
   std::ostringstream body;
+  // On a terminal, which entry of how many is running (a study may take minutes).
+  const std::size_t total = entries.size() + studies.size();
+  std::size_t started = 0;
+  auto announce = [&](const std::string& name) {
+    ++started;
+    if (isatty(STDERR_FILENO))
+      err << "handsim reproduce: [" << started << "/" << total << "] " << name << " ..."
+          << std::endl;
+  };
   for (const auto& [paper, group] : by_paper) {
     body << "<h2>" << (paper == "~" ? std::string("Examples") : "Paper " + Html(paper))
          << "</h2>\n";
     for (const DiagramEntry* e : group) {
       bool ok = false;
+      announce(e->name);
       body << RunOne(*e, dir, &ok, out, err);
       all_ok = all_ok && ok;
     }
     for (const StudyEntry* s : studies_by_paper[paper]) {
       bool ok = false;
+      announce(s->name);
       body << RunStudy(*s, &ok, out, err);
       all_ok = all_ok && ok;
     }

@@ -3,9 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
+#include <cstring>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 
 namespace handsim::cli {
 
@@ -183,12 +186,28 @@ std::string KnownKeys() {
 }
 }  // namespace
 
+// Refuses a key given twice in the map `node` (yaml-cpp keeps one silently).
+void CheckUniqueKeys(const YAML::Node& node, const std::string& path, const std::string& where) {
+  std::set<std::string> seen;
+  for (const auto& item : node)
+    if (item.first.IsScalar() && !seen.insert(item.first.Scalar()).second)
+      throw DiagramError(Where(path, item.first.Mark()) + ": '" + item.first.Scalar() +
+                         "' is given twice in " + where);
+}
+
 RunSettings LoadRunConfig(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw DiagramError("run config '" + path + "' is a folder, not a YAML file");
   std::ifstream in(path);
-  if (!in) throw DiagramError("cannot read run config '" + path + "'");
+  if (!in) throw DiagramError("cannot read run config '" + path + "': " + std::strerror(errno));
   YAML::Node root;
   try {
-    root = YAML::Load(in);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(in);
+    if (documents.size() > 1)
+      throw DiagramError(Where(path, documents[1].Mark()) +
+                         ": a second YAML document ('---'); a run config is one map");
+    if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
     throw DiagramError(Where(path, e.mark) + ", column " + std::to_string(e.mark.column + 1) +
                        ": malformed YAML: " + e.msg);
@@ -198,6 +217,7 @@ RunSettings LoadRunConfig(const std::string& path) {
   if (!root.IsMap())
     throw DiagramError(Where(path, root.Mark()) + ": a run config is a map of keys (" +
                        KnownKeys() + ")");
+  CheckUniqueKeys(root, path, "the run config");
   for (const auto& item : root) {
     const YAML::Node& key_node = item.first;
     const YAML::Node& value = item.second;
@@ -207,9 +227,11 @@ RunSettings LoadRunConfig(const std::string& path) {
       if (!value.IsMap())
         throw DiagramError(Where(path, value.Mark()) +
                            ": 'parameters' must be a map of dotted paths to values");
+      CheckUniqueKeys(value, path, "'parameters'");
       for (const auto& p : value) {
         const std::string name = p.first.Scalar();
         settings.parameters.push_back({name, YamlValue(p.second, path, name)});
+        settings.parameter_places.push_back(Where(path, p.first.Mark()));
       }
     } else if (key == "t_final") {
       settings.t_final = YamlNumber(value, path, key);

@@ -26,6 +26,8 @@ ParameterAssignment ParseAssignment(std::string_view text);
 /// The settings a run config may hold; unset members keep the diagram's defaults.
 struct RunSettings {
   std::vector<ParameterAssignment> parameters;
+  /// "file, line N" of each of `parameters`, for messages about the value or the path.
+  std::vector<std::string> parameter_places;
   std::optional<double> t_final;
   /// The simulator settings the config gives (SimulatorConfigFields' keys), already checked,
   /// to apply over the diagram's defaults.
@@ -34,7 +36,8 @@ struct RunSettings {
 
 /// Reads a YAML run config with the keys parameters (a map path -> number, list or list of
 /// lists), t_final and the simulator settings (SimulatorConfigFields: integrator, rtol, ...). Malformed YAML, an unknown
-/// key or a bad value throws DiagramError naming the file and the 1-based line.
+/// key, a key given twice, a second YAML document or a bad value throws DiagramError naming the
+/// file and the 1-based line; a folder or a missing file is refused naming the path.
 RunSettings LoadRunConfig(const std::string& path);
 
 /// `later` assignments replace earlier ones of the same path; the order of first appearance is

@@ -538,6 +538,34 @@ TEST_CASE("Failed runs retried (--retry-failed) run again and their new rows rep
   CHECK(fs::exists(dir / "out/runs/1/signals.csv"));
 }
 
+TEST_CASE("A run past the spec's timeout is a failed row and the batch goes on", "[batch]") {
+  TempDir dir;
+  const std::string spec = Write(dir / "spec.yaml",
+                                 "diagram: mass_spring_pid\n"
+                                 "timeout: 0.3\n"
+                                 "grid:\n"
+                                 "  controller.Kp: [1000, 2000]\n"
+                                 "duration: 1e5\n"
+                                 "metrics:\n"
+                                 "  - {name: final_position, signal: position, kind: final}\n");
+  std::string err;
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(Batch(spec, dir / "out", 1, &err) == 3);
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+  CHECK_THAT(err, Catch::Contains("2 runs done, 2 failed"));
+  const std::vector<std::string> lines = Lines(Read(dir / "out/summary.csv"));
+  REQUIRE(lines.size() == 3);
+  for (int run = 0; run < 2; ++run) {
+    CHECK(Fields(lines[run + 1])[3] == "failed");
+    CHECK_THAT(Fields(lines[run + 1])[4], Catch::Contains("timed out"));
+  }
+}
+
+TEST_CASE("A spec with a second YAML document is refused", "[batch]") {
+  CHECK_THAT(SpecErrorOf("diagram: mass_spring_pid\n---\ndiagram: x\n"),
+             Catch::Contains("spec.yaml, line 3") && Catch::Contains("second YAML document"));
+}
+
 TEST_CASE("A second batch in a folder another batch is writing is refused", "[batch]") {
   TempDir dir;
   const std::string spec = Write(dir / "spec.yaml", kSmallSpec);

@@ -561,7 +561,7 @@ TEST_CASE("Ctrl-C during a run keeps the rows so far, says so in run.json and ex
     dup2(null, 1);
     dup2(null, 2);
     const std::string out = dir.path().string();
-    execl(HANDSIM_EXECUTABLE, "handsim", "run", "mass_spring_pid", "--t-final", "1e6",
+    execl(HANDSIM_EXECUTABLE, "handsim", "run", "mass_spring_pid", "--t-final", "1e5",
           "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -576,8 +576,76 @@ TEST_CASE("Ctrl-C during a run keeps the rows so far, says so in run.json and ex
   CHECK(j["ok"] == false);
   const double t = j["t_reached"].get<double>();
   CHECK(t > 0);
-  CHECK(t < 1e6);
+  CHECK(t < 1e5);
   // One row per millisecond up to where it stopped, plus the state it stopped in.
   const auto rows = static_cast<double>(Lines(ReadFile(dir / "signals.csv")).size() - 1);
   CHECK(rows == Approx(std::floor(t / 1e-3) + 2).margin(1));
+}
+
+TEST_CASE("a run past its wall-time limit ends as a failure that keeps its log") {
+  TempDir dir;
+  const Outcome r = Handsim("run mass_spring_pid --t-final 1e5 --timeout 0.5 --no-plots --out '" +
+                            dir.path().string() + "'");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("timed out: the wall-time limit of 0.5 s"));
+  const auto j = nlohmann::json::parse(ReadFile(dir / "run.json"));
+  CHECK(j["end"] == "timed out");
+  CHECK(j["ok"] == false);
+  CHECK(j["wall_time"].get<double>() < 5);
+  CHECK(Lines(ReadFile(dir / "signals.csv")).size() > 2);
+}
+
+TEST_CASE("the command gives a run a step budget unless one is set") {
+  TempDir dir;
+  REQUIRE(Handsim("run mass_spring_pid --out '" + dir.path().string() + "'" + kFast).exit_code ==
+          0);
+  CHECK(nlohmann::json::parse(ReadFile(dir / "run.json"))["max_steps"] == 100000000);
+  REQUIRE(Handsim("run mass_spring_pid --max-steps 0 --out '" + dir.path().string() + "'" + kFast)
+              .exit_code == 0);
+  CHECK(nlohmann::json::parse(ReadFile(dir / "run.json"))["max_steps"] == 0);
+  // A step budget too small for the run: a failure naming the limit, with the rows so far.
+  const Outcome r = Handsim("run mass_spring_pid --integrator rk4 --fixed-step 1e-4 --max-steps "
+                            "100 --out '" + dir.path().string() + "'" + kFast);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("max_steps = 100"));
+}
+
+TEST_CASE("a log that cannot fit in memory is refused before anything runs") {
+  // mass_spring_pid logs 4 signals every 1 ms: 1e9 s is 1e12 rows of 40 bytes, 40 TB.
+  const Outcome r = Handsim("run mass_spring_pid --t-final 1e9 --no-plots --out /tmp/x");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("would take 40000 GB") && Catch::Contains("--t-final"));
+}
+
+TEST_CASE("run configs: a key twice, a second document, a folder, a bad parameter's line") {
+  TempDir dir;
+  auto run_with = [&](const std::string& config_text) {
+    WriteFile(dir / "run.yaml", config_text);
+    return Handsim("run mass_spring_pid --config '" + dir / "run.yaml" + "' --out '" +
+                   dir / "out" + "'" + kFast);
+  };
+  Outcome r = run_with("t_final: 0.1\nrtol: 1e-6\nt_final: 0.2\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("run.yaml, line 3: 't_final' is given twice"));
+  r = run_with("parameters:\n  plant.mass: 2\n  plant.mass: 3\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("line 3: 'plant.mass' is given twice in 'parameters'"));
+  r = run_with("t_final: 0.1\n---\nt_final: 0.2\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("a second YAML document"));
+  r = run_with("parameters:\n  plant.mass: 2\n  plant.masss: 3\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("run.yaml, line 3: unknown parameter 'plant.masss'"));
+  r = run_with("parameters:\n  plant.mass: -2\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("run.yaml, line 2: parameter 'plant.mass'"));
+  r = Handsim("run mass_spring_pid --config '" + dir.path().string() + "' --out '" + dir / "out" +
+              "'" + kFast);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("is a folder, not a YAML file"));
+  r = Handsim("batch '" + dir.path().string() + "' --no-progress");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("a folder, not a batch spec"));
 }
