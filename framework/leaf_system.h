@@ -42,6 +42,8 @@ using UnrestrictedUpdateHandler = std::function<void(const Context&, State*)>;
 using PublishHandler = std::function<void(const Context&)>;
 using WitnessGuard = std::function<double(const Context&)>;
 using JacobianCalc = std::function<void(const Context&, Eigen::Ref<Matrix>)>;
+/// The first time strictly after `t` at which the leaf's outputs jump (kInfinity: none).
+using DiscontinuityCalc = std::function<double(const Context&, double t)>;
 
 struct EventSpec {
   EventTrigger trigger;
@@ -195,6 +197,17 @@ class LeafSystem : public System {
     }
     witnesses_.push_back(std::move(w));
   }
+  /// Declares that the outputs jump at times known in advance (a step, a square wave's edges, a
+  /// table's repeated time): `next(context, t)` returns the first such time strictly after `t`,
+  /// or kInfinity, from the Context's parameters (not its time or state). The Simulator stops the
+  /// integrator exactly there and restarts it, so no step straddles a jump; during the step that
+  /// ends at a jump the derivatives see its left side. The output must take its new value at the
+  /// jump time itself (right-continuous: `t < t_jump ? before : after`).
+  template <class S>
+  void DeclareDiscontinuityTimes(double (S::*next)(const Context&, double) const) {
+    const S* self = static_cast<const S*>(this);
+    discontinuity_ = [self, next](const Context& c, double t) { return (self->*next)(c, t); };
+  }
   /// An analytic Jacobian d(xdot)/dx, used by cvode-bdf when this leaf is simulated on its own.
   template <class S>
   void DeclareTimeDerivativesJacobian(void (S::*calc)(const Context&, Eigen::Ref<Matrix>) const) {
@@ -254,6 +267,7 @@ class LeafSystem : public System {
   std::vector<UnrestrictedUpdateHandler> unrestricted_handlers_;
   std::vector<PublishHandler> publish_handlers_;
   JacobianCalc jacobian_;
+  DiscontinuityCalc discontinuity_;  ///< empty: the outputs are continuous in time
   mutable std::once_flag plan_once_;
   mutable std::shared_ptr<const Plan> plan_;
 };

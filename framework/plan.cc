@@ -284,6 +284,13 @@ class Compiler {
       influencing[nodes_[node].entry] = 1;
       visit_inputs(nodes_[node].entry, feedthrough_[node]);
     }
+    // A jump the derivatives and witnesses cannot see needs no stop (a source logged only, or
+    // read only by a sample-and-hold's update).
+    for (size_t i = 0; i < plan_->entries.size(); ++i) {
+      const LeafSystem* leaf = plan_->entries[i].leaf;
+      if (leaf != nullptr && influencing[i] && LeafSystemAttorney::discontinuity_calc(*leaf))
+        plan_->discontinuity_entries.push_back(static_cast<int>(i));
+    }
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const SubsystemEntry& e = plan_->entries[i];
       if (e.leaf == nullptr || !influencing[i] || e.xd.size == 0) continue;

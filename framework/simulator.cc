@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "framework/check.h"
 #include "framework/internal/leaf_system_attorney.h"
 #include "framework/internal/ode_solver.h"
 #include "framework/internal/plan.h"
@@ -75,6 +76,7 @@ class Simulator::Impl {
       if (e.spec.kind == EventKind::kPublish) RunPublish(e);
     if (plan_.num_xc > 0) CreateIntegrator();
     seen_changes_ = s_.external_changes;
+    next_jump_ = NextJumpAfter(s_.time);
     // Periodic publishes due at the start time, before that time's updates, as at any event time.
     PublishDueAt(s_.time);
     PublishPerStep();
@@ -89,14 +91,20 @@ class Simulator::Impl {
       throw DiagramError("AdvanceTo(" + std::to_string(t_final) +
                          "): the simulation is already at t = " + std::to_string(s_.time));
     if (MonitorSaysStop()) return;
+    // The user may have changed the time or a source's parameters: its next jump with them.
+    if (s_.external_changes != seen_changes_) next_jump_ = NextJumpAfter(s_.time);
     for (;;) {
       // Updates due at t_final itself wait for the next call, so that AdvanceTo(t1) then
       // AdvanceTo(t2) is the same as AdvanceTo(t2).
       if (s_.time >= t_final || SameTime(s_.time, t_final)) break;
       HandleUpdatesDueNow();
+      HandleJumpDueNow();
       if (MonitorSaysStop()) break;
-      const double t_next = std::min(t_final, NextTime(/*publish=*/false));
+      double t_next = std::min(t_final, NextTime(/*publish=*/false));
       if (integrator_) {
+        // A segment ends at the next jump; its last evaluations see the jump's left side.
+        t_next = std::min(t_next, next_jump_);
+        hooks_.left_limit_at = t_next == next_jump_ ? t_next : kInfinity;
         Integrate(t_next);
         if (terminated_) break;
       } else {
@@ -135,6 +143,44 @@ class Simulator::Impl {
       if ((plan_.periodic_events[i].spec.kind == EventKind::kPublish) == publish)
         t = std::min(t, next_time_[i]);
     return t;
+  }
+
+  // The earliest jump strictly after t of a source the derivatives or witnesses read; kInfinity
+  // without an integrator (nothing to stop) or without such sources (the plan lists none).
+  double NextJumpAfter(double t) const {
+    double next = kInfinity;
+    if (!integrator_) return next;
+    for (int e : plan_.discontinuity_entries) {
+      const DiscontinuityCalc& calc =
+          LeafSystemAttorney::discontinuity_calc(*plan_.entries[e].leaf);
+      const Context& view = *s_.views[e];
+      double t_jump = calc(view, t);
+      // A jump within rounding of t is t's own (already behind us): ask for the one after it.
+      while (t_jump > t && t_jump < kInfinity && SameTime(t_jump, t)) {
+        const double after = calc(view, t_jump);
+        if (!(after > t_jump)) BadJump(e, t_jump, after);
+        t_jump = after;
+      }
+      if (!(t_jump > t)) BadJump(e, t, t_jump);
+      next = std::min(next, t_jump);
+    }
+    return next;
+  }
+
+  [[noreturn]] void BadJump(int entry, double t, double answer) const {
+    std::ostringstream msg;
+    msg << "system '" << plan_.entries[entry].system->path()
+        << "': its next discontinuity after t = " << FormatNumber(t) << " is "
+        << FormatNumber(answer) << ", not a later time (return kInfinity for none)";
+    throw SimulationError(msg.str());
+  }
+
+  // At a declared jump the solver restarts, so that no step straddles it.
+  void HandleJumpDueNow() {
+    if (plan_.discontinuity_entries.empty()) return;
+    if (next_jump_ > s_.time && !SameTime(next_jump_, s_.time)) return;
+    needs_restart_ = true;
+    next_jump_ = NextJumpAfter(s_.time);
   }
 
   void CreateIntegrator() {
@@ -339,6 +385,7 @@ class Simulator::Impl {
   std::vector<long long> next_k_;
   std::vector<double> next_time_;
   std::vector<int> roots_;
+  double next_jump_ = kInfinity;  ///< of plan_.discontinuity_entries, after the current time
   std::uint64_t seen_changes_ = 0;
   bool needs_restart_ = false;
   long steps_this_advance_ = 0;

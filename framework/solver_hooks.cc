@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include "framework/internal/leaf_system_attorney.h"
 #include "framework/internal/ode_solver.h"
@@ -40,11 +41,17 @@ class ActiveState {
   ContextStorage& s_;
   bool same_ = false;
 };
+
+// At the jump that ends the segment, the blocks see the time just before it: the solver's last
+// stage there belongs to the interval before the jump, not after it.
+double SideOfJump(double t, double left_limit_at) {
+  return t == left_limit_at ? std::nextafter(t, -kInfinity) : t;
+}
 }  // namespace
 
 int SolverHooks::Rhs(double t, N_Vector y, N_Vector ydot) {
   try {
-    ActiveState active(*storage, t, y, N_VGetArrayPointer(ydot));
+    ActiveState active(*storage, SideOfJump(t, left_limit_at), y, N_VGetArrayPointer(ydot));
     ComputeTimeDerivatives(*storage);
     return 0;
   } catch (...) {
@@ -55,7 +62,7 @@ int SolverHooks::Rhs(double t, N_Vector y, N_Vector ydot) {
 
 int SolverHooks::Roots(double t, N_Vector y, double* g) {
   try {
-    ActiveState active(*storage, t, y, nullptr);
+    ActiveState active(*storage, SideOfJump(t, left_limit_at), y, nullptr);
     const Plan& plan = *storage->plan;
     for (size_t i = 0; i < plan.witnesses.size(); ++i) {
       const WitnessEntry& w = plan.witnesses[i];
@@ -71,7 +78,7 @@ int SolverHooks::Roots(double t, N_Vector y, double* g) {
 
 int SolverHooks::Jacobian(double t, N_Vector y, double* J, int n) {
   try {
-    ActiveState active(*storage, t, y, nullptr);
+    ActiveState active(*storage, SideOfJump(t, left_limit_at), y, nullptr);
     const Plan& plan = *storage->plan;
     LeafSystemAttorney::jacobian_calc (*plan.entries[0].leaf)(*storage->views[0],
                                                               Eigen::Map<Matrix>(J, n, n));

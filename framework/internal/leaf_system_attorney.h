@@ -60,6 +60,9 @@ class LeafSystemAttorney {
   static const PublishHandler& publish_handler(const LeafSystem& leaf, int i) {
     return leaf.publish_handlers_[i];
   }
+  static const DiscontinuityCalc& discontinuity_calc(const LeafSystem& leaf) {
+    return leaf.discontinuity_;
+  }
   static const JacobianCalc& jacobian_calc(const LeafSystem& leaf) { return leaf.jacobian_; }
 };
 

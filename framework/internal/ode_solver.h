@@ -21,6 +21,10 @@ namespace handsim {
 struct SolverHooks {
   ContextStorage* storage = nullptr;
   std::exception_ptr error;  ///< an exception thrown by a block inside a callback
+  /// The end of the current segment when an output jumps there: the solver's evaluations at
+  /// exactly this time see the time one rounding step earlier, the jump's left side (the
+  /// restart after it sees the right side). kInfinity when the segment ends at no jump.
+  double left_limit_at = kInfinity;
   int Rhs(double t, N_Vector y, N_Vector ydot);
   int Roots(double t, N_Vector y, double* g);
   int Jacobian(double t, N_Vector y, double* column_major_J, int n);

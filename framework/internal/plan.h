@@ -72,6 +72,10 @@ struct Plan {
   std::vector<EventEntry> per_step_events;
   std::vector<EventEntry> initialization_events;
   std::vector<WitnessEntry> witnesses;
+  /// Leaves that declare discontinuity times and whose outputs the derivatives or a witness
+  /// guard read (through direct feedthrough): only their jumps stop the integrator. Empty for
+  /// most diagrams, which then do no work for jumps.
+  std::vector<int> discontinuity_entries;
   int num_xc = 0, num_xd = 0, num_parameters = 0, num_output_doubles = 0;
   int num_abstract_outputs = 0, num_abstract_states = 0, num_records = 0;
   int num_fixed_doubles = 0, num_fixed_abstract = 0;
