@@ -203,6 +203,23 @@ void DGamaSource::Select(const TimeTable& table, const std::vector<std::string>&
   }
   DeclareVectorOutputPort("dGama", static_cast<int>(picked.size()), &DGamaSource::CalcOutput,
                           DependsOn::NoInputs());
+  // For each distinct sample time: the value just before it (held: the previous row; linear:
+  // the line's end, the first row at that time) and from it on (the last row at that time).
+  const auto n = static_cast<Eigen::Index>(time_.size());
+  for (Eigen::Index first = 0; first < n;) {
+    Eigen::Index last = first;
+    while (last + 1 < n && time_[last + 1] == time_[first]) ++last;
+    const Eigen::Index before =
+        interpolation_ == TableInterpolation::kHold ? std::max<Eigen::Index>(first - 1, 0) : first;
+    if (samples_.col(before) != samples_.col(last)) jumps_.push_back(time_[first]);
+    first = last + 1;
+  }
+  if (!jumps_.empty()) DeclareDiscontinuityTimes(&DGamaSource::NextDiscontinuityAfter);
+}
+
+double DGamaSource::NextDiscontinuityAfter(const Context& /*context*/, double t) const {
+  const auto next = std::upper_bound(jumps_.begin(), jumps_.end(), t);
+  return next == jumps_.end() ? kInfinity : *next;
 }
 
 void DGamaSource::CalcOutput(const Context& context, VectorView y) const {

@@ -47,7 +47,8 @@ struct DGamaSourceOptions {
 /// context's time. Before the first sample the first row is held, after the last the last row
 /// (the table's end values, not an extrapolation). Evaluation is a binary search, O(log samples),
 /// on immutable data: no state, no allocation, any context and thread. The block has no
-/// parameters: the table is part of its structure.
+/// parameters: the table is part of its structure. The times where the output jumps are declared
+/// as discontinuities, so the integrator stops and restarts there.
 class DGamaSource final : public LeafSystem {
  public:
   /// Selects `columns` of `table` by name, in that order; empty selects all of them. Throws
@@ -69,12 +70,16 @@ class DGamaSource final : public LeafSystem {
   void Select(const TimeTable& table, const std::vector<std::string>& columns,
               const std::string& source);
   void CalcOutput(const Context& context, VectorView y) const;
+  double NextDiscontinuityAfter(const Context& context, double t) const;
 
   TableInterpolation interpolation_;
   std::string unit_;
   std::vector<std::string> selected_names_;
   std::vector<double> time_;
   Matrix samples_;  ///< selected columns x samples: sample k is column k, contiguous
+  /// Sample times where the selected output jumps (sorted): every change of row when held, a
+  /// repeated time with different rows when linear. Declared as discontinuity times.
+  std::vector<double> jumps_;
 };
 
 }  // namespace handsim

@@ -24,6 +24,25 @@ std::uint64_t Mix64(std::uint64_t z) {
 
 constexpr std::uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ULL;
 
+// Beyond this many periods an index no longer fits exactly (the random index is clamped there).
+constexpr double kIndexLimit = 4.0e18;
+
+// `t_edge` computed from the edge's index may round to either side of the edge as the waveform
+// computes it: moves it, by rounding steps, to the first time after `t` at which `after(time)`
+// says the waveform has its new value. So the value at a declared jump time is the new one, and
+// just before it the old one (an edge that coincides with an event time is declared there).
+template <class After>
+double FirstTimeAfterEdge(double t, double t_edge, const After& after) {
+  double step = std::nextafter(t_edge, kInfinity) - t_edge;
+  for (int i = 0; i < 64 && !after(t_edge); ++i, step *= 2) t_edge += step;
+  for (int i = 0; i < 64; ++i) {
+    const double earlier = std::nextafter(t_edge, -kInfinity);
+    if (!(earlier > t) || !after(earlier)) break;
+    t_edge = earlier;
+  }
+  return t_edge;
+}
+
 // The fractional part in [0, 1), also for negative arguments.
 double Fraction(double x) { return x - std::floor(x); }
 
@@ -130,6 +149,9 @@ SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions
       break;
   }
   DeclareVectorOutputPort("y", 1, &SignalGenerator::CalcOutput, DependsOn::NoInputs());
+  if (waveform == Waveform::kSquare || waveform == Waveform::kSawtooth ||
+      waveform == Waveform::kRandom || waveform == Waveform::kStep || waveform == Waveform::kPulse)
+    DeclareDiscontinuityTimes(&SignalGenerator::NextDiscontinuityAfter);
 }
 
 double SignalGenerator::StandardNormalSample(std::uint64_t seed, std::int64_t index) {
@@ -147,7 +169,10 @@ double SignalGenerator::StandardNormalSample(std::uint64_t seed, std::int64_t in
 }
 
 void SignalGenerator::CalcOutput(const Context& context, VectorView y) const {
-  const double t = context.get_time();
+  y[0] = ValueAt(context, context.get_time());
+}
+
+double SignalGenerator::ValueAt(const Context& context, double t) const {
   const double amplitude = context.get_numeric_parameter_scalar(amplitude_);
   const double offset = context.get_numeric_parameter_scalar(offset_);
   const auto param = [&context](ParameterIndex index) {
@@ -170,7 +195,6 @@ void SignalGenerator::CalcOutput(const Context& context, VectorView y) const {
     }
     case Waveform::kRandom: {
       // Clamped so that the conversion to an integer is defined for any time.
-      constexpr double kIndexLimit = 4.0e18;
       const double sample =
           std::clamp(std::floor(t / param(sample_period_)), -kIndexLimit, kIndexLimit);
       const auto seed = static_cast<std::uint64_t>(param(seed_));
@@ -194,7 +218,68 @@ void SignalGenerator::CalcOutput(const Context& context, VectorView y) const {
       break;
     }
   }
-  y[0] = offset + value;
+  return offset + value;
+}
+
+double SignalGenerator::NextDiscontinuityAfter(const Context& context, double t) const {
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
+  if (param(amplitude_) == 0) return kInfinity;  // a constant (a perturbation turned off)
+  switch (waveform_) {
+    case Waveform::kSquare:
+    case Waveform::kSawtooth: {
+      // Edges where f t + phase / 2 pi crosses a multiple of 1 / halves.
+      const double f = param(frequency_);
+      if (!(f > 0) || !std::isfinite(f)) return kInfinity;
+      const double shift = param(phase_) / kTwoPi;
+      const double halves = waveform_ == Waveform::kSquare ? 2 : 1;
+      for (double k = std::floor(halves * (f * t + shift)) + 1, tries = 0; tries < 4;
+           ++k, ++tries) {
+        const double t_edge = (k / halves - shift) / f;
+        if (!(t_edge > t)) continue;
+        // Square: an even edge starts the first (+amplitude) half; sawtooth: the ramp restarts.
+        const bool first_half = waveform_ == Waveform::kSawtooth || std::fmod(k, 2.0) == 0;
+        return FirstTimeAfterEdge(t, t_edge, [&](double time) {
+          return (Fraction(f * time + shift) < 0.5) == first_half;
+        });
+      }
+      return kInfinity;  // so far out that k no longer resolves one edge
+    }
+    case Waveform::kRandom: {
+      const double period = param(sample_period_);
+      for (double k = std::floor(t / period) + 1, tries = 0; tries < 4 && k < kIndexLimit;
+           ++k, ++tries) {
+        const double t_edge = k * period;
+        if (!(t_edge > t)) continue;
+        return FirstTimeAfterEdge(t, t_edge,
+                                  [&](double time) { return std::floor(time / period) >= k; });
+      }
+      return kInfinity;
+    }
+    case Waveform::kStep:
+      return param(step_time_) > t ? param(step_time_) : kInfinity;
+    case Waveform::kPulse: {
+      const double delay = param(delay_);
+      if (t < delay) return delay;  // the first pulse starts exactly there (since_start = 0)
+      const double f = param(frequency_);
+      const double duty = param(duty_cycle_);
+      // Zero frequency or a full duty cycle: on for ever from the delay.
+      if (!(f > 0) || !std::isfinite(f) || duty >= 1) return kInfinity;
+      const auto on = [&](double time) {
+        return Fraction((time - delay) * f) < duty;  // as ValueAt, for time >= delay
+      };
+      for (double k = std::floor((t - delay) * f), tries = 0; tries < 4; ++k, ++tries) {
+        const double t_off = delay + (k + duty) / f;
+        if (t_off > t) return FirstTimeAfterEdge(t, t_off, [&](double time) { return !on(time); });
+        const double t_on = delay + (k + 1) / f;
+        if (t_on > t) return FirstTimeAfterEdge(t, t_on, on);
+      }
+      return kInfinity;
+    }
+    default:
+      return kInfinity;  // sine, chirp: continuous (they declare no discontinuities)
+  }
 }
 
 }  // namespace handsim

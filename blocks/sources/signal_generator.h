@@ -1,6 +1,8 @@
 // SignalGenerator: a test-signal source (sine, square, sawtooth, Gaussian noise, step, pulse train,
 // linear chirp). The output is a pure function of time and parameters, without state, so an
-// integrator may evaluate it at any time, in any order, from any thread.
+// integrator may evaluate it at any time, in any order, from any thread. The waveforms that jump
+// (square, sawtooth, random, step, pulse) declare their edges as discontinuity times, so the
+// Simulator stops and restarts the integrator at each edge instead of stepping across it.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +73,10 @@ class SignalGenerator final : public LeafSystem {
 
  private:
   void CalcOutput(const Context& context, VectorView y) const;
+  // The waveform at time t (CalcOutput at the context's time).
+  double ValueAt(const Context& context, double t) const;
+  // Square, sawtooth, step, pulse, random: the next edge after t (declared as discontinuities).
+  double NextDiscontinuityAfter(const Context& context, double t) const;
 
   Waveform waveform_;
   // Parameter indices; invalid where the waveform does not use the parameter.

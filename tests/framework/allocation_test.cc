@@ -7,6 +7,7 @@
 #include "blocks/discrete/zero_order_hold.h"
 #include "blocks/math/gain.h"
 #include "blocks/sources/constant.h"
+#include "blocks/sources/signal_generator.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 #include "test_systems.h"
@@ -61,4 +62,25 @@ TEST_CASE("a witness-driven simulation allocates nothing after the first step") 
   sim.AdvanceTo(1.5);
   CHECK(g_allocations.load() - before == 0);
   CHECK(sim.statistics().witness_triggers >= 2);
+}
+
+TEST_CASE("stopping and restarting at a square wave's edges allocates nothing") {
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "arkode-erk"}) {
+    INFO(name);
+    DiagramBuilder b;
+    SignalGeneratorOptions o;
+    o.frequency = 10.0;
+    auto* square = b.AddNamedSystem<SignalGenerator>("square", Waveform::kSquare, o);
+    auto* integral = b.AddNamedSystem<Integrator>("integral", 1);
+    b.Connect(*square, *integral);
+    auto d = b.Build("square_integral");
+    SimulatorConfig config;
+    config.integrator = name;
+    Simulator sim(*d, nullptr, config);
+    sim.AdvanceTo(0.01);
+    const long before = g_allocations.load();
+    sim.AdvanceTo(1.0);
+    CHECK(g_allocations.load() - before == 0);
+    CHECK(sim.statistics().integrator_restarts == 19);  // edges every 50 ms, the last at 1 s
+  }
 }
