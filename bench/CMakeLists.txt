@@ -35,3 +35,8 @@ target_link_libraries(arm_impedance PRIVATE handsim_diagrams handsim_warnings)
 # plants/robots: three Allegro fingers holding a free sphere for 10 s (realtime_factor).
 add_executable(allegro_grasp allegro_grasp.cc)
 target_link_libraries(allegro_grasp PRIVATE handsim_diagrams handsim_warnings)
+
+# framework: a ring of Integrator + Sum stages at 2k, 20k and 200k blocks; growth exponents of
+# construction, Build() and stepping (build_exponent).
+add_executable(diagram_scale diagram_scale.cc)
+target_link_libraries(diagram_scale PRIVATE handsim_blocks handsim_warnings)
