@@ -7,6 +7,11 @@ namespace handsim {
 Diagram::~Diagram() = default;
 
 const System& Diagram::GetSubsystemByName(std::string_view name) const {
+  // The index is exact unless a subsystem was renamed after Build; then the scan below decides.
+  if (auto it = subsystem_index_.find(std::string(name)); it != subsystem_index_.end()) {
+    const System& s = *subsystems_[it->second];
+    if (s.name() == name) return s;
+  }
   std::string names;
   for (const auto& s : subsystems_) {
     if (s->name() == name) return *s;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "framework/system.h"
@@ -49,6 +50,8 @@ class Diagram : public System {
   friend class DiagramBuilder;
 
   std::vector<std::unique_ptr<System>> subsystems_;
+  /// Subsystem name -> index, for lookups by name in O(1) (made by Build).
+  std::unordered_map<std::string, int> subsystem_index_;
   std::vector<Connection> connections_;
   std::vector<std::vector<const InputPort*>> input_map_;
   std::vector<const OutputPort*> output_map_;

@@ -1,6 +1,7 @@
 #include "framework/diagram_builder.h"
 
-#include <set>
+#include <typeindex>
+#include <unordered_map>
 
 #include "framework/abstract_value.h"
 #include "framework/internal/plan.h"
@@ -26,44 +27,38 @@ void DiagramBuilder::AddSystemImpl(std::unique_ptr<System> system) {
   if (!system) throw DiagramError("DiagramBuilder: AddSystem of a null system");
   if (system->parent() != nullptr)
     throw DiagramError("system '" + system->path() + "' already belongs to a diagram");
+  owned_.insert(system.get());
   systems_.push_back(std::move(system));
 }
 
 void DiagramBuilder::CheckOwned(const System& system, const char* role) const {
-  for (const auto& s : systems_)
-    if (s.get() == &system) return;
+  if (owned_.count(&system) != 0) return;
   throw DiagramError(std::string("DiagramBuilder: the ") + role + " system '" + system.name() +
                      "' was not added to this builder (AddSystem it first)");
 }
 
 bool DiagramBuilder::IsConnected(const InputPort& input) const {
-  for (const Connection& c : connections_)
-    if (c.destination == &input) return true;
-  for (const auto& [name, ports] : inputs_)
-    for (const InputPort* p : ports)
-      if (p == &input) return true;
-  return false;
+  return driven_.count(&input) != 0 || exported_.count(&input) != 0;
 }
 
 void DiagramBuilder::Connect(const OutputPort& source, const InputPort& destination) {
   if (built_) throw DiagramError("DiagramBuilder: Connect after Build");
   CheckOwned(source.system(), "source");
   CheckOwned(destination.system(), "destination");
-  const std::string what = "cannot connect " + source.FullName() + " (" + source.Describe() +
-                           ") to " + destination.FullName() + " (" + destination.Describe() + "): ";
-  if (source.kind() != destination.kind())
-    throw DiagramError(what + "one is a vector port and the other abstract");
-  if (source.is_vector() && source.size() != destination.size())
-    throw DiagramError(what + "the sizes differ");
+  // The message's prefix only when it is needed: most connections are fine.
+  auto fail = [&](const std::string& why) {
+    throw DiagramError("cannot connect " + source.FullName() + " (" + source.Describe() + ") to " +
+                       destination.FullName() + " (" + destination.Describe() + "): " + why);
+  };
+  if (source.kind() != destination.kind()) fail("one is a vector port and the other abstract");
+  if (source.is_vector() && source.size() != destination.size()) fail("the sizes differ");
   if (!source.is_vector() && source.abstract_type() != destination.abstract_type())
-    throw DiagramError(what + "the value types differ");
-  for (const Connection& c : connections_)
-    if (c.destination == &destination)
-      throw DiagramError(what + "the input is already driven by " + c.source->FullName());
-  for (const auto& [name, ports] : inputs_)
-    for (const InputPort* p : ports)
-      if (p == &destination)
-        throw DiagramError(what + "the input is already exported as diagram input '" + name + "'");
+    fail("the value types differ");
+  if (auto it = driven_.find(&destination); it != driven_.end())
+    fail("the input is already driven by " + it->second->FullName());
+  if (auto it = exported_.find(&destination); it != exported_.end())
+    fail("the input is already exported as diagram input '" + inputs_[it->second].first + "'");
+  driven_.emplace(&destination, &source);
   connections_.push_back({&source, &destination});
 }
 
@@ -85,16 +80,19 @@ InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string n
   if (IsConnected(input))
     throw DiagramError("cannot export " + input.FullName() + ": it is already connected");
   if (name.empty()) name = input.system().name() + "_" + input.name();
-  for (size_t i = 0; i < inputs_.size(); ++i) {
-    if (inputs_[i].first != name) continue;
+  if (auto it = input_names_.find(name); it != input_names_.end()) {
+    const size_t i = it->second;
     const InputPort& first = *inputs_[i].second.front();
     if (first.kind() != input.kind() || first.size() != input.size() ||
         first.abstract_type() != input.abstract_type())
       throw DiagramError("cannot export " + input.FullName() + " (" + input.Describe() + ") as '" +
                          name + "': that input already carries " + first.Describe());
     inputs_[i].second.push_back(&input);
+    exported_.emplace(&input, i);
     return InputPortIndex(static_cast<int>(i));
   }
+  input_names_.emplace(name, inputs_.size());
+  exported_.emplace(&input, inputs_.size());
   inputs_.push_back({std::move(name), {&input}});
   return InputPortIndex(static_cast<int>(inputs_.size()) - 1);
 }
@@ -103,9 +101,8 @@ OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::stri
   if (built_) throw DiagramError("DiagramBuilder: ExportOutput after Build");
   CheckOwned(output.system(), "exported");
   if (name.empty()) name = output.system().name() + "_" + output.name();
-  for (const auto& [existing, port] : outputs_)
-    if (existing == name)
-      throw DiagramError("the diagram already exports an output named '" + name + "'");
+  if (!output_names_.insert(name).second)
+    throw DiagramError("the diagram already exports an output named '" + name + "'");
   outputs_.push_back({std::move(name), &output});
   return OutputPortIndex(static_cast<int>(outputs_.size()) - 1);
 }
@@ -123,18 +120,34 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
   if (!name.empty()) diagram->set_name(std::move(name));
   if (diagram->name().empty()) diagram->set_name("diagram");
   // Unique names: unnamed systems get "<type>_<n>"; duplicates are an error.
-  std::set<std::string> names;
-  for (const auto& s : systems_)
-    if (!s->name().empty() && !names.insert(s->name()).second)
-      throw DiagramError("diagram '" + diagram->name() + "' has two subsystems named '" +
-                         s->name() + "'");
-  for (const auto& s : systems_) {
+  // The names taken so far, each with its system's index: the diagram's index by name.
+  std::unordered_map<std::string, int> names;
+  names.reserve(systems_.size());
+  for (size_t i = 0; i < systems_.size(); ++i) {
+    const System& s = *systems_[i];
+    if (!s.name().empty() && !names.emplace(s.name(), static_cast<int>(i)).second)
+      throw DiagramError("diagram '" + diagram->name() + "' has two subsystems named '" + s.name() +
+                         "'");
+  }
+  // Each unnamed system takes the smallest free "<type>_<n>". Names are only ever added, so the
+  // next free n of a type is never below the last one taken: the search resumes there, and the
+  // type's name is demangled once per type, not once per system.
+  struct Naming {
+    std::string base;
+    int next = 0;
+  };
+  std::unordered_map<std::type_index, Naming> naming;
+  for (size_t i = 0; i < systems_.size(); ++i) {
+    System* s = systems_[i].get();
     if (!s->name().empty()) continue;
-    const std::string base = BaseTypeName(*s);
-    for (int n = 0;; ++n) {
-      std::string candidate = base + "_" + std::to_string(n);
-      if (names.insert(candidate).second) {
-        s->set_name(candidate);
+    auto [it, fresh] = naming.try_emplace(std::type_index(typeid(*s)));
+    if (fresh) it->second.base = BaseTypeName(*s);
+    Naming& n = it->second;
+    for (;; ++n.next) {
+      std::string candidate = n.base + "_" + std::to_string(n.next);
+      if (names.emplace(candidate, static_cast<int>(i)).second) {
+        s->set_name(std::move(candidate));
+        ++n.next;
         break;
       }
     }
@@ -161,6 +174,7 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
       if (!IsConnected(s->get_input_port(j)))
         throw DiagramError("input port '" + s->get_input_port(j).FullName() +
                            "' is not connected: connect an output to it or export it");
+  diagram->subsystem_index_ = std::move(names);
   diagram->subsystems_ = std::move(systems_);
   diagram->connections_ = std::move(connections_);
   diagram->plan_ = Plan::Compile(*diagram);  // checks algebraic loops, fixes the order

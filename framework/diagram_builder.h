@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -62,6 +64,13 @@ class DiagramBuilder {
   std::vector<Connection> connections_;
   std::vector<std::pair<std::string, std::vector<const InputPort*>>> inputs_;
   std::vector<std::pair<std::string, const OutputPort*>> outputs_;
+  // Indexes of the lists above, so that every check of a new system, connection or export is a
+  // hash lookup rather than a scan (a diagram of n blocks is built in O(n), not O(n^2)).
+  std::unordered_set<const System*> owned_;
+  std::unordered_map<const InputPort*, const OutputPort*> driven_;  ///< input -> its source
+  std::unordered_map<const InputPort*, size_t> exported_;  ///< inner input -> index in inputs_
+  std::unordered_map<std::string, size_t> input_names_;    ///< name -> index in inputs_
+  std::unordered_set<std::string> output_names_;
   bool built_ = false;
 };
 
