@@ -5,9 +5,9 @@
 // separately -- AddSystem + Connect, Build(), and 100 rk4 steps of 1 ms (the context and the
 // Simulator's Initialize are made before the clock starts) -- and compares the sizes by the growth
 // exponent of each phase, log(t2 / t1) / log(n2 / n1): 1 is linear, 2 quadratic. Per block-step is
-// the stepping time over (100 x blocks); flat means the exponent of stepping is 1. Small sizes
-// take the best of several repetitions. The last line, build_exponent, is Build()'s exponent
-// between the two largest sizes (target <= 1.2).
+// the stepping time over (100 x blocks); flat means the exponent of stepping is 1. Each size
+// takes the best of several repetitions (at least 3). The last line, build_exponent, is Build()'s
+// exponent between the two largest sizes (target <= 1.2).
 //
 // usage: diagram_scale [largest blocks, default 200000]
 #include <algorithm>
@@ -46,8 +46,8 @@ Times RunOnce(int blocks) {
   std::vector<const Integrator*> x(stages);
   std::vector<const Sum*> sums(stages);
   for (int i = 0; i < stages; ++i) {
-    x[i] = b.AddNamedSystem<Integrator>("x" + std::to_string(i),
-                                        Vector::Constant(1, 0.1 * (i % 7)));
+    x[i] =
+        b.AddNamedSystem<Integrator>("x" + std::to_string(i), Vector::Constant(1, 0.1 * (i % 7)));
     sums[i] = b.AddSystem<Sum>("+-");
   }
   for (int i = 0; i < stages; ++i) {
@@ -77,7 +77,9 @@ Times RunOnce(int blocks) {
 }
 
 Times Best(int blocks) {
-  const int repeats = blocks <= 2000 ? 7 : blocks <= 20000 ? 3 : 1;
+  // At least 3 at every size: the first run of a size also pays for the pages the heap grows
+  // into (costly in a VM); later runs reuse them, as the smaller sizes do.
+  const int repeats = blocks <= 2000 ? 7 : 3;
   Times best;
   for (int r = 0; r < repeats; ++r) {
     const Times t = RunOnce(blocks);
@@ -109,8 +111,8 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     times.push_back(Best(n));
     const Times& t = times.back();
-    std::printf("%9d %12.2f ms %9.2f ms %11.2f ms %13.1f ns\n", n, 1e3 * t.construct,
-                1e3 * t.build, 1e3 * t.step, 1e9 * t.step / (kSteps * static_cast<double>(n)));
+    std::printf("%9d %12.2f ms %9.2f ms %11.2f ms %13.1f ns\n", n, 1e3 * t.construct, 1e3 * t.build,
+                1e3 * t.step, 1e9 * t.step / (kSteps * static_cast<double>(n)));
     std::fflush(stdout);
   }
   double build_exponent = 0;

@@ -51,6 +51,8 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
     s.abstract_states.push_back(m->Clone());
   for (const AbstractValue* m : plan->record_models) s.records.push_back(m->Clone());
   s.fixed_abstract.resize(plan->num_fixed_abstract);
+  s.views.reserve(plan->entries.size());
+  s.subsystem_views.reset(new Context[plan->entries.size() - 1]);
   for (size_t i = 0; i < plan->entries.size(); ++i) {
     const SubsystemEntry& e = plan->entries[i];
     if (e.leaf != nullptr) {
@@ -65,8 +67,9 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
       }
     }
     if (i > 0) {
-      s.subsystem_views.push_back(std::make_unique<Context>(&s, static_cast<int>(i)));
-      s.views.push_back(s.subsystem_views.back().get());
+      Context& view = s.subsystem_views[i - 1];
+      view.Bind(&s, static_cast<int>(i));
+      s.views.push_back(&view);
     } else {
       s.views.push_back(nullptr);  // the root view, made below, owns the storage
     }
@@ -79,7 +82,11 @@ std::unique_ptr<Context> MakeContext(const std::shared_ptr<const Plan>& plan) {
   return root;
 }
 
-Context::Context(ContextStorage* storage, int entry) : storage_(storage), entry_(entry) {
+Context::Context(ContextStorage* storage, int entry) { Bind(storage, entry); }
+
+void Context::Bind(ContextStorage* storage, int entry) {
+  storage_ = storage;
+  entry_ = entry;
   const SubsystemEntry& e = storage_->plan->entries[entry_];
   inputs_ = e.inputs.data();
   num_inputs_ = static_cast<int>(e.inputs.size());
@@ -282,8 +289,8 @@ void Context::FixInputPort(InputPortIndex typed, const AbstractValue& value) {
 
 const Context& Context::GetSubsystemContext(const System& subsystem) const {
   const Plan& plan = *storage_->plan;
-  for (size_t i = 0; i < plan.entries.size(); ++i)
-    if (plan.entries[i].system == &subsystem) return *storage_->views[i];
+  if (auto it = plan.entry_of.find(&subsystem); it != plan.entry_of.end())
+    return *storage_->views[it->second];
   throw DiagramError("system '" + subsystem.path() + "' is not part of the context of '" +
                      plan.root->name() + "'");
 }

@@ -43,8 +43,10 @@ struct ContextStorage {
   /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
   /// setters (not by the integrator): tells the Simulator to restart its integrator.
   std::uint64_t external_changes = 0;
-  std::vector<Context*> views;                            ///< one per subsystem entry, root first
-  std::vector<std::unique_ptr<Context>> subsystem_views;  ///< owns views[1..]
+  std::vector<Context*> views;  ///< one per subsystem entry, root first
+  /// Owns views[1..], in one block in entry order: a derivative evaluation visits the leaves in
+  /// that order, so their views are read as a stream rather than scattered over the heap.
+  std::unique_ptr<Context[]> subsystem_views;
 
   /// The version at the last change of discrete or abstract state, parameters or fixed inputs:
   /// a sampled output (EvalStep::sampled) computed since then is still current.
@@ -253,6 +255,8 @@ class Context {
 
  private:
   friend class State;
+  Context() = default;  // for MakeContext's block of views, each then Bind()-ed
+  void Bind(ContextStorage* storage, int entry);
   AbstractValue& abstract_state(AbstractStateIndex index) const;
   AbstractValue& record(RecordIndex index) const;
   const PortSource& InputSource(InputPortIndex index) const;
@@ -264,8 +268,8 @@ class Context {
   [[noreturn]] ConstVectorView BadParameter(ParameterIndex index) const;
   ConstVectorView GetDiscreteStateSlow(DiscreteStateIndex group) const;
 
-  ContextStorage* storage_;
-  int entry_;
+  ContextStorage* storage_ = nullptr;
+  int entry_ = 0;
   const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
   int num_inputs_ = 0;
   const PortSource* outputs_ = nullptr;  ///< this system's outputs, for the fast path

@@ -5,7 +5,6 @@
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/filtered_graph.hpp>
 #include <boost/graph/strong_components.hpp>
-#include <boost/graph/topological_sort.hpp>
 #include <functional>
 #include <sstream>
 #include <unordered_map>
@@ -26,6 +25,10 @@ struct EdgeInfo {
 using OutputGraph =
     boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, EdgeInfo>;
 
+struct Edge {
+  int from, to, input_port;
+};
+
 struct NodeInfo {
   int entry;
   int port;
@@ -36,6 +39,9 @@ class Compiler {
   explicit Compiler(const System& root) : plan_(std::make_shared<Plan>()) { plan_->root = &root; }
 
   std::shared_ptr<const Plan> Run() {
+    const size_t entries = CountEntries(*plan_->root);
+    plan_->entries.reserve(entries);
+    plan_->entry_of.reserve(entries);
     AddEntry(*plan_->root, -1);
     ResolveDiagramOutputs();
     ResolveInputs();
@@ -46,11 +52,20 @@ class Compiler {
   }
 
  private:
+  static size_t CountEntries(const System& system) {
+    size_t n = 1;
+    if (system.is_diagram()) {
+      const auto& d = static_cast<const Diagram&>(system);
+      for (int i = 0; i < d.num_subsystems(); ++i) n += CountEntries(d.get_subsystem(i));
+    }
+    return n;
+  }
+
   // Depth-first: assigns every leaf its slices of the flat arrays.
   void AddEntry(const System& system, int parent) {
     const int index = static_cast<int>(plan_->entries.size());
     plan_->entries.emplace_back();
-    entry_of_[&system] = index;
+    plan_->entry_of[&system] = index;
     {
       SubsystemEntry& e = plan_->entries.back();
       e.system = &system;
@@ -120,7 +135,7 @@ class Compiler {
     e.xd.size = plan_->num_xd - e.xd.offset;
   }
 
-  int EntryOf(const System& s) const { return entry_of_.at(&s); }
+  int EntryOf(const System& s) const { return plan_->entry_of.at(&s); }
 
   void ResolveDiagramOutputs() {
     // Children follow their parent in depth-first order: walk backwards so inner diagrams first.
@@ -155,26 +170,27 @@ class Compiler {
       }
     }
     // Parents before children: every child input is connected inside its parent or exported.
+    // Each source is written straight into its destination's slot (the builder let no input be
+    // driven twice); a slot still unwritten afterwards is an unconnected input.
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       if (plan_->entries[i].leaf != nullptr) continue;
       const auto& d = static_cast<const Diagram&>(*plan_->entries[i].system);
-      std::unordered_map<const InputPort*, PortSource> driven;
+      auto slot = [&](const InputPort& input) -> PortSource& {
+        return plan_->entries[EntryOf(input.system())].inputs[input.index().value()];
+      };
       for (const Connection& c : d.connections())
-        driven[c.destination] =
+        slot(*c.destination) =
             plan_->entries[EntryOf(c.source->system())].outputs[c.source->index().value()];
       for (int k = 0; k < d.num_input_ports(); ++k)
         for (const InputPort* inner : d.exported_input(InputPortIndex(k)))
-          driven[inner] = plan_->entries[i].inputs[k];
+          slot(*inner) = plan_->entries[i].inputs[k];
       for (int c = 0; c < d.num_subsystems(); ++c) {
         const System& child = d.get_subsystem(c);
-        SubsystemEntry& ce = plan_->entries[EntryOf(child)];
-        for (int j = 0; j < child.num_input_ports(); ++j) {
-          auto it = driven.find(&child.get_input_port(j));
-          if (it == driven.end())
+        const SubsystemEntry& ce = plan_->entries[EntryOf(child)];
+        for (int j = 0; j < child.num_input_ports(); ++j)
+          if (ce.inputs[j].kind == PortSource::kOutput && ce.inputs[j].node < 0)
             throw DiagramError("input port '" + child.get_input_port(j).FullName() +
                                "' is not connected: connect an output to it or export it");
-          ce.inputs[j] = it->second;
-        }
       }
     }
   }
@@ -184,9 +200,52 @@ class Compiler {
     return plan_->entries[n.entry].system->get_output_port(n.port).FullName();
   }
 
+  // The inputs output node `node` reads directly.
+  std::pair<const int*, const int*> Feedthrough(int node) const {
+    const int* base = feedthrough_inputs_.data();
+    return {base + feedthrough_begin_[node], base + feedthrough_end_[node]};
+  }
+
+  // Depth-first, out-edges in the order they were added, as boost::topological_sort: the same
+  // order, without a graph of one allocation per node. Returns false on a cycle.
+  bool TopologicalOrder(const std::vector<Edge>& edges, std::vector<int>* reversed) const {
+    const size_t n = nodes_.size();
+    std::vector<int> first(n + 1, 0), targets(edges.size());
+    for (const Edge& e : edges) ++first[e.from + 1];
+    for (size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (const Edge& e : edges) targets[fill[e.from]++] = e.to;
+    enum : char { kWhite, kGray, kBlack };
+    std::vector<char> color(n, kWhite);
+    std::vector<std::pair<int, int>> stack;  // (vertex, next out-edge)
+    reversed->reserve(n);
+    for (size_t root = 0; root < n; ++root) {
+      if (color[root] != kWhite) continue;
+      color[root] = kGray;
+      stack.push_back({static_cast<int>(root), first[root]});
+      while (!stack.empty()) {
+        auto& [u, next] = stack.back();
+        if (next == first[u + 1]) {
+          color[u] = kBlack;
+          reversed->push_back(u);
+          stack.pop_back();
+          continue;
+        }
+        const int v = targets[next++];
+        if (color[v] == kGray) return false;
+        if (color[v] == kWhite) {
+          color[v] = kGray;
+          stack.push_back({v, first[v]});
+        }
+      }
+    }
+    return true;
+  }
+
   void SortOutputs() {
-    OutputGraph graph(nodes_.size());
-    feedthrough_.assign(nodes_.size(), {});
+    std::vector<Edge> edges;
+    feedthrough_begin_.assign(nodes_.size(), 0);
+    feedthrough_end_.assign(nodes_.size(), 0);
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const SubsystemEntry& e = plan_->entries[i];
       if (e.leaf == nullptr) continue;
@@ -195,7 +254,9 @@ class Compiler {
         if (LeafSystemAttorney::output_slice_of(leaf, p) >= 0)
           continue;  // its whole output's node has the edges
         const DependsOn& deps = leaf.get_output_port(p).depends_on();
-        std::vector<int> inputs;
+        const int node = e.outputs[p].node;
+        feedthrough_begin_[node] = static_cast<int>(feedthrough_inputs_.size());
+        std::vector<int>& inputs = feedthrough_inputs_;
         if (deps.all()) {
           for (int j = 0; j < leaf.num_input_ports(); ++j) inputs.push_back(j);
         } else {
@@ -207,18 +268,20 @@ class Compiler {
             inputs.push_back(leaf.get_input_port(name).index().value());
           }
         }
-        for (int j : inputs) {
+        feedthrough_end_[node] = static_cast<int>(feedthrough_inputs_.size());
+        for (int k = feedthrough_begin_[node]; k < feedthrough_end_[node]; ++k) {
+          const int j = feedthrough_inputs_[k];
           const PortSource& src = e.inputs[j];
           if (src.kind != PortSource::kOutput) continue;
-          boost::add_edge(src.node, e.outputs[p].node, EdgeInfo{j}, graph);
+          edges.push_back({src.node, node, j});
         }
-        feedthrough_[e.outputs[p].node] = std::move(inputs);
       }
     }
-    std::vector<OutputGraph::vertex_descriptor> reversed;
-    try {
-      boost::topological_sort(graph, std::back_inserter(reversed));
-    } catch (const boost::not_a_dag&) {
+    std::vector<int> reversed;
+    if (!TopologicalOrder(edges, &reversed)) {
+      // Only now the graph that names the loop's ports.
+      OutputGraph graph(nodes_.size());
+      for (const Edge& e : edges) boost::add_edge(e.from, e.to, EdgeInfo{e.input_port}, graph);
       throw DiagramError(DescribeLoop(graph));
     }
     // Inputs come before their readers, so each node's inputs are classified before it.
@@ -233,8 +296,8 @@ class Compiler {
       // inputs could bring a discrete change in.
       bool continuous_only = leaf.num_discrete_groups() == 0 && leaf.num_abstract_states() == 0;
       bool time_only = continuous_only && leaf.num_continuous_states() == 0;
-      for (int j : feedthrough_[*it]) {
-        const PortSource& in = plan_->entries[n.entry].inputs[j];
+      for (auto [j, end] = Feedthrough(*it); j != end; ++j) {
+        const PortSource& in = plan_->entries[n.entry].inputs[*j];
         if (in.kind != PortSource::kOutput) continue;
         if (!sampled_node[in.node]) sampled = false;
         if (!continuous_node[in.node]) continuous_only = false;
@@ -243,11 +306,19 @@ class Compiler {
       sampled_node[*it] = sampled;
       continuous_node[*it] = continuous_only;
       time_node[*it] = time_only;
-      plan_->eval_order.push_back(
-          {n.entry, n.port, src.vector ? src.offset : src.abstract, src.size, src.vector,
-           static_cast<int>(*it), sampled, continuous_only, time_only,
-           src.vector ? &LeafSystemAttorney::vector_output_calc(leaf, n.port) : nullptr});
+      plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
+                                   src.size, src.vector, static_cast<int>(*it), sampled,
+                                   continuous_only, time_only, nullptr});
     }
+    plan_->vector_calcs.resize(nodes_.size());
+    for (size_t node = 0; node < nodes_.size(); ++node) {
+      const NodeInfo& n = nodes_[node];
+      if (plan_->entries[n.entry].system->get_output_port(n.port).is_vector())
+        plan_->vector_calcs[node] =
+            LeafSystemAttorney::vector_output_calc(*plan_->entries[n.entry].leaf, n.port);
+    }
+    for (EvalStep& step : plan_->eval_order)
+      if (step.vector) step.vector_calc = &plan_->vector_calcs[step.node];
     plan_->output_nodes.resize(nodes_.size());
     for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
   }
@@ -257,20 +328,17 @@ class Compiler {
   void FindDynamicsState() {
     std::vector<char> seen_node(nodes_.size(), 0), influencing(plan_->entries.size(), 0);
     std::vector<int> stack;
-    auto visit_inputs = [&](int entry, const std::vector<int>& inputs) {
-      for (int j : inputs) {
-        const PortSource& src = plan_->entries[entry].inputs[j];
-        if (src.kind == PortSource::kOutput && !seen_node[src.node]) {
-          seen_node[src.node] = 1;
-          stack.push_back(src.node);
-        }
+    auto visit_input = [&](int entry, int j) {
+      const PortSource& src = plan_->entries[entry].inputs[j];
+      if (src.kind == PortSource::kOutput && !seen_node[src.node]) {
+        seen_node[src.node] = 1;
+        stack.push_back(src.node);
       }
     };
     auto start = [&](int entry) {
       influencing[entry] = 1;
-      std::vector<int> all(plan_->entries[entry].inputs.size());
-      for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
-      visit_inputs(entry, all);
+      for (size_t j = 0; j < plan_->entries[entry].inputs.size(); ++j)
+        visit_input(entry, static_cast<int>(j));
     };
     for (int e : plan_->derivative_entries) start(e);
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
@@ -282,7 +350,7 @@ class Compiler {
       const int node = stack.back();
       stack.pop_back();
       influencing[nodes_[node].entry] = 1;
-      visit_inputs(nodes_[node].entry, feedthrough_[node]);
+      for (auto [j, end] = Feedthrough(node); j != end; ++j) visit_input(nodes_[node].entry, *j);
     }
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const SubsystemEntry& e = plan_->entries[i];
@@ -377,9 +445,9 @@ class Compiler {
   }
 
   std::shared_ptr<Plan> plan_;
-  std::unordered_map<const System*, int> entry_of_;
   std::vector<NodeInfo> nodes_;
-  std::vector<std::vector<int>> feedthrough_;  ///< per output node: the inputs it reads
+  /// Per output node: the inputs it reads, feedthrough_inputs_[begin[node], end[node]).
+  std::vector<int> feedthrough_inputs_, feedthrough_begin_, feedthrough_end_;
 };
 
 std::string FirstNonFinite(const ConstVectorView& v, int* index) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "framework/leaf_system.h"
@@ -55,15 +56,22 @@ struct EvalStep {
   /// Of a leaf without any state, and fed only by such outputs or fixed inputs: a function of
   /// the time and the parameters.
   bool time_only;
-  /// Vector output: the leaf's calc, resolved once (the hot path calls it for every compute).
+  /// Vector output: the leaf's calc, resolved once (the hot path calls it for every compute);
+  /// points into Plan::vector_calcs.
   const VectorOutputCalc* vector_calc = nullptr;
 };
 
 struct Plan {
   const System* root = nullptr;
   std::vector<SubsystemEntry> entries;
-  std::vector<EvalStep> eval_order;     ///< every leaf output, inputs before their readers
-  std::vector<EvalStep> output_nodes;   ///< the same steps indexed by PortSource::node
+  std::unordered_map<const System*, int> entry_of;  ///< system -> its index in entries
+  std::vector<EvalStep> eval_order;    ///< every leaf output, inputs before their readers
+  std::vector<EvalStep> output_nodes;  ///< the same steps indexed by PortSource::node
+  /// Per node: a copy of the leaf's vector calc (empty for abstract outputs). Copies, in node
+  /// order, so that the calls of one evaluation read them as a stream; the leaves' own are spread
+  /// over the heap, one per leaf, and missing the cache on each was most of a large diagram's
+  /// step.
+  std::vector<VectorOutputCalc> vector_calcs;
   std::vector<int> derivative_entries;  ///< leaves with continuous state
   /// Discrete state that the derivatives or witness guards can read (their own leaf's, or
   /// through outputs). Only a change there restarts the integrator.
