@@ -496,12 +496,41 @@ void ComputeOutput(ContextStorage& s, int node) {
   s.port_versions[node] = s.version;
 }
 
+namespace {
+// Past this many leaves with state a diagram no longer fits in the caches, and each leaf object
+// (its vtable pointer, its members) is a miss: ask for those of a few leaves ahead, and of the
+// leaves that feed them, while computing the current one.
+constexpr size_t kPrefetchFrom = 4096;
+constexpr size_t kPrefetchAhead = 8;
+
+void PrefetchLeaf(const Plan& plan, int e) {
+  const SubsystemEntry& entry = plan.entries[e];
+  __builtin_prefetch(entry.leaf);
+  for (const PortSource& in : entry.inputs)
+    if (in.kind == PortSource::kOutput)
+      __builtin_prefetch(plan.entries[plan.output_nodes[in.node].entry].leaf);
+}
+}  // namespace
+
 void ComputeTimeDerivatives(ContextStorage& s) {
   const Plan& plan = *s.plan;
-  for (int e : plan.derivative_entries) {
-    const SubsystemEntry& entry = plan.entries[e];
-    LeafSystemAttorney::DoCalcTimeDerivatives(
-        *entry.leaf, *s.views[e], VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
+  const std::vector<int>& order = plan.derivative_entries;
+  const size_t n = order.size();
+  // Two loops, so that a small diagram's runs exactly the instructions it always did.
+  if (n < kPrefetchFrom) {
+    for (int e : order) {
+      const SubsystemEntry& entry = plan.entries[e];
+      LeafSystemAttorney::DoCalcTimeDerivatives(
+          *entry.leaf, *s.views[e], VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
+    }
+  } else {
+    for (size_t k = 0; k < n; ++k) {
+      if (k + kPrefetchAhead < n) PrefetchLeaf(plan, order[k + kPrefetchAhead]);
+      const int e = order[k];
+      const SubsystemEntry& entry = plan.entries[e];
+      LeafSystemAttorney::DoCalcTimeDerivatives(
+          *entry.leaf, *s.views[e], VectorView(s.xcdot_active + entry.xc.offset, entry.xc.size));
+    }
   }
   ConstVectorView all(s.xcdot_active, plan.num_xc);
   if (!all.allFinite()) {
