@@ -83,6 +83,7 @@ class Compiler {
       SubsystemEntry& e = plan_->entries[index];
       e.leaf = &leaf;
       plan_->num_xc += leaf.num_continuous_states();
+      leaf_inputs_ += leaf.num_input_ports();
       for (int g = 0; g < leaf.num_discrete_groups(); ++g) {
         const int n = static_cast<int>(LeafSystemAttorney::initial_discrete_state(leaf, g).size());
         e.xd_groups.push_back({plan_->num_xd, n});
@@ -243,7 +244,11 @@ class Compiler {
   }
 
   void SortOutputs() {
+    // Sized once: at 100k blocks each doubling of these would be fresh pages to fault in.
     std::vector<Edge> edges;
+    edges.reserve(leaf_inputs_);
+    feedthrough_inputs_.reserve(leaf_inputs_);
+    plan_->eval_order.reserve(nodes_.size());
     feedthrough_begin_.assign(nodes_.size(), 0);
     feedthrough_end_.assign(nodes_.size(), 0);
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
@@ -446,6 +451,7 @@ class Compiler {
 
   std::shared_ptr<Plan> plan_;
   std::vector<NodeInfo> nodes_;
+  size_t leaf_inputs_ = 0;  ///< input ports of all leaves: the usual size of the feedthrough lists
   /// Per output node: the inputs it reads, feedthrough_inputs_[begin[node], end[node]).
   std::vector<int> feedthrough_inputs_, feedthrough_begin_, feedthrough_end_;
 };
