@@ -6,15 +6,21 @@
 // Simulator's Initialize are made before the clock starts) -- and compares the sizes by the growth
 // exponent of each phase, log(t2 / t1) / log(n2 / n1): 1 is linear, 2 quadratic. Per block-step is
 // the stepping time over (100 x blocks); flat means the exponent of stepping is 1. Each size
-// takes the best of several repetitions (at least 3). The last line, build_exponent, is Build()'s
-// exponent between the two largest sizes (target <= 1.2).
+// takes the best of several repetitions (at least 3), with glibc's heap kept between them (no
+// mmap, no trim): otherwise a size whose footprint is under the trim threshold (64 MB, 20k
+// blocks) is timed in pages it already has while 200k blocks fault all of theirs in again at
+// every repetition, and the exponents would measure the VM's page faults. The last line,
+// build_exponent, is Build()'s exponent between the two largest sizes (target <= 1.2).
 //
 // usage: diagram_scale [largest blocks, default 200000]
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -97,6 +103,8 @@ double Exponent(double t1, double t2, int n1, int n2) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   const int largest = argc > 1 ? std::atoi(argv[1]) : 200000;
   std::vector<int> sizes;
   for (int n : {2000, 20000, 200000})
