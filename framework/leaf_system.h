@@ -89,6 +89,8 @@ class LeafSystem : public System {
   const InputPort& DeclareAbstractInputPort(std::string name) {
     return AddInputPort(std::move(name), PortKind::kAbstract, 0, typeid(T));
   }
+  /// `calc` is copied into the compiled plan (one copy per node, stored in evaluation order):
+  /// keep its state in the Context, not in the callable.
   const OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorOutputCalc calc,
                                             DependsOn depends_on = DependsOn::AllInputs());
   template <class S>
