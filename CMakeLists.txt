@@ -13,6 +13,15 @@ endif()
 option(HANDSIM_WERROR "Treat warnings as errors" OFF)
 option(HANDSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HANDSIM_BUILD_TESTS "Build the Catch2 tests" ON)
+# On by default where speed does not matter: every simulation then checks its sampled outputs
+# (SimulatorConfig::check_sampled_outputs); HANDSIM_CHECK_SAMPLED=1/0 overrides it at run time.
+if(HANDSIM_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(handsim_check_sampled_default ON)
+else()
+  set(handsim_check_sampled_default OFF)
+endif()
+option(HANDSIM_CHECK_SAMPLED_OUTPUTS "Check sampled outputs in every simulation by default"
+       ${handsim_check_sampled_default})
 option(HANDSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(HANDSIM_BUILD_EXAMPLES "Build the examples" ON)
 option(HANDSIM_BUILD_APPS "Build the handsim command (apps/handsim)" ON)
@@ -39,6 +48,7 @@ add_subdirectory(solvers)
 add_subdirectory(blocks)
 add_subdirectory(plants)
 add_subdirectory(learning)  # learning from demonstration: a math library the blocks use
+add_subdirectory(testing)   # handsim::testing: for unit tests of users' blocks (installed)
 add_subdirectory(diagrams)
 add_subdirectory(analysis)
 

@@ -22,6 +22,11 @@ set_target_properties(handsim_framework PROPERTIES EXPORT_NAME framework
 target_include_directories(handsim_framework PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handsim>)
+if(HANDSIM_CHECK_SAMPLED_OUTPUTS)
+  # Only simulator_config.cc reads it: the installed headers do not depend on it.
+  set_source_files_properties(simulator_config.cc PROPERTIES
+                              COMPILE_DEFINITIONS HANDSIM_CHECK_SAMPLED_OUTPUTS)
+endif()
 target_link_libraries(handsim_framework
   PUBLIC Eigen3::Eigen
   PRIVATE handsim_warnings Boost::graph

@@ -322,8 +322,13 @@ class Compiler {
         plan_->vector_calcs[node] =
             LeafSystemAttorney::vector_output_calc(*plan_->entries[n.entry].leaf, n.port);
     }
-    for (EvalStep& step : plan_->eval_order)
+    for (EvalStep& step : plan_->eval_order) {
       if (step.vector) step.vector_calc = &plan_->vector_calcs[step.node];
+      if (step.vector && step.sampled) {
+        plan_->sampled_vector_nodes.push_back(step.node);
+        plan_->max_sampled_size = std::max(plan_->max_sampled_size, step.size);
+      }
+    }
     plan_->output_nodes.resize(nodes_.size());
     for (const EvalStep& step : plan_->eval_order) plan_->output_nodes[step.node] = step;
   }
@@ -524,6 +529,35 @@ void PrefetchLeaf(const Plan& plan, int e) {
       __builtin_prefetch(plan.entries[plan.output_nodes[in.node].entry].leaf);
 }
 }  // namespace
+
+void CheckSampledOutputs(ContextStorage& s, double* scratch) {
+  const Plan& plan = *s.plan;
+  for (int node : plan.sampled_vector_nodes) {
+    // Only a value kept from an earlier version relies on the promise; one computed at this
+    // version (or stale, to be computed when read) does not.
+    if (s.port_versions[node] == s.version || !s.OutputCurrent(node)) continue;
+    const EvalStep& step = plan.output_nodes[node];
+    const double* cached = s.outputs.data() + step.offset;
+    // Starts from the cached value, so that only what the calculation writes can differ.
+    std::copy(cached, cached + step.size, scratch);
+    (*step.vector_calc)(*s.views[step.entry], VectorView(scratch, step.size));
+    for (int i = 0; i < step.size; ++i) {
+      if (scratch[i] == cached[i]) continue;
+      std::ostringstream msg;
+      msg.precision(17);
+      msg << "output port '"
+          << plan.entries[step.entry].system->get_output_port(step.port).FullName()
+          << "' is declared DependsOn::Sampled(), but its value changed between events: [" << i
+          << "] was " << cached[i] << " when kept, " << scratch[i]
+          << " recomputed at t = " << s.time
+          << ". A sampled output may read only discrete and abstract state, parameters and "
+             "sampled inputs, never the time or the continuous state: remove .Sampled() from "
+             "the port's declaration, or compute the value in a discrete update (found by the "
+             "sampled-output check, SimulatorConfig::check_sampled_outputs)";
+      throw SimulationError(msg.str());
+    }
+  }
+}
 
 void ComputeTimeDerivatives(ContextStorage& s) {
   const Plan& plan = *s.plan;

@@ -38,6 +38,8 @@ class Simulator::Impl {
        const std::function<bool(const Context&)>* monitor)
       : s_(context.storage()), plan_(*s_.plan), config_(config), monitor_(monitor) {
     hooks_.storage = &s_;
+    if (config.check_sampled_outputs && !plan_.sampled_vector_nodes.empty())
+      hooks_.sampled_check_scratch.assign(plan_.max_sampled_size, 0.0);
     next_k_.assign(plan_.periodic_events.size(), 0);
     next_time_.assign(plan_.periodic_events.size(), kInfinity);
     roots_.assign(plan_.witnesses.size(), 0);

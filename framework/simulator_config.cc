@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "framework/types.h"
 
@@ -31,14 +32,28 @@ bool InRange(const SimulatorConfigField& f, double x) {
 
 }  // namespace
 
+bool SampledOutputCheckDefault() {
+  static const bool on = [] {
+    const char* env = std::getenv("HANDSIM_CHECK_SAMPLED");
+    if (env != nullptr && (std::string_view(env) == "1" || std::string_view(env) == "0"))
+      return std::string_view(env) == "1";
+#ifdef HANDSIM_CHECK_SAMPLED_OUTPUTS
+    return true;
+#else
+    return false;
+#endif
+  }();
+  return on;
+}
+
 const std::vector<SimulatorConfigField>& SimulatorConfigFields() {
   static const std::vector<SimulatorConfigField> fields = [] {
     std::vector<SimulatorConfigField> f;
     f.push_back({"integrator", Kind::kName, "", "integrator", "", &SimulatorConfig::integrator});
-    f.push_back({"rtol", Kind::kReal, "1", "relative tolerance (adaptive integrators)", "",
-                 nullptr, &SimulatorConfig::rtol});
-    f.push_back({"atol", Kind::kReal, "1", "absolute tolerance (adaptive integrators)", "",
-                 nullptr, &SimulatorConfig::atol});
+    f.push_back({"rtol", Kind::kReal, "1", "relative tolerance (adaptive integrators)", "", nullptr,
+                 &SimulatorConfig::rtol});
+    f.push_back({"atol", Kind::kReal, "1", "absolute tolerance (adaptive integrators)", "", nullptr,
+                 &SimulatorConfig::atol});
     f.push_back({"max_step", Kind::kReal, "s", "largest integrator step", "no limit", nullptr,
                  &SimulatorConfig::max_step});
     f.push_back({"fixed_step", Kind::kReal, "s", "step of the fixed-step integrators rk4 and euler",
@@ -56,8 +71,8 @@ const SimulatorConfigField& FindSimulatorConfigField(std::string_view key) {
     if (f.key == key) return f;
     keys.emplace_back(f.key);
   }
-  throw DiagramError("unknown simulator setting '" + std::string(key) + "'; known: " +
-                     Joined(keys));
+  throw DiagramError("unknown simulator setting '" + std::string(key) +
+                     "'; known: " + Joined(keys));
 }
 
 std::string SimulatorConfigField::Range() const {

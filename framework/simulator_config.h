@@ -11,6 +11,10 @@
 
 namespace handsim {
 
+/// On in builds configured with HANDSIM_CHECK_SAMPLED_OUTPUTS (the default of Debug and sanitizer
+/// builds), off otherwise; the environment variable HANDSIM_CHECK_SAMPLED=1 or =0 overrides it.
+bool SampledOutputCheckDefault();
+
 struct SimulatorConfig {
   /// "cvode-bdf" (stiff, dense direct solver), "cvode-adams", "arkode-erk" (Dormand-Prince 5(4)),
   /// "rk4" and "euler" (fixed step, for reference).
@@ -22,6 +26,13 @@ struct SimulatorConfig {
   /// Most integrator steps one AdvanceTo may take before it gives up with a SimulationError
   /// (a simulation that grinds with ever smaller steps); 0 means no limit.
   long max_steps = 0;
+  /// The sampled-output check: at every derivative evaluation, recompute each output declared
+  /// DependsOn::Sampled() that the engine kept from an earlier evaluation and throw a
+  /// SimulationError naming its port if the value changed (its calculation secretly reads the
+  /// time or the continuous state). It never changes results, only costs time, so it is a debug
+  /// switch rather than a run setting: not in SimulatorConfigFields. Default:
+  /// SampledOutputCheckDefault().
+  bool check_sampled_outputs = SampledOutputCheckDefault();
 };
 
 /// The integrator names SimulatorConfig::integrator accepts.
@@ -31,13 +42,13 @@ const std::vector<std::string>& IntegratorNames();
 /// key in run.json; the command's option is "--" + key with '-' for '_'.
 struct SimulatorConfigField {
   enum class Kind { kName, kReal, kCount };
-  std::string_view key;          ///< "max_step"
+  std::string_view key;  ///< "max_step"
   Kind kind;
   std::string_view unit;         ///< "s", "1"; empty for a name
   std::string_view description;  ///< one line, for --help
   /// Valid values: a real or count > 0, or >= 0 where `zero_means` says what 0 means; a name
   /// must be one of IntegratorNames().
-  std::string_view zero_means;   ///< "no limit"; empty: 0 is not allowed
+  std::string_view zero_means;  ///< "no limit"; empty: 0 is not allowed
   std::string SimulatorConfig::*name = nullptr;
   double SimulatorConfig::*real = nullptr;
   long SimulatorConfig::*count = nullptr;

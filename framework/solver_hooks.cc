@@ -53,6 +53,7 @@ int SolverHooks::Rhs(double t, N_Vector y, N_Vector ydot) {
   try {
     ActiveState active(*storage, SideOfJump(t, left_limit_at), y, N_VGetArrayPointer(ydot));
     ComputeTimeDerivatives(*storage);
+    if (!sampled_check_scratch.empty()) CheckSampledOutputs(*storage, sampled_check_scratch.data());
     return 0;
   } catch (...) {
     error = std::current_exception();

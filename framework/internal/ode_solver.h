@@ -25,6 +25,9 @@ struct SolverHooks {
   /// exactly this time see the time one rounding step earlier, the jump's left side (the
   /// restart after it sees the right side). kInfinity when the segment ends at no jump.
   double left_limit_at = kInfinity;
+  /// When not empty (SimulatorConfig::check_sampled_outputs), every right-hand side runs the
+  /// sampled-output check with this as its scratch (Plan::max_sampled_size doubles).
+  std::vector<double> sampled_check_scratch;
   int Rhs(double t, N_Vector y, N_Vector ydot);
   int Roots(double t, N_Vector y, double* g);
   int Jacobian(double t, N_Vector y, double* column_major_J, int n);

@@ -73,6 +73,10 @@ struct Plan {
   /// step.
   std::vector<VectorOutputCalc> vector_calcs;
   std::vector<int> derivative_entries;  ///< leaves with continuous state
+  /// Vector output nodes kept across derivative evaluations (EvalStep::sampled), for the
+  /// sampled-output check.
+  std::vector<int> sampled_vector_nodes;
+  int max_sampled_size = 0;  ///< the largest of them
   /// Discrete state that the derivatives or witness guards can read (their own leaf's, or
   /// through outputs). Only a change there restarts the integrator.
   std::vector<Range> dynamics_xd;
@@ -104,5 +108,9 @@ void ComputeOutput(ContextStorage& storage, int node);
 /// Computes the derivatives of every leaf into storage.xcdot_active; the outputs they read are
 /// computed on demand (an output nothing upstream of a derivative reads is not computed).
 void ComputeTimeDerivatives(ContextStorage& storage);
+/// The sampled-output check (SimulatorConfig::check_sampled_outputs): recomputes, into `scratch`
+/// (Plan::max_sampled_size doubles), every sampled vector output kept from an earlier version
+/// and throws SimulationError naming the port at the first element that differs.
+void CheckSampledOutputs(ContextStorage& storage, double* scratch);
 
 }  // namespace handsim

@@ -4,6 +4,7 @@ handsim_add_tests(framework_tests
   events_test.cc
   integrators_test.cc
   parameter_paths_test.cc
+  sampled_check_test.cc
   serial_vector_kernels_test.cc
   simulator_config_test.cc
 )

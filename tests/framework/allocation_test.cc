@@ -34,19 +34,21 @@ std::unique_ptr<Diagram> MakeLoop() {
 }  // namespace
 
 TEST_CASE("AdvanceTo allocates no heap memory after the first step") {
-  for (const std::string name : {"cvode-bdf", "cvode-adams", "arkode-erk", "rk4"}) {
-    INFO(name);
-    auto d = MakeLoop();
-    SimulatorConfig config;
-    config.integrator = name;
-    config.fixed_step = 1e-4;
-    Simulator sim(*d, nullptr, config);
-    sim.AdvanceTo(0.01);
-    const long before = g_allocations.load();
-    sim.AdvanceTo(1.0);
-    CHECK(g_allocations.load() - before == 0);
-    CHECK(sim.statistics().discrete_updates >= 1000);
-  }
+  for (const std::string name : {"cvode-bdf", "cvode-adams", "arkode-erk", "rk4"})
+    for (const bool check : {false, true}) {
+      INFO(name << (check ? " with" : " without") << " the sampled-output check");
+      auto d = MakeLoop();
+      SimulatorConfig config;
+      config.integrator = name;
+      config.fixed_step = 1e-4;
+      config.check_sampled_outputs = check;
+      Simulator sim(*d, nullptr, config);
+      sim.AdvanceTo(0.01);
+      const long before = g_allocations.load();
+      sim.AdvanceTo(1.0);
+      CHECK(g_allocations.load() - before == 0);
+      CHECK(sim.statistics().discrete_updates >= 1000);
+    }
 }
 
 TEST_CASE("a witness-driven simulation allocates nothing after the first step") {

@@ -274,6 +274,7 @@ TEST_CASE("a sampled output is computed once per event, not at every derivative 
     SimulatorConfig config;
     config.integrator = "rk4";
     config.fixed_step = 1e-3;
+    config.check_sampled_outputs = false;  // the check recomputes what this test counts
     Simulator sim(*diagram, nullptr, config);
     CountingDoubler::calls = 0;
     sim.AdvanceTo(1.0);
