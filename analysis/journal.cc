@@ -11,6 +11,8 @@
 #include <cstring>
 #include <functional>
 
+#include "framework/csv.h"
+
 namespace handsim::batch {
 
 namespace {
@@ -101,21 +103,11 @@ long long RowRunId(const std::string& row) {
 
 std::string RowStatus(const std::string& row) {
   // Fields are numbers except the error, which is quoted (with doubled quotes) when not empty.
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (char c : row) {
-    if (c == '"')
-      quoted = !quoted;
-    else if (c == ',' && !quoted)
-      fields.emplace_back();
-    else
-      fields.back() += c;
-  }
+  const std::vector<std::string> fields = SplitCsvLine(row);
   return fields.size() >= 2 ? fields[fields.size() - 2] : std::string();
 }
 
-Journal::Journal(std::string path, const std::string& spec_hash, long long runs,
-                 bool retry_failed)
+Journal::Journal(std::string path, const std::string& spec_hash, long long runs, bool retry_failed)
     : path_(std::move(path)), done_(static_cast<std::size_t>(runs), kNotDone) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) IoError("cannot open", path_);

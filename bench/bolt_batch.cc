@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "analysis/batch.h"
+#include "framework/csv.h"
 
 namespace {
 
@@ -47,32 +48,6 @@ std::string SpecText(int samples) {
     << "  - {name: final_step, signal: step, kind: final}\n"
     << "  - {name: time_to_insertion, signal: step, kind: first-crossing, threshold: 3.5}\n";
   return s.str();
-}
-
-// The fields of one CSV line; a field in double quotes may hold commas and doubled quotes.
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
 }
 
 int Column(const std::vector<std::string>& header, const std::string& name) {
@@ -108,12 +83,12 @@ int main(int argc, char** argv) {
   std::ifstream summary(dir / "out" / "summary.csv");
   std::string line;
   std::getline(summary, line);
-  const std::vector<std::string> header = SplitCsv(line);
+  const std::vector<std::string> header = handsim::SplitCsvLine(line);
   const int step_col = Column(header, "final_step"), time_col = Column(header, "time_to_insertion"),
             status_col = Column(header, "status");
   while (std::getline(summary, line)) {
     if (line.empty() || step_col < 0 || time_col < 0 || status_col < 0) continue;
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::vector<std::string> f = handsim::SplitCsvLine(line);
     if (static_cast<int>(f.size()) <= status_col) continue;
     ++rows;
     if (f[status_col] != "ok") continue;

@@ -2,6 +2,7 @@ add_library(handsim_framework
   arkode_solver.cc
   check.cc
   context.cc
+  csv.cc
   cvode_solver.cc
   diagram.cc
   diagram_builder.cc

@@ -2,7 +2,8 @@
 # Gaussian mixture regression (with the limited generalisation of paper 004's appendix), Cholesky
 # stiffness vectors, Gaussian processes, stable dynamical systems (SEDS), stiffness from
 # perturbation covariance and windowed impedance estimation, teaching-signal filters, and model
-# files. A math library on Eigen: it does not depend on the framework; blocks/learning uses it.
+# files. A math library on Eigen; of the framework it uses only framework/csv (the CSV splitter
+# shared by every reader of handsim's files), none of the engine. blocks/learning uses it.
 add_library(handsim_learning
   band_pass_filter.cc
   cholesky_stiffness.cc
@@ -25,4 +26,4 @@ target_include_directories(handsim_learning PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handsim>)
 # NLopt and nlohmann_json appear in no public header.
 target_link_libraries(handsim_learning PUBLIC Eigen3::Eigen
-                      PRIVATE handsim_warnings NLopt::nlopt nlohmann_json::nlohmann_json)
+                      PRIVATE handsim_warnings handsim_framework NLopt::nlopt nlohmann_json::nlohmann_json)

@@ -3,39 +3,10 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "framework/csv.h"
 #include "learning/validation.h"
 
 namespace handsim::learning {
-
-namespace {
-
-// One CSV line split into fields; "..." quoting with "" for a quote.
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
-}  // namespace
 
 Eigen::MatrixXd ReadSignalColumns(const std::string& path, const std::vector<std::string>& names) {
   const std::string learner = "ReadSignalColumns";
@@ -43,7 +14,7 @@ Eigen::MatrixXd ReadSignalColumns(const std::string& path, const std::vector<std
   if (!in) ThrowInvalidInput(learner, path, "cannot open the file");
   std::string line;
   if (!std::getline(in, line)) ThrowInvalidInput(learner, path, "is empty (no header row)");
-  const std::vector<std::string> header = SplitCsvLine(line);
+  const std::vector<std::string> header = SplitCsvLine(WithoutByteOrderMark(line));
   std::vector<std::size_t> columns;
   for (const std::string& name : names) {
     std::size_t found = header.size();
@@ -64,15 +35,17 @@ Eigen::MatrixXd ReadSignalColumns(const std::string& path, const std::vector<std
     const std::vector<std::string> fields = SplitCsvLine(line);
     if (fields.size() != header.size()) {
       ThrowInvalidInput(learner, path,
-                        "row " + std::to_string(rows + 2) + " has " + std::to_string(fields.size()) +
-                            " fields; the header has " + std::to_string(header.size()));
+                        "row " + std::to_string(rows + 2) + " has " +
+                            std::to_string(fields.size()) + " fields; the header has " +
+                            std::to_string(header.size()));
     }
     for (std::size_t c : columns) {
       char* end = nullptr;
       const double value = std::strtod(fields[c].c_str(), &end);
       if (end == fields[c].c_str() || *end != '\0') {
-        ThrowInvalidInput(learner, path, "row " + std::to_string(rows + 2) + ", column \"" +
-                                             header[c] + "\": \"" + fields[c] + "\" is not a number");
+        ThrowInvalidInput(learner, path,
+                          "row " + std::to_string(rows + 2) + ", column \"" + header[c] + "\": \"" +
+                              fields[c] + "\" is not a number");
       }
       values.push_back(value);
     }
@@ -81,7 +54,8 @@ Eigen::MatrixXd ReadSignalColumns(const std::string& path, const std::vector<std
   Eigen::MatrixXd table(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(names.size()));
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < names.size(); ++c) {
-      table(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = values[r * names.size() + c];
+      table(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+          values[r * names.size() + c];
     }
   }
   return table;

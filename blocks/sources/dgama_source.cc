@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string_view>
 
+#include "framework/csv.h"
+
 namespace handsim {
 namespace {
 
@@ -18,15 +20,10 @@ std::string_view Trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+// The CSV fields of `line`, without the spaces around them.
+std::vector<std::string> SplitFields(std::string_view line) {
+  std::vector<std::string> fields = SplitCsvLine(line);
+  for (std::string& field : fields) field = std::string(Trim(field));
   return fields;
 }
 
@@ -85,8 +82,10 @@ TimeTable ReadTimeTableCsv(const std::filesystem::path& file, const std::string&
   while (header.empty() && std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // A spreadsheet's byte-order mark would otherwise be part of the first column's name.
+    if (line_number == 1) line = std::string(WithoutByteOrderMark(line));
     if (Trim(line).empty()) continue;
-    for (const auto field : SplitFields(line)) header.emplace_back(field);
+    header = SplitFields(line);
     header_line = line_number;
   }
   if (header.empty()) Fail(where + ": the file is empty (no header row)");

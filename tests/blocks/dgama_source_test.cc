@@ -179,6 +179,16 @@ TEST_CASE("a CSV file is read by column names, with blanks, spaces and CRLF line
   CHECK(table.values.col(1) == Eigen::Vector3d(1, 3, -1));
 }
 
+TEST_CASE("a spreadsheet's byte-order mark and quoted names do not change the column names") {
+  TempDir dir;
+  // Excel's "CSV UTF-8" starts with EF BB BF; a name may be quoted (RFC 4180).
+  const auto file = dir.Write("bom.csv", "\xEF\xBB\xBFtime,\"dG1\"\n0,1\n2,5\n");
+  const TimeTable table = ReadTimeTableCsv(file, "time");
+  CHECK(table.names == std::vector<std::string>{"dG1"});
+  CHECK(table.time == Eigen::Vector2d(0, 2));
+  CHECK(table.values.col(0) == Eigen::Vector2d(1, 5));
+}
+
 TEST_CASE("every malformed CSV file is rejected with the file, the line and what is wrong") {
   TempDir dir;
   SECTION("a missing file names its path") {

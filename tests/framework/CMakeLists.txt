@@ -1,5 +1,6 @@
 handsim_add_tests(framework_tests
   context_test.cc
+  csv_test.cc
   diagram_test.cc
   events_test.cc
   integrators_test.cc

@@ -27,3 +27,17 @@ TEST_CASE("signals.csv columns are read back exactly, by name") {
   std::remove(path.c_str());
   CHECK_THROWS_WITH(ReadSignalColumns(path, {"x[0]"}), Contains("cannot open"));
 }
+
+TEST_CASE("a signals table saved by a spreadsheet (byte-order mark, CRLF) reads the same") {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "handsim_signals_bom_test.csv").string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "\xEF\xBB\xBFtime,x\r\n0,1.5\r\n0.5,-2\r\n";
+  }
+  const Eigen::MatrixXd table = ReadSignalColumns(path, {"time", "x"});
+  std::remove(path.c_str());
+  REQUIRE(table.rows() == 2);
+  CHECK(table(1, 0) == 0.5);
+  CHECK(table(1, 1) == -2.0);
+}
