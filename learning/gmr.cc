@@ -24,7 +24,8 @@ std::vector<int> Range(int begin, int end) {
 }  // namespace
 
 GaussianMixtureRegression::GaussianMixtureRegression(const GaussianMixture& model, int input_size)
-    : GaussianMixtureRegression(model, Range(0, input_size), Range(input_size, model.dimension())) {}
+    : GaussianMixtureRegression(model, Range(0, input_size), Range(input_size, model.dimension())) {
+}
 
 GaussianMixtureRegression::GaussianMixtureRegression(const GaussianMixture& model,
                                                      std::vector<int> input_indices,
@@ -37,7 +38,8 @@ GaussianMixtureRegression::GaussianMixtureRegression(const GaussianMixture& mode
       output_size_ > kMaxDimension) {
     ThrowInvalidInput(kLearner, "input/output indices",
                       "need 1 to " + std::to_string(kMaxDimension) + " inputs and outputs (got " +
-                          std::to_string(input_size_) + " and " + std::to_string(output_size_) + ")");
+                          std::to_string(input_size_) + " and " + std::to_string(output_size_) +
+                          ")");
   }
   if (model.num_components() > kMaxComponents) {
     ThrowInvalidInput(kLearner, "model",
@@ -64,16 +66,19 @@ GaussianMixtureRegression::GaussianMixtureRegression(const GaussianMixture& mode
     for (int i = 0; i < input_size_; ++i) {
       m_in[i] = m[input_indices_[static_cast<std::size_t>(i)]];
       for (int j = 0; j < input_size_; ++j) {
-        c_in(i, j) = c(input_indices_[static_cast<std::size_t>(i)], input_indices_[static_cast<std::size_t>(j)]);
+        c_in(i, j) = c(input_indices_[static_cast<std::size_t>(i)],
+                       input_indices_[static_cast<std::size_t>(j)]);
       }
     }
     for (int i = 0; i < output_size_; ++i) {
       m_out[i] = m[output_indices_[static_cast<std::size_t>(i)]];
       for (int j = 0; j < output_size_; ++j) {
-        c_out(i, j) = c(output_indices_[static_cast<std::size_t>(i)], output_indices_[static_cast<std::size_t>(j)]);
+        c_out(i, j) = c(output_indices_[static_cast<std::size_t>(i)],
+                        output_indices_[static_cast<std::size_t>(j)]);
       }
       for (int j = 0; j < input_size_; ++j) {
-        c_out_in(i, j) = c(output_indices_[static_cast<std::size_t>(i)], input_indices_[static_cast<std::size_t>(j)]);
+        c_out_in(i, j) = c(output_indices_[static_cast<std::size_t>(i)],
+                           input_indices_[static_cast<std::size_t>(j)]);
       }
     }
     // C_I^k = L L^T (positive definite as a principal block of C^k).
@@ -157,13 +162,10 @@ void GaussianMixtureRegression::ConditionalMean(int k, const Eigen::Ref<const Ei
   }
 }
 
-void GaussianMixtureRegression::Predict(const Eigen::Ref<const Eigen::VectorXd>& x,
-                                        Eigen::Ref<Eigen::VectorXd> y) const {
-  CheckQuery(x, y.size());
-  ComponentBuffer weights(num_components());
-  ComponentWeights(x, weights);
-  y.setZero();
-  for (int k = 0; k < num_components(); ++k) {  // paper 004, eq 22
+void GaussianMixtureRegression::AddWeightedConditionalMeans(
+    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& weights,
+    Eigen::Ref<Eigen::VectorXd> y) const {
+  for (int k = 0; k < num_components(); ++k) {
     const Eigen::MatrixXd& a = regression_matrices_[static_cast<std::size_t>(k)];
     const Eigen::VectorXd& b = regression_offsets_[static_cast<std::size_t>(k)];
     for (int i = 0; i < output_size_; ++i) {
@@ -174,9 +176,18 @@ void GaussianMixtureRegression::Predict(const Eigen::Ref<const Eigen::VectorXd>&
   }
 }
 
-void GaussianMixtureRegression::PredictWithCovariance(const Eigen::Ref<const Eigen::VectorXd>& x,
-                                                      Eigen::Ref<Eigen::VectorXd> y,
-                                                      Eigen::Ref<Eigen::MatrixXd> covariance) const {
+void GaussianMixtureRegression::Predict(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                        Eigen::Ref<Eigen::VectorXd> y) const {
+  CheckQuery(x, y.size());
+  ComponentBuffer weights(num_components());
+  ComponentWeights(x, weights);
+  y.setZero();
+  AddWeightedConditionalMeans(x, weights, y);  // paper 004, eq 22
+}
+
+void GaussianMixtureRegression::PredictWithCovariance(
+    const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y,
+    Eigen::Ref<Eigen::MatrixXd> covariance) const {
   CheckQuery(x, y.size());
   using OutputBuffer = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDimension, 1>;
   ComponentBuffer weights(num_components());
@@ -191,7 +202,8 @@ void GaussianMixtureRegression::PredictWithCovariance(const Eigen::Ref<const Eig
     const Eigen::MatrixXd& conditional = conditional_covariances_[static_cast<std::size_t>(k)];
     for (int j = 0; j < output_size_; ++j) {
       for (int i = 0; i < output_size_; ++i) {
-        covariance(i, j) += weights[k] * (conditional(i, j) + component_mean[i] * component_mean[j]);
+        covariance(i, j) +=
+            weights[k] * (conditional(i, j) + component_mean[i] * component_mean[j]);
       }
     }
   }
@@ -222,29 +234,21 @@ void GaussianMixtureRegression::LimitedComponentWeights(const Eigen::Ref<const E
   weights /= (total + basic);
 }
 
-void GaussianMixtureRegression::PredictLimited(const Eigen::Ref<const Eigen::VectorXd>& x, double c,
-                                               const Eigen::Ref<const Eigen::VectorXd>& default_output,
-                                               Eigen::Ref<Eigen::VectorXd> y) const {
+void GaussianMixtureRegression::PredictLimited(
+    const Eigen::Ref<const Eigen::VectorXd>& x, double c,
+    const Eigen::Ref<const Eigen::VectorXd>& default_output, Eigen::Ref<Eigen::VectorXd> y) const {
   CheckQuery(x, y.size());
   if (default_output.size() != output_size_) {
-    ThrowInvalidInput(kLearner, "default_output (m_b)",
-                      std::to_string(default_output.size()) + " elements; need " +
-                          std::to_string(output_size_));
+    ThrowInvalidInput(
+        kLearner, "default_output (m_b)",
+        std::to_string(default_output.size()) + " elements; need " + std::to_string(output_size_));
   }
   ComponentBuffer weights(num_components());
   LimitedComponentWeights(x, c, weights);
   // paper 004, eq 26
   const double basic_weight = std::max(0.0, 1.0 - weights.sum());
   y = basic_weight * default_output;
-  for (int k = 0; k < num_components(); ++k) {
-    const Eigen::MatrixXd& a = regression_matrices_[static_cast<std::size_t>(k)];
-    const Eigen::VectorXd& b = regression_offsets_[static_cast<std::size_t>(k)];
-    for (int i = 0; i < output_size_; ++i) {
-      double value = b[i];
-      for (int j = 0; j < input_size_; ++j) value += a(i, j) * x[j];
-      y[i] += weights[k] * value;
-    }
-  }
+  AddWeightedConditionalMeans(x, weights, y);
 }
 
 double GaussianMixtureRegression::GeneralisationFromZ(double z) {

@@ -40,12 +40,14 @@ class GaussianMixtureRegression {
   const std::vector<int>& output_indices() const { return output_indices_; }
 
   /// p(k | x) of eq 21 for every component (weights.size() == num_components()).
-  void ComponentWeights(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> weights) const;
+  void ComponentWeights(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        Eigen::Ref<Eigen::VectorXd> weights) const;
   /// E{y | x}, eq 22.
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
   /// E{y | x} and Cov{y | x} of the mixture of eq 19:
   /// sum_k p(k|x) (C_O|I^k + m_O|I^k m_O|I^k^T) - E E^T.
-  void PredictWithCovariance(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y,
+  void PredictWithCovariance(const Eigen::Ref<const Eigen::VectorXd>& x,
+                             Eigen::Ref<Eigen::VectorXd> y,
                              Eigen::Ref<Eigen::MatrixXd> covariance) const;
 
   /// p'(k | x) of eq 24 with generalisation parameter c > 0 [1] (they sum to less than 1).
@@ -60,7 +62,8 @@ class GaussianMixtureRegression {
   static double GeneralisationFromZ(double z);
 
   /// The component's conditional mean m_O|I^k(x) of eq 20a.
-  void ConditionalMean(int k, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
+  void ConditionalMean(int k, const Eigen::Ref<const Eigen::VectorXd>& x,
+                       Eigen::Ref<Eigen::VectorXd> y) const;
   /// C_O|I^k of eq 20b.
   const Eigen::MatrixXd& ConditionalCovariance(int k) const {
     return conditional_covariances_[static_cast<std::size_t>(k)];
@@ -72,17 +75,21 @@ class GaussianMixtureRegression {
   template <typename Buffer>
   double InputLogTerms(const Eigen::Ref<const Eigen::VectorXd>& x, Buffer& log_terms) const;
   void CheckQuery(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index y_size) const;
+  // y += sum_k weights_k (b_k + A_k x): the weighted conditional means of eq 22 and eq 26.
+  void AddWeightedConditionalMeans(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                   Eigen::Ref<Eigen::VectorXd> y) const;
 
   int input_size_;
   int output_size_;
   std::vector<int> input_indices_;
   std::vector<int> output_indices_;
   std::vector<double> priors_;
-  std::vector<Eigen::VectorXd> input_means_;            // m_I^k
+  std::vector<Eigen::VectorXd> input_means_;             // m_I^k
   std::vector<Eigen::MatrixXd> input_inverse_cholesky_;  // W_k, (C_I^k)^-1 = W_k^T W_k, lower
-  std::vector<double> input_log_normalisers_;            // log pi_k - n/2 log 2pi - 1/2 log det C_I^k
-  std::vector<Eigen::MatrixXd> regression_matrices_;     // A_k = C_OI^k (C_I^k)^-1
-  std::vector<Eigen::VectorXd> regression_offsets_;      // b_k = m_O^k - A_k m_I^k
+  std::vector<double> input_log_normalisers_;         // log pi_k - n/2 log 2pi - 1/2 log det C_I^k
+  std::vector<Eigen::MatrixXd> regression_matrices_;  // A_k = C_OI^k (C_I^k)^-1
+  std::vector<Eigen::VectorXd> regression_offsets_;   // b_k = m_O^k - A_k m_I^k
   std::vector<Eigen::MatrixXd> conditional_covariances_;
 };
 
