@@ -3,11 +3,12 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 install(TARGETS handsim_framework handsim_solvers handsim_blocks handsim_plants handsim_learning
-                handsim_diagrams handsim_analysis handsim_warnings EXPORT handsimTargets
+                handsim_diagrams handsim_analysis handsim_testing handsim_warnings
+        EXPORT handsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim)
-foreach(dir framework solvers blocks plants learning diagrams analysis)
+foreach(dir framework solvers blocks plants learning diagrams analysis testing)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handsim
           FILES_MATCHING PATTERN "*.h" PATTERN "CMakeLists.txt" EXCLUDE
           PATTERN "bullet_internal.h" EXCLUDE  # the one header that includes Bullet

@@ -5,6 +5,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <type_traits>
 #include <typeindex>
 #include <vector>
 
@@ -99,9 +100,13 @@ class InputPort : public PortBase {
   /// Fixes the value of an input that nothing drives (only on a root context).
   void FixValue(Context* context, const Vector& value) const;
   void FixAbstractValue(Context* context, const AbstractValue& value) const;
+  /// An abstract value; an Eigen expression (`Vector::Constant(2, 1.0)`) is a vector value.
   template <class T>
   void FixValue(Context* context, const T& value) const {
-    FixAbstractValue(context, Value<T>(value));
+    if constexpr (std::is_base_of_v<Eigen::EigenBase<T>, T>)
+      FixValue(context, Vector(value));
+    else
+      FixAbstractValue(context, Value<T>(value));
   }
 };
 

@@ -14,3 +14,10 @@ foreach(dir IN LISTS handsim_include_dirs)
 endforeach()
 add_executable(handsim_consumer main.cc)
 target_link_libraries(handsim_consumer PRIVATE handsim::framework handsim::blocks)
+
+# A unit test of a user-written block with handsim::testing and Catch2, run by CTest.
+find_package(Catch2 2 REQUIRED)
+enable_testing()
+add_executable(handsim_consumer_block_test block_test.cc)
+target_link_libraries(handsim_consumer_block_test PRIVATE handsim::testing Catch2::Catch2)
+add_test(NAME consumer_block_test COMMAND handsim_consumer_block_test)

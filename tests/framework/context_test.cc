@@ -60,6 +60,9 @@ TEST_CASE("a root input without a value is an error that says how to give it one
   CHECK_THROWS_WITH(ctx->FixInputPort(0, Vector::Ones(2)), Contains("vector[1]"));
   ctx->FixInputPort(0, Vector::Constant(1, 4.0));
   CHECK(g.get_output_port(0).Eval(*ctx)[0] == 8.0);
+  // The port's FixValue takes an Eigen expression as a vector value, not as an abstract one.
+  g.get_input_port().FixValue(ctx.get(), Vector::Constant(1, 1.5));
+  CHECK(g.get_output_port(0).Eval(*ctx)[0] == 3.0);
 }
 
 TEST_CASE("a cloned context is independent and resumes to the same result") {

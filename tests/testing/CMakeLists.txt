@@ -1,0 +1,2 @@
+handsim_add_tests(testing_tests testing_test.cc)
+target_link_libraries(testing_tests PRIVATE handsim_testing handsim_plants)
