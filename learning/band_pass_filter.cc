@@ -53,15 +53,24 @@ BandPassFilter::BandPassFilter(const BandPassOptions& options, int channels)
 void BandPassFilter::Reset() { state_.setZero(); }
 
 void BandPassFilter::Step(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> y) {
+  Step(state_, u, y);
+}
+
+void BandPassFilter::Step(Eigen::Ref<Eigen::MatrixXd> state, const Eigen::Ref<const Eigen::VectorXd>& u,
+                          Eigen::Ref<Eigen::VectorXd> y) const {
   if (u.size() != channels_ || y.size() != channels_) {
     ThrowInvalidInput(kLearner, "sample", "input and output need " + std::to_string(channels_) + " elements");
+  }
+  if (state.rows() != state_rows() || state.cols() != channels_) {
+    ThrowInvalidInput(kLearner, "state", "needs " + std::to_string(state_rows()) + " x " +
+                                             std::to_string(channels_) + " delay values");
   }
   for (int channel = 0; channel < channels_; ++channel) {
     double value = u[channel];
     for (std::size_t s = 0; s < sections_.size(); ++s) {
       const SecondOrderSection& q = sections_[s];
-      double& z1 = state_(2 * static_cast<Eigen::Index>(s), channel);
-      double& z2 = state_(2 * static_cast<Eigen::Index>(s) + 1, channel);
+      double& z1 = state(2 * static_cast<Eigen::Index>(s), channel);
+      double& z2 = state(2 * static_cast<Eigen::Index>(s) + 1, channel);
       const double out = q.b0 * value + z1;  // direct form II transposed
       z1 = q.b1 * value - q.a1 * out + z2;
       z2 = q.b2 * value - q.a2 * out;

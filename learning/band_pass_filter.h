@@ -36,6 +36,12 @@ class BandPassFilter {
   void Reset();
   /// One sample of every channel: input u, output y (both `channels` long). No allocation.
   void Step(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> y);
+  /// The same step on a delay state kept elsewhere (a block's discrete state): `state` is
+  /// state_rows() x channels, zero for a filter at rest. The filter itself is not changed.
+  void Step(Eigen::Ref<Eigen::MatrixXd> state, const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> y) const;
+  /// Delay values per channel: 2 per second-order section.
+  int state_rows() const { return 2 * static_cast<int>(sections_.size()); }
   /// The discrete filter's response H(exp(j 2 pi f T)) at f [Hz], from its coefficients.
   std::complex<double> FrequencyResponse(double frequency_hz) const;
 

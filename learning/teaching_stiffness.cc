@@ -140,9 +140,33 @@ Eigen::MatrixXd WindowedCovariance::Covariance() const {
   const int m = size();
   if (m < 2) return Eigen::MatrixXd::Zero(dimension_, dimension_);
   // Before the window is full the samples are columns 0 .. m-1; after, all columns.
-  const auto used = samples_.leftCols(m);
-  const Eigen::MatrixXd centered = used.colwise() - used.rowwise().mean();
-  return centered * centered.transpose() / static_cast<double>(m);  // eq 7a, 1/M
+  Eigen::MatrixXd covariance(dimension_, dimension_);
+  SampleCovariance(samples_.leftCols(m), covariance);
+  return covariance;
+}
+
+void SampleCovariance(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                      Eigen::Ref<Eigen::MatrixXd> covariance) {
+  const Eigen::Index n = samples.rows();
+  const Eigen::Index m = samples.cols();
+  if (covariance.rows() != n || covariance.cols() != n) {
+    ThrowInvalidInput("SampleCovariance", "covariance", "must be " + std::to_string(n) + " x " +
+                                                            std::to_string(n));
+  }
+  if (m < 2) {
+    covariance.setZero();
+    return;
+  }
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const double mean_a = samples.row(a).mean();  // eq 7b
+    for (Eigen::Index b = 0; b <= a; ++b) {
+      const double mean_b = samples.row(b).mean();
+      // eq 7a, 1/M: a lazy expression, so nothing is allocated.
+      covariance(a, b) = covariance(b, a) =
+          ((samples.row(a).array() - mean_a) * (samples.row(b).array() - mean_b)).sum() /
+          static_cast<double>(m);
+    }
+  }
 }
 
 }  // namespace handsim::learning

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <vector>
 
 namespace handsim::learning {
@@ -58,6 +59,22 @@ double PressureAndPerturbationStiffness(double psi, double lambda, const Pressur
 /// Eq 10 with eq 12's eigenvalues.
 Eigen::MatrixXd CartesianStiffnessFromPressure(const Eigen::Ref<const Eigen::MatrixXd>& covariance,
                                                double psi, const PressureStiffnessMap& map);
+
+/// Eq 9-10 with fixed-size matrices (no allocation, for blocks): K = Q diag(map(lambda_i)) Q^T
+/// from Sigma = Q Lambda Q^T, `eigenvalue_map` eq 8 or eq 12 of one eigenvalue.
+template <class EigenvalueMap>
+Eigen::Matrix3d StiffnessAlongCovarianceAxes(const Eigen::Matrix3d& covariance,
+                                             const EigenvalueMap& eigenvalue_map) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);  // eq 9
+  Eigen::Vector3d gamma;
+  for (int i = 0; i < 3; ++i) gamma[i] = eigenvalue_map(eigen.eigenvalues()[i]);
+  return eigen.eigenvectors() * gamma.asDiagonal() * eigen.eigenvectors().transpose();  // eq 10
+}
+
+/// Eq 7 over the columns of `samples` (dimension x M, in any order), 1/M normalisation, into
+/// `covariance` (dimension x dimension). No allocation.
+void SampleCovariance(const Eigen::Ref<const Eigen::MatrixXd>& samples,
+                      Eigen::Ref<Eigen::MatrixXd> covariance);
 
 /// The covariance of the last `window_samples` samples (eq 7): a ring buffer, no allocation per
 /// sample.
