@@ -1,0 +1,1 @@
+target_sources(handsim_blocks PRIVATE artificial_skin.cc)
