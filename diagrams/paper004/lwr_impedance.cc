@@ -11,35 +11,43 @@
 
 namespace handsim {
 
-namespace {
+std::shared_ptr<const RobotModel> LwrModel() {
+  static const auto lwr =
+      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
+  return lwr;
+}
 
-// Elbow and wrist bent, away from the singular upright pose (chosen).
 Vector LwrStartPose() {
   Vector q(7);
   q << 0.0, 0.6, 0.0, -1.4, 0.0, 0.7, 0.0;
   return q;
 }
 
-}  // namespace
-
-std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
-  static const auto lwr =
-      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
-  DiagramBuilder b;
+LwrArm AddLwrArm(DiagramBuilder* builder) {
+  const auto lwr = LwrModel();
   RigidBodyTreeOptions o;
   o.frames = {"lwr_flange"};
   o.wrench_frames = {"lwr_flange"};
   o.q0 = LwrStartPose();
-  auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("lwr", lwr, o);
-  auto* gravity = b.AddNamedSystem<GravityCompensation>("gravity_compensation", lwr);
-  auto* controller =
-      b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
+  auto* plant = builder->AddNamedSystem<RigidBodyTreePlant>("lwr", lwr, o);
+  auto* gravity = builder->AddNamedSystem<GravityCompensation>("gravity_compensation", lwr);
+  builder->Connect(*plant, "q", *gravity, "q");
   // The pose to hold: the flange's at the start.
   const Eigen::Matrix4d T0 = lwr->FramePose(o.q0, "lwr_flange");
   Vector pose_d(12);
   pose_d.head(3) = T0.topRightCorner<3, 1>();
   for (int c = 0; c < 3; ++c) pose_d.segment(3 + 3 * c, 3) = T0.block<3, 1>(0, c);
-  auto* target = b.AddNamedSystem<Constant>("pose_d", pose_d, "m");
+  return {plant, gravity, builder->AddNamedSystem<Constant>("pose_d", pose_d, "m")};
+}
+
+std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
+  DiagramBuilder b;
+  const LwrArm arm = AddLwrArm(&b);
+  auto* plant = arm.plant;
+  auto* gravity = arm.gravity;
+  auto* target = arm.pose_d;
+  auto* controller =
+      b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
   Vector k(6), d(6);
   k << Vector::Constant(3, options.stiffness), Vector::Constant(3, options.rotational_stiffness);
   d << Vector::Constant(3, options.damping), Vector::Constant(3, options.rotational_damping);
@@ -54,7 +62,6 @@ std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
   Matrix direction = Matrix::Zero(6, 1);
   direction(1, 0) = 1;  // along base y
   auto* wrench = b.AddNamedSystem<Gain>("push", direction);
-  b.Connect(*plant, "q", *gravity, "q");
   b.Connect(*plant, "lwr_flange", *controller, "frame");
   b.Connect(*target, "y", *controller, "pose_d");
   b.Connect(*stiffness, "y", *controller, "stiffness");

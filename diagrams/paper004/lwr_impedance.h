@@ -6,18 +6,39 @@
 #include <memory>
 
 #include "framework/diagram.h"
+#include "plants/robots/robot_model.h"
 
 namespace handsim {
 
+class Constant;
+class DiagramBuilder;
+class GravityCompensation;
+class RigidBodyTreePlant;
+
+/// The KUKA LWR 4 read once from plants/robots/models/kuka_lwr4.urdf, shared by the diagrams.
+std::shared_ptr<const RobotModel> LwrModel();
+/// Elbow and wrist bent, away from the singular upright pose (chosen) [rad].
+Vector LwrStartPose();
+
+/// The LWR at LwrStartPose with its flange as frame output and wrench input ("lwr"), gravity
+/// compensation reading its q ("gravity_compensation"), and the flange's start pose [p; R
+/// column-major] (12) as the Constant "pose_d": what paper 004's arm diagrams share.
+struct LwrArm {
+  RigidBodyTreePlant* plant;
+  GravityCompensation* gravity;
+  Constant* pose_d;
+};
+LwrArm AddLwrArm(DiagramBuilder* builder);
+
 struct LwrImpedanceOptions {
-  double stiffness = 1000;        ///< translational K [N/m], each axis
+  double stiffness = 1000;           ///< translational K [N/m], each axis
   double rotational_stiffness = 10;  ///< [N*m/rad], each axis
-  double damping = 60;            ///< translational D [N*s/m]
-  double rotational_damping = 0.1;  ///< [N*m*s/rad] (light wrist: D h / I < 2 at 1 kHz)
-  double push = 20;               ///< the push along base y [N]
-  double push_start = 1.0;        ///< [s]
-  double push_rise = 0.5;         ///< [s], half-cosine ramp
-  double period = 1e-3;           ///< controller sample period [s]
+  double damping = 60;               ///< translational D [N*s/m]
+  double rotational_damping = 0.1;   ///< [N*m*s/rad] (light wrist: D h / I < 2 at 1 kHz)
+  double push = 20;                  ///< the push along base y [N]
+  double push_start = 1.0;           ///< [s]
+  double push_rise = 0.5;            ///< [s], half-cosine ramp
+  double period = 1e-3;              ///< controller sample period [s]
 };
 
 /// Exported outputs: "q" (7) [rad], "flange_position" (3) [m], "flange_velocity" (6),
