@@ -7,6 +7,7 @@
 #include "../../allocation_counter.h"
 #include "blocks/sources/constant.h"
 #include "diagrams/paper002/allegro_grasp.h"
+#include "diagrams/paper004/teaching_fig2.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
 #include "plants/robots/gravity_compensation.h"
@@ -81,4 +82,13 @@ TEST_CASE("the Allegro grasp (contacts, free object) allocates no heap memory on
   const long before = g_allocations.load();
   sim.AdvanceTo(0.3);
   CHECK(g_allocations.load() - before == 0);
+}
+
+TEST_CASE("paper 004's teaching loop allocates no heap memory once it runs") {
+  // The LWR under eigenbasis impedance, the perturbation interface's filter, window and eq 8-12
+  // at 500 Hz, the skin and the teacher (teaching_fig2_pressure).
+  TeachingFig2Options o;
+  o.pressure = true;
+  const auto d = BuildTeachingFig2(o);
+  CHECK(AllocationsWhileRunning(*d, "rk4") == 0);
 }
