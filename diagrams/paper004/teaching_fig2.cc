@@ -103,27 +103,30 @@ std::vector<double> StiffnessAlong(const SignalLog& log, const Eigen::Vector3d& 
 // with the phase's own wiggle), as min and max.
 std::vector<KeyFigure> PhaseFigures(const SignalLog& log, const TeachingFig2Options& o) {
   const std::vector<double> along = StiffnessAlong(log, o.wiggle_direction);
+  const std::vector<double> frequency = log.Column("frequency");
   std::vector<KeyFigure> figures;
   for (Eigen::Index p = 0; p < o.frequencies.size(); ++p) {
-    const double f = o.frequencies[p];
     const double from = (p + 0.5) * o.phase_duration, to = (p + 1) * o.phase_duration;
-    double low = kInfinity, high = -kInfinity;
+    double low = kInfinity, high = -kInfinity, f = 0;
     for (int r = 0; r < log.rows(); ++r) {
       if (log.times[r] < from || log.times[r] > to) continue;
       low = std::min(low, along[r]);
       high = std::max(high, along[r]);
+      if (f == 0) f = frequency[r];  // as run (the teacher's frequencies are parameters)
     }
     const bool in_band = f >= o.band_low && f <= o.band_high;
     const double k_default = o.pressure ? 535.0 : 1000.0;
     const bool holds = in_band ? high < 0.5 * k_default : low > 0.99 * k_default;
     const std::string phase = FormatNumber(f) + " Hz phase";
-    figures.push_back(
-        {"stiffness along the wiggle, " + phase + " (max of its 2nd half)", high, "N/m",
-         in_band ? "falls (Fig 3: in band)" : "unchanged (Fig 3: out of band)",
-         std::string(holds ? "holds" : "does not hold") + ": " +
-             (in_band ? "in band, expected to fall towards k_min = 70 N/m"
-                      : "out of band, expected to stay at " + FormatNumber(k_default) +
-                            " N/m (min " + FormatNumber(low) + ")")});
+    // In band the claim is about the highest value left (it fell), out of band the lowest.
+    figures.push_back({"stiffness along the wiggle, " + phase + (in_band ? " (max" : " (min") +
+                           " of its 2nd half)",
+                       in_band ? high : low, "N/m",
+                       in_band ? "falls (Fig 3: in band)" : "unchanged (Fig 3: out of band)",
+                       std::string(holds ? "holds" : "does not hold") + ": " +
+                           (in_band ? "in band, expected to fall towards k_min = 70 N/m"
+                                    : "out of band, expected not to fall below the default " +
+                                          FormatNumber(k_default) + " N/m")});
   }
   return figures;
 }
