@@ -176,13 +176,10 @@ DiagramEntry TeachingEntry(bool pressure) {
     return figures;
   };
   e.figures = {{"stiffness",
-                "Fig 3 (top): K_P as the teacher wiggles",
-                {"stiffness[0]", "stiffness[4]", "stiffness[8]", "stiffness[1]"},
+                "Fig 3 (top): K_P as the teacher wiggles along y (yy along, xx and zz across)",
+                {"stiffness[4]", "stiffness[0]", "stiffness[8]", "stiffness[1]"},
                 "N/m"},
-               {"interaction",
-                "Fig 3 (top): the teacher's force",
-                {"interaction[0]", "interaction[1]"},
-                "N"},
+               {"interaction", "Fig 3 (top): the teacher's force along y", {"interaction[1]"}, "N"},
                {"frequency", "the teacher's wiggle frequency", {"frequency"}, "Hz"}};
   return e;
 }

@@ -29,11 +29,13 @@
 namespace handsim {
 
 struct TeachingFig2Options {
-  Vector frequencies = (Vector(4) << 3.0, 12.0, 6.0, 1.0).finished();        ///< [Hz], Fig 3
-  Vector grip_forces = Vector::Zero(4);                                      ///< [N] per phase
-  double phase_duration = 3.0;                                               ///< [s] each
-  double wiggle_amplitude = 10.0;                                            ///< [N]
-  Eigen::Vector3d wiggle_direction = Eigen::Vector3d(1, 1, 0).normalized();  ///< base axes
+  Vector frequencies = (Vector(4) << 3.0, 12.0, 6.0, 1.0).finished();  ///< [Hz], Fig 3
+  Vector grip_forces = Vector::Zero(4);                                ///< [N] per phase
+  double phase_duration = 3.0;                                         ///< [s] each
+  double wiggle_amplitude = 10.0;                                      ///< [N]
+  /// Base axes. Along base y (as lwr_impedance's push): K_P's yy entry is then the stiffness
+  /// along the wiggle, xx and zz across it.
+  Eigen::Vector3d wiggle_direction = Eigen::Vector3d(0, 1, 0);
   double band_low = 2.0;    ///< [Hz], Fig 3's example
   double band_high = 10.0;  ///< [Hz]
   int sections_per_edge = 4;

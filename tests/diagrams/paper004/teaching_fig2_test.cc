@@ -47,8 +47,8 @@ TEST_CASE("Fig 3 on the LWR: the stiffness falls along the wiggle only while it 
   const auto& stiffness = diagram->get_output_port("stiffness");
   const auto& flange = diagram->get_output_port("flange_position");
   const Eigen::Vector3d u = o.wiggle_direction;
-  const Eigen::Vector3d across = Eigen::Vector3d(-1, 1, 0).normalized();
   const Eigen::Vector3d up(0, 0, 1);
+  const Eigen::Vector3d across = u.cross(up).normalized();  // horizontal, across the wiggle
   const Vector p0 = flange.Eval(sim.get_context());
   double in_band_max = 0, out_band_min = kInfinity, across_min = kInfinity, across_max = 0;
   double yield_1hz = 0;
