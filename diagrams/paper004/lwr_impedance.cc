@@ -12,8 +12,8 @@
 namespace handsim {
 
 std::shared_ptr<const RobotModel> LwrModel() {
-  static const auto lwr =
-      std::make_shared<const RobotModel>(RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
+  static const auto lwr = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfFile(RobotModelPath("kuka_lwr4.urdf")));
   return lwr;
 }
 
@@ -46,8 +46,7 @@ std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
   auto* plant = arm.plant;
   auto* gravity = arm.gravity;
   auto* target = arm.pose_d;
-  auto* controller =
-      b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
+  auto* controller = b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
   Vector k(6), d(6);
   k << Vector::Constant(3, options.stiffness), Vector::Constant(3, options.rotational_stiffness);
   d << Vector::Constant(3, options.damping), Vector::Constant(3, options.rotational_damping);
@@ -90,8 +89,8 @@ void RegisterRobotDiagrams(DiagramRegistry* registry) {
   e.simulator.fixed_step = 1e-3;
   e.log_period = 1e-3;
   e.build = [] { return BuildLwrImpedance(); };
-  e.units = {{"q", "rad"},    {"flange_position", "m"}, {"flange_velocity", "m/s"},
-             {"torque", "N*m"}, {"push", "N"},          {"pose_d", "m"}};
+  e.units = {{"q", "rad"},  {"flange_position", "m"}, {"flange_velocity", "m/s"}, {"torque", "N*m"},
+             {"push", "N"}, {"pose_d", "m"}};
   e.key_figures = [](const SignalLog& log) {
     const LwrImpedanceOptions o;
     const std::vector<double> y = log.Column("flange_position[1]");

@@ -1,6 +1,7 @@
 // No heap allocation in the URDF robots' loops once they run (the LWR held by gravity
 // compensation and pushed at its flange; the Allegro hand on the LWR with every fingertip
-// exported; the Allegro grasp with fingertip contacts and the free sphere), counted with a replaced global operator new: its own executable, and not under the
+// exported; the Allegro grasp with fingertip contacts and the free sphere; paper 004's teaching
+// loop), counted with a replaced global operator new: its own executable, and not under the
 // sanitizers, whose allocator the replacement would fight.
 #include <catch2/catch.hpp>
 
