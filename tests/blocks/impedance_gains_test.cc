@@ -2,13 +2,18 @@
 // CartesianImpedanceController (kEigenbasis, eq 2-4) at a chosen pose whose K_P has known
 // eigenvectors (a 30 degree turn about z) so that D_P = Q (nu Lambda^1/2) Q^T is written out by
 // hand, with K_R about the end-effector's axes; JointPdController (kFromStiffness, eq 5-6) with
-// D = nu K^1/2 per joint; both refuse stiffness inputs outside what eq 3-6 allow.
+// D = nu K^1/2 per joint; both refuse stiffness inputs outside what eq 3-6 allow. In a loop with a
+// 1 kg point mass, eq 4 damping gives critical damping along each eigenvector of K_P, against
+// the closed form a (1 + w t) exp(-w t).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
 #include "blocks/control/cartesian_impedance_controller.h"
 #include "blocks/control/joint_pd_controller.h"
+#include "blocks/sources/constant.h"
+#include "framework/diagram_builder.h"
+#include "framework/simulator.h"
 
 using namespace handsim;
 using Catch::Contains;
@@ -37,6 +42,35 @@ Eigen::Matrix3d HandD(double scale) {  // scale = nu / 2
       0, 0, 60;
   return scale * d;
 }
+
+// A 1 kg point mass moved by three prismatic joints along base x, y, z (J = [I; 0], R = I), as
+// a frame output laid out like RigidBodyTreePlant's: m q'' = tau.
+class CartesianPointMass final : public LeafSystem {
+ public:
+  explicit CartesianPointMass(const Eigen::Vector3d& q0) {
+    Vector x0 = Vector::Zero(6);
+    x0.head<3>() = q0;
+    DeclareContinuousState(x0);
+    DeclareVectorInputPort("torque", 3);
+    DeclareVectorOutputPort("frame", 18 + 18, &CartesianPointMass::CalcFrame,
+                            DependsOn::NoInputs());
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const Context& context, VectorView xdot) const override {
+    const ConstVectorView x = context.get_continuous_state();
+    xdot.head<3>() = x.tail<3>();
+    xdot.tail<3>() = EvalVectorInput(context, InputPortIndex{0});  // m = 1 kg
+  }
+  void CalcFrame(const Context& context, VectorView frame) const {
+    const ConstVectorView x = context.get_continuous_state();
+    frame.setZero();
+    frame.head<3>() = x.head<3>();
+    frame[3] = frame[7] = frame[11] = 1;  // R = I
+    frame.segment<3>(12) = x.tail<3>();
+    for (int j = 0; j < 3; ++j) frame[18 + 6 * j + j] = 1;
+  }
+};
 
 // Six joints whose Jacobian is the identity: the torques are the wrench plus the feedforward.
 struct CartesianRig {
@@ -148,4 +182,48 @@ TEST_CASE("eq 5-6 joint PD: tau = K dq + nu K^1/2 dqd + tau_F per joint") {
   kp[1] = -1;
   context->FixInputPort(4, kp);
   CHECK_THROWS_WITH(pd.get_output_port("torque").Eval(*context), Contains("'kp'"));
+}
+
+TEST_CASE("eq 4 damping makes a 1 kg mass critically damped along each eigenvector of K_P") {
+  // With nu = 2 and m = 1 kg, D_P = Q (2 Lambda^1/2) Q^T decouples the motion along K_P's
+  // eigenvectors q_i, each critically damped: its coordinate a_i (1 + w_i t) exp(-w_i t),
+  // w_i = sqrt(lambda_i) (eigenvalues 100, 400, 900 N/m: w = 10, 20, 30 rad/s).
+  const Eigen::Vector3d a(0.02, -0.01, 0.015);  // start offset in eigen coordinates [m]
+  Eigen::Matrix3d Q;
+  Q << kC, -kS, 0, kS, kC, 0, 0, 0, 1;
+  DiagramBuilder b;
+  auto* mass = b.AddNamedSystem<CartesianPointMass>("mass", Q * a);
+  auto* controller = b.AddNamedSystem<CartesianImpedanceController>("impedance", 3, 0.0,
+                                                                    CartesianGains::kEigenbasis);
+  Vector pose_d = Vector::Zero(12);
+  pose_d.segment<9>(3) << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  Vector k(12);
+  const Eigen::Matrix3d K = HandK();
+  k.head<9>() = Eigen::Map<const Vector>(K.data(), 9);
+  k.tail<3>() << 1, 1, 1;
+  auto* target = b.AddNamedSystem<Constant>("pose_d", pose_d, "m");
+  auto* stiffness = b.AddNamedSystem<Constant>("stiffness", k, "N/m");
+  auto* zero = b.AddNamedSystem<Constant>("no_feedforward", Vector::Zero(3), "N*m");
+  b.Connect(*mass, "frame", *controller, "frame");
+  b.Connect(*target, "y", *controller, "pose_d");
+  b.Connect(*stiffness, "y", *controller, "stiffness");
+  b.Connect(*zero, "y", *controller, "feedforward");
+  b.Connect(*controller, "torque", *mass, "torque");
+  b.ExportOutput(mass->get_output_port("frame"), "frame");
+  auto diagram = b.Build("critically_damped");
+  SimulatorConfig config;
+  config.rtol = 1e-10;
+  config.atol = 1e-12;
+  Simulator sim(*diagram, nullptr, config);
+  const Eigen::Vector3d w(10, 20, 30);
+  for (const double t : {0.05, 0.1, 0.2, 0.4}) {
+    sim.AdvanceTo(t);
+    const Vector frame = diagram->get_output_port("frame").Eval(sim.get_context());
+    const Eigen::Vector3d along = Q.transpose() * Eigen::Vector3d(frame.head<3>());
+    for (int i = 0; i < 3; ++i) {
+      const double expected = a[i] * (1 + w[i] * t) * std::exp(-w[i] * t);
+      INFO("t = " << t << " s, eigenvector " << i);
+      CHECK(along[i] == Approx(expected).margin(1e-8));
+    }
+  }
 }
