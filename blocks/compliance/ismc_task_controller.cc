@@ -20,10 +20,12 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
   num_dofs_ = CheckedNumDofs(model_.get(), *this);
   HANDSIM_THROW_UNLESS(s.period > 0 && std::isfinite(s.period), *this,
                        "the sample period must be > 0 s and finite, not " + FormatNumber(s.period));
-  HANDSIM_THROW_UNLESS(s.gains.K_s > 0 && std::isfinite(s.gains.K_s), *this,
-                       "K_s must be > 0 1/s and finite, not " + FormatNumber(s.gains.K_s));
-  HANDSIM_THROW_UNLESS(s.gains.K_i > 0 && std::isfinite(s.gains.K_i), *this,
-                       "K_i must be > 0 1/s^2 and finite, not " + FormatNumber(s.gains.K_i));
+  if (!s.gains_input) {
+    HANDSIM_THROW_UNLESS(s.gains.K_s > 0 && std::isfinite(s.gains.K_s), *this,
+                         "K_s must be > 0 1/s and finite, not " + FormatNumber(s.gains.K_s));
+    HANDSIM_THROW_UNLESS(s.gains.K_i > 0 && std::isfinite(s.gains.K_i), *this,
+                         "K_i must be > 0 1/s^2 and finite, not " + FormatNumber(s.gains.K_i));
+  }
   if (!s.G_f_input)
     HANDSIM_THROW_UNLESS(s.gains.G_f >= 0 && std::isfinite(s.gains.G_f), *this,
                          "G_f must be >= 0 m/(N*s^2) and finite, not " + FormatNumber(s.gains.G_f));
@@ -35,10 +37,12 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
       s.mass_estimate_scale > 0 && std::isfinite(s.mass_estimate_scale), *this,
       "mass_estimate_scale must be > 0 and finite, not " + FormatNumber(s.mass_estimate_scale));
 
-  k_s_ = DeclarePositiveParameter("K_s", s.gains.K_s, "1/s",
-                                  "damping coefficient of the sliding surface (2 zeta omega_n)");
-  k_i_ = DeclarePositiveParameter("K_i", s.gains.K_i, "1/s^2",
-                                  "stiffness coefficient of the sliding surface (omega_n^2)");
+  if (!s.gains_input) {
+    k_s_ = DeclarePositiveParameter("K_s", s.gains.K_s, "1/s",
+                                    "damping coefficient of the sliding surface (2 zeta omega_n)");
+    k_i_ = DeclarePositiveParameter("K_i", s.gains.K_i, "1/s^2",
+                                    "stiffness coefficient of the sliding surface (omega_n^2)");
+  }
   if (!s.G_f_input)
     g_f_ = DeclareNumericParameter("G_f", s.gains.G_f, "m/(N*s^2)", 0, kInfinity,
                                    "contact force gain of the sliding surface (1 / virtual mass)");
@@ -59,6 +63,10 @@ IsmcTaskController::IsmcTaskController(std::shared_ptr<const TaskSpaceModel> mod
   }
   f_s_in_ = DeclareVectorInputPort("f_s", 1).index();
   if (s.G_f_input) g_f_input_ = DeclareVectorInputPort("G_f", 1).index();
+  if (s.gains_input) {
+    k_s_input_ = DeclareVectorInputPort("K_s", 1).index();
+    k_i_input_ = DeclareVectorInputPort("K_i", 1).index();
+  }
   // Last, so that the other inputs keep their indices.
   if (s.model_terms_input)
     terms_in_ = DeclareAbstractInputPort<TaskSpaceTerms>("model_terms").index();
@@ -88,8 +96,18 @@ void IsmcTaskController::Update(const Context& context, DiscreteValues* next) co
   const double f_s = EvalVectorInput(context, f_s_in_)[0];
   const double g_f = g_f_input_.is_valid() ? EvalVectorInput(context, g_f_input_)[0]
                                            : context.get_numeric_parameter_scalar(g_f_);
-  const double k_s = context.get_numeric_parameter_scalar(k_s_);
-  const double k_i = context.get_numeric_parameter_scalar(k_i_);
+  double k_s, k_i;
+  if (k_s_input_.is_valid()) {
+    k_s = EvalVectorInput(context, k_s_input_)[0];
+    k_i = EvalVectorInput(context, k_i_input_)[0];
+    HANDSIM_THROW_UNLESS(k_s > 0 && std::isfinite(k_s) && k_i > 0 && std::isfinite(k_i), *this,
+                         "the inputs K_s and K_i must be > 0 and finite, not " + FormatNumber(k_s) +
+                             " 1/s and " + FormatNumber(k_i) +
+                             " 1/s^2: check the block feeding them");
+  } else {
+    k_s = context.get_numeric_parameter_scalar(k_s_);
+    k_i = context.get_numeric_parameter_scalar(k_i_);
+  }
   const double gamma_0 = context.get_numeric_parameter_scalar(gamma_0_);
   const double delta = context.get_numeric_parameter_scalar(delta_);
   const double scale = context.get_numeric_parameter_scalar(scale_);

@@ -40,6 +40,10 @@ struct IsmcSettings {
   /// Inputs r_d_dot, r_d_ddot (else r_d is taken as piecewise constant: derivatives 0).
   bool demand_derivative_inputs = false;
   bool G_f_input = false;  ///< G_f from an input port "G_f" (the tuner) instead of the parameter
+  /// K_s and K_i from input ports "K_s" and "K_i" (the VirtualReferenceModel's outputs) instead
+  /// of parameters: the sliding surface (eq 8) then uses the reference model's gains (eq 19),
+  /// as the paper's loop requires, and one parameter sets each gain of both.
+  bool gains_input = false;
   /// The model's terms from an input port "model_terms" (a TaskSpaceModelEvaluator shared with
   /// the finger's PostureController: one evaluation per sample) instead of evaluating the model.
   bool model_terms_input = false;
@@ -49,15 +53,18 @@ class IsmcTaskController final : public LeafSystem {
  public:
   /// Inputs, in this order: "q" (n) [rad], "qd" (n) [rad/s], "r_d" (1) [m], with
   /// demand_derivative_inputs "r_d_dot" (1) [m/s] and "r_d_ddot" (1) [m/s^2], "f_s" (1) [N]
-  /// (compressive contact force magnitude >= 0), with G_f_input "G_f" (1) [m/(N s^2)], and last,
+  /// (compressive contact force magnitude >= 0), with G_f_input "G_f" (1) [m/(N s^2)], with
+  /// gains_input "K_s" (1) [1/s] and "K_i" (1) [1/s^2], and last,
   /// with model_terms_input, "model_terms" (abstract TaskSpaceTerms: the model at the sampled
   /// (q, qd), from a TaskSpaceModelEvaluator; the model then only gives n, and the results are
   /// bit-identical to evaluating it here; terms of another dof count throw DiagramError at the
   /// sample).
   /// Outputs (held discrete state, no direct feedthrough): "torque" (n) [N m], "s" (1) [m/s],
   /// "F_0" (1) [N], "F_1" (1) [N], and "r" (1) [m] and "r_dot" (1) [m/s] as sampled.
-  /// Parameters: "K_s" [1/s] (> 0), "K_i" [1/s^2] (> 0), "G_f" [m/(N s^2)] (>= 0; only without
-  /// G_f_input), "Gamma_0" [N] (>= 0), "delta" [m/s] (> 0), "mass_estimate_scale" [1] (> 0).
+  /// Parameters: "K_s" [1/s] (> 0), "K_i" [1/s^2] (> 0) (both only without gains_input), "G_f"
+  /// [m/(N s^2)] (>= 0; only without G_f_input), "Gamma_0" [N] (>= 0), "delta" [m/s] (> 0),
+  /// "mass_estimate_scale" [1] (> 0). A value taken from an input is not also a parameter.
+  /// Gains from inputs are read at each sample and must be > 0 and finite (else DiagramError).
   /// Throws DiagramError (naming IsmcTaskController) for a null model, a model with 0 or more
   /// than kMaxTaskDofs dofs, or a setting outside its range.
   ///
@@ -91,6 +98,7 @@ class IsmcTaskController final : public LeafSystem {
   const OutputPort& get_torque_output_port() const { return get_output_port("torque"); }
   bool has_demand_derivative_inputs() const { return with_derivatives_; }
   bool has_G_f_input() const { return g_f_input_.is_valid(); }
+  bool has_gains_input() const { return k_s_input_.is_valid(); }
   bool has_model_terms_input() const { return terms_in_.is_valid(); }
   const TaskSpaceModel& model() const { return *model_; }
 
@@ -113,8 +121,9 @@ class IsmcTaskController final : public LeafSystem {
   bool with_derivatives_;
   // Input port indices (invalid: not declared).
   InputPortIndex q_in_, qd_in_, r_d_in_, r_d_dot_in_, r_d_ddot_in_, f_s_in_, g_f_input_;
+  InputPortIndex k_s_input_, k_i_input_;
   InputPortIndex terms_in_;  ///< "model_terms" (invalid: the model is evaluated here)
-  // Parameter indices (g_f_ is invalid with G_f_input).
+  // Parameter indices (g_f_ is invalid with G_f_input, k_s_ and k_i_ with gains_input).
   ParameterIndex k_s_, k_i_, g_f_, gamma_0_, delta_, scale_;
 };
 

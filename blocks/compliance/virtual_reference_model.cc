@@ -30,15 +30,16 @@ VirtualReferenceModel::VirtualReferenceModel(const ReferenceModelGains& gains, d
   if (!(gains.K_i > 0) || !std::isfinite(gains.K_i))
     throw DiagramError("VirtualReferenceModel: K_i must be > 0 1/s^2 and finite, not " +
                        std::to_string(gains.K_i));
-  if (!(gains.G_f >= 0) || !std::isfinite(gains.G_f))
+  if (!G_f_input && (!(gains.G_f >= 0) || !std::isfinite(gains.G_f)))
     throw DiagramError("VirtualReferenceModel: G_f must be >= 0 m/(N*s^2) and finite, not " +
                        std::to_string(gains.G_f));
   k_s_ = DeclarePositiveParameter("K_s", gains.K_s, "1/s",
                                   "damping coefficient of the reference model (2 zeta omega_n)");
   k_i_ = DeclarePositiveParameter("K_i", gains.K_i, "1/s^2",
                                   "stiffness coefficient of the reference model (omega_n^2)");
-  g_f_ = DeclareNumericParameter("G_f", gains.G_f, "m/(N*s^2)", 0, kInfinity,
-                                 "force input gain (1 / virtual mass); 0: no compliance");
+  if (!G_f_input)
+    g_f_ = DeclareNumericParameter("G_f", gains.G_f, "m/(N*s^2)", 0, kInfinity,
+                                   "force input gain (1 / virtual mass); 0: no compliance");
   DeclareVectorInputPort("r_d", 1);
   DeclareVectorInputPort("f_s", 1);
   if (with_derivatives_) {
@@ -49,6 +50,11 @@ VirtualReferenceModel::VirtualReferenceModel(const ReferenceModelGains& gains, d
   DeclareContinuousState(Eigen::Vector2d(initial_r_r, initial_r_r_dot));
   DeclareVectorOutputPort("r_r", 1, &VirtualReferenceModel::CalcRr, DependsOn::NoInputs());
   DeclareVectorOutputPort("r_r_dot", 1, &VirtualReferenceModel::CalcRrDot, DependsOn::NoInputs());
+  // Parameters only: kept until a parameter changes.
+  DeclareVectorOutputPort("K_s", 1, &VirtualReferenceModel::CalcKs,
+                          DependsOn::NoInputs().Sampled());
+  DeclareVectorOutputPort("K_i", 1, &VirtualReferenceModel::CalcKi,
+                          DependsOn::NoInputs().Sampled());
 }
 
 void VirtualReferenceModel::DoCalcTimeDerivatives(const Context& context,
@@ -75,6 +81,14 @@ void VirtualReferenceModel::CalcRr(const Context& context, VectorView y) const {
 
 void VirtualReferenceModel::CalcRrDot(const Context& context, VectorView y) const {
   y[0] = context.get_continuous_state()[1];
+}
+
+void VirtualReferenceModel::CalcKs(const Context& context, VectorView y) const {
+  y[0] = context.get_numeric_parameter_scalar(k_s_);
+}
+
+void VirtualReferenceModel::CalcKi(const Context& context, VectorView y) const {
+  y[0] = context.get_numeric_parameter_scalar(k_i_);
 }
 
 double VirtualReferenceModel::NaturalFrequency(double K_i) {

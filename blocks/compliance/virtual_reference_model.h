@@ -40,8 +40,13 @@ class VirtualReferenceModel final : public LeafSystem {
   /// Then G_f > 0 and f_s > 0 drive r_r outwards (r_r > r_d): the fingertip yields out of the
   /// object, as the errata require.
   ///
-  /// With `G_f_input`, G_f comes from a last input port "G_f" [m/(N*s^2)] (the GfTuner's output)
-  /// and the parameter G_f is unused.
+  /// With `G_f_input`, G_f comes from a last input port "G_f" [m/(N*s^2)] (the GfTuner's output,
+  /// or a Constant shared with the ISMC controller), and the block has no parameter G_f: a value
+  /// taken from an input is not also a parameter that would do nothing.
+  ///
+  /// Outputs "K_s" [1/s] and "K_i" [1/s^2]: the parameters, for a block whose equations must use
+  /// the same gains (the ISMC task controller's sliding surface, eq 8, with its gains from
+  /// inputs): one parameter then sets both, and they cannot be split by accident.
   explicit VirtualReferenceModel(const ReferenceModelGains& gains = {}, double initial_r_r = 0,
                                  double initial_r_r_dot = 0, bool demand_derivative_inputs = false,
                                  bool G_f_input = false);
@@ -50,6 +55,7 @@ class VirtualReferenceModel final : public LeafSystem {
   bool has_G_f_input() const { return g_f_input_.is_valid(); }
   ParameterIndex K_s_index() const { return k_s_; }
   ParameterIndex K_i_index() const { return k_i_; }
+  /// Invalid with a G_f input.
   ParameterIndex G_f_index() const { return g_f_; }
 
   // ---- The other view of the same model (eq 21-23) ----
@@ -76,10 +82,12 @@ class VirtualReferenceModel final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   void CalcRr(const Context& context, VectorView y) const;
   void CalcRrDot(const Context& context, VectorView y) const;
+  void CalcKs(const Context& context, VectorView y) const;
+  void CalcKi(const Context& context, VectorView y) const;
 
   bool with_derivatives_;
-  InputPortIndex g_f_input_;  // input port index of G_f, invalid without
-  ParameterIndex k_s_, k_i_, g_f_;
+  InputPortIndex g_f_input_;        // input port index of G_f, invalid without
+  ParameterIndex k_s_, k_i_, g_f_;  // g_f_ invalid with the G_f input
 };
 
 }  // namespace handsim

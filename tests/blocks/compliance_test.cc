@@ -59,7 +59,8 @@ SimulatorConfig TightConfig() {
 
 }  // namespace
 
-TEST_CASE("the reference model's closed-form step response solves x'' + K_s x' + K_i x = K_i from rest") {
+TEST_CASE(
+    "the reference model's closed-form step response solves x'' + K_s x' + K_i x = K_i from rest") {
   // Checked by central differences of the formula itself, for an under-, a critically and an
   // over-damped model: the ODE's residual, x(0) = 0 and x'(0) = 0, and the final value 1.
   const double h = 1e-4;
@@ -319,7 +320,7 @@ TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsist
   CHECK_THROWS_AS(GfTuner(bad), DiagramError);
 }
 
-TEST_CASE("with a G_f input the model uses the input's gain and ignores its G_f parameter") {
+TEST_CASE("with a G_f input the model uses the input's gain and has no G_f parameter") {
   const double r_d = 0.05, force = 0.1, g_f = 0.8, k_s = 4, k_i = 25;
   DiagramBuilder b;
   auto* demand = b.AddNamedSystem<Constant>("r_d", r_d, "m");
@@ -329,10 +330,26 @@ TEST_CASE("with a G_f input the model uses the input's gain and ignores its G_f 
   auto* model =
       b.AddNamedSystem<Vrm>("model", ReferenceModelGains{k_s, k_i, 0.1}, r_d, 0.0, false, true);
   CHECK(model->has_G_f_input());
+  // The gain taken from the input is not also a parameter that would do nothing.
+  CHECK_FALSE(model->G_f_index().is_valid());
+  CHECK_THROWS_AS(model->GetParameterIndex("G_f"), DiagramError);
+  CHECK(model->num_parameters() == 2);
   b.Connect(*demand, "y", *model, "r_d");
   b.Connect(*contact, "y", *model, "f_s");
   b.Connect(*gain, "y", *model, "G_f");
   auto d = b.Build();
+  {
+    // Its gains as outputs, for a controller that must use the same ones; they follow the
+    // parameters.
+    auto context = d->CreateDefaultContext();
+    Context& own = context->GetMutableSubsystemContext(*model);
+    CHECK(model->get_output_port("K_s").Eval(own)[0] == k_s);
+    CHECK(model->get_output_port("K_i").Eval(own)[0] == k_i);
+    own.SetNumericParameter(model->K_s_index(), Matrix::Constant(1, 1, 7.5));
+    own.SetNumericParameter(model->K_i_index(), Matrix::Constant(1, 1, 30.0));
+    CHECK(model->get_output_port("K_s").Eval(own)[0] == 7.5);
+    CHECK(model->get_output_port("K_i").Eval(own)[0] == 30.0);
+  }
   Simulator sim(*d, nullptr, TightConfig());
   const double amplitude = g_f * force / k_i;
   for (double t : {0.3, 1.0, 3.0}) {

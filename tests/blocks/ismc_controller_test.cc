@@ -178,6 +178,43 @@ TEST_CASE("ISMC: the demand's derivatives and a G_f input enter as eq 5 and 8 sa
   CHECK(Out(ismc, *sim, "s") == Approx(1e-3 * (0.36 - 0.4)).epsilon(1e-9));
 }
 
+TEST_CASE("ISMC: with gains_input K_s and K_i come from inputs and are not parameters") {
+  const double m = 0.05, g = 9.81, a = 0.5, T = 1e-3;
+  IsmcSettings s;
+  s.gains = {1, 2, 123.0};  // K_s, K_i from the inputs (8, 18), G_f from its input (2)
+  s.demand_derivative_inputs = true;
+  s.G_f_input = true;
+  s.gains_input = true;
+  const IsmcTaskController ismc(std::make_shared<PointMassModel>(m, g, 0.1, a), s);
+  CHECK(ismc.has_gains_input());
+  CHECK(ismc.num_parameters() == 3);  // Gamma_0, delta, mass_estimate_scale
+  CHECK_THROWS_AS(ismc.GetParameterIndex("K_s"), DiagramError);
+  CHECK_THROWS_AS(ismc.GetParameterIndex("K_i"), DiagramError);
+  auto fix = [&](Context* c) {
+    c->FixInputPort(ismc.get_input_port("q").index(), Vector::Constant(1, 0.2));
+    c->FixInputPort(ismc.get_input_port("qd").index(), Vector::Constant(1, 0.3));
+    c->FixInputPort(ismc.get_input_port("r_d").index(), Vector::Constant(1, 0.18));
+    c->FixInputPort(ismc.get_input_port("r_d_dot").index(), Vector::Constant(1, 0.05));
+    c->FixInputPort(ismc.get_input_port("r_d_ddot").index(), Vector::Constant(1, 2.0));
+    c->FixInputPort(ismc.get_input_port("f_s").index(), Vector::Constant(1, 0.2));
+    c->FixInputPort(ismc.get_input_port("G_f").index(), Vector::Constant(1, 2.0));
+    c->FixInputPort(ismc.get_input_port("K_s").index(), Vector::Constant(1, 8.0));
+    c->FixInputPort(ismc.get_input_port("K_i").index(), Vector::Constant(1, 18.0));
+  };
+  // As with the parameters 8 and 18 above: f* = 2 - 8 * 0.1 - 18 * 0.02 = 0.84.
+  auto sim = RunSamples(ismc, 1, T, fix);
+  CHECK(Out(ismc, *sim, "F_0") == Approx(0.2 * 0.84 + 0.981).epsilon(1e-12));
+  sim->AdvanceTo(1.5 * T);
+  CHECK(Out(ismc, *sim, "s") == Approx(1e-3 * (0.36 - 0.4)).epsilon(1e-9));
+
+  // A gain input that is not > 0 is refused at the sample, naming the block.
+  auto context = ismc.CreateDefaultContext();
+  fix(context.get());
+  context->FixInputPort(ismc.get_input_port("K_i").index(), Vector::Constant(1, 0.0));
+  Simulator bad(ismc, std::move(context));
+  CHECK_THROWS_WITH(bad.AdvanceTo(0.5 * T), Catch::Contains("K_s and K_i must be > 0"));
+}
+
 TEST_CASE("ISMC: s is exactly 0 at the first sample whatever the initial error") {
   const auto arm = std::make_shared<TwoLinkArmModel>();
   std::mt19937 rng(7);
