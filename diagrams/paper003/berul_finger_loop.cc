@@ -263,6 +263,9 @@ std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::
   ismc.period = kControlPeriod;
   ismc.demand_derivative_inputs = moving;
   ismc.G_f_input = true;
+  // The sliding surface (eq 8) uses the reference model's K_s and K_i (eq 19): one parameter
+  // each (reference_model.K_s, reference_model.K_i), as G_f has one source.
+  ismc.gains_input = true;
   ismc.model_terms_input = true;
   auto* controller = b.AddNamedSystem<IsmcTaskController>("controller", model, ismc);
   b.Connect(*plant, "q", *controller, "q");
@@ -277,6 +280,8 @@ std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::
   }
   b.Connect(f_s, controller->get_input_port("f_s"));
   b.Connect(*g_f, controller->get_input_port("G_f"));
+  b.Connect(*reference, "K_s", *controller, "K_s");
+  b.Connect(*reference, "K_i", *controller, "K_i");
 
   const OutputPort* torque = &controller->get_output_port("torque");
   const bool posture = o.posture && n > 1;

@@ -51,7 +51,10 @@ struct FingerLoopOptions {
   BerulDigit digit = BerulDigit::kIndex;
   /// Reference model and sliding surface gains (eq 8, 19), SI (f_s in N).
   ReferenceModelGains gains{8, 18, 0.5};
-  /// ISMC settings; gains, period, demand_derivative_inputs and G_f_input are set by the loop.
+  /// ISMC settings; gains, period, demand_derivative_inputs, G_f_input and gains_input are set
+  /// by the loop (the controller takes K_s, K_i from the reference model and G_f from the source
+  /// both share: the parameters reference_model.K_s, reference_model.K_i and G_f.value or the
+  /// tuner's set both blocks).
   IsmcSettings ismc;
   /// Posture control (eq 11-13); ignored for the one-actuator ring finger (N = 0).
   bool posture = true;
