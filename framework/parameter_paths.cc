@@ -25,6 +25,82 @@ void Collect(const System& system, const std::string& prefix, std::vector<Parame
   }
 }
 
+// The system `parameters` were listed from: the leaf of the first one, up as many levels as its
+// path has blocks. Null when there are none.
+const System* ListingRoot(const std::vector<ParameterInfo>& parameters) {
+  if (parameters.empty()) return nullptr;
+  const System* root = parameters.front().system;
+  for (char c : parameters.front().path)
+    if (c == '.') root = root->parent();
+  return root;
+}
+
+// `system`'s dotted path below `root` ("" for root itself).
+std::string PathBelow(const System& system, const System* root) {
+  std::string path;
+  for (const System* s = &system; s != root && s != nullptr; s = s->parent())
+    path = path.empty() ? s->name() : s->name() + "." + path;
+  return path;
+}
+
+// The leaf output that drives `input`, through exported ports; null when nothing under `root`
+// drives it (an input fixed from outside).
+const OutputPort* DrivingOutput(const InputPort& input, const System* root) {
+  const InputPort* in = &input;
+  const OutputPort* source = nullptr;
+  while (source == nullptr) {
+    const System& owner = in->system();
+    if (&owner == root || owner.parent() == nullptr) return nullptr;
+    const Diagram& parent = *owner.parent();
+    for (const Connection& c : parent.connections())
+      if (c.destination == in) source = c.source;
+    if (source != nullptr) break;
+    const InputPort* outer = nullptr;
+    for (int i = 0; i < parent.num_input_ports() && outer == nullptr; ++i)
+      for (const InputPort* inner : parent.exported_input(InputPortIndex(i)))
+        if (inner == in) outer = &parent.get_input_port(i);
+    if (outer == nullptr) return nullptr;
+    in = outer;
+  }
+  while (source->system().is_diagram())
+    source = &static_cast<const Diagram&>(source->system()).exported_output(source->index());
+  return source;
+}
+
+// For "block.X" where the leaf `block` has no parameter X but an input port X (a block that
+// reads a value from an input does not also declare it: it would do nothing): which block feeds
+// that input and what to set instead. "" when `path` is not such a name.
+std::string InputInsteadOfParameter(const std::vector<ParameterInfo>& parameters,
+                                    std::string_view path) {
+  const System* root = ListingRoot(parameters);
+  const size_t dot = path.rfind('.');
+  if (root == nullptr || !root->is_diagram() || dot == std::string_view::npos) return "";
+  const System* block = nullptr;
+  try {
+    block = &static_cast<const Diagram*>(root)->GetSubsystemByPath(path.substr(0, dot));
+  } catch (const DiagramError&) {
+    return "";
+  }
+  const std::string name(path.substr(dot + 1));
+  if (block->is_diagram() || !block->has_input_port(name)) return "";
+  const std::string block_path(path.substr(0, dot));
+  std::string message = "'" + std::string(path) + "' is not a parameter: " + block_path +
+                        " takes " + name + " from its input '" + name + "'";
+  const OutputPort* source = DrivingOutput(block->get_input_port(name), root);
+  if (source == nullptr) return message + ", which is fixed from outside the diagram";
+  const std::string source_path = PathBelow(source->system(), root);
+  message += ", fed by output '" + source->name() + "' of " + source_path;
+  std::vector<std::string> acting;
+  for (const ParameterInfo& p : parameters)
+    if (p.system == &source->system()) acting.push_back(p.path);
+  for (const std::string& p : acting)
+    if (p == source_path + "." + name) return message + "; set " + p + " instead";
+  if (acting.empty()) return message + ", which has no parameters: change what feeds it";
+  message += acting.size() == 1 ? "; set " : "; set one of ";
+  for (size_t i = 0; i < acting.size(); ++i) message += (i ? ", " : "") + acting[i];
+  return message + " instead";
+}
+
 size_t EditDistance(std::string_view a, std::string_view b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -77,6 +153,8 @@ const ParameterInfo& FindParameter(const std::vector<ParameterInfo>& parameters,
                                    std::string_view path) {
   for (const ParameterInfo& p : parameters)
     if (p.path == path) return p;
+  const std::string from_input = InputInsteadOfParameter(parameters, path);
+  if (!from_input.empty()) throw DiagramError(from_input);
   std::vector<std::string> names;
   for (const ParameterInfo& p : parameters) names.push_back(p.path);
   std::string message = "unknown parameter '" + ShortenForMessage(path) + "'";
@@ -108,9 +186,9 @@ void CheckParameterValue(const ParameterInfo& parameter, const Matrix& value) {
       // Which element: (row, column), counting from 0, as in the value's text.
       if (value.size() > 1) {
         const Eigen::Index r = i % value.rows(), c = i / value.rows();
-        m << "element " << (value.cols() == 1 ? std::to_string(r)
-                                               : "(" + std::to_string(r) + ", " +
-                                                     std::to_string(c) + ")")
+        m << "element "
+          << (value.cols() == 1 ? std::to_string(r)
+                                : "(" + std::to_string(r) + ", " + std::to_string(c) + ")")
           << " = ";
       }
       m << x << " is " << (std::isnan(x) ? "not a number" : "out of range");

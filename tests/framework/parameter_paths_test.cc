@@ -115,3 +115,50 @@ TEST_CASE("a very long name is shortened in messages, with its length") {
     CHECK(std::string(e.what()).size() < 400);
   }
 }
+
+namespace {
+// A motor whose torque constant comes from an input "Kt" instead of a parameter.
+class DrivenMotor final : public LeafSystem {
+ public:
+  DrivenMotor() {
+    DeclareVectorInputPort("Kt", 1);
+    DeclareNumericParameter("R", 2.0, "ohm", 1e-3, 1e3, "winding resistance");
+    DeclareVectorOutputPort("y", 1, [](const Context&, VectorView y) { y[0] = 0; });
+  }
+};
+
+// experiment { Kt: Constant, Kt_from_gain: Gain, finger { motor: DrivenMotor, fed through the
+// finger's exported input }, direct: DrivenMotor fed by the gain }.
+std::unique_ptr<Diagram> DrivenHand() {
+  DiagramBuilder finger_b;
+  auto* motor = finger_b.AddNamedSystem<DrivenMotor>("motor");
+  finger_b.ExportInput(motor->get_input_port("Kt"), "Kt");
+  finger_b.ExportOutput(motor->get_output_port("y"), "y");
+  DiagramBuilder b;
+  auto* finger = b.AddSystem(finger_b.Build("finger"));
+  auto* kt = b.AddNamedSystem<Constant>("Kt", 0.05, "N*m/A");
+  auto* gain = b.AddNamedSystem<Gain>("scale", 2.0);
+  auto* direct = b.AddNamedSystem<DrivenMotor>("direct");
+  b.Connect(kt->get_output_port(), finger->get_input_port("Kt"));
+  b.Connect(kt->get_output_port(), gain->get_input_port());
+  b.Connect(gain->get_output_port(), direct->get_input_port("Kt"));
+  return b.Build("experiment");
+}
+}  // namespace
+
+TEST_CASE("a name a block reads from an input is refused naming the block that feeds it") {
+  auto d = DrivenHand();
+  const auto params = ListParameters(*d);
+  // Through the finger's exported input to the constant, whose parameter has another name.
+  CHECK_THROWS_WITH(FindParameter(params, "finger.motor.Kt"),
+                    Contains("'finger.motor.Kt' is not a parameter: finger.motor takes Kt from its "
+                             "input 'Kt', fed by output 'y' of Kt; set Kt.value instead"));
+  CHECK_THROWS_WITH(FindParameter(params, "direct.Kt"),
+                    Contains("fed by output 'y' of scale; set scale.K instead"));
+  // A name that is no input either keeps the closest-names message.
+  CHECK_THROWS_WITH(FindParameter(params, "finger.motor.Rx"), Contains("closest: finger.motor.R"));
+  auto context = d->CreateDefaultContext();
+  CHECK_THROWS_WITH(
+      ApplyParameters(params, {{"finger.motor.Kt", Matrix::Constant(1, 1, 0.1)}}, context.get()),
+      Contains("set Kt.value instead"));
+}
