@@ -12,25 +12,34 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
       environment_input_(o.environment_force_input) {
   CheckHoleContactParameters(o.contact, "BoltOnSurface");
   const HoleContactParameters& c = o.contact;
+  // A value taken from an input, or a term the mode does not have, is not also a parameter
+  // (it would do nothing): "stiffness" and "rotational_stiffness" only without the
+  // grasp_stiffness input, "hole_position" only without the hole_position input, and the
+  // eq 20 surface's "edge_slope", "hole_radius", "friction_coefficient", "centring_tolerance",
+  // "alignment_tolerance" and "slip_velocity" only without the environment's inputs.
+  const bool eq20 = !environment_input_;
   mass_ = DeclarePositiveParameter("mass", 0.1, "kg", "bolt and fingertips moving with it");
   damping_ratio_ = DeclareNumericParameter("damping_ratio", 0.7, "1", 0, kInfinity,
                                            "zeta of the grasp: D_i = 2 zeta sqrt(K_i m)");
-  stiffness_ = DeclareNumericParameter(
-      ParameterSpec{"stiffness", Eigen::Vector2d(2000, 2000), "N/m", 0, kInfinity,
-                    "grasp stiffness K_x, K_y (unused with the grasp_stiffness input)"});
-  rotational_stiffness_ =
-      DeclareNumericParameter("rotational_stiffness", 0.05, "N*m/rad", 0, kInfinity,
-                              "K_psi about the bolt axis (unused with the grasp_stiffness input)");
+  if (!grasp_input_) {
+    stiffness_ = DeclareNumericParameter(ParameterSpec{
+        "stiffness", Eigen::Vector2d(2000, 2000), "N/m", 0, kInfinity, "grasp stiffness K_x, K_y"});
+    rotational_stiffness_ = DeclareNumericParameter("rotational_stiffness", 0.05, "N*m/rad", 0,
+                                                    kInfinity, "K_psi about the bolt axis");
+  }
   rotational_damping_ = DeclarePositiveParameter("rotational_damping", 5e-4, "N*m*s/rad",
                                                  "viscous resistance to turning the bolt");
   insertion_damping_ = DeclarePositiveParameter("insertion_damping", 200, "N*s/m",
                                                 "viscous resistance to sliding into the hole");
-  hole_position_ = DeclareNumericParameter(
-      ParameterSpec{"hole_position", Vector(o.hole_position), "m", -kInfinity, kInfinity,
-                    "hole centre in the surface frame (origin: the bolt's start)"});
+  if (!hole_input_)
+    hole_position_ = DeclareNumericParameter(
+        ParameterSpec{"hole_position", Vector(o.hole_position), "m", -kInfinity, kInfinity,
+                      "hole centre in the surface frame (origin: the bolt's start)"});
   hole_depth_ = DeclarePositiveParameter("hole_depth", 0.02, "m", "depth of the hole");
-  edge_slope_ = DeclareNumericParameter("edge_slope", 1.0, "1", 0, kInfinity,
-                                        "lateral push per unsupported pressing force at the edge");
+  if (eq20)
+    edge_slope_ =
+        DeclareNumericParameter("edge_slope", 1.0, "1", 0, kInfinity,
+                                "lateral push per unsupported pressing force at the edge");
   wall_stiffness_ = DeclareNumericParameter("wall_stiffness", 1e4, "N/m", 0, kInfinity,
                                             "lateral stiffness of the hole's wall once in");
   groove_lock_stiffness_ =
@@ -38,21 +47,25 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
                               "torsional stiffness of the keys in the grooves once in");
   engagement_depth_ = DeclarePositiveParameter(
       "engagement_depth", 1e-3, "m", "depth over which the bolt becomes held by the hole");
-  hole_radius_ = DeclarePositiveParameter("hole_radius", c.hole_radius, "m",
-                                          "a: radius over which the force drops to 0 (eq 17-20)");
-  friction_coefficient_ = DeclareNumericParameter("friction_coefficient", c.friction_coefficient,
-                                                  "1", 0, kInfinity, "mu bolt/surface");
-  centring_tolerance_ = DeclarePositiveParameter("centring_tolerance", c.centring_tolerance, "m",
-                                                 "the bolt is centred for r below this");
+  if (eq20) {
+    hole_radius_ = DeclarePositiveParameter("hole_radius", c.hole_radius, "m",
+                                            "a: radius over which the force drops to 0 (eq 17-20)");
+    friction_coefficient_ = DeclareNumericParameter("friction_coefficient", c.friction_coefficient,
+                                                    "1", 0, kInfinity, "mu bolt/surface");
+    centring_tolerance_ = DeclarePositiveParameter("centring_tolerance", c.centring_tolerance, "m",
+                                                   "the bolt is centred for r below this");
+  }
   groove_count_ = DeclareNumericParameter("groove_count", c.groove_count, "1", 1, 1e6,
                                           "grooves around the bolt; the fraction is ignored");
   groove_angle_ = DeclareNumericParameter("groove_angle", c.groove_angle, "rad", -kInfinity,
                                           kInfinity, "bolt rotation at which the grooves match");
-  alignment_tolerance_ =
-      DeclarePositiveParameter("alignment_tolerance", c.alignment_tolerance, "rad",
-                               "misalignment over which the groove force ramps", std::numbers::pi);
-  slip_velocity_ = DeclarePositiveParameter("slip_velocity", c.slip_velocity, "m/s",
-                                            "friction regularisation speed");
+  if (eq20) {
+    alignment_tolerance_ = DeclarePositiveParameter(
+        "alignment_tolerance", c.alignment_tolerance, "rad",
+        "misalignment over which the groove force ramps", std::numbers::pi);
+    slip_velocity_ = DeclarePositiveParameter("slip_velocity", c.slip_velocity, "m/s",
+                                              "friction regularisation speed");
+  }
   if (environment_input_)
     drop_force_ratio_ = DeclarePositiveParameter(
         "drop_force_ratio", 0.5, "1",
@@ -93,11 +106,12 @@ HoleContactParameters BoltOnSurface::Contact(const Context& context, double pres
   };
   HoleContactParameters p;
   p.pressing_force = pressing_force;
+  p.groove_count = static_cast<int>(param(groove_count_));
+  p.groove_angle = param(groove_angle_);
+  if (environment_input_) return p;  // the environment's inputs replace eq 20 (the rest unused)
   p.hole_radius = param(hole_radius_);
   p.friction_coefficient = param(friction_coefficient_);
   p.centring_tolerance = param(centring_tolerance_);
-  p.groove_count = static_cast<int>(param(groove_count_));
-  p.groove_angle = param(groove_angle_);
   p.alignment_tolerance = param(alignment_tolerance_);
   p.slip_velocity = param(slip_velocity_);
   return p;

@@ -70,9 +70,12 @@ struct BoltOnSurfaceOptions {
 /// "wall_stiffness" [N/m] [0, inf) 1e4; "groove_lock_stiffness" [N*m/rad] [0, inf) 1;
 /// "engagement_depth" [m] (0, inf) 1e-3; and the hole's "hole_radius", "friction_coefficient",
 /// "centring_tolerance", "groove_count", "groove_angle", "alignment_tolerance", "slip_velocity"
-/// as in EnvironmentContactForce (with environment_force_input only "friction_coefficient" and
-/// "slip_velocity" are unused there; the groove's "groove_angle" and "groove_count" still set
-/// the groove lock once in); with environment_force_input "drop_force_ratio" [1] (0, 1] 0.5.
+/// as in EnvironmentContactForce; with environment_force_input "drop_force_ratio" [1] (0, 1] 0.5.
+/// A parameter the block would not use is not declared: "stiffness" and "rotational_stiffness"
+/// not with grasp_stiffness_input, "hole_position" not with hole_position_input, and with
+/// environment_force_input not "edge_slope", "hole_radius", "friction_coefficient",
+/// "centring_tolerance", "alignment_tolerance", "slip_velocity" (the environment replaces
+/// eq 20; the groove's "groove_angle" and "groove_count" still set the groove lock once in).
 class BoltOnSurface final : public LeafSystem {
  public:
   /// Throws DiagramError for contact parameters outside their ranges.
