@@ -115,6 +115,18 @@ double Out(const System& system, const Simulator& sim, const char* port, int i =
   return system.get_output_port(port).Eval(sim.get_context())[i];
 }
 
+// The inputs of the hand-computed example with a moving demand and a G_f input: q 0.2 rad,
+// qd 0.3 rad/s, r_d 0.18 m, r_d_dot 0.05 m/s, r_d_ddot 2 m/s^2, f_s 0.2 N, G_f 2 m/(N*s^2).
+void FixMovingDemandInputs(const IsmcTaskController& ismc, Context* c) {
+  c->FixInputPort(ismc.get_input_port("q").index(), Vector::Constant(1, 0.2));
+  c->FixInputPort(ismc.get_input_port("qd").index(), Vector::Constant(1, 0.3));
+  c->FixInputPort(ismc.get_input_port("r_d").index(), Vector::Constant(1, 0.18));
+  c->FixInputPort(ismc.get_input_port("r_d_dot").index(), Vector::Constant(1, 0.05));
+  c->FixInputPort(ismc.get_input_port("r_d_ddot").index(), Vector::Constant(1, 2.0));
+  c->FixInputPort(ismc.get_input_port("f_s").index(), Vector::Constant(1, 0.2));
+  c->FixInputPort(ismc.get_input_port("G_f").index(), Vector::Constant(1, 2.0));
+}
+
 }  // namespace
 
 TEST_CASE("ISMC: the torque of the first two samples on a point mass matches hand computation") {
@@ -160,15 +172,7 @@ TEST_CASE("ISMC: the demand's derivatives and a G_f input enter as eq 5 and 8 sa
   s.G_f_input = true;
   const IsmcTaskController ismc(std::make_shared<PointMassModel>(m, g, 0.1, a), s);
   REQUIRE(ismc.num_input_ports() == 7);
-  auto fix = [&](Context* c) {
-    c->FixInputPort(ismc.get_input_port("q").index(), Vector::Constant(1, 0.2));
-    c->FixInputPort(ismc.get_input_port("qd").index(), Vector::Constant(1, 0.3));
-    c->FixInputPort(ismc.get_input_port("r_d").index(), Vector::Constant(1, 0.18));
-    c->FixInputPort(ismc.get_input_port("r_d_dot").index(), Vector::Constant(1, 0.05));
-    c->FixInputPort(ismc.get_input_port("r_d_ddot").index(), Vector::Constant(1, 2.0));
-    c->FixInputPort(ismc.get_input_port("f_s").index(), Vector::Constant(1, 0.2));
-    c->FixInputPort(ismc.get_input_port("G_f").index(), Vector::Constant(1, 2.0));
-  };
+  auto fix = [&](Context* c) { FixMovingDemandInputs(ismc, c); };
   // e_dot = 0.15 - 0.05 = 0.1; f* = 2 - 8 * 0.1 - 18 * 0.02 = 0.84; F_0 = 0.2 * 0.84 + 0.981.
   auto sim = RunSamples(ismc, 1, T, fix);
   CHECK(Out(ismc, *sim, "F_0") == Approx(0.2 * 0.84 + 0.981).epsilon(1e-12));
@@ -191,13 +195,7 @@ TEST_CASE("ISMC: with gains_input K_s and K_i come from inputs and are not param
   CHECK_THROWS_AS(ismc.GetParameterIndex("K_s"), DiagramError);
   CHECK_THROWS_AS(ismc.GetParameterIndex("K_i"), DiagramError);
   auto fix = [&](Context* c) {
-    c->FixInputPort(ismc.get_input_port("q").index(), Vector::Constant(1, 0.2));
-    c->FixInputPort(ismc.get_input_port("qd").index(), Vector::Constant(1, 0.3));
-    c->FixInputPort(ismc.get_input_port("r_d").index(), Vector::Constant(1, 0.18));
-    c->FixInputPort(ismc.get_input_port("r_d_dot").index(), Vector::Constant(1, 0.05));
-    c->FixInputPort(ismc.get_input_port("r_d_ddot").index(), Vector::Constant(1, 2.0));
-    c->FixInputPort(ismc.get_input_port("f_s").index(), Vector::Constant(1, 0.2));
-    c->FixInputPort(ismc.get_input_port("G_f").index(), Vector::Constant(1, 2.0));
+    FixMovingDemandInputs(ismc, c);
     c->FixInputPort(ismc.get_input_port("K_s").index(), Vector::Constant(1, 8.0));
     c->FixInputPort(ismc.get_input_port("K_i").index(), Vector::Constant(1, 18.0));
   };

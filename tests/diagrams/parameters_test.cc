@@ -106,8 +106,9 @@ const RunLength kRunLengths[] = {
 };
 
 // Parameters the diagram does not reach in any run of its defaults: the limit they set is
-// never met (a saturation, a joint limit). They are checked not to act in the short run, so the
-// list cannot keep a parameter that does; what they do is tested with the blocks.
+// never met (a saturation, a joint limit), or a branch of the strategy the default hole does not
+// need. They are checked to change nothing in a whole default run, so that the list cannot keep
+// a parameter that acts.
 struct UnreachedParameter {
   const char* diagram;
   const char* path;
@@ -124,8 +125,8 @@ const UnreachedParameter kUnreachedParameters[] = {
     {"lwr_impedance", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
     {"lwr_impedance", "lwr.limit_damping", "the arm stays far from its joint limits"},
     {"bolt_insertion", "strategy.e_max",
-     "it clips the search path at the disc's edge; the "
-     "default hole (2 cm) is found inside the 2.5 cm disc"},
+     "it clips the search path at the disc's edge; the default hole (2 cm) is found inside the "
+     "2.5 cm disc"},
     {"bolt_insertion", "strategy.timeout", "the default run is done at about 2 s"},
     {"bolt_insertion", "strategy.max_repeats",
      "the default run needs no repeat of the centring (and a count moved to 3.3 acts as 3)"},
@@ -238,21 +239,12 @@ bool PathMatches(const char* pattern, const std::string& path) {
           path[path.size() - p.size() - 1] == '.');
 }
 
-const LateParameter* FindLate(const std::string& diagram, const std::string& path) {
-  for (const LateParameter& late : kLateParameters)
-    if (Matches(late.diagram, diagram) && PathMatches(late.path, path)) return &late;
-  return nullptr;
-}
-
-const UnreachedParameter* FindUnreached(const std::string& diagram, const std::string& path) {
-  for (const UnreachedParameter& u : kUnreachedParameters)
-    if (Matches(u.diagram, diagram) && PathMatches(u.path, path)) return &u;
-  return nullptr;
-}
-
-const CostlyParameter* FindCostly(const std::string& diagram, const std::string& path) {
-  for (const CostlyParameter& c : kCostlyParameters)
-    if (Matches(c.diagram, diagram) && PathMatches(c.path, path)) return &c;
+// The entry of `list` for `path` in `diagram`, or null.
+template <class Entry, std::size_t N>
+const Entry* FindListed(const Entry (&list)[N], const std::string& diagram,
+                        const std::string& path) {
+  for (const Entry& entry : list)
+    if (Matches(entry.diagram, diagram) && PathMatches(entry.path, path)) return &entry;
   return nullptr;
 }
 
@@ -261,14 +253,6 @@ double ShortRun(const DiagramEntry& entry) {
     if (Matches(r.diagram, entry.name)) return std::min(entry.duration, r.t_final);
   return std::min(entry.duration, kShortRun);
 }
-
-const ConditionalParameter* FindConditional(const std::string& diagram, const std::string& path) {
-  for (const ConditionalParameter& c : kConditionalParameters)
-    if (Matches(c.diagram, diagram) && PathMatches(c.path, path)) return &c;
-  return nullptr;
-}
-
-const ConditionalParameter* FindConditional(const std::string& diagram, const std::string& path);
 
 double MovedElement(double x, const ParameterSpec& spec) {
   const bool integral = spec.description.find("fraction is ignored") != std::string::npos;
@@ -335,15 +319,15 @@ void CheckEveryParameterActs(const std::string& name) {
       continue;
     }
     const Matrix moved = MovedValue(p.spec->default_value, *p.spec);
-    const LateParameter* late = FindLate(name, p.path);
-    const UnreachedParameter* unreached = FindUnreached(name, p.path);
+    const LateParameter* late = FindListed(kLateParameters, name, p.path);
+    const UnreachedParameter* unreached = FindListed(kUnreachedParameters, name, p.path);
     const double t_final = late ? late->t_final : unreached ? prepared.entry().duration : short_run;
     INFO(name << ": parameter " << p.path << " [" << p.spec->unit << "] range "
               << p.spec->RangeText() << ", default " << p.spec->default_value.transpose()
               << ", moved to " << moved.transpose() << ", run for " << t_final << " s");
     // A conditional parameter: its companion moved in both runs.
     std::vector<ParameterAssignment> base_set;
-    const ConditionalParameter* conditional = FindConditional(name, p.path);
+    const ConditionalParameter* conditional = FindListed(kConditionalParameters, name, p.path);
     if (conditional) {
       const std::string block = p.path.substr(0, p.path.rfind('.'));
       const size_t dot = block.rfind('.');
@@ -369,7 +353,7 @@ void CheckEveryParameterActs(const std::string& name) {
       continue;
     }
     INFO("error: " << result.error);
-    if (const CostlyParameter* costly = FindCostly(name, p.path)) {
+    if (const CostlyParameter* costly = FindListed(kCostlyParameters, name, p.path)) {
       ++costly_count;
       INFO("acts only after the short run; checked in "
            << (costly->checked_in ? costly->checked_in : "no diagram's run")
