@@ -88,6 +88,16 @@ const LateParameter kLateParameters[] = {
     {"bolt_insertion", "strategy.settle_time", 40.0, "step 3 starts once centred"},
     {"bolt_insertion", "strategy.required_depth", 40.0, "insertion is the last phase"},
     {"bolt_insertion", "strategy.rotation_speed", 40.0, "the rotation of step 3"},
+    // paper 004: the interface's window (1 s) and band-pass must fill with the 3 Hz wiggle
+    // before the stiffness can leave k_max; the phases change at 3 s; the squeeze is at 9 s.
+    {"teaching_fig2*", "perturbation_interface.k_min", 3.0, "the window fills after 1 s"},
+    {"teaching_fig2*", "perturbation_interface.lambda_low", 3.0, "the window fills after 1 s"},
+    {"teaching_fig2*", "perturbation_interface.lambda_high", 3.0, "the window fills after 1 s"},
+    {"teaching_fig2*", "teacher.durations", 4.0, "the first phase ends at 3 s"},
+    {"teaching_fig2_pressure", "perturbation_interface.k_max", 12.0, "eq 12 reaches k_max only under the squeeze (9-12 s)"},
+    {"teaching_fig2_pressure", "perturbation_interface.psi_low", 12.0, "the squeeze starts at 9 s"},
+    {"teaching_fig2_pressure", "perturbation_interface.psi_high", 12.0, "the squeeze starts at 9 s"},
+    {"teaching_fig2_pressure", "skin.contact_area", 12.0, "the skin reads 0 Pa until the squeeze at 9 s"},
 };
 // clang-format on
 
@@ -124,6 +134,15 @@ const UnreachedParameter kUnreachedParameters[] = {
     {"lwr_impedance", "lwr.upper_limits", "the arm stays far from its joint limits"},
     {"lwr_impedance", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
     {"lwr_impedance", "lwr.limit_damping", "the arm stays far from its joint limits"},
+    {"teaching_fig2*", "lwr.effort_limits", "the wiggle's torques stay below the efforts"},
+    {"teaching_fig2*", "lwr.lower_limits", "the arm stays far from its joint limits"},
+    {"teaching_fig2*", "lwr.upper_limits", "the arm stays far from its joint limits"},
+    {"teaching_fig2*", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
+    {"teaching_fig2*", "lwr.limit_damping", "the arm stays far from its joint limits"},
+    {"teaching_fig2_pressure", "skin.full_scale",
+     "the squeeze's 1e4 Pa stays below the 1e5 Pa full scale"},
+    {"teaching_fig2_pressure", "skin.epsilon",
+     "the squeeze is symmetric: the two sides differ by 0 Pa < epsilon"},
     {"bolt_insertion", "strategy.e_max",
      "it clips the search path at the disc's edge; the default hole (2 cm) is found inside the "
      "2.5 cm disc"},
@@ -427,6 +446,8 @@ const char* const kDiagrams[] = {
     "berul_grasp_spongy",
     "berul_grasp_balloon",
     "lwr_impedance",
+    "teaching_fig2",
+    "teaching_fig2_pressure",
 };
 
 }  // namespace
@@ -494,6 +515,8 @@ HANDSIM_PARAMETERS_ACT("berul_grasp_rubber_40mV")
 HANDSIM_PARAMETERS_ACT("berul_grasp_spongy")
 HANDSIM_PARAMETERS_ACT("berul_grasp_balloon")
 HANDSIM_PARAMETERS_ACT("lwr_impedance")
+HANDSIM_PARAMETERS_ACT("teaching_fig2")
+HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));
