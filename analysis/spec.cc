@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/yaml_brackets.h"
+
 namespace handsim::batch {
 
 namespace {
@@ -287,6 +289,12 @@ BatchSpec ParseSpec(const std::string& text, const std::string& file) {
       Fail(file, LineOf(documents[1]), "a second YAML document ('---'); a batch spec is one map");
     if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
+    // yaml-cpp stops where it gave up, often lines after an unclosed bracket or quote.
+    if (const auto problem = FindUnclosedYamlBracket(text))
+      Fail(file, problem->line,
+           "column " + std::to_string(problem->column) + ": " + problem->what +
+               " (malformed YAML: " + e.msg + ", noticed at line " +
+               std::to_string(e.mark.line + 1) + ")");
     Fail(file, e.mark.line + 1, "malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) Fail(file, root.IsNull() ? 1 : LineOf(root), "a batch spec must be a map");

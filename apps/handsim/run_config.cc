@@ -8,7 +8,10 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <iterator>
 #include <set>
+
+#include "analysis/yaml_brackets.h"
 
 namespace handsim::cli {
 
@@ -201,14 +204,21 @@ RunSettings LoadRunConfig(const std::string& path) {
     throw DiagramError("run config '" + path + "' is a folder, not a YAML file");
   std::ifstream in(path);
   if (!in) throw DiagramError("cannot read run config '" + path + "': " + std::strerror(errno));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(in);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
     if (documents.size() > 1)
       throw DiagramError(Where(path, documents[1].Mark()) +
                          ": a second YAML document ('---'); a run config is one map");
     if (!documents.empty()) root = documents[0];
   } catch (const YAML::ParserException& e) {
+    // yaml-cpp stops where it gave up, often lines after an unclosed bracket or quote.
+    if (const auto problem = batch::FindUnclosedYamlBracket(text))
+      throw DiagramError(path + ", line " + std::to_string(problem->line) + ", column " +
+                         std::to_string(problem->column) + ": " + problem->what +
+                         " (malformed YAML: " + e.msg + ", noticed at line " +
+                         std::to_string(e.mark.line + 1) + ")");
     throw DiagramError(Where(path, e.mark) + ", column " + std::to_string(e.mark.column + 1) +
                        ": malformed YAML: " + e.msg);
   }

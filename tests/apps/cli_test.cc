@@ -245,13 +245,18 @@ TEST_CASE("a run config with an unknown key or malformed YAML is refused naming 
   WriteFile(dir / "unknown3.yaml", "t_final: 0.5\nrtol: 1e-6\nmax_stepp: 0.1\n");
   WriteFile(dir / "malformed.yaml", "t_final: 0.5\nintegrator: rk4\n  bad: indent\n");
   WriteFile(dir / "badvalue.yaml", "t_final: 0.5\nparameters:\n  plant.mass: heavy\n");
+  // The '{' of line 2 is never closed: yaml-cpp notices at the end, the message names line 2.
+  WriteFile(dir / "unclosed.yaml",
+            "t_final: 0.5\nparameters: {plant.mass: 2,\n  plant.damping: 1\nintegrator: rk4\n"
+            "rtol: 1e-6\natol: 1e-8\n");
   const struct {
     const char* file;
     const char* line;
   } cases[] = {{"unknown.yaml", "line 4"},
                {"unknown3.yaml", "line 3"},
                {"malformed.yaml", "line 3"},
-               {"badvalue.yaml", "line 3"}};
+               {"badvalue.yaml", "line 3"},
+               {"unclosed.yaml", "line 2, column 13: '{' is never closed"}};
   for (const auto& c : cases) {
     const Outcome r = Handsim("run mass_spring_pid --config '" + dir / c.file + "' --out '" +
                               dir / "out" + "'" + kFast);
