@@ -88,9 +88,9 @@ void Context::Bind(ContextStorage* storage, int entry) {
   storage_ = storage;
   entry_ = entry;
   const SubsystemEntry& e = storage_->plan->entries[entry_];
-  inputs_ = e.inputs.data();
+  inputs_ = storage_->plan->port_sources.data() + e.port_sources_begin;
   num_inputs_ = static_cast<int>(e.inputs.size());
-  outputs_ = e.outputs.data();
+  outputs_ = inputs_ + e.inputs.size();
   num_outputs_ = static_cast<int>(e.outputs.size());
   xc_ = e.xc;
   parameter_base_ = storage_->parameters.data();

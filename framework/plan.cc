@@ -48,7 +48,19 @@ class Compiler {
     SortOutputs();
     FindDynamicsState();
     CollectEvents();
+    FlattenPortSources();
     return plan_;
+  }
+
+  void FlattenPortSources() {
+    size_t total = 0;
+    for (const SubsystemEntry& e : plan_->entries) total += e.inputs.size() + e.outputs.size();
+    plan_->port_sources.reserve(total);
+    for (SubsystemEntry& e : plan_->entries) {
+      e.port_sources_begin = static_cast<int>(plan_->port_sources.size());
+      plan_->port_sources.insert(plan_->port_sources.end(), e.inputs.begin(), e.inputs.end());
+      plan_->port_sources.insert(plan_->port_sources.end(), e.outputs.begin(), e.outputs.end());
+    }
   }
 
  private:

@@ -28,6 +28,10 @@ struct SubsystemEntry {
   int record_begin = 0;
   std::vector<PortSource> inputs;
   std::vector<PortSource> outputs;
+  /// Where inputs and outputs start in Plan::port_sources (copies in entry order, read by the
+  /// Contexts: a derivative evaluation then streams through them instead of visiting one small
+  /// heap vector per leaf).
+  int port_sources_begin = 0;
 };
 
 struct EventEntry {
@@ -65,6 +69,8 @@ struct Plan {
   const System* root = nullptr;
   std::vector<SubsystemEntry> entries;
   std::unordered_map<const System*, int> entry_of;  ///< system -> its index in entries
+  /// Every entry's inputs then outputs, in entry order (SubsystemEntry::port_sources_begin).
+  std::vector<PortSource> port_sources;
   std::vector<EvalStep> eval_order;    ///< every leaf output, inputs before their readers
   std::vector<EvalStep> output_nodes;  ///< the same steps indexed by PortSource::node
   /// Per node: a copy of the leaf's vector calc (empty for abstract outputs). Copies, in node
