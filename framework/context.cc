@@ -87,13 +87,13 @@ Context::Context(ContextStorage* storage, int entry) { Bind(storage, entry); }
 void Context::Bind(ContextStorage* storage, int entry) {
   storage_ = storage;
   entry_ = entry;
-  const SubsystemEntry& e = storage_->plan->entries[entry_];
-  inputs_ = storage_->plan->port_sources.data() + e.port_sources_begin;
+  const SubsystemEntry& e = storage->plan->entries[entry_];
+  inputs_ = storage->plan->port_sources.data() + e.port_sources_begin;
   num_inputs_ = static_cast<int>(e.inputs.size());
   outputs_ = inputs_ + e.inputs.size();
   num_outputs_ = static_cast<int>(e.outputs.size());
   xc_ = e.xc;
-  parameter_base_ = storage_->parameters.data();
+  parameter_base_ = storage->parameters.data();
   parameter_offset_ = e.parameter_offset.data();
   parameter_size_ = e.parameter_size.data();
   num_parameters_ = static_cast<int>(e.parameter_offset.size());
@@ -105,20 +105,24 @@ void Context::Bind(ContextStorage* storage, int entry) {
 
 Context::~Context() = default;
 
-const SubsystemEntry& Context::entry() const { return storage_->plan->entries[entry_]; }
+ContextStorage& Context::storage() const { return static_cast<ContextStorage&>(*storage_); }
+
+void Context::MarkChanged() { storage().Changed(); }
+
+const SubsystemEntry& Context::entry() const { return storage().plan->entries[entry_]; }
 const System& Context::system() const { return *entry().system; }
 
 void Context::SetTime(double t) {
-  storage_->time = t;
-  storage_->Changed();
+  storage().time = t;
+  storage().Changed();
 }
 
 int Context::num_continuous_states() const { return entry().xc.size; }
 
 VectorView Context::get_mutable_continuous_state() {
-  storage_->Changed();
+  storage().Changed();
   const Range& r = entry().xc;
-  return VectorView(storage_->xc_active + r.offset, r.size);
+  return VectorView(storage().xc_active + r.offset, r.size);
 }
 
 void Context::SetContinuousState(const Vector& x) {
@@ -138,16 +142,16 @@ ConstVectorView Context::GetDiscreteStateSlow(DiscreteStateIndex index) const {
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr) {
     if (group != 0) throw DiagramError(Where(*this) + ": a diagram has one discrete group, 0");
-    return ConstVectorView(storage_->xd.data() + e.xd.offset, e.xd.size);
+    return ConstVectorView(storage().xd.data() + e.xd.offset, e.xd.size);
   }
   if (group < 0 || group >= static_cast<int>(e.xd_groups.size()))
     throw DiagramError(Where(*this) + " has no discrete state group " + std::to_string(group));
-  return ConstVectorView(storage_->xd.data() + e.xd_groups[group].offset, e.xd_groups[group].size);
+  return ConstVectorView(storage().xd.data() + e.xd_groups[group].offset, e.xd_groups[group].size);
 }
 
 VectorView Context::get_mutable_discrete_state(DiscreteStateIndex group) {
   ConstVectorView v = get_discrete_state(group);
-  storage_->Changed();
+  storage().Changed();
   return VectorView(const_cast<double*>(v.data()), v.size());
 }
 
@@ -156,7 +160,7 @@ AbstractValue& Context::abstract_state(AbstractStateIndex typed) const {
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_abstract_states())
     throw DiagramError(Where(*this) + " has no abstract state " + std::to_string(index));
-  return *storage_->abstract_states[e.abstract_state_begin + index];
+  return *storage().abstract_states[e.abstract_state_begin + index];
 }
 
 AbstractValue& Context::record(RecordIndex typed) const {
@@ -164,7 +168,7 @@ AbstractValue& Context::record(RecordIndex typed) const {
   const SubsystemEntry& e = entry();
   if (e.leaf == nullptr || index < 0 || index >= e.leaf->num_records())
     throw DiagramError(Where(*this) + " has no record " + std::to_string(index));
-  return *storage_->records[e.record_begin + index];
+  return *storage().records[e.record_begin + index];
 }
 
 ConstVectorView Context::BadParameter(ParameterIndex index) const {
@@ -195,7 +199,7 @@ void Context::SetNumericParameter(ParameterIndex index, const Matrix& value) {
   }
   Eigen::Map<Vector>(const_cast<double*>(v.data()), v.size()) =
       Eigen::Map<const Vector>(value.data(), value.size());
-  storage_->Changed();
+  storage().Changed();
 }
 
 const PortSource& Context::InputSource(InputPortIndex typed) const {
@@ -204,17 +208,17 @@ const PortSource& Context::InputSource(InputPortIndex typed) const {
   if (index < 0 || index >= static_cast<int>(e.inputs.size()))
     throw DiagramError(Where(*this) + " has no input port " + std::to_string(index));
   const PortSource& src = e.inputs[index];
-  if (src.kind == PortSource::kFixed && !storage_->fixed_set[src.fixed_slot])
+  if (src.kind == PortSource::kFixed && !storage().fixed_set[src.fixed_slot])
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
                        "' has no value: it is an input of the root system '" +
-                       storage_->plan->root->name() + "' (port '" +
-                       storage_->plan->root->get_input_port(src.fixed_slot).name() +
+                       storage().plan->root->name() + "' (port '" +
+                       storage().plan->root->get_input_port(src.fixed_slot).name() +
                        "'); fix it with FixInputPort");
   return src;
 }
 
 void Context::EnsureOutput(const PortSource& src) const {
-  if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+  if (!storage().OutputCurrent(src.node)) internal::ComputeOutput(*storage_, src.node);
 }
 
 ConstVectorView Context::EvalVectorInputSlow(InputPortIndex index) const {
@@ -223,9 +227,9 @@ ConstVectorView Context::EvalVectorInputSlow(InputPortIndex index) const {
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
                        "' is abstract; use EvalAbstractInput");
   if (src.kind == PortSource::kFixed)
-    return ConstVectorView(storage_->fixed.data() + src.offset, src.size);
+    return ConstVectorView(storage().fixed.data() + src.offset, src.size);
   EnsureOutput(src);
-  return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
+  return ConstVectorView(storage().outputs.data() + src.offset, src.size);
 }
 
 const AbstractValue& Context::EvalAbstractInput(InputPortIndex index) const {
@@ -233,9 +237,9 @@ const AbstractValue& Context::EvalAbstractInput(InputPortIndex index) const {
   if (src.vector)
     throw DiagramError("input port '" + system().get_input_port(index).FullName() +
                        "' is a vector port; use EvalVectorInput");
-  if (src.kind == PortSource::kFixed) return *storage_->fixed_abstract[src.abstract];
+  if (src.kind == PortSource::kFixed) return *storage().fixed_abstract[src.abstract];
   EnsureOutput(src);
-  return *storage_->abstract_outputs[src.abstract];
+  return *storage().abstract_outputs[src.abstract];
 }
 
 void Context::EvalVectorOutputSlow(OutputPortIndex typed) const {
@@ -268,9 +272,9 @@ void Context::FixInputPort(InputPortIndex typed, const Vector& value) {
   if (value.size() != src.size)
     throw DiagramError("input port '" + port.FullName() + "' is " + port.Describe() +
                        ", the value has " + std::to_string(value.size()) + " elements");
-  storage_->fixed.segment(src.offset, src.size) = value;
-  storage_->fixed_set[index] = 1;
-  storage_->Changed();
+  storage().fixed.segment(src.offset, src.size) = value;
+  storage().fixed_set[index] = 1;
+  storage().Changed();
 }
 
 void Context::FixInputPort(InputPortIndex typed, const AbstractValue& value) {
@@ -282,15 +286,15 @@ void Context::FixInputPort(InputPortIndex typed, const AbstractValue& value) {
   if (src.vector || value.type() != port.abstract_type())
     throw DiagramError("input port '" + port.FullName() + "' is " + port.Describe() +
                        ", the value is abstract<" + value.type_name() + ">");
-  storage_->fixed_abstract[src.abstract] = value.Clone();
-  storage_->fixed_set[index] = 1;
-  storage_->Changed();
+  storage().fixed_abstract[src.abstract] = value.Clone();
+  storage().fixed_set[index] = 1;
+  storage().Changed();
 }
 
 const Context& Context::GetSubsystemContext(const System& subsystem) const {
-  const Plan& plan = *storage_->plan;
+  const Plan& plan = *storage().plan;
   if (auto it = plan.entry_of.find(&subsystem); it != plan.entry_of.end())
-    return *storage_->views[it->second];
+    return *storage().views[it->second];
   throw DiagramError("system '" + subsystem.path() + "' is not part of the context of '" +
                      plan.root->name() + "'");
 }
@@ -300,13 +304,13 @@ Context& Context::GetMutableSubsystemContext(const System& subsystem) {
 }
 
 std::unique_ptr<Context> Context::Clone() const {
-  std::unique_ptr<Context> copy = MakeContext(storage_->plan);
+  std::unique_ptr<Context> copy = MakeContext(storage().plan);
   copy->SetFrom(root());
   return copy;
 }
 
 void Context::SetFrom(const Context& other) {
-  ContextStorage& d = *storage_;
+  ContextStorage& d = storage();
   const ContextStorage& s = other.storage();
   if (d.plan != s.plan) throw DiagramError("SetFrom: the contexts belong to different systems");
   d.time = s.time;

@@ -21,86 +21,31 @@ class Context;
 struct Plan;
 struct SubsystemEntry;
 
-/// The flat storage shared by every view of one Context tree. Engine-internal.
-struct ContextStorage {
-  std::shared_ptr<const Plan> plan;
+struct ContextStorage;  // the whole storage: framework/internal/context_storage.h (not installed)
+
+namespace internal {
+
+/// The members of a Context tree's storage that Context's inline accessors read (time, state,
+/// cached outputs and their currency), so that those accessors stay inline. The engine's
+/// ContextStorage derives from it and keeps it current. Not part of the API: user code must not
+/// depend on it.
+struct ContextFastPath {
   double time = 0;
-  Vector xc;
-  double* xc_active = nullptr;     ///< normally xc.data(); the integrator's vector inside a RHS
+  double* xc_active = nullptr;     ///< normally xc's data; the integrator's vector inside a RHS
   double* xcdot_active = nullptr;  ///< where derivatives are written
-  Vector xd, xd_next;
-  Vector parameters;
-  Vector outputs;
-  Vector fixed;
-  std::vector<char> fixed_set;
-  std::vector<std::unique_ptr<AbstractValue>> abstract_outputs;
-  std::vector<std::unique_ptr<AbstractValue>> abstract_states;
-  std::vector<std::unique_ptr<AbstractValue>> records;
-  std::vector<std::unique_ptr<AbstractValue>> fixed_abstract;
-  std::uint64_t version = 1;  ///< bumped by every change of time, state or parameters
+  Vector xd;                       ///< the discrete state
+  Vector outputs;                  ///< the cached vector outputs
   /// Per leaf output (PortSource::node): the version its cached value was computed for.
   std::vector<std::uint64_t> port_versions;
-  /// Bumped when state, time, parameters or fixed inputs are changed through the Context's own
-  /// setters (not by the integrator): tells the Simulator to restart its integrator.
-  std::uint64_t external_changes = 0;
-  std::vector<Context*> views;  ///< one per subsystem entry, root first
-  /// Owns views[1..], in one block in entry order: a derivative evaluation visits the leaves in
-  /// that order, so their views are read as a stream rather than scattered over the heap.
-  std::unique_ptr<Context[]> subsystem_views;
-
-  /// The version at the last change of discrete or abstract state, parameters or fixed inputs:
-  /// a sampled output (EvalStep::sampled) computed since then is still current.
-  std::uint64_t sampled_epoch = 1;
-  /// The version at the last change of time, continuous state, parameters or fixed inputs: an
-  /// output that cannot see discrete or abstract state (EvalStep::continuous_only) computed since
-  /// then is still current.
-  std::uint64_t continuous_epoch = 1;
-  /// The version at the last change of time, parameters or fixed inputs: an output that sees no
-  /// state at all (EvalStep::time_only) computed since then is still current.
-  std::uint64_t time_epoch = 1;
-
-  /// Something may have changed: every cached output is stale.
-  void Invalidate() {
-    sampled_epoch = continuous_epoch = time_epoch = ++version;
-    UpdateCurrentSince();
-  }
-  /// The time and the continuous state may have changed: sampled outputs stay current.
-  void TimeOrContinuousStateChanged() {
-    continuous_epoch = time_epoch = ++version;
-    UpdateCurrentSince();
-  }
-  /// Only the continuous state changed, not the time: time-only outputs stay current too.
-  void ContinuousStateChanged() {
-    continuous_epoch = ++version;
-    UpdateCurrentSince();
-  }
-  /// Only the discrete state changed (the Simulator's commit of discrete updates): outputs that
-  /// cannot see it stay current.
-  void DiscreteStateChanged() {
-    sampled_epoch = ++version;
-    UpdateCurrentSince();
-  }
-  void Changed() {
-    Invalidate();
-    ++external_changes;
-  }
-  /// Per leaf output: which of the epochs above it may outlive (copies of the plan's flags).
-  static constexpr char kSampledNode = 1, kContinuousOnlyNode = 2, kTimeOnlyNode = 4;
+  /// Per leaf output: which epochs of the storage it may outlive (ContextStorage::k...Node).
   std::vector<char> node_flags;
-  /// Per combination of the flags above: the oldest version a cached value with those flags may
-  /// have and still be current -- the least of the epochs it may outlive, or `version` for none.
-  /// Kept up to date by the four changes above (a few per step), so that the check below (many
-  /// per derivative evaluation) is one comparison.
+  /// Per combination of node flags: the oldest version a cached value with those flags may have
+  /// and still be current (ContextStorage keeps it up to date), so that the check below is one
+  /// comparison.
   std::uint64_t current_since[8] = {1, 1, 1, 1, 1, 1, 1, 1};
-  void UpdateCurrentSince() {
-    for (int flags = 0; flags < 8; ++flags) {
-      std::uint64_t since = version;
-      if ((flags & kSampledNode) && sampled_epoch < since) since = sampled_epoch;
-      if ((flags & kContinuousOnlyNode) && continuous_epoch < since) since = continuous_epoch;
-      if ((flags & kTimeOnlyNode) && time_epoch < since) since = time_epoch;
-      current_since[flags] = since;
-    }
-  }
+  std::vector<std::unique_ptr<AbstractValue>> abstract_outputs;
+  std::vector<Context*> views;  ///< one per subsystem entry, root first
+
   bool OutputCurrent(int node) const {
     return port_versions[node] >= current_since[static_cast<unsigned char>(node_flags[node])];
   }
@@ -108,7 +53,9 @@ struct ContextStorage {
 
 /// Computes one leaf output (PortSource::node `node`) for the storage's current version (defined
 /// with the Plan, in plan.cc).
-void ComputeOutput(ContextStorage& storage, int node);
+void ComputeOutput(ContextFastPath& storage, int node);
+
+}  // namespace internal
 
 /// The next discrete state of one leaf, written by its discrete-update handlers.
 class DiscreteValues {
@@ -163,7 +110,7 @@ class Context {
   }
   template <class T>
   T& get_mutable_abstract_state(AbstractStateIndex index) {
-    storage_->Changed();
+    MarkChanged();
     return abstract_state(index).get_mutable<T>();
   }
   /// Records (logs) may be written from publish events through a const Context: they are not
@@ -199,7 +146,7 @@ class Context {
     if (static_cast<unsigned>(i) < static_cast<unsigned>(num_inputs_)) {
       const PortSource& src = inputs_[i];
       if (src.kind == PortSource::kOutput && src.vector) {
-        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+        if (!storage_->OutputCurrent(src.node)) internal::ComputeOutput(*storage_, src.node);
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
       }
     }
@@ -211,7 +158,7 @@ class Context {
     if (static_cast<unsigned>(i) < static_cast<unsigned>(num_outputs_)) {
       const PortSource& src = outputs_[i];
       if (src.vector) {
-        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+        if (!storage_->OutputCurrent(src.node)) internal::ComputeOutput(*storage_, src.node);
         return ConstVectorView(storage_->outputs.data() + src.offset, src.size);
       }
     }
@@ -222,7 +169,7 @@ class Context {
     if (static_cast<unsigned>(i) < static_cast<unsigned>(num_outputs_)) {
       const PortSource& src = outputs_[i];
       if (!src.vector) {
-        if (!storage_->OutputCurrent(src.node)) ComputeOutput(*storage_, src.node);
+        if (!storage_->OutputCurrent(src.node)) internal::ComputeOutput(*storage_, src.node);
         return *storage_->abstract_outputs[src.abstract];
       }
     }
@@ -249,7 +196,7 @@ class Context {
   void SetFrom(const Context& other);
 
   // ---- Engine access ----
-  ContextStorage& storage() const { return *storage_; }
+  ContextStorage& storage() const;
   const SubsystemEntry& entry() const;
   int entry_index() const { return entry_; }
 
@@ -257,6 +204,7 @@ class Context {
   friend class State;
   Context() = default;  // for MakeContext's block of views, each then Bind()-ed
   void Bind(ContextStorage* storage, int entry);
+  void MarkChanged();
   AbstractValue& abstract_state(AbstractStateIndex index) const;
   AbstractValue& record(RecordIndex index) const;
   const PortSource& InputSource(InputPortIndex index) const;
@@ -268,7 +216,7 @@ class Context {
   [[noreturn]] ConstVectorView BadParameter(ParameterIndex index) const;
   ConstVectorView GetDiscreteStateSlow(DiscreteStateIndex group) const;
 
-  ContextStorage* storage_ = nullptr;
+  internal::ContextFastPath* storage_ = nullptr;  ///< the tree's ContextStorage
   int entry_ = 0;
   const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
   int num_inputs_ = 0;

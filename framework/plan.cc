@@ -509,7 +509,9 @@ namespace {
 }
 }  // namespace
 
-void ComputeOutput(ContextStorage& s, int node) {
+namespace internal {
+void ComputeOutput(ContextFastPath& fast, int node) {
+  ContextStorage& s = static_cast<ContextStorage&>(fast);  // every storage is a ContextStorage
   const EvalStep& step = s.plan->output_nodes[node];
   const Context& view = *s.views[step.entry];
   if (!step.vector) {
@@ -525,6 +527,7 @@ void ComputeOutput(ContextStorage& s, int node) {
       ReportNonFinite(s, step);
   s.port_versions[node] = s.version;
 }
+}  // namespace internal
 
 namespace {
 // Past this many leaves with state a diagram no longer fits in the caches, and each leaf object

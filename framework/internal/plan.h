@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "framework/internal/context_storage.h"
 #include "framework/leaf_system.h"
 #include "framework/port_source.h"
 
@@ -107,10 +108,10 @@ struct Plan {
   static std::shared_ptr<const Plan> Compile(const System& root);
 };
 
-/// Computes one leaf output (PortSource::node `node`) for the storage's current version, pulling
-/// the inputs it reads (each cached per port, so only what is read is computed). Throws
-/// SimulationError naming the port if a vector output is not finite.
-void ComputeOutput(ContextStorage& storage, int node);
+// internal::ComputeOutput(storage, node) (declared in context.h) computes one leaf output for
+// the storage's current version, pulling the inputs it reads (each cached per port, so only what
+// is read is computed); it throws SimulationError naming the port if a vector output is not
+// finite.
 /// Computes the derivatives of every leaf into storage.xcdot_active; the outputs they read are
 /// computed on demand (an output nothing upstream of a derivative reads is not computed).
 void ComputeTimeDerivatives(ContextStorage& storage);
