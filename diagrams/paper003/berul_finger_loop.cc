@@ -141,66 +141,87 @@ double InitialRadius(const FingerLoopOptions& options) {
   return finger.get_output_port("r").Eval(*finger.CreateDefaultContext())[0];
 }
 
-std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::string& name) {
-  DiagramBuilder b;
+namespace {
+
+// The steps of BuildFingerLoop, in the order they add their systems (the order is part of the
+// logs: it fixes the entry order, and so the evaluation order of outputs with no dependency).
+
+// The finger or thumb plant, and the task-space model its controllers use.
+struct PlantAndModel {
   const System* plant = nullptr;
   std::shared_ptr<const TaskSpaceModel> model;
+};
+
+PlantAndModel AddPlant(DiagramBuilder& b, const FingerLoopOptions& o) {
+  PlantAndModel out;
   if (o.digit == BerulDigit::kThumb) {
     const BerulThumbParameters p = ThumbLoopParameters(o);
-    plant = b.AddNamedSystem<BerulThumb>("finger", p);
-    model = std::make_shared<ThumbTaskSpaceModel>(p);
+    out.plant = b.AddNamedSystem<BerulThumb>("finger", p);
+    out.model = std::make_shared<ThumbTaskSpaceModel>(p);
   } else {
     const BerulFingerParameters p = FingerParameters(o);
-    plant = b.AddNamedSystem<BerulFinger>("finger", p);
-    model = std::make_shared<FingerTaskSpaceModel>(p);
+    out.plant = b.AddNamedSystem<BerulFinger>("finger", p);
+    out.model = std::make_shared<FingerTaskSpaceModel>(p);
   }
-  const int n = model->num_dofs();
-  const double r0 = InitialRadius(o);
+  return out;
+}
 
-  // ---- demand r_d (and its derivatives for a moving demand) ----
-  const bool moving = o.demand.close_amplitude != 0 || o.demand.approach_time > 0;
+// The demand r_d and, when it moves, its first two derivatives (eq 19 and the sliding surface
+// read them).
+struct DemandPorts {
+  bool moving = false;
   const OutputPort* r_d = nullptr;
   const OutputPort* r_d_dot = nullptr;
   const OutputPort* r_d_ddot = nullptr;
-  if (o.demand.close_amplitude == 0 && moving) {
+};
+
+DemandPorts AddDemand(DiagramBuilder& b, const DemandProfile& demand, double r0) {
+  DemandPorts out;
+  out.moving = demand.close_amplitude != 0 || demand.approach_time > 0;
+  if (demand.close_amplitude == 0 && out.moving) {
     SmoothRampOptions ramp;
     ramp.start = r0;
-    ramp.end = r0 - o.demand.depth;
-    ramp.duration = o.demand.approach_time;
-    auto* demand = b.AddNamedSystem<SmoothRamp>("demand", ramp, "m");
-    r_d = &demand->get_output_port("y");
-    r_d_dot = &demand->get_output_port("y_dot");
-    r_d_ddot = &demand->get_output_port("y_ddot");
-  } else if (moving) {
+    ramp.end = r0 - demand.depth;
+    ramp.duration = demand.approach_time;
+    auto* source = b.AddNamedSystem<SmoothRamp>("demand", ramp, "m");
+    out.r_d = &source->get_output_port("y");
+    out.r_d_dot = &source->get_output_port("y_dot");
+    out.r_d_ddot = &source->get_output_port("y_ddot");
+  } else if (out.moving) {
     // r_d = r0 - depth - A/2 + (A/2) cos(w t), written as sines: each derivative adds pi/2.
-    const double half = o.demand.close_amplitude / 2, w = 2 * kPi * o.demand.close_frequency;
+    const double half = demand.close_amplitude / 2, w = 2 * kPi * demand.close_frequency;
     SignalGeneratorOptions wave;
-    wave.frequency = o.demand.close_frequency;
+    wave.frequency = demand.close_frequency;
     wave.amplitude = half;
-    wave.offset = r0 - o.demand.depth - half;
+    wave.offset = r0 - demand.depth - half;
     wave.phase = kPi / 2;
-    r_d = &b.AddNamedSystem<SignalGenerator>("demand", Waveform::kSine, wave, "m")
-               ->get_output_port(0);
+    out.r_d = &b.AddNamedSystem<SignalGenerator>("demand", Waveform::kSine, wave, "m")
+                   ->get_output_port(0);
     wave.amplitude = half * w;
     wave.offset = 0;
     wave.phase = kPi;
-    r_d_dot = &b.AddNamedSystem<SignalGenerator>("demand_rate", Waveform::kSine, wave, "m/s")
-                   ->get_output_port(0);
+    out.r_d_dot = &b.AddNamedSystem<SignalGenerator>("demand_rate", Waveform::kSine, wave, "m/s")
+                       ->get_output_port(0);
     wave.amplitude = half * w * w;
     wave.phase = 3 * kPi / 2;
-    r_d_ddot =
+    out.r_d_ddot =
         &b.AddNamedSystem<SignalGenerator>("demand_acceleration", Waveform::kSine, wave, "m/s^2")
              ->get_output_port(0);
   } else {
-    r_d = &b.AddNamedSystem<Constant>("demand", r0 - o.demand.depth, "m")->get_output_port(0);
+    out.r_d = &b.AddNamedSystem<Constant>("demand", r0 - demand.depth, "m")->get_output_port(0);
   }
+  return out;
+}
 
-  // ---- forces on the fingertip: the object's and the bursts, summed; the sensor sees both ----
+// The force on the fingertip, connected to the plant: the object's and the bursts, summed (a
+// zero source when there is neither).
+const OutputPort& AddFingertipForce(DiagramBuilder& b, const FingerLoopOptions& o,
+                                    const System& plant) {
   const OutputPort* contact = nullptr;
   if (o.object) {
     auto* object = b.AddNamedSystem<GraspedObject>("object", *o.object);
-    b.Connect(*plant, "r", *object, "r");
-    b.Connect(*plant, "r_dot", *object, "r_dot");
+    b.Connect(plant, "r", *object, "r");
+    b.Connect(plant, "r_dot", *object, "r_dot");
     contact = &object->get_output_port("force");
   }
   if (o.bursts.force > 0) {
@@ -222,96 +243,142 @@ std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::
     }
   }
   if (!contact) contact = &b.AddNamedSystem<Constant>("no_contact", 0.0, "N")->get_output_port(0);
-  b.Connect(*contact, plant->get_input_port("contact_force"));
+  b.Connect(*contact, plant.get_input_port("contact_force"));
+  return *contact;
+}
 
+// The pressure sensor on the fingertip force: its volts, and f_s in N for the controllers.
+struct SensedForce {
+  const OutputPort* volts = nullptr;
+  const OutputPort* f_s = nullptr;
+};
+
+SensedForce AddSensor(DiagramBuilder& b, const FingerLoopOptions& o, const OutputPort& force) {
   PressureSensorParameters sensing;
   sensing.sample_period = kControlPeriod;
   sensing.noise_std = o.sensor_noise;
   sensing.seed = o.seed;
   auto* sensor = b.AddNamedSystem<PressureSensor>("sensor", sensing);
-  b.Connect(*contact, sensor->get_input_port(0));
+  b.Connect(force, sensor->get_input_port(0));
   // The controller works in N: volts times the sensor's 4.33 N/V.
   auto* to_newtons = b.AddNamedSystem<Gain>("volts_to_newtons", sensing.gain);
   b.Connect(*sensor, *to_newtons);
-  const OutputPort& f_s = to_newtons->get_output_port(0);
+  return {&sensor->get_output_port(0), &to_newtons->get_output_port(0)};
+}
 
-  // ---- G_f: the tuner's, or a constant; one source feeds the controller and the model ----
-  const OutputPort* g_f = nullptr;
+// G_f: the tuner's (Fig 5), or a constant; one source feeds the controller and the model.
+const OutputPort& AddGfSource(DiagramBuilder& b, const FingerLoopOptions& o,
+                              const OutputPort& f_s) {
   if (o.tuner) {
     GfTunerSettings tuning = *o.tuner;
     tuning.period = kControlPeriod;
     auto* tuner = b.AddNamedSystem<GfTuner>("tuner", tuning);
     b.Connect(f_s, tuner->get_input_port(0));
-    g_f = &tuner->get_output_port("G_f");
-  } else {
-    g_f = &b.AddNamedSystem<Constant>("G_f", o.gains.G_f, "m/(N*s^2)")->get_output_port(0);
+    return tuner->get_output_port("G_f");
   }
+  return b.AddNamedSystem<Constant>("G_f", o.gains.G_f, "m/(N*s^2)")->get_output_port(0);
+}
 
-  auto* reference =
-      b.AddNamedSystem<VirtualReferenceModel>("reference_model", o.gains, r0, 0.0, moving, true);
-  b.Connect(*r_d, reference->get_input_port("r_d"));
+// The reference model of eq 19, driven by the demand, f_s and G_f.
+const VirtualReferenceModel& AddReferenceModel(DiagramBuilder& b, const FingerLoopOptions& o,
+                                               double r0, const DemandPorts& demand,
+                                               const OutputPort& f_s, const OutputPort& g_f) {
+  auto* reference = b.AddNamedSystem<VirtualReferenceModel>("reference_model", o.gains, r0, 0.0,
+                                                            demand.moving, true);
+  b.Connect(*demand.r_d, reference->get_input_port("r_d"));
   b.Connect(f_s, reference->get_input_port("f_s"));
-  b.Connect(*g_f, reference->get_input_port("G_f"));
+  b.Connect(g_f, reference->get_input_port("G_f"));
+  return *reference;
+}
 
-  // ---- the controllers' model, evaluated once per sample for both of them ----
-  auto* model_terms = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", model);
-  b.Connect(*plant, "q", *model_terms, "q");
-  b.Connect(*plant, "qd", *model_terms, "qd");
-
+// The task controller (eqs 8-9, 16-17), its inputs connected; returns it.
+const IsmcTaskController& AddTaskController(DiagramBuilder& b, const FingerLoopOptions& o,
+                                            const PlantAndModel& pm, const System& model_terms,
+                                            const DemandPorts& demand,
+                                            const VirtualReferenceModel& reference,
+                                            const OutputPort& f_s, const OutputPort& g_f) {
   IsmcSettings ismc = o.ismc;
   ismc.gains = o.gains;
   ismc.period = kControlPeriod;
-  ismc.demand_derivative_inputs = moving;
+  ismc.demand_derivative_inputs = demand.moving;
   ismc.G_f_input = true;
   // The sliding surface (eq 8) uses the reference model's K_s and K_i (eq 19): one parameter
   // each (reference_model.K_s, reference_model.K_i), as G_f has one source.
   ismc.gains_input = true;
   ismc.model_terms_input = true;
-  auto* controller = b.AddNamedSystem<IsmcTaskController>("controller", model, ismc);
-  b.Connect(*plant, "q", *controller, "q");
-  b.Connect(*plant, "qd", *controller, "qd");
-  b.Connect(*model_terms, "terms", *controller, "model_terms");
-  b.Connect(*r_d, controller->get_input_port("r_d"));
-  if (moving) {
-    b.Connect(*r_d_dot, controller->get_input_port("r_d_dot"));
-    b.Connect(*r_d_ddot, controller->get_input_port("r_d_ddot"));
-    b.Connect(*r_d_dot, reference->get_input_port("r_d_dot"));
-    b.Connect(*r_d_ddot, reference->get_input_port("r_d_ddot"));
+  auto* controller = b.AddNamedSystem<IsmcTaskController>("controller", pm.model, ismc);
+  b.Connect(*pm.plant, "q", *controller, "q");
+  b.Connect(*pm.plant, "qd", *controller, "qd");
+  b.Connect(model_terms, "terms", *controller, "model_terms");
+  b.Connect(*demand.r_d, controller->get_input_port("r_d"));
+  if (demand.moving) {
+    b.Connect(*demand.r_d_dot, controller->get_input_port("r_d_dot"));
+    b.Connect(*demand.r_d_ddot, controller->get_input_port("r_d_ddot"));
+    b.Connect(*demand.r_d_dot, reference.get_input_port("r_d_dot"));
+    b.Connect(*demand.r_d_ddot, reference.get_input_port("r_d_ddot"));
   }
   b.Connect(f_s, controller->get_input_port("f_s"));
-  b.Connect(*g_f, controller->get_input_port("G_f"));
-  b.Connect(*reference, "K_s", *controller, "K_s");
-  b.Connect(*reference, "K_i", *controller, "K_i");
+  b.Connect(g_f, controller->get_input_port("G_f"));
+  b.Connect(reference, "K_s", *controller, "K_s");
+  b.Connect(reference, "K_i", *controller, "K_i");
+  return *controller;
+}
 
-  const OutputPort* torque = &controller->get_output_port("torque");
-  const bool posture = o.posture && n > 1;
-  if (posture) {
-    PostureSettings ps = o.posture_settings;
-    ps.period = kControlPeriod;
-    ps.mass_estimate_scale = o.ismc.mass_estimate_scale;
-    ps.model_terms_input = true;
-    auto* posture_controller = b.AddNamedSystem<PostureController>("posture", model, ps);
-    b.Connect(*plant, "q", *posture_controller, "q");
-    b.Connect(*plant, "qd", *posture_controller, "qd");
-    b.Connect(*model_terms, "terms", *posture_controller, "model_terms");
-    // Eq 11: the task torque plus the null-space posture torque.
-    auto* total = b.AddNamedSystem<Sum>("torque", "++", n);
-    b.Connect(*torque, total->get_input_port(0));
-    b.Connect(posture_controller->get_output_port("torque"), total->get_input_port(1));
-    torque = &total->get_output_port(0);
-    b.ExportOutput(posture_controller->get_output_port("U"), "U");
-  }
-  b.Connect(*torque, plant->get_input_port("torque"));
+// Eq 11: the task torque plus the null-space posture torque of the posture controller (eq
+// 12-15), for a finger with more than one joint; exports the posture cost "U". Returns the
+// total torque.
+const OutputPort& AddPostureTorque(DiagramBuilder& b, const FingerLoopOptions& o,
+                                   const PlantAndModel& pm, const System& model_terms,
+                                   const OutputPort& task_torque) {
+  PostureSettings ps = o.posture_settings;
+  ps.period = kControlPeriod;
+  ps.mass_estimate_scale = o.ismc.mass_estimate_scale;
+  ps.model_terms_input = true;
+  auto* posture_controller = b.AddNamedSystem<PostureController>("posture", pm.model, ps);
+  b.Connect(*pm.plant, "q", *posture_controller, "q");
+  b.Connect(*pm.plant, "qd", *posture_controller, "qd");
+  b.Connect(model_terms, "terms", *posture_controller, "model_terms");
+  auto* total = b.AddNamedSystem<Sum>("torque", "++", pm.model->num_dofs());
+  b.Connect(task_torque, total->get_input_port(0));
+  b.Connect(posture_controller->get_output_port("torque"), total->get_input_port(1));
+  b.ExportOutput(posture_controller->get_output_port("U"), "U");
+  return total->get_output_port(0);
+}
 
-  b.ExportOutput(*r_d, "r_d");
-  b.ExportOutput(reference->get_output_port("r_r"), "r_r");
-  b.ExportOutput(plant->get_output_port("r"), "r");
+}  // namespace
+
+std::unique_ptr<Diagram> BuildFingerLoop(const FingerLoopOptions& o, const std::string& name) {
+  DiagramBuilder b;
+  const PlantAndModel pm = AddPlant(b, o);
+  const double r0 = InitialRadius(o);
+  const DemandPorts demand = AddDemand(b, o.demand, r0);
+  const OutputPort& fingertip_force = AddFingertipForce(b, o, *pm.plant);
+  const SensedForce sensed = AddSensor(b, o, fingertip_force);
+  const OutputPort& f_s = *sensed.f_s;
+  const OutputPort& g_f = AddGfSource(b, o, f_s);
+  const VirtualReferenceModel& reference = AddReferenceModel(b, o, r0, demand, f_s, g_f);
+
+  // The controllers' model, evaluated once per sample for both of them.
+  auto* model_terms = b.AddNamedSystem<TaskSpaceModelEvaluator>("model", pm.model);
+  b.Connect(*pm.plant, "q", *model_terms, "q");
+  b.Connect(*pm.plant, "qd", *model_terms, "qd");
+  const IsmcTaskController& controller =
+      AddTaskController(b, o, pm, *model_terms, demand, reference, f_s, g_f);
+
+  const OutputPort* torque = &controller.get_output_port("torque");
+  if (o.posture && pm.model->num_dofs() > 1)
+    torque = &AddPostureTorque(b, o, pm, *model_terms, *torque);
+  b.Connect(*torque, pm.plant->get_input_port("torque"));
+
+  b.ExportOutput(*demand.r_d, "r_d");
+  b.ExportOutput(reference.get_output_port("r_r"), "r_r");
+  b.ExportOutput(pm.plant->get_output_port("r"), "r");
   b.ExportOutput(f_s, "f_s");
-  b.ExportOutput(sensor->get_output_port(0), "volts");
-  b.ExportOutput(controller->get_output_port("s"), "s");
-  b.ExportOutput(controller->get_output_port("F_1"), "F_1");
+  b.ExportOutput(*sensed.volts, "volts");
+  b.ExportOutput(controller.get_output_port("s"), "s");
+  b.ExportOutput(controller.get_output_port("F_1"), "F_1");
   b.ExportOutput(*torque, "torque");
-  b.ExportOutput(*g_f, "G_f");
+  b.ExportOutput(g_f, "G_f");
   return b.Build(name);
 }
 
