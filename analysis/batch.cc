@@ -14,14 +14,17 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
-#include "diagrams/run.h"
 #include "analysis/journal.h"
 #include "analysis/metrics.h"
 #include "analysis/progress.h"
+#include "analysis/run_cursor.h"
+#include "analysis/run_id_set.h"
 #include "analysis/sampling.h"
 #include "analysis/spec.h"
+#include "diagrams/run.h"
 
 #ifdef HANDSIM_WITH_MPI
 // Only the C API: the deprecated C++ bindings would need libmpi_cxx.
@@ -148,8 +151,9 @@ std::string RunOne(const BatchSpec& spec, const PreparedDiagram& prepared, const
 
 // Where rows go: the journal (this process writes it) or a queue the main thread forwards.
 struct Pool {
-  std::vector<long long> pending;
-  std::atomic<std::size_t> next{0};
+  Pool(RunIdSet done, long long runs, long long first, long long step)
+      : cursor(std::move(done), runs, first, step) {}
+  RunCursor cursor;  ///< this rank's runs left, handed out in id order
   std::mutex mutex;
   std::condition_variable wake;
   int running = 0;                 ///< workers still working (under mutex)
@@ -161,9 +165,9 @@ struct Pool {
 void Work(Pool* pool, Journal* journal, const BatchSpec& spec, const PreparedDiagram& prepared,
           const Plan& plan, const std::string& out_dir) {
   while (!pool->stop.load() && g_signal.load() == 0) {
-    const std::size_t i = pool->next.fetch_add(1);
-    if (i >= pool->pending.size()) break;
-    std::string row = RunOne(spec, prepared, plan, pool->pending[i], out_dir);
+    const long long id = pool->cursor.Next();
+    if (id < 0) break;
+    std::string row = RunOne(spec, prepared, plan, id, out_dir);
     try {
       if (journal) {
         journal->Append(row);
@@ -192,6 +196,31 @@ struct Ranks {
 
 #ifdef HANDSIM_WITH_MPI
 constexpr int kRowTag = 1, kDoneTag = 2;
+
+// Gives every rank rank 0's `set`: its interval count, then the intervals as pairs of ids --
+// in proportion to the runs done out of order, not to the run count.
+void BroadcastFromRankZero(RunIdSet* set) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  std::vector<long long> flat;
+  if (rank == 0)
+    for (const auto& [begin, end] : set->Intervals()) {
+      flat.push_back(begin);
+      flat.push_back(end);
+    }
+  long long size = static_cast<long long>(flat.size());
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  flat.resize(static_cast<std::size_t>(size));
+  // In chunks: MPI counts are ints.
+  for (long long at = 0; at < size; at += 1 << 28) {
+    const int n = static_cast<int>(std::min<long long>(size - at, 1 << 28));
+    MPI_Bcast(flat.data() + at, n, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  }
+  if (rank != 0) {
+    set->Clear();
+    for (std::size_t i = 0; i + 1 < flat.size(); i += 2) set->Insert(flat[i], flat[i + 1]);
+  }
+}
 
 bool LaunchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
@@ -308,13 +337,15 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
         std::filesystem::remove(summary_path);
         std::filesystem::remove_all(out_dir + "/runs");
       }
-      if (!journal->retried().empty()) {
+      const RunIdSet& retried = journal->retried();
+      if (!retried.empty()) {
         std::string ids;
-        for (std::size_t i = 0; i < journal->retried().size() && i < 20; ++i)
-          ids += (i ? ", " : "") + std::to_string(journal->retried()[i]);
-        if (journal->retried().size() > 20) ids += ", ...";
-        report("retrying " + std::to_string(journal->retried().size()) + " failed runs (" + ids +
-               ")");
+        int listed = 0;
+        for (long long id = retried.NextPresent(0); id >= 0 && listed < 20;
+             id = retried.NextPresent(id + 1), ++listed)
+          ids += (listed ? ", " : "") + std::to_string(id);
+        if (retried.count() > 20) ids += ", ...";
+        report("retrying " + std::to_string(retried.count()) + " failed runs (" + ids + ")");
       }
     } catch (const JournalMismatch& e) {
       report(e.what());
@@ -326,29 +357,19 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
   }
   code = AgreeOnCode(ranks, code);
   if (code) return code;
-  std::vector<std::uint8_t> done_before;
+  RunIdSet done_before;
   if (speaker) done_before = journal->done();
   long long already_done = speaker ? journal->done_count() : 0;
 #ifdef HANDSIM_WITH_MPI
-  if (ranks.mpi) {
-    done_before.resize(static_cast<std::size_t>(runs));
-    // In chunks: MPI counts are ints.
-    for (long long at = 0; at < runs; at += 1 << 30) {
-      const int n = static_cast<int>(std::min<long long>(runs - at, 1 << 30));
-      MPI_Bcast(done_before.data() + at, n, MPI_BYTE, 0, MPI_COMM_WORLD);
-    }
-  }
+  if (ranks.mpi) BroadcastFromRankZero(&done_before);
 #endif
 
-  // 3. This rank's share of what is left.
-  Pool pool;
-  for (long long id = ranks.rank; id < runs; id += ranks.size)
-    if (!done_before[id]) pool.pending.push_back(id);
-  std::vector<std::uint8_t>().swap(done_before);
+  // 3. This rank's share of what is left: ids rank, rank + size, ... not done before.
+  Pool pool(std::move(done_before), runs, ranks.rank, ranks.size);
   unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads)
                                          : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(
-      std::max<std::size_t>(1, std::min<std::size_t>(threads, pool.pending.size())));
+      std::max<long long>(1, std::min<long long>(threads, pool.cursor.remaining())));
   Progress progress(runs, already_done, options.progress && speaker);
   InterruptGuard interrupts;
   pool.running = static_cast<int>(threads);
@@ -429,16 +450,19 @@ int RunBatchOnRanks(const BatchOptions& options, const Ranks& ranks) {
              std::to_string(runs) + " runs done, in " + summary_path +
              "; rerun the same command to resume");
     const long long failed = journal->failed_count();
-    std::string line = std::to_string(journal->done_count()) + " runs done, " +
-                       std::to_string(failed) + " failed";
-    if (!journal->retried().empty()) {
+    std::string line =
+        std::to_string(journal->done_count()) + " runs done, " + std::to_string(failed) + " failed";
+    const RunIdSet& retried = journal->retried();
+    if (!retried.empty()) {
       long long again = 0;
-      for (long long id : journal->retried()) again += journal->done()[id] == Journal::kFailed;
-      line += " (of the " + std::to_string(journal->retried().size()) + " retried, " +
-              std::to_string(again) + " failed again)";
+      for (const auto& [begin, end] : retried.Intervals())
+        again += journal->failed().CountIn(begin, end);
+      line += " (of the " + std::to_string(retried.count()) + " retried, " + std::to_string(again) +
+              " failed again)";
     }
-    report(line + (failed ? "; see the status and error columns of " + summary_path
-                          : "; summary in " + summary_path) +
+    report(line +
+           (failed ? "; see the status and error columns of " + summary_path
+                   : "; summary in " + summary_path) +
            (failed && !options.retry_failed ? " (--retry-failed runs them again)" : ""));
     if (code == 0 && !interrupted && failed > 0) code = kSomeRunsFailed;
   }

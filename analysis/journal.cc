@@ -108,7 +108,7 @@ std::string RowStatus(const std::string& row) {
 }
 
 Journal::Journal(std::string path, const std::string& spec_hash, long long runs, bool retry_failed)
-    : path_(std::move(path)), done_(static_cast<std::size_t>(runs), kNotDone) {
+    : path_(std::move(path)), runs_(runs) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) IoError("cannot open", path_);
   // Two batches in one folder would run the same runs twice: the second is refused.
@@ -142,10 +142,7 @@ Journal::Journal(std::string path, const std::string& spec_hash, long long runs,
       if (bad_line == 0) bad_line = line_number;
       return;
     }
-    if (done_[id] == kNotDone) ++done_count_;
-    if (done_[id] == kFailed) --failed_count_;
-    done_[id] = RowStatus(text) == "failed" ? kFailed : kOk;
-    if (done_[id] == kFailed) ++failed_count_;
+    Record(text);
   });
   if (!first && !header_ok) {
     ::close(fd_);
@@ -169,15 +166,34 @@ Journal::Journal(std::string path, const std::string& spec_hash, long long runs,
     created_ = true;
   }
   if (retry_failed) {
-    for (long long id = 0; id < runs; ++id) {
-      if (done_[id] != kFailed) continue;
-      done_[id] = kNotDone;
-      retried_.push_back(id);
+    for (const auto& [begin, end] : failed_.Intervals()) {
+      retried_.Insert(begin, end);
+      done_.Erase(begin, end);
     }
-    done_count_ -= failed_count_;
+    failed_.Clear();
+    done_count_ = done_.count();
     failed_count_ = 0;
   }
   last_sync_ = std::chrono::steady_clock::now();
+}
+
+void Journal::Record(const std::string& row) {
+  const long long id = RowRunId(row);
+  if (id < 0 || id >= runs_) return;
+  // Sets, not counters: a row superseding an earlier one of its id (a retry) counts once, and
+  // its status replaces the earlier one's.
+  done_.Insert(id);
+  if (RowStatus(row) == "failed")
+    failed_.Insert(id);
+  else
+    failed_.Erase(id);
+  done_count_ = done_.count();
+  failed_count_ = failed_.count();
+}
+
+std::uint8_t Journal::Status(long long id) const {
+  if (failed_.Contains(id)) return kFailed;
+  return done_.Contains(id) ? kOk : kNotDone;
 }
 
 Journal::~Journal() {
@@ -193,13 +209,7 @@ void Journal::Append(const std::string& row) {
   std::lock_guard<std::mutex> lock(mutex_);
   WriteAll(fd_, line.data(), line.size(), path_);
   dirty_ = true;
-  const long long id = RowRunId(row);
-  if (id >= 0 && id < static_cast<long long>(done_.size())) {
-    if (done_[id] == kNotDone) ++done_count_;
-    if (done_[id] == kFailed) --failed_count_;
-    done_[id] = RowStatus(row) == "failed" ? kFailed : kOk;
-    if (done_[id] == kFailed) ++failed_count_;
-  }
+  Record(row);
   const auto now = std::chrono::steady_clock::now();
   if (now - last_sync_ > std::chrono::seconds(1)) {
     if (::fdatasync(fd_) != 0) IoError("cannot sync", path_);

@@ -1,9 +1,12 @@
 // The batch journal and summary: every finished run is appended to <out>/summary.journal as one
 // complete CSV line with a single write(), so a killed batch loses only the runs in flight, and a
 // rerun skips what is done. summary.csv is rebuilt from the journal, sorted by run id, and
-// replaced atomically. Neither keeps rows in memory: only an index of small integers.
+// replaced atomically. Neither keeps rows in memory: the journal keeps which runs are done as
+// intervals of ids (memory grows with the runs finished out of order, not with the run count),
+// the summary writer an index of small integers per row.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <mutex>
@@ -11,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_id_set.h"
 #include "analysis/spec.h"
 
 namespace handsim::batch {
@@ -48,14 +52,20 @@ class Journal {
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
-  /// One byte per run id: kNotDone, kOk or kFailed (its latest row's status).
-  const std::vector<std::uint8_t>& done() const { return done_; }
+  /// The runs with a row (ok or failed), but not those `retry_failed` reopened until their new
+  /// row. Not to be read while another thread appends.
+  const RunIdSet& done() const { return done_; }
+  /// The runs whose latest row has status "failed". Same caveat.
+  const RunIdSet& failed() const { return failed_; }
+  /// kNotDone, kOk or kFailed: run `id`'s latest row's status. Same caveat.
+  std::uint8_t Status(long long id) const;
   static constexpr std::uint8_t kNotDone = 0, kOk = 1, kFailed = 2;
-  long long done_count() const { return done_count_; }
-  /// Runs whose latest row has status "failed".
-  long long failed_count() const { return failed_count_; }
-  /// The failed runs that `retry_failed` reopened, in id order.
-  const std::vector<long long>& retried() const { return retried_; }
+  /// done().count(); may be read while rows are appended (progress).
+  long long done_count() const { return done_count_.load(); }
+  /// failed().count(); may be read while rows are appended.
+  long long failed_count() const { return failed_count_.load(); }
+  /// The failed runs that `retry_failed` reopened.
+  const RunIdSet& retried() const { return retried_; }
   /// True when this journal was created now (there was none, or an empty one).
   bool created() const { return created_; }
   /// Appends `row` (no line break) as one line with one write(); thread-safe. fsyncs at most
@@ -66,12 +76,15 @@ class Journal {
   const std::string& path() const { return path_; }
 
  private:
+  /// Records `row` as its run's latest (rows of ids outside [0, runs) are not recorded).
+  void Record(const std::string& row);
+
   std::string path_;
+  long long runs_ = 0;
   int fd_ = -1;
-  std::vector<std::uint8_t> done_;
-  long long done_count_ = 0;
-  long long failed_count_ = 0;
-  std::vector<long long> retried_;
+  RunIdSet done_, failed_;
+  std::atomic<long long> done_count_{0}, failed_count_{0};
+  RunIdSet retried_;
   bool created_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point last_sync_;

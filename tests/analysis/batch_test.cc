@@ -1,10 +1,12 @@
 // Tests of handsim batch: the spec reader's errors, the run numbering and sampling, the metrics
 // against hand-computed values, and whole batches -- determinism over thread counts, isolated
-// failures, resume after a kill or an interrupt, refusal of another spec's journal.
+// failures, resume after a kill or an interrupt, refusal of another spec's journal, the
+// journal's counts, and a batch of 1e9 runs that starts without memory per run.
 #include "analysis/batch.h"
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -494,6 +496,86 @@ TEST_CASE("The example specs are valid and the grid example runs", "[batch]") {
   const std::vector<std::string> lines = Lines(Read(dir / "out/summary.csv"));
   REQUIRE(lines.size() == 7);
   for (std::size_t i = 1; i < lines.size(); ++i) CHECK(Fields(lines[i])[7] == "ok");
+}
+
+TEST_CASE("The journal counts rows out of order and a superseding row once, latest status wins",
+          "[batch]") {
+  TempDir dir;
+  const std::string path = dir / "summary.journal";
+  // Rows as threads, ranks and a retry leave them: out of id order, 2 failed then ok, 7 twice
+  // (two ranks racing a resume), 4 failed twice.
+  Write(path,
+        "# handsim batch journal v1 spec=x runs=10\n"
+        "7,1,ok,\n2,1,failed,\"boom\"\n9,1,ok,\n0,1,ok,\n2,1,ok,\n5,1,failed,\"x\"\n"
+        "7,1,ok,\n4,1,failed,\"y\"\n4,1,failed,\"y\"\n1,1,ok,\n3,1,failed,\"z\"\n");
+  {
+    Journal journal(path, "x", 10);
+    CHECK_FALSE(journal.created());
+    // By hand: ids 0, 1, 2, 3, 4, 5, 7, 9 have rows; the latest of 3, 4 and 5 failed.
+    CHECK(journal.done_count() == 8);
+    CHECK(journal.failed_count() == 3);
+    CHECK(journal.Status(2) == Journal::kOk);
+    CHECK(journal.Status(4) == Journal::kFailed);
+    CHECK(journal.Status(6) == Journal::kNotDone);
+    using Intervals = std::vector<std::pair<long long, long long>>;
+    CHECK(journal.done().Intervals() == Intervals{{0, 6}, {7, 8}, {9, 10}});
+    CHECK(journal.failed().Intervals() == Intervals{{3, 6}});
+    journal.Append("6,1,failed,\"w\"");
+    CHECK(journal.done_count() == 9);
+    CHECK(journal.failed_count() == 4);
+    journal.Append("3,1,ok,");  // supersedes a failed row: done once, no longer failed
+    CHECK(journal.done_count() == 9);
+    CHECK(journal.failed_count() == 3);
+    CHECK(journal.retried().empty());
+  }
+  // Reopened to retry: the failed runs 4, 5, 6 are not done until their new rows.
+  Journal journal(path, "x", 10, /*retry_failed=*/true);
+  CHECK(journal.retried().Intervals() == std::vector<std::pair<long long, long long>>{{4, 7}});
+  CHECK(journal.done_count() == 6);
+  CHECK(journal.failed_count() == 0);
+  CHECK(journal.Status(5) == Journal::kNotDone);
+  journal.Append("5,1,failed,\"again\"");
+  journal.Append("4,1,ok,");
+  CHECK(journal.done_count() == 8);
+  CHECK(journal.failed_count() == 1);
+}
+
+// The peak resident size of the waited-for children of this process, in MB.
+double ChildrenPeakMegabytes() {
+  struct rusage usage = {};
+  ::getrusage(RUSAGE_CHILDREN, &usage);
+  return usage.ru_maxrss / 1024.0;  // kB on Linux
+}
+
+TEST_CASE("A batch of 1e9 runs starts without memory per run and stops on SIGINT", "[batch]") {
+  TempDir dir;
+  // The most runs a spec may have (10 grid points x the most samples), each trivially short.
+  const std::string spec = Write(dir / "spec.yaml",
+                                 "diagram: mass_spring_pid\nduration: 0.001\n"
+                                 "grid:\n  plant.mass: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n"
+                                 "monte_carlo: {samples: 100000000}\n"
+                                 "metrics:\n  - {name: p, signal: position, kind: final}\n");
+  REQUIRE(LoadSpec(spec).runs() == 1000000000);
+  const std::string out = dir / "out";
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    ::_exit(Batch(spec, out, 2));
+  }
+  const int status = KillAfterRows(child, out + "/summary.journal", 3, SIGINT);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  const std::vector<std::string> lines = Lines(Read(out + "/summary.csv"));
+  CHECK(lines.size() == JournalRows(out + "/summary.journal") + 1);
+  CHECK(lines.size() >= 4);
+  // One byte per run would be 1000 MB; the batch itself needs a few MB. AddressSanitizer's
+  // shadow memory and quarantine add their own.
+#if defined(__SANITIZE_ADDRESS__)
+  const double limit = 600;
+#else
+  const double limit = 200;
+#endif
+  CHECK(ChildrenPeakMegabytes() < limit);
 }
 
 #ifdef HANDSIM_EXECUTABLE
