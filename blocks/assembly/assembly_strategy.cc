@@ -5,6 +5,8 @@
 #include <numbers>
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim::assembly {
 
 namespace {
@@ -66,15 +68,6 @@ bool MoveTowards(double* x, double* y, double to_x, double to_y, double max_step
   return false;
 }
 
-void CheckOption(double value, double min, double max, bool min_open, const char* name) {
-  const bool ok = std::isfinite(value) && (min_open ? value > min : value >= min) && value <= max;
-  if (!ok)
-    throw DiagramError(std::string("AssemblyStrategy: option ") + name + " = " +
-                       std::to_string(value) + " is outside its range " + (min_open ? "(" : "[") +
-                       std::to_string(min) + ", " +
-                       (std::isinf(max) ? std::string("inf)") : std::to_string(max) + "]"));
-}
-
 }  // namespace
 
 SearchPathSample SearchPathPoint(double s, double spacing, double e_max) {
@@ -119,6 +112,15 @@ double SearchPathLength(double spacing, double e_max) {
 }
 
 AssemblyStrategy::AssemblyStrategy(const AssemblyStrategyOptions& o) : period_(o.period) {
+  const auto CheckOption = [this](double value, double min, double max, bool min_open,
+                                  const char* name) {
+    const bool ok = std::isfinite(value) && (min_open ? value > min : value >= min) && value <= max;
+    HANDSIM_THROW_UNLESS(ok, *this,
+                         std::string("option ") + name + " = " + FormatNumber(value) +
+                             " is outside its range " + (min_open ? "(" : "[") + FormatNumber(min) +
+                             ", " +
+                             (std::isinf(max) ? std::string("inf)") : FormatNumber(max) + "]"));
+  };
   CheckOption(o.period, 0, kInfinity, true, "period");
   CheckOption(o.pressing_force, 0, kInfinity, true, "pressing_force");
   CheckOption(o.e_max, 0, kInfinity, true, "e_max");
@@ -191,185 +193,247 @@ AssemblyStrategy::AssemblyStrategy(const AssemblyStrategyOptions& o) : period_(o
                           DependsOn::NoInputs().Sampled());
 }
 
+namespace {
+
+// What one sample of the strategy reads: its inputs, and its parameters (with the per-sample
+// steps they give at the period).
+struct StrategySample {
+  double t, force, depth, pos_x, pos_y;
+  double fc, spacing, e_max, detection_force, search_step, hyst, centring_step, range;
+  double settle_tolerance, settle_time, required_depth, engaged_depth, rotation_step;
+  double max_repeats, timeout, period;
+};
+
+// One update of the discrete state: x is the state at the sample, n the next state (starting as
+// a copy of x). Each phase of the strategy is one function.
+class StrategyUpdate {
+ public:
+  StrategyUpdate(const StrategySample& in, ConstVectorView x, VectorView* n)
+      : in_(in), x_(x), n_(*n) {}
+
+  void Run() {
+    const auto status = static_cast<StrategyStatus>(static_cast<int>(x_[kStatus]));
+    if (status == StrategyStatus::kDone || status == StrategyStatus::kFailed) return;
+    n_[kForceCmd] = in_.fc;
+    n_[kPrevX] = in_.pos_x;
+    n_[kPrevY] = in_.pos_y;
+    if (in_.t >= in_.timeout) {
+      Finish(StrategyStatus::kFailed);
+      return;
+    }
+    if (status != StrategyStatus::kPenetrating && in_.depth >= in_.engaged_depth) {
+      // Already going in (the compliant bolt found the hole by itself): on to step 3.
+      StartPenetrating();
+      return;
+    }
+    switch (status) {
+      case StrategyStatus::kSearching:
+        Search();
+        return;
+      case StrategyStatus::kCentring:
+        Centre();
+        return;
+      case StrategyStatus::kPenetrating:
+        Penetrate();
+        return;
+      default:
+        return;
+    }
+  }
+
+ private:
+  // Steps 1-2: along the concentric squares until the force drops over the hole's edge.
+  void Search() {
+    if (in_.force < in_.detection_force) {
+      const SearchPathSample here = SearchPathPoint(x_[kArc], in_.spacing, in_.e_max);
+      n_[kStatus] = static_cast<double>(StrategyStatus::kCentring);
+      n_[kSearchStep] = here.step;
+      BeginLine(here.direction.x(), here.direction.y(), kLineAlong);
+      return;
+    }
+    n_[kArc] = x_[kArc] + in_.search_step;
+    const SearchPathSample next = SearchPathPoint(n_[kArc], in_.spacing, in_.e_max);
+    if (next.finished) {
+      Finish(StrategyStatus::kFailed);
+      return;
+    }
+    n_[kCmdX] = next.point.x();
+    n_[kCmdY] = next.point.y();
+    n_[kStep] = next.step;
+  }
+
+  // Centring: a line search for the force minimum along the edge, back to it, one across
+  // (reversed if the force only rises), back to that minimum, then settling.
+  void Centre() {
+    double cx = n_[kCmdX], cy = n_[kCmdY];
+    switch (static_cast<int>(x_[kPhase])) {
+      case kLineAlong:
+        AdvanceLine();
+        if (in_.force > n_[kMinForce] + in_.hyst || n_[kTravel] > in_.range)
+          n_[kPhase] = kReturnAlong;
+        return;
+      case kReturnAlong:
+        if (MoveTowards(&cx, &cy, x_[kMinX], x_[kMinY], in_.centring_step)) {
+          // The perpendicular search starts in +90 degrees from the edge's direction.
+          BeginLine(-x_[kDirY], x_[kDirX], kPerpPlus);
+          n_[kStep] = n_[kSearchStep] == 1 ? 2.0 : 1.0;
+        }
+        SetCommand(cx, cy);
+        return;
+      case kPerpPlus:
+        AdvanceLine();
+        if (in_.force > n_[kMinForce] + in_.hyst) {
+          if (n_[kDropped] != 0) {
+            n_[kPhase] = kReturnPerp;
+          } else {  // the force only rose: the hole lies the other way
+            n_[kPhase] = kPerpMinus;
+            n_[kDirX] = -x_[kDirX];
+            n_[kDirY] = -x_[kDirY];
+            n_[kTravel] = -n_[kTravel];
+          }
+        } else if (n_[kTravel] > in_.range) {
+          n_[kPhase] = kReturnPerp;
+        }
+        return;
+      case kPerpMinus:
+        AdvanceLine();
+        if ((n_[kTravel] > 0 && in_.force > n_[kMinForce] + in_.hyst) || n_[kTravel] > in_.range)
+          n_[kPhase] = kReturnPerp;
+        return;
+      case kReturnPerp:
+        if (MoveTowards(&cx, &cy, x_[kMinX], x_[kMinY], in_.centring_step)) {
+          n_[kPhase] = kSettle;
+          n_[kSettleCount] = 0;
+        }
+        SetCommand(cx, cy);
+        return;
+      case kSettle:
+      default:
+        Settle();
+        return;
+    }
+  }
+
+  // The command follows the bolt (the hole's edge pulls it in) until the bolt stays within the
+  // tolerance of the command, and slow, for settle_time.
+  void Settle() {
+    double cx = n_[kCmdX], cy = n_[kCmdY];
+    MoveTowards(&cx, &cy, in_.pos_x, in_.pos_y, in_.centring_step);
+    SetCommand(cx, cy);
+    const double tol = in_.settle_tolerance;
+    const double moved = std::hypot(in_.pos_x - x_[kPrevX], in_.pos_y - x_[kPrevY]);
+    const double lag = std::hypot(in_.pos_x - x_[kCmdX], in_.pos_y - x_[kCmdY]);
+    const double settle_speed = tol / in_.settle_time;
+    n_[kSettleCount] = (lag < tol && moved < settle_speed * in_.period) ? x_[kSettleCount] + 1 : 0;
+    if (n_[kSettleCount] * in_.period >= in_.settle_time) StartPenetrating();
+  }
+
+  // Step 3: all soft, compliance centre at the tip, the command following the bolt; press and
+  // rotate until the keys engage, then hold the rotation until the depth is reached.
+  void Penetrate() {
+    double cx = n_[kCmdX], cy = n_[kCmdY];
+    MoveTowards(&cx, &cy, in_.pos_x, in_.pos_y, in_.centring_step);
+    SetCommand(cx, cy);
+    if (in_.depth >= in_.required_depth) {
+      Finish(StrategyStatus::kDone);
+      n_[kStep] = 4;
+      return;
+    }
+    if (in_.depth >= in_.engaged_depth) return;  // the keys are in: hold the rotation
+    n_[kRot] = x_[kRot] + in_.rotation_step;
+    if (n_[kRot] - x_[kRotStart] < 2 * std::numbers::pi) return;
+    // A full turn and still shallow: centre again, or resume the search after max_repeats.
+    n_[kRepeats] = x_[kRepeats] + 1;
+    if (n_[kRepeats] > in_.max_repeats) {
+      n_[kRepeats] = 0;
+      n_[kStatus] = static_cast<double>(StrategyStatus::kSearching);
+      n_[kStep] = SearchPathPoint(x_[kArc], in_.spacing, in_.e_max).step;
+      // Leave the hole's region along the path before detecting again.
+      n_[kArc] = x_[kArc] + 2 * in_.range;
+    } else {
+      n_[kStatus] = static_cast<double>(StrategyStatus::kCentring);
+      n_[kStep] = n_[kSearchStep];
+      BeginLine(1, 0, kLineAlong);
+    }
+  }
+
+  void StartPenetrating() {
+    n_[kStatus] = static_cast<double>(StrategyStatus::kPenetrating);
+    n_[kStep] = 3;
+    n_[kRotStart] = x_[kRot];
+    n_[kPhase] = kNone;
+  }
+
+  // Done or failed: the force command drops to 0 and nothing changes any more.
+  void Finish(StrategyStatus status) {
+    n_[kStatus] = static_cast<double>(status);
+    n_[kForceCmd] = 0;
+  }
+
+  void BeginLine(double dir_x, double dir_y, int phase) {
+    n_[kPhase] = phase;
+    n_[kDirX] = dir_x;
+    n_[kDirY] = dir_y;
+    n_[kTravel] = 0;
+    n_[kStartForce] = in_.force;
+    n_[kMinForce] = in_.force;
+    n_[kMinX] = in_.pos_x;
+    n_[kMinY] = in_.pos_y;
+    n_[kDropped] = 0;
+  }
+
+  // One step of a line search: move on, and keep the position of the least force.
+  void AdvanceLine() {
+    n_[kCmdX] += n_[kDirX] * in_.centring_step;
+    n_[kCmdY] += n_[kDirY] * in_.centring_step;
+    n_[kTravel] += in_.centring_step;
+    if (in_.force < n_[kMinForce]) {
+      n_[kMinForce] = in_.force;
+      n_[kMinX] = in_.pos_x;
+      n_[kMinY] = in_.pos_y;
+    }
+    if (in_.force < n_[kStartForce] - in_.hyst) n_[kDropped] = 1;
+  }
+
+  void SetCommand(double cx, double cy) {
+    n_[kCmdX] = cx;
+    n_[kCmdY] = cy;
+  }
+
+  const StrategySample& in_;
+  ConstVectorView x_;
+  VectorView& n_;
+};
+
+}  // namespace
+
 void AssemblyStrategy::Update(const Context& context, DiscreteValues* next_values) const {
-  const ConstVectorView x = context.get_discrete_state();
-  VectorView n = next_values->get_mutable_vector();
-  n = x;
-  const double t = context.get_time();
-  const double fc = P(context, pressing_force_);
-  const double spacing = P(context, square_spacing_), e_max = P(context, e_max_);
-  const double force = EvalVectorInput(context, InputPortIndex{0})[0];
-  const double depth = EvalVectorInput(context, InputPortIndex{1})[0];
   const ConstVectorView pos = EvalVectorInput(context, InputPortIndex{2});
-  const double hyst = P(context, hysteresis_ratio_) * fc;
-  const double centring_step = P(context, centring_speed_) * period_;
-  const double range = P(context, centring_range_);
-
-  const auto status = static_cast<StrategyStatus>(static_cast<int>(x[kStatus]));
-  if (status == StrategyStatus::kDone || status == StrategyStatus::kFailed) return;
-  n[kForceCmd] = fc;
-  n[kPrevX] = pos[0];
-  n[kPrevY] = pos[1];
-  if (t >= P(context, timeout_)) {
-    n[kStatus] = static_cast<double>(StrategyStatus::kFailed);
-    n[kForceCmd] = 0;
-    return;
-  }
-  const auto begin_line = [&](double dir_x, double dir_y, int phase) {
-    n[kPhase] = phase;
-    n[kDirX] = dir_x;
-    n[kDirY] = dir_y;
-    n[kTravel] = 0;
-    n[kStartForce] = force;
-    n[kMinForce] = force;
-    n[kMinX] = pos[0];
-    n[kMinY] = pos[1];
-    n[kDropped] = 0;
-  };
-  const auto advance_line = [&]() {
-    n[kCmdX] += n[kDirX] * centring_step;
-    n[kCmdY] += n[kDirY] * centring_step;
-    n[kTravel] += centring_step;
-    if (force < n[kMinForce]) {
-      n[kMinForce] = force;
-      n[kMinX] = pos[0];
-      n[kMinY] = pos[1];
-    }
-    if (force < n[kStartForce] - hyst) n[kDropped] = 1;
-  };
-  const auto perpendicular_step = [&]() { return n[kSearchStep] == 1 ? 2.0 : 1.0; };
-
-  if (status != StrategyStatus::kPenetrating && depth >= P(context, engaged_depth_)) {
-    // Already going in (the compliant bolt found the hole by itself): on to step 3.
-    n[kStatus] = static_cast<double>(StrategyStatus::kPenetrating);
-    n[kStep] = 3;
-    n[kRotStart] = x[kRot];
-    n[kPhase] = kNone;
-    return;
-  }
-  switch (status) {
-    case StrategyStatus::kSearching: {
-      if (force < P(context, detection_ratio_) * fc) {
-        const SearchPathSample here = SearchPathPoint(x[kArc], spacing, e_max);
-        n[kStatus] = static_cast<double>(StrategyStatus::kCentring);
-        n[kSearchStep] = here.step;
-        begin_line(here.direction.x(), here.direction.y(), kLineAlong);
-        return;
-      }
-      n[kArc] = x[kArc] + P(context, search_speed_) * period_;
-      const SearchPathSample next = SearchPathPoint(n[kArc], spacing, e_max);
-      if (next.finished) {
-        n[kStatus] = static_cast<double>(StrategyStatus::kFailed);
-        n[kForceCmd] = 0;
-        return;
-      }
-      n[kCmdX] = next.point.x();
-      n[kCmdY] = next.point.y();
-      n[kStep] = next.step;
-      return;
-    }
-    case StrategyStatus::kCentring: {
-      const int phase = static_cast<int>(x[kPhase]);
-      double cx = n[kCmdX], cy = n[kCmdY];
-      switch (phase) {
-        case kLineAlong:
-          advance_line();
-          if (force > n[kMinForce] + hyst || n[kTravel] > range) n[kPhase] = kReturnAlong;
-          return;
-        case kReturnAlong:
-          if (MoveTowards(&cx, &cy, x[kMinX], x[kMinY], centring_step)) {
-            // The perpendicular search starts in +90 degrees from the edge's direction.
-            const double dx = -x[kDirY], dy = x[kDirX];
-            begin_line(dx, dy, kPerpPlus);
-            n[kStep] = perpendicular_step();
-          }
-          n[kCmdX] = cx;
-          n[kCmdY] = cy;
-          return;
-        case kPerpPlus:
-          advance_line();
-          if (force > n[kMinForce] + hyst) {
-            if (n[kDropped] != 0) {
-              n[kPhase] = kReturnPerp;
-            } else {  // the force only rose: the hole lies the other way
-              n[kPhase] = kPerpMinus;
-              n[kDirX] = -x[kDirX];
-              n[kDirY] = -x[kDirY];
-              n[kTravel] = -n[kTravel];
-            }
-          } else if (n[kTravel] > range) {
-            n[kPhase] = kReturnPerp;
-          }
-          return;
-        case kPerpMinus:
-          advance_line();
-          if ((n[kTravel] > 0 && force > n[kMinForce] + hyst) || n[kTravel] > range)
-            n[kPhase] = kReturnPerp;
-          return;
-        case kReturnPerp:
-          if (MoveTowards(&cx, &cy, x[kMinX], x[kMinY], centring_step)) {
-            n[kPhase] = kSettle;
-            n[kSettleCount] = 0;
-          }
-          n[kCmdX] = cx;
-          n[kCmdY] = cy;
-          return;
-        case kSettle:
-        default: {
-          MoveTowards(&cx, &cy, pos[0], pos[1], centring_step);
-          n[kCmdX] = cx;
-          n[kCmdY] = cy;
-          const double tol = P(context, settle_tolerance_);
-          const double moved = std::hypot(pos[0] - x[kPrevX], pos[1] - x[kPrevY]);
-          const double lag = std::hypot(pos[0] - x[kCmdX], pos[1] - x[kCmdY]);
-          const double settle_speed = tol / P(context, settle_time_);
-          n[kSettleCount] = (lag < tol && moved < settle_speed * period_) ? x[kSettleCount] + 1 : 0;
-          if (n[kSettleCount] * period_ >= P(context, settle_time_)) {
-            n[kStatus] = static_cast<double>(StrategyStatus::kPenetrating);
-            n[kStep] = 3;
-            n[kRotStart] = x[kRot];
-            n[kPhase] = kNone;
-          }
-          return;
-        }
-      }
-      return;
-    }
-    case StrategyStatus::kPenetrating: {
-      // All soft, compliance centre at the tip: the command follows the bolt.
-      double cx = n[kCmdX], cy = n[kCmdY];
-      MoveTowards(&cx, &cy, pos[0], pos[1], centring_step);
-      n[kCmdX] = cx;
-      n[kCmdY] = cy;
-      if (depth >= P(context, required_depth_)) {
-        n[kStatus] = static_cast<double>(StrategyStatus::kDone);
-        n[kStep] = 4;
-        n[kForceCmd] = 0;
-        return;
-      }
-      if (depth >= P(context, engaged_depth_)) return;  // the keys are in: hold the rotation
-      n[kRot] = x[kRot] + P(context, rotation_speed_) * period_;
-      if (n[kRot] - x[kRotStart] >= 2 * std::numbers::pi) {
-        // A full turn and still shallow: centre again, or resume the search after max_repeats.
-        n[kRepeats] = x[kRepeats] + 1;
-        if (n[kRepeats] > P(context, max_repeats_)) {
-          n[kRepeats] = 0;
-          n[kStatus] = static_cast<double>(StrategyStatus::kSearching);
-          const SearchPathSample resume = SearchPathPoint(x[kArc], spacing, e_max);
-          n[kStep] = resume.step;
-          // Leave the hole's region along the path before detecting again.
-          n[kArc] = x[kArc] + 2 * range;
-        } else {
-          n[kStatus] = static_cast<double>(StrategyStatus::kCentring);
-          n[kStep] = n[kSearchStep];
-          begin_line(1, 0, kLineAlong);
-        }
-      }
-      return;
-    }
-    default:
-      return;
-  }
+  StrategySample in;
+  in.t = context.get_time();
+  in.force = EvalVectorInput(context, InputPortIndex{0})[0];
+  in.depth = EvalVectorInput(context, InputPortIndex{1})[0];
+  in.pos_x = pos[0];
+  in.pos_y = pos[1];
+  in.fc = P(context, pressing_force_);
+  in.spacing = P(context, square_spacing_);
+  in.e_max = P(context, e_max_);
+  in.detection_force = P(context, detection_ratio_) * in.fc;
+  in.search_step = P(context, search_speed_) * period_;
+  in.hyst = P(context, hysteresis_ratio_) * in.fc;
+  in.centring_step = P(context, centring_speed_) * period_;
+  in.range = P(context, centring_range_);
+  in.settle_tolerance = P(context, settle_tolerance_);
+  in.settle_time = P(context, settle_time_);
+  in.required_depth = P(context, required_depth_);
+  in.engaged_depth = P(context, engaged_depth_);
+  in.rotation_step = P(context, rotation_speed_) * period_;
+  in.max_repeats = P(context, max_repeats_);
+  in.timeout = P(context, timeout_);
+  in.period = period_;
+  VectorView n = next_values->get_mutable_vector();
+  n = context.get_discrete_state();
+  StrategyUpdate(in, context.get_discrete_state(), &n).Run();
 }
 
 void AssemblyStrategy::CalcStep(const Context& context, VectorView y) const {

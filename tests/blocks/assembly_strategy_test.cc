@@ -184,3 +184,16 @@ TEST_CASE("an assembly strategy option out of range is refused with its name") {
   o.square_spacing = 0;
   CHECK_THROWS_WITH(AssemblyStrategy(o), Catch::Contains("square_spacing"));
 }
+
+TEST_CASE("AssemblyStrategy refuses an option outside its range, naming it, its value and range") {
+  AssemblyStrategyOptions o;
+  o.square_spacing = -1e-7;
+  CHECK_THROWS_WITH(AssemblyStrategy(o),
+                    Catch::Contains("AssemblyStrategy") &&
+                        Catch::Contains("option square_spacing = -1e-07 is outside its range "
+                                        "(0, inf)"));
+  o = {};
+  o.detection_ratio = 1.5;
+  CHECK_THROWS_WITH(AssemblyStrategy(o),
+                    Catch::Contains("option detection_ratio = 1.5 is outside its range (0, 1]"));
+}
