@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "framework/check.h"
-#include "learning/teaching_stiffness.h"
 
 namespace handsim {
 
@@ -119,25 +118,28 @@ void PerturbationInterface::CheckParameters(const Context& context) const {
                            FormatNumber(p(psi_high_)) + "): need psi_low < psi_high");
 }
 
-double PerturbationInterface::Gamma(const Context& context, double lambda, double psi) const {
+learning::PerturbationStiffnessMap PerturbationInterface::PerturbationMap(
+    const Context& context) const {
   const auto p = [&context](ParameterIndex i) { return context.get_numeric_parameter_scalar(i); };
-  if (options_.pressure) {
-    learning::PressureStiffnessMap map;
-    map.k_min = p(k_min_);
-    map.k_default = p(k_d_);
-    map.k_max = p(k_max_);
-    map.psi_low = p(psi_low_);
-    map.psi_high = p(psi_high_);
-    map.lambda_low = p(lambda_low_);
-    map.lambda_high = p(lambda_high_);
-    return learning::PressureAndPerturbationStiffness(psi, lambda, map);  // eq 12
-  }
   learning::PerturbationStiffnessMap map;
   map.k_min = p(k_min_);
   map.k_max = p(k_max_);
   map.lambda_low = p(lambda_low_);
   map.lambda_high = p(lambda_high_);
-  return learning::PerturbationStiffness(lambda, map);  // eq 8
+  return map;
+}
+
+learning::PressureStiffnessMap PerturbationInterface::PressureMap(const Context& context) const {
+  const auto p = [&context](ParameterIndex i) { return context.get_numeric_parameter_scalar(i); };
+  learning::PressureStiffnessMap map;
+  map.k_min = p(k_min_);
+  map.k_default = p(k_d_);
+  map.k_max = p(k_max_);
+  map.psi_low = p(psi_low_);
+  map.psi_high = p(psi_high_);
+  map.lambda_low = p(lambda_low_);
+  map.lambda_high = p(lambda_high_);
+  return map;
 }
 
 void PerturbationInterface::Update(const Context& context, DiscreteValues* next) const {
@@ -156,14 +158,21 @@ void PerturbationInterface::Update(const Context& context, DiscreteValues* next)
   // eq 7 over the samples in the window (the first `count` slots until it is full).
   Eigen::Map<Eigen::MatrixXd> sigma(x.data() + covariance_offset_, n_, n_);
   learning::SampleCovariance(ring.leftCols(count), sigma);
+  // Gamma_i of eq 8, or eq 12 with the grasp pressure, for one intensity (eigenvalue or
+  // diagonal element) [u^2]; the maps are built once per sample.
+  const learning::PerturbationStiffnessMap perturbation = PerturbationMap(context);
+  const learning::PressureStiffnessMap pressure =
+      options_.pressure ? PressureMap(context) : learning::PressureStiffnessMap{};
+  const auto gamma = [&](double lambda) {
+    return options_.pressure ? learning::PressureAndPerturbationStiffness(psi, lambda, pressure)
+                             : learning::PerturbationStiffness(lambda, perturbation);
+  };
   if (options_.space == StiffnessSpace::kCartesian) {
-    const Eigen::Matrix3d K = learning::StiffnessAlongCovarianceAxes(
-        Eigen::Matrix3d(sigma), [&](double lambda) { return Gamma(context, lambda, psi); });
     Eigen::Map<Eigen::Matrix3d> stiffness(x.data() + stiffness_offset_);
-    stiffness = K;  // eq 10
+    stiffness = learning::StiffnessAlongCovarianceAxes(Eigen::Matrix3d(sigma), gamma);  // eq 10
   } else {
     // Joint space: each joint from its own variance, Sigma's diagonal (section 4.1).
-    for (int i = 0; i < n_; ++i) x[stiffness_offset_ + i] = Gamma(context, sigma(i, i), psi);
+    for (int i = 0; i < n_; ++i) x[stiffness_offset_ + i] = gamma(sigma(i, i));
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "framework/leaf_system.h"
 #include "learning/band_pass_filter.h"
+#include "learning/teaching_stiffness.h"
 
 namespace handsim {
 
@@ -66,8 +67,9 @@ class PerturbationInterface final : public LeafSystem {
   void Update(const Context& context, DiscreteValues* next) const;
   void CalcStiffness(const Context& context, VectorView stiffness) const;
   void CalcCovariance(const Context& context, VectorView covariance) const;
-  // Gamma_i of eq 8 or eq 12 for one intensity (eigenvalue or diagonal element) [u^2].
-  double Gamma(const Context& context, double lambda, double psi) const;
+  // The maps of eq 8 and eq 12 from the parameters, read once per sample.
+  learning::PerturbationStiffnessMap PerturbationMap(const Context& context) const;
+  learning::PressureStiffnessMap PressureMap(const Context& context) const;
   void CheckParameters(const Context& context) const;
 
   PerturbationInterfaceOptions options_;

@@ -40,12 +40,17 @@ LwrArm AddLwrArm(DiagramBuilder* builder) {
   return {plant, gravity, builder->AddNamedSystem<Constant>("pose_d", pose_d, "m")};
 }
 
+void ConnectImpedanceController(DiagramBuilder* builder, const LwrArm& arm,
+                                const CartesianImpedanceController& controller) {
+  builder->Connect(*arm.plant, "lwr_flange", controller, "frame");
+  builder->Connect(*arm.pose_d, "y", controller, "pose_d");
+  builder->Connect(*arm.gravity, "torque", controller, "feedforward");
+  builder->Connect(controller, "torque", *arm.plant, "torque");
+}
+
 std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
   DiagramBuilder b;
   const LwrArm arm = AddLwrArm(&b);
-  auto* plant = arm.plant;
-  auto* gravity = arm.gravity;
-  auto* target = arm.pose_d;
   auto* controller = b.AddNamedSystem<CartesianImpedanceController>("impedance", 7, options.period);
   Vector k(6), d(6);
   k << Vector::Constant(3, options.stiffness), Vector::Constant(3, options.rotational_stiffness);
@@ -61,20 +66,17 @@ std::unique_ptr<Diagram> BuildLwrImpedance(const LwrImpedanceOptions& options) {
   Matrix direction = Matrix::Zero(6, 1);
   direction(1, 0) = 1;  // along base y
   auto* wrench = b.AddNamedSystem<Gain>("push", direction);
-  b.Connect(*plant, "lwr_flange", *controller, "frame");
-  b.Connect(*target, "y", *controller, "pose_d");
+  ConnectImpedanceController(&b, arm, *controller);
   b.Connect(*stiffness, "y", *controller, "stiffness");
   b.Connect(*damping, "y", *controller, "damping");
-  b.Connect(*gravity, "torque", *controller, "feedforward");
-  b.Connect(*controller, "torque", *plant, "torque");
   b.Connect(push->get_output_port("y"), wrench->get_input_port(0));
-  b.Connect(wrench->get_output_port(0), plant->get_input_port("wrench_lwr_flange"));
-  b.ExportOutput(plant->get_output_port("q"), "q");
-  b.ExportOutput(plant->get_output_port("lwr_flange_position"), "flange_position");
-  b.ExportOutput(plant->get_output_port("lwr_flange_velocity"), "flange_velocity");
+  b.Connect(wrench->get_output_port(0), arm.plant->get_input_port("wrench_lwr_flange"));
+  b.ExportOutput(arm.plant->get_output_port("q"), "q");
+  b.ExportOutput(arm.plant->get_output_port("lwr_flange_position"), "flange_position");
+  b.ExportOutput(arm.plant->get_output_port("lwr_flange_velocity"), "flange_velocity");
   b.ExportOutput(controller->get_output_port("torque"), "torque");
   b.ExportOutput(wrench->get_output_port(0), "push");
-  b.ExportOutput(target->get_output_port("y"), "pose_d");
+  b.ExportOutput(arm.pose_d->get_output_port("y"), "pose_d");
   return b.Build("lwr_impedance");
 }
 

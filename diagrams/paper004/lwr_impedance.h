@@ -12,6 +12,7 @@ namespace handsim {
 
 class Constant;
 class DiagramBuilder;
+class CartesianImpedanceController;
 class GravityCompensation;
 class RigidBodyTreePlant;
 
@@ -29,6 +30,10 @@ struct LwrArm {
   Constant* pose_d;
 };
 LwrArm AddLwrArm(DiagramBuilder* builder);
+/// Closes the arm's loop through a Cartesian impedance controller: the flange frame and pose_d
+/// in, the gravity torque as its feedforward, its torque to the arm. The gains are the caller's.
+void ConnectImpedanceController(DiagramBuilder* builder, const LwrArm& arm,
+                                const CartesianImpedanceController& controller);
 
 struct LwrImpedanceOptions {
   double stiffness = 1000;           ///< translational K [N/m], each axis

@@ -25,9 +25,6 @@ std::unique_ptr<Diagram> BuildTeachingFig2(const TeachingFig2Options& options) {
   DiagramBuilder b;
   // The flange's start pose is the reference point the teacher wiggles about.
   const LwrArm arm = AddLwrArm(&b);
-  auto* plant = arm.plant;
-  auto* gravity = arm.gravity;
-  auto* target = arm.pose_d;
   auto* controller = b.AddNamedSystem<CartesianImpedanceController>(
       "impedance", 7, options.controller_period, CartesianGains::kEigenbasis);
 
@@ -56,11 +53,8 @@ std::unique_ptr<Diagram> BuildTeachingFig2(const TeachingFig2Options& options) {
       "k_rotation", Vector::Constant(3, options.rotational_stiffness), "N*m/rad");
   auto* gains = b.AddNamedSystem<Mux>("gains", std::vector<int>{9, 3});
 
-  b.Connect(*plant, "lwr_flange", *controller, "frame");
-  b.Connect(*target, "y", *controller, "pose_d");
-  b.Connect(*gravity, "torque", *controller, "feedforward");
-  b.Connect(*controller, "torque", *plant, "torque");
-  b.Connect(teacher->get_output_port("wrench"), plant->get_input_port("wrench_lwr_flange"));
+  ConnectImpedanceController(&b, arm, *controller);
+  b.Connect(teacher->get_output_port("wrench"), arm.plant->get_input_port("wrench_lwr_flange"));
   b.Connect(teacher->get_output_port("force"), interface->get_input_port("interaction"));
   b.Connect(interface->get_output_port("stiffness"), gains->get_input_port(0));
   b.Connect(k_rotation->get_output_port("y"), gains->get_input_port(1));
@@ -78,8 +72,8 @@ std::unique_ptr<Diagram> BuildTeachingFig2(const TeachingFig2Options& options) {
   b.ExportOutput(teacher->get_output_port("force"), "interaction");
   b.ExportOutput(teacher->get_output_port("frequency"), "frequency");
   b.ExportOutput(teacher->get_output_port("grip_force"), "grip_force");
-  b.ExportOutput(plant->get_output_port("lwr_flange_position"), "flange_position");
-  b.ExportOutput(plant->get_output_port("q"), "q");
+  b.ExportOutput(arm.plant->get_output_port("lwr_flange_position"), "flange_position");
+  b.ExportOutput(arm.plant->get_output_port("q"), "q");
   b.ExportOutput(controller->get_output_port("torque"), "torque");
   return b.Build(options.pressure ? "teaching_fig2_pressure" : "teaching_fig2");
 }
