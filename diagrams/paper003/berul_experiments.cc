@@ -225,7 +225,8 @@ void RegisterCase1(DiagramRegistry* registry) {
       double peak = 0, peak_time = 0;
       for (double t = 0; t <= 5.0; t += 1e-3) {
         const double y = o.gains.G_f * push / K_i *
-                         (VirtualReferenceModel::UnitStepResponse(K_s, K_i, t) - VirtualReferenceModel::UnitStepResponse(K_s, K_i, t - width));
+                         (VirtualReferenceModel::UnitStepResponse(K_s, K_i, t) -
+                          VirtualReferenceModel::UnitStepResponse(K_s, K_i, t - width));
         if (y > peak) peak = y, peak_time = t;
       }
       const std::vector<double> r = log.Column("r"), r_d = log.Column("r_d");
@@ -297,8 +298,8 @@ void RegisterCases2And3(DiagramRegistry* registry) {
       k.push_back({d + ": posture cost U at the end", U.back(), "1", "",
                    "after the first sample " + Fixed(U.at(1)) + "; largest rise between samples " +
                        Fixed(rise, 5) + " (eq 17: U decreases while the task rests)"});
-      k.push_back({d + ": RMS of r - r_r", Rms(LoggedDifference(log, d + ".r", d + ".r_r")), "m", "",
-                   "the task keeps priority over the posture"});
+      k.push_back({d + ": RMS of r - r_r", Rms(LoggedDifference(log, d + ".r", d + ".r_r")), "m",
+                   "", "the task keeps priority over the posture"});
     }
     return k;
   };
@@ -319,7 +320,8 @@ void RegisterCases2And3(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     for (BerulDigit d : kDigits) {
       const std::string p = DigitName(d);
-      k.push_back({p + ": RMS tracking error r - r_d", Rms(LoggedDifference(log, p + ".r", p + ".r_d")), "m", "",
+      k.push_back({p + ": RMS tracking error r - r_d",
+                   Rms(LoggedDifference(log, p + ".r", p + ".r_d")), "m", "",
                    "Fig 10: r follows r_d while opening and closing (stroke 20 mm)"});
     }
     return k;
@@ -396,8 +398,8 @@ void RegisterGrasps(DiagramRegistry* registry) {
       for (int i = 0; i < 3; ++i) {
         const std::string p = DigitName(kDigits[i]);
         k.push_back({p + ": tuned G_f (paper units, f_s in V)",
-                     PaperUnitsGf(FinalValue(LoggedSignal(log, p + ".G_f"))), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
-                     c.table});
+                     PaperUnitsGf(FinalValue(LoggedSignal(log, p + ".G_f"))), "m/(V*s^2)",
+                     Fixed(c.paper_G_f[i]), c.table});
         k.push_back({p + ": final f_s", FinalValue(LoggedSignal(log, p + ".f_s")), "N", "",
                      "F_L2 = " + Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N"});
       }
@@ -424,7 +426,8 @@ void RegisterStudies(DiagramRegistry* registry) {
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".G_f";
       const double low = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp"], p)));
-      const double high = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], p)));
+      const double high =
+          PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], p)));
       const double spongy = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_spongy"], p)));
       const double balloon = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_balloon"], p)));
       k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
@@ -436,6 +439,53 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(trends);
+
+  // Issue 19 asks the tuner to start from one "significantly large" G_f (step 1 of section 4.2)
+  // rather than from Table I's 10. This study measures what each start does on this model: the
+  // static force at the start must lie below F_L1 for the tuning to begin before F_L2 freezes it
+  // (G_f > K_i * depth / F_L1), while a sensitive reference model -- virtual mass 1 / G_f -- that
+  // touches a lively object bounces off it. Contact losses after the first touch count the
+  // bounces.
+  StudyEntry starts;
+  starts.name = "gf_tuner_start";
+  starts.paper = "003";
+  starts.description =
+      "The four tuned grasps from initial G_f 10 (the diagrams' start), 20, 43.3 and 86.6 (the "
+      "block's default, 20 in SI) in the paper's units: per finger the tuned G_f, whether tuning "
+      "began, and how often the fingertip lost contact after its first touch.";
+  starts.run = [] {
+    std::vector<KeyFigure> k;
+    for (const GraspCase& c : kGraspCases) {
+      const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
+      for (double start_paper : {10.0, 20.0, 43.3, 86.6}) {
+        RunRequest request = prepared.DefaultRequest();
+        for (BerulDigit d : kDigits)
+          request.parameters.push_back({std::string(DigitName(d)) + ".tuner.initial_G_f",
+                                        Matrix::Constant(1, 1, start_paper / kNewtonsPerVolt)});
+        const RunResult result = prepared.Run(request);
+        if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+        for (int i = 0; i < 3; ++i) {
+          const std::string p = DigitName(kDigits[i]);
+          const std::vector<double> g = result.log.Column(p + ".G_f");
+          const std::vector<double> f = result.log.Column(p + ".f_s");
+          int losses = 0;
+          bool touched = false;
+          for (std::size_t j = 1; j < f.size(); ++j) {
+            touched = touched || f[j] > 0;
+            if (touched && f[j - 1] > 0 && f[j] == 0) ++losses;
+          }
+          const bool tuned = g.back() < g.front();
+          k.push_back({std::string(c.name) + ", " + p + ", start " + Fixed(start_paper, 1) +
+                           ": tuned G_f (paper units)",
+                       PaperUnitsGf(g.back()), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
+                       std::string(tuned ? "tuning began" : "G_f never lowered") + "; " +
+                           std::to_string(losses) + " contact losses after the first touch"});
+        }
+      }
+    }
+    return k;
+  };
+  registry->AddStudy(starts);
 
   StudyEntry robust;
   robust.name = "ismc_vs_feedback_linearisation";
