@@ -235,7 +235,8 @@ const CostlyParameter kCostlyParameters[] = {
     {"bolt_insertion_bullet", "bolt.rotational_damping", "bolt_insertion"},
     {"bolt_insertion_bullet", "bolt.wall_stiffness", "bolt_insertion"},
     // Only this diagram has it (the drop when the Bullet surface stops carrying the force, at
-    // about 28 s): checked in no run here, nor by a block test (not done).
+    // about 28 s): checked in no run here; tests/plants/bolt_on_surface_test.cc shows it moving
+    // the drop threshold against the closed form 1 - SmoothStep(F_env / (ratio F_cmd)).
     {"bolt_insertion_bullet", "bolt.drop_force_ratio", nullptr},
 };
 #undef HANDSIM_BULLET_STRATEGY

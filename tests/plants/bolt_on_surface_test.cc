@@ -272,6 +272,16 @@ TEST_CASE("with environment inputs the bolt drops in when the force falls below 
     CHECK(xdot[BoltOnSurface::kDepth] == Approx(k.unsupported * f / c_z).margin(1e-15));
     CHECK(plant.get_output_port("force").Eval(*context)[0] == Approx(k.environment_force));
   }
+  // drop_force_ratio moves the threshold: at 0.25 the bolt is unsupported below 0.25 F_cmd, half
+  // so at 0.125 F_cmd (SmoothStep(1/2) = 1/2), and 0.6 F_cmd, which held it, still does.
+  context->SetNumericParameter(Param(plant, "drop_force_ratio"), 0.25);
+  for (const Case& k : {Case{0.25 * f, 0.0}, Case{0.125 * f, 0.5}, Case{0.0625 * f, 0.84375}}) {
+    INFO("drop_force_ratio 0.25, environment force " << k.environment_force);
+    FixEnvironment(plant, context.get(), k.environment_force, Eigen::Vector2d::Zero());
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 6));
+    CHECK(xdot[BoltOnSurface::kDepth] == Approx(k.unsupported * f / c_z).margin(1e-15));
+  }
+  context->SetNumericParameter(Param(plant, "drop_force_ratio"), 0.5);
   SECTION("no force: in at F / insertion_damping, the force output fading with the depth") {
     Simulator sim(plant, nullptr, Tight());
     Fix(&sim.get_mutable_context(), Eigen::Vector2d::Zero(), 0, f);
