@@ -25,8 +25,8 @@
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "framework/diagram_builder.h"
-#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "plants/assembly/bolt_on_surface.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "plants/bullet/bullet_bolt_contact.h"
 
 namespace handsim {
@@ -126,9 +126,11 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   if (bullet) {
     // The plant's outputs are state-only, so the contact block's feedthrough closes no loop.
     auto* relative = b.AddNamedSystem<Sum>("relative_position", "+-", 2);
+    // The surface is pressed with the strategy's force command: one parameter
+    // (strategy.pressing_force) sets F_c for the strategy and for the contact.
     auto* contact = b.AddNamedSystem<BulletBoltContact>(
-        "contact", BoltPlateGeometry{}, BoltContactMode::kPressingForce, BulletContactLaw(),
-        strategy_options.pressing_force);
+        "contact", BoltPlateGeometry{}, BoltContactMode::kPressingForceInput, BulletContactLaw());
+    b.Connect(*strategy, "force_command", *contact, "pressing_force");
     b.Connect(*bolt, "position", *relative, "u0");
     b.Connect(*hole, "position", *relative, "u1");
     b.Connect(*relative, "y", *contact, "position");

@@ -150,10 +150,13 @@ BulletBoltContact::BulletBoltContact(const BoltPlateGeometry& geometry, BoltCont
     height_ = DeclareVectorInputPort("height", 1).index();
     height_rate_ = DeclareVectorInputPort("height_rate", 1).index();
   }
+  if (mode == BoltContactMode::kPressingForceInput)
+    pressing_force_input_ = DeclareVectorInputPort("pressing_force", 1).index();
   DeclareVectorOutputPort("force", 1, &BulletBoltContact::CalcForce);
   DeclareVectorOutputPort("wrench", 6, &BulletBoltContact::CalcWrench);
-  if (mode == BoltContactMode::kPressingForce) {
+  if (mode != BoltContactMode::kHeightInput)
     DeclareVectorOutputPort("height", 1, &BulletBoltContact::CalcHeight);
+  if (mode == BoltContactMode::kPressingForce) {
     pressing_force_ = DeclareNumericParameter("pressing_force", pressing_force, "N", 0, 1e6,
                                               "force pressing the bolt onto the plate");
   }
@@ -176,7 +179,13 @@ BoltContactResult BulletBoltContact::Evaluate(const Context& context) const {
     s.height_rate = EvalVectorInput(context, height_rate_)[0];
     return model_->AtHeight(s, law);
   }
-  return model_->Pressed(s, context.get_numeric_parameter_scalar(pressing_force_), law);
+  return model_->Pressed(s, PressingForce(context), law);
+}
+
+double BulletBoltContact::PressingForce(const Context& context) const {
+  return mode_ == BoltContactMode::kPressingForceInput
+             ? EvalVectorInput(context, pressing_force_input_)[0]
+             : context.get_numeric_parameter_scalar(pressing_force_);
 }
 
 const BoltContactResult& BulletBoltContact::Solve(const Context& context) const {
@@ -192,7 +201,7 @@ const BoltContactResult& BulletBoltContact::Solve(const Context& context) const 
     key[5] = EvalVectorInput(context, height_)[0];
     key[6] = EvalVectorInput(context, height_rate_)[0];
   } else {
-    key[7] = context.get_numeric_parameter_scalar(pressing_force_);
+    key[7] = PressingForce(context);
   }
   const CompliantContactParameters law = GetLaw(context);
   key[8] = law.stiffness;

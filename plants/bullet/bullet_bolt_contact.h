@@ -85,16 +85,20 @@ class BoltPlateContact {
 Matrix BoltForceMap(const BoltPlateContact& model, const Vector& xs, const Vector& ys,
                     double rotation, double pressing_force, const CompliantContactParameters& law);
 
-enum class BoltContactMode { kPressingForce, kHeightInput };
+/// kPressingForce: quasi-static pressing with the parameter "pressing_force"; kPressingForceInput:
+/// the same with the force from an input "pressing_force" (a controller's force command, so that
+/// one parameter -- the controller's -- sets it); kHeightInput: the tip height is an input.
+enum class BoltContactMode { kPressingForce, kHeightInput, kPressingForceInput };
 
 class BulletBoltContact final : public CompliantContactSystem {
  public:
   /// Inputs "position" (2) [m], "rotation" (1) [rad], "velocity" (2) [m/s] (the bolt tip centre
   /// relative to the hole centre, plate frame); height mode adds "height" (1) [m] and
-  /// "height_rate" (1) [m/s]. Outputs "force" (1) [N], "wrench" (6) [N, N*m] (convention above)
-  /// and, in pressing mode, "height" (1) [m]: the quasi-static tip height (-plate_thickness once
-  /// dropped in). All outputs are direct feedthrough. Parameters: "pressing_force" (F_C) [N] [0,
-  /// 1e6] (pressing mode), "stiffness" [N/m] (0, 1e12], "damping" [N*s/m] [0, 1e9],
+  /// "height_rate" (1) [m/s], pressing-input mode "pressing_force" (1) [N] (<= 0: no pressing).
+  /// Outputs "force" (1) [N], "wrench" (6) [N, N*m] (convention above) and, in pressing mode,
+  /// "height" (1) [m]: the quasi-static tip height (-plate_thickness once dropped in), in both
+  /// pressing modes. All outputs are direct feedthrough. Parameters: "pressing_force" (F_C) [N] [0,
+  /// 1e6] (kPressingForce only), "stiffness" [N/m] (0, 1e12], "damping" [N*s/m] [0, 1e9],
   /// "friction_coefficient" [1] [0, 10], "slip_velocity" [m/s] (0, 10]. The geometry's sizes are
   /// construction arguments (the Bullet shapes are built once and shared by every Context); bad
   /// sizes throw DiagramError.
@@ -118,13 +122,14 @@ class BulletBoltContact final : public CompliantContactSystem {
     BoltContactResult result;
   };
   const BoltContactResult& Solve(const Context& context) const;
+  double PressingForce(const Context& context) const;  ///< F_C [N], from the parameter or input
   void CalcForce(const Context& context, VectorView y) const;
   void CalcWrench(const Context& context, VectorView y) const;
   void CalcHeight(const Context& context, VectorView y) const;
 
   std::shared_ptr<const BoltPlateContact> model_;
   BoltContactMode mode_;
-  InputPortIndex position_, rotation_, velocity_, height_, height_rate_;
+  InputPortIndex position_, rotation_, velocity_, height_, height_rate_, pressing_force_input_;
   ParameterIndex pressing_force_;
   RecordIndex memo_;
 };

@@ -325,3 +325,25 @@ TEST_CASE("the block's outputs are the model's pressing result for every input")
   CHECK(wrench[0] == Approx(-0.3 * 12.0 * 0.05 / std::hypot(0.05, 1e-4)).epsilon(1e-6));
   CHECK(std::abs(wrench[1]) < 1e-6);
 }
+
+TEST_CASE("in pressing-input mode the force input presses the bolt: F_z and mu F_z friction") {
+  BulletBoltContact block(BoltPlateGeometry(), BoltContactMode::kPressingForceInput, Law());
+  CHECK(block.num_input_ports() == 4);
+  CHECK(block.get_input_port("pressing_force").size() == 1);
+  CHECK(block.get_output_port("height").size() == 1);
+  // The force comes from the input alone: no parameter to set apart from it.
+  for (ParameterIndex i(0); i.value() < block.num_parameters(); ++i)
+    CHECK(block.get_parameter_spec(i).name != "pressing_force");
+  auto context = block.CreateDefaultContext();
+  context->FixInputPort(0, Eigen::Vector2d(-0.008, 0.004));  // on the flat surface
+  context->FixInputPort(1, Vector::Constant(1, 0.5));
+  context->FixInputPort(2, Eigen::Vector2d(0.05, 0));
+  for (double f : {12.0, 3.0}) {
+    context->FixInputPort(3, Vector::Constant(1, f));
+    const ConstVectorView wrench = block.get_output_port("wrench").Eval(*context);
+    CHECK(wrench[2] == Approx(f).epsilon(1e-9));  // the surface carries the whole force
+    CHECK(wrench[0] == Approx(-0.3 * f * 0.05 / std::hypot(0.05, 1e-4)).epsilon(1e-6));
+  }
+  context->FixInputPort(3, Vector::Constant(1, 0.0));  // nothing presses: no force
+  CHECK(block.get_output_port("force").Eval(*context)[0] == Approx(0.0).margin(1e-6));
+}
