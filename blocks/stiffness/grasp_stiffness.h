@@ -185,7 +185,9 @@ Eigen::VectorXd ContactForceVariation(const Eigen::MatrixXd& contact_stiffness,
 /// transmitted components, so H^T re-inserts the zero moments).
 Eigen::VectorXd JointTorqueVariation(const HandStiffnessModel& hand,
                                      const Eigen::VectorXd& contact_force_variation);
-/// Gamma_0 of eq 16: the joint torques J^T H^T F_0 of the imposed grasp loads F_0 (h).
+/// Gamma_0 of eq 16: the joint torques J^T H^T F_0 of the imposed grasp loads F_0 (h), the
+/// loads' torques on the joints. The motors that hold the grip apply the opposite, -J^T H^T F_0
+/// (tau = J^T f for the force f = -F_0 each fingertip applies to the object).
 Eigen::VectorXd GraspJointTorques(const HandStiffnessModel& hand,
                                   const Eigen::VectorXd& grasp_loads);
 /// Eq 15: F = F_0 + dF.

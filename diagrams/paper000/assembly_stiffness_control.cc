@@ -198,7 +198,10 @@ StiffnessControlTestData MakeTestData(const StiffnessSubsystem& stiffness) {
     wrench << force, tip.cross(force);
     const StepMaps& m = maps[step - 1];
     data.dgama.time[r] = data.grip.time[r] = table.t[r];
-    data.dgama.values.row(r) = (m.joint_torque * wrench).transpose();
+    // The motors' torque variations: a motor holding the load variation dF (the bolt's on the
+    // fingertips) applies -J^T H^T dF (tau = J^T f for the force f = -dF the fingertip applies;
+    // eq 14 in the paper's sense, where dF is the fingers' force on the object).
+    data.dgama.values.row(r) = -(m.joint_torque * wrench).transpose();
     // The contact loads are the object's on the fingertips in D_i (a, b, c), c the inward
     // normal: the grip force is -F_c, so its variation is -dF_c.
     const Eigen::VectorXd df = m.contact_force * wrench;
@@ -227,8 +230,9 @@ std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
       b.AddNamedSystem<SignalGenerator>("generator", Waveform::kStep, step_options, "deg");
 
   // Amplifier: angle_j = angle_gain_j u; torque_j = torque_gain_j u with torque_gain = Gamma_0 / u
-  // at the step's value, so the torque commands reach the grasp torques Gamma_0 of eq 16 (the
-  // joint torques of the imposed grip F_0, GraspJointTorques) when the hand has closed.
+  // at the step's value, so the torque commands reach the grasp torques Gamma_0 of eq 16 when the
+  // hand has closed: the motor torques that hold the imposed grip F_0 (the bolt's loads on the
+  // fingertips, -kGripForce along each inward normal c), i.e. squeeze the bolt.
   const stiffness::HandStiffnessModel& hand = stiffness->model();
   Eigen::VectorXd grip_loads = Eigen::VectorXd::Zero(hand.num_transmitted());
   for (int i = 0; i < kFingers; ++i) grip_loads[3 * i + 2] = -kGripForce;  // object on fingertip
@@ -237,7 +241,8 @@ std::unique_ptr<Diagram> BuildStiffnessControl(bool with_perturbation) {
   assembly::IndegAmplifierOptions amp;
   amp.channels = kJoints;
   amp.signal_in_degrees = true;
-  amp.torque_gain = gamma0 / u;
+  // Eq 16: the motors' Gamma_0 = J^T H^T (-F_0), tau = J^T f for the force f = -F_0 on the bolt.
+  amp.torque_gain = -gamma0 / u;
   amp.angle_gain.resize(kJoints);
   for (int j = 0; j < kJoints; ++j) amp.angle_gain[j] = kAngleGains[j % kJointsPerFinger];
   auto* amplifier = b.AddNamedSystem<assembly::IndegAmplifier>("amplifier", amp);
@@ -340,14 +345,17 @@ std::vector<KeyFigure> EntryKeyFigures(const SignalLog& log) {
   for (int j = 1; j <= kJointsPerFinger; ++j) {
     const std::string s = std::to_string(j);
     k.push_back({"finger 1 joint " + s + ": RMS angle - angle command",
-                 Rms(LoggedDifference(log, "finger1.angle_" + s, "finger1.angle_command_" + s)), "rad", "",
+                 Rms(LoggedDifference(log, "finger1.angle_" + s, "finger1.angle_command_" + s)),
+                 "rad", "",
                  "the deflection of the joint spring under its torque command and dGama"});
     k.push_back({"finger 1 joint " + s + ": peak |motor torque|",
-                 MaxAbsValue(LoggedSignal(log, "finger1.torque_" + s)), "N*m", "", "Fig 8 (couple)"});
+                 MaxAbsValue(LoggedSignal(log, "finger1.torque_" + s)), "N*m", "",
+                 "Fig 8 (couple)"});
   }
   double grip = 0;
   for (int i = 1; i <= kFingers; ++i)
-    grip = std::max(grip, MaxAbsValue(LoggedSignal(log, "grip_force_variation_" + std::to_string(i))));
+    grip =
+        std::max(grip, MaxAbsValue(LoggedSignal(log, "grip_force_variation_" + std::to_string(i))));
   k.push_back({"peak |grip force variation|", grip, "N", "",
                "Fig 7: eq 13 from the test data's contact force"});
   return k;
@@ -427,9 +435,8 @@ void AddPerturbationStudy(DiagramRegistry* registry) {
       // Same commands and log period in both runs: compare them sample by sample.
       const SampledSignal d_angle = Difference(LoggedSignal(with.log, "finger1.angle_" + s),
                                                LoggedSignal(without.log, "finger1.angle_" + s));
-      const SampledSignal d_torque =
-          Difference(LoggedSignal(with.log, "finger1.torque_" + s),
-                     LoggedSignal(without.log, "finger1.torque_" + s));
+      const SampledSignal d_torque = Difference(LoggedSignal(with.log, "finger1.torque_" + s),
+                                                LoggedSignal(without.log, "finger1.torque_" + s));
       SampledSignal compliance = LoggedSignal(with.log, "finger1.stiffness_" + s);
       for (double& v : compliance.values) v = 1.0 / v;
       const double mean_compliance = TimeAverage(compliance);  // of 1 / K_theta [rad/(N*m)]

@@ -9,12 +9,13 @@
 #include "blocks/sources/dgama_source.h"
 #include "blocks/stiffness/grasp_stiffness.h"
 #include "blocks/stiffness/stiffness_subsystem.h"
-#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 #include "framework/parameter_paths.h"
 #include "framework/simulator.h"
 #include "plants/assembly/finger_motor.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
+#include "plants/assembly/three_finger_hand.h"
 
 using namespace handsim;
 
@@ -162,4 +163,99 @@ TEST_CASE("the hand's fingertip follows the motor angles about the grasp configu
     ++checked;
   }
   CHECK(checked >= 20);
+}
+
+namespace {
+
+// Finger i's inward contact normal in C, by hand from the grasp's geometry: the contact is at
+// kBoltRadius (cos psi_i, sin psi_i, 0) on the bolt's shank, psi_i = 90, 210, 330 deg, so the
+// direction into the bolt is -(cos psi_i, sin psi_i, 0).
+Eigen::Vector3d InwardNormal(int finger) {
+  const double psi = assembly::BoltGraspDimensions::kFingerAzimuths[finger] * M_PI / 180;
+  return -Eigen::Vector3d(std::cos(psi), std::sin(psi), 0);
+}
+
+Eigen::VectorXd TorqueCommands(const Diagram& d, const Context& root) {
+  const System& sum = d.GetSubsystemByName("torque_command");
+  return sum.get_output_port("y").Eval(root.GetSubsystemContext(sum));
+}
+
+// The force fingertip i applies to the held bolt, in C, from its three joint torques: statics of
+// the finger (virtual work) tau = J_i^T H_i^T f_i, J_i the 6 x 3 fingertip Jacobian in D_i,
+// H_i = [I_3 0] (point contact), so f_i = (H_i J_i)^-T tau_i in D_i, rotated to C.
+Eigen::Vector3d FingertipForceOnBolt(const Eigen::VectorXd& tau, int finger) {
+  const stiffness::FingerStiffnessModel f = assembly::ThreeFingerBoltGrasp().fingers[finger];
+  const Eigen::Matrix3d hj = f.jacobian.topRows<3>();
+  const Eigen::Vector3d f_d = hj.transpose().fullPivLu().solve(tau.segment<3>(3 * finger));
+  return f.fingertip_in_object.rotation * f_d;
+}
+
+}  // namespace
+
+TEST_CASE("the grip torques squeeze the held bolt: each fingertip pushes along its inward normal") {
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation");
+  const std::unique_ptr<Diagram> diagram = entry.build();
+  auto context = diagram->CreateDefaultContext();
+  ApplyParameters(ListParameters(*diagram), {{"dgama_scale.K", Scalar(0)}}, context.get());
+  context->SetTime(1.0);  // after the closing step: the commands are Gamma_0 of eq 16
+  const Eigen::VectorXd tau = TorqueCommands(*diagram, *context);
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d f = FingertipForceOnBolt(tau, i), n = InwardNormal(i);
+    INFO("finger " << i << ": force on the bolt " << f.transpose() << " N");
+    CHECK(f.dot(n) > 0.5);  // into the bolt (the grip is 1 N per finger)
+    CHECK((f - f.dot(n) * n).norm() < 1e-9 * f.norm());  // a pure normal squeeze
+    net += f;
+  }
+  CHECK(net.norm() < 1e-9);  // the grip is internal: it does not push the bolt
+}
+
+TEST_CASE("the dGama torques make the fingers press the bolt on the surface with F_C") {
+  // Row 0 of the test data: the bolt at its start on the flat surface, pressed with the test
+  // data's F_C = 10 N (HoleContactParameters' default). The surface pushes the bolt up, along -z
+  // of C (plus friction across z); the fingers hold it there, so their net force on the bolt is
+  // +F_C along z of C (towards the surface), from the motor torques dGama alone.
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation");
+  const std::unique_ptr<Diagram> diagram = entry.build();
+  auto context = diagram->CreateDefaultContext();
+  ApplyParameters(ListParameters(*diagram), {{"amplifier.torque_gain", Matrix::Zero(9, 1)}},
+                  context.get());
+  context->SetTime(0.0);
+  const Eigen::VectorXd tau = TorqueCommands(*diagram, *context);
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) net += FingertipForceOnBolt(tau, i);
+  INFO("net force of the fingertips on the bolt " << net.transpose() << " N");
+  CHECK(net.z() == Approx(10.0).epsilon(1e-6));
+}
+
+TEST_CASE(
+    "with no object the grip torques close the hand: the fingertips move towards each other") {
+  // The fingers start at rest exactly at the grasp configuration (open pose = grasp pose, no
+  // closing angle), with no bolt: the grip torques alone move them.
+  const DiagramEntry& entry = BuiltinDiagrams().Find("assembly_stiffness_control_no_perturbation");
+  const std::unique_ptr<Diagram> diagram = entry.build();
+  auto context = diagram->CreateDefaultContext();
+  const assembly::HandJointVector grasp = assembly::ThreeFingerHandKinematics::GraspJointAngles();
+  ApplyParameters(ListParameters(*diagram),
+                  {{"dgama_scale.K", Scalar(0)},
+                   {"amplifier.angle_gain", Matrix::Zero(9, 1)},
+                   {"open_pose.value", Matrix(grasp)}},
+                  context.get());
+  Simulator simulator(*diagram, std::move(context), entry.simulator);
+  const System& hand = diagram->GetSubsystemByName("hand");
+  const auto tips = [&] {
+    return Eigen::VectorXd(hand.get_output_port("fingertip_positions")
+                               .Eval(simulator.get_context().GetSubsystemContext(hand)));
+  };
+  const Eigen::VectorXd start = tips();
+  simulator.AdvanceTo(0.3);
+  const Eigen::VectorXd end = tips();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d moved = end.segment<3>(3 * i) - start.segment<3>(3 * i);
+    INFO("finger " << i << " moved " << moved.transpose() << " m");
+    CHECK(moved.dot(InwardNormal(i)) > 1e-4);  // more than 0.1 mm into where the bolt was
+    const int j = (i + 1) % 3;
+    CHECK((end.segment<3>(3 * i) - end.segment<3>(3 * j)).norm() <
+          (start.segment<3>(3 * i) - start.segment<3>(3 * j)).norm() - 1e-4);
+  }
 }
