@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -46,6 +47,14 @@ double EdgeContactForce(double pressing_force, double hole_radius, double r) {
   // z = (b / a) sqrt(a^2 - (a - r)^2) = (b / a) sqrt(r (2a - r)). The printed
   // (b / a) r sqrt(2a + r) is not on the ellipse and exceeds F_C before r reaches a.
   return pressing_force / hole_radius * std::sqrt(r * (2 * hole_radius - r));
+}
+
+double EdgeSlope(double hole_radius, double edge_depth, double r) {
+  if (r >= hole_radius) return 0.0;
+  if (r <= 0) return std::numeric_limits<double>::infinity();
+  // The gradient of (a - r)^2 / a^2 + z^2 / h^2 is (-2 (a - r) / a^2, 2 z / h^2): radial over
+  // axial, with z = (h / a) sqrt(r (2a - r)), is (h / a) (a - r) / sqrt(r (2a - r)).
+  return edge_depth / hole_radius * (hole_radius - r) / std::sqrt(r * (2 * hole_radius - r));
 }
 
 double GrooveMisalignment(double rotation, double groove_angle, int groove_count) {

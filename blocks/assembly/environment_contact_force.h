@@ -47,6 +47,15 @@ void CheckHoleContactParameters(const HoleContactParameters& p, const char* who)
 /// Continuous: F_z(a) = F_C.
 double EdgeContactForce(double pressing_force, double hole_radius, double r);
 
+/// The slope of the hole's edge at distance r from the hole centre: eq 17 read as the edge's
+/// geometry, the quarter ellipse (a - r)^2 / a^2 + z^2 / h^2 = 1 of radial semi-axis a (the
+/// hole_radius) and axial semi-axis h (edge_depth [m], >= 0), z = (h / a) sqrt(r (2a - r)) the
+/// height of the edge above the hole centre. Returns the radial component of the ellipse's normal
+/// over its axial component, dz/dr = (h / a) (a - r) / sqrt(r (2a - r)), for 0 < r < a (it grows
+/// as h / sqrt(2 a r) towards the centre, where the profile is vertical), 0 for r >= a (the flat
+/// surface) and +infinity for r <= 0.
+double EdgeSlope(double hole_radius, double edge_depth, double r);
+
 /// The bolt's angular distance from the nearest matching groove position: rotation -
 /// groove_angle wrapped to [-pi / n, pi / n), n = groove_count >= 1.
 double GrooveMisalignment(double rotation, double groove_angle, int groove_count);

@@ -15,7 +15,7 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
   // A value taken from an input, or a term the mode does not have, is not also a parameter
   // (it would do nothing): "stiffness" and "rotational_stiffness" only without the
   // grasp_stiffness input, "hole_position" only without the hole_position input, and the
-  // eq 20 surface's "edge_slope", "hole_radius", "friction_coefficient", "centring_tolerance",
+  // eq 20 surface's "edge_depth", "hole_radius", "friction_coefficient", "centring_tolerance",
   // "alignment_tolerance" and "slip_velocity" only without the environment's inputs.
   const bool eq20 = !environment_input_;
   mass_ = DeclarePositiveParameter("mass", 0.1, "kg", "bolt and fingertips moving with it");
@@ -37,9 +37,9 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
                       "hole centre in the surface frame (origin: the bolt's start)"});
   hole_depth_ = DeclarePositiveParameter("hole_depth", 0.02, "m", "depth of the hole");
   if (eq20)
-    edge_slope_ =
-        DeclareNumericParameter("edge_slope", 1.0, "1", 0, kInfinity,
-                                "lateral push per unsupported pressing force at the edge");
+    edge_depth_ = DeclareNumericParameter(
+        "edge_depth", kDefaultEdgeDepth, "m", 0, kInfinity,
+        "h: axial semi-axis of the edge's elliptic profile (eq 17); 0 is a sharp edge");
   wall_stiffness_ = DeclareNumericParameter("wall_stiffness", 1e4, "N/m", 0, kInfinity,
                                             "lateral stiffness of the hole's wall once in");
   groove_lock_stiffness_ =
@@ -174,8 +174,15 @@ void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdo
     const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
     const Wrench friction =
         ContactWrench(normal * (1 - engaged), p.friction_coefficient, v, p.slip_velocity);
-    const Eigen::Vector2d edge = -param(edge_slope_) * (f_cmd - normal) * (1 - engaged) * rel /
-                                 std::max(r, 0.5 * p.centring_tolerance);
+    // The axial load that eq 20's support does not carry, F_cmd - F_N, rests on the edge, whose
+    // normal turns it into a push towards the centre: the normal's radial over axial component
+    // (EdgeSlope, eq 17's ellipse read as the edge's geometry, semi-axes a and h = edge_depth;
+    // the printed eq 17 has b = F_C, a force, as its axial semi-axis, which gives no slope).
+    // The slope grows as 1/sqrt(r) at the centre: both it and the direction are taken at
+    // max(r, centring_tolerance / 2), so the push falls linearly to 0 inside that radius.
+    const double r_edge = std::max(r, 0.5 * p.centring_tolerance);
+    const Eigen::Vector2d edge = -EdgeSlope(p.hole_radius, param(edge_depth_), r_edge) *
+                                 (f_cmd - normal) * (1 - engaged) * rel / r_edge;
     surface = friction.head<2>() + edge;
     const double centred = 1 - SmoothStep(r / p.centring_tolerance);
     const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);

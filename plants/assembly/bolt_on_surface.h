@@ -10,9 +10,12 @@
 //   F_N = NormalContactForce(hole params with F_C = force_command, p - hole, psi)  (eq 20 + groove)
 //   e = SmoothStep(z / engagement_depth): how far the bolt is in the hole (0 on the surface)
 //   f_friction = Coulomb friction mu (1 - e) F_N against v, regularised below slip_velocity
-//   f_edge = -edge_slope (F_cmd - F_N)(1 - e) (p - hole) / max(r, centring_tolerance / 2): the
-//            part of the pressing force the hole's edge does not carry turns into a push towards
-//            the centre (a chamfer of slope edge_slope); it is what lets a soft grasp centre itself
+//   f_edge = -s(r_e) (F_cmd - F_N)(1 - e) (p - hole) / r_e, r_e = max(r, centring_tolerance / 2):
+//            the part of the pressing force eq 20's support does not carry rests on the hole's
+//            edge, whose normal turns it into a push towards the centre; s is the normal's radial
+//            over axial component for eq 17's ellipse read as the edge's geometry (EdgeSlope:
+//            semi-axes a = hole_radius, h = edge_depth), s = (h / a)(a - r) / sqrt(r (2a - r)).
+//            It is what lets a soft grasp centre itself
 //   f_wall = -wall_stiffness e (p - hole): the hole's wall once the bolt is in
 //   z' = gate F_cmd / insertion_damping until hole_depth, gate = max(centred(r) aligned(psi), e),
 //        centred = 1 - SmoothStep(r / centring_tolerance), aligned = 1 - SmoothStep(|delta| /
@@ -66,18 +69,21 @@ struct BoltOnSurfaceOptions {
 /// Parameters: "mass" [kg] (0, inf) 0.1; "damping_ratio" [1] [0, inf) 0.7; "stiffness" (2)
 /// [N/m] [0, inf) (2000, 2000); "rotational_stiffness" [N*m/rad] [0, inf) 0.05;
 /// "rotational_damping" [N*m*s/rad] (0, inf) 5e-4; "insertion_damping" [N*s/m] (0, inf) 200;
-/// "hole_position" (2) [m]; "hole_depth" [m] (0, inf) 0.02; "edge_slope" [1] [0, inf) 1;
+/// "hole_position" (2) [m]; "hole_depth" [m] (0, inf) 0.02; "edge_depth" [m] [0, inf) 5e-3;
 /// "wall_stiffness" [N/m] [0, inf) 1e4; "groove_lock_stiffness" [N*m/rad] [0, inf) 1;
 /// "engagement_depth" [m] (0, inf) 1e-3; and the hole's "hole_radius", "friction_coefficient",
 /// "centring_tolerance", "groove_count", "groove_angle", "alignment_tolerance", "slip_velocity"
 /// as in EnvironmentContactForce; with environment_force_input "drop_force_ratio" [1] (0, 1] 0.5.
 /// A parameter the block would not use is not declared: "stiffness" and "rotational_stiffness"
 /// not with grasp_stiffness_input, "hole_position" not with hole_position_input, and with
-/// environment_force_input not "edge_slope", "hole_radius", "friction_coefficient",
+/// environment_force_input not "edge_depth", "hole_radius", "friction_coefficient",
 /// "centring_tolerance", "alignment_tolerance", "slip_velocity" (the environment replaces
 /// eq 20; the groove's "groove_angle" and "groove_count" still set the groove lock once in).
 class BoltOnSurface final : public LeafSystem {
  public:
+  /// The default "edge_depth" h [m]: the default hole_radius, a quarter-circle edge profile
+  /// (a chosen value: the paper gives the edge's profile only as an ellipse of semi-axis a).
+  static constexpr double kDefaultEdgeDepth = 5e-3;
   /// Throws DiagramError for contact parameters outside their ranges.
   explicit BoltOnSurface(const BoltOnSurfaceOptions& options = {});
 
@@ -98,7 +104,7 @@ class BoltOnSurface final : public LeafSystem {
   InputPortIndex hole_port_, environment_force_port_, environment_wrench_port_;
   ParameterIndex drop_force_ratio_;
   ParameterIndex mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
-      insertion_damping_, hole_position_, hole_depth_, edge_slope_, wall_stiffness_,
+      insertion_damping_, hole_position_, hole_depth_, edge_depth_, wall_stiffness_,
       groove_lock_stiffness_, engagement_depth_, hole_radius_, friction_coefficient_,
       centring_tolerance_, groove_count_, groove_angle_, alignment_tolerance_, slip_velocity_;
 };

@@ -73,7 +73,7 @@ const LateParameter kLateParameters[] = {
     {"berul_grasp_balloon", "object.radius", 3.0, "the fingers reach the balloon after 0.3 s"},
     // paper 000: the strategy's later phases (edge found, centring, rotation, insertion).
     {"bolt_insertion", "hole.*", 40.0, "the hole is met after the first 0.3 s of search"},
-    {"bolt_insertion", "bolt.edge_slope", 40.0, "the hole's edge is met after 0.3 s"},
+    {"bolt_insertion", "bolt.edge_depth", 40.0, "the hole's edge is met after 0.3 s"},
     {"bolt_insertion", "bolt.alignment_tolerance", 40.0, "the hole is met after 0.3 s"},
     {"bolt_insertion", "bolt.centring_tolerance", 40.0, "the hole is met after 0.3 s"},
     {"bolt_insertion", "bolt.engagement_depth", 40.0, "the bolt goes in after 0.3 s"},

@@ -111,7 +111,7 @@ TEST_CASE("the bolt drops into the hole only when centred with its groove aligne
     BoltOnSurface plant(o);
     Simulator sim(plant, nullptr, Tight());
     Context& c = sim.get_mutable_context();
-    c.SetNumericParameter(Param(plant, "edge_slope"), 0.0);
+    c.SetNumericParameter(Param(plant, "edge_depth"), 0.0);  // a sharp edge
     Fix(&c, Eigen::Vector2d(1e-3, 0), 0, f);
     Vector x0 = Vector::Zero(6);
     x0[BoltOnSurface::kX] = 1e-3;
@@ -148,6 +148,49 @@ TEST_CASE("the bolt drops into the hole only when centred with its groove aligne
     // equilibrium 200 * 1e-3 / (1e4 + 200) from the centre.
     CHECK(s[BoltOnSurface::kX] == Approx(200 * 1e-3 / (1e4 + 200)).epsilon(1e-3));
   }
+}
+
+TEST_CASE("the edge pushes the bolt to the centre by the slope of eq 17's ellipse") {
+  // The bolt at rest on the edge, at distance r from the hole centre along (0.6, 0.8), its
+  // position command where it is (no spring force, no friction at rest): its acceleration is the
+  // edge's push over the mass, -s(r) (F - F_N) (0.6, 0.8) / m, with the profile
+  // (a - r)^2 / a^2 + z^2 / h^2 = 1 (a = 5 mm, h = 2 mm here): s = dz/dr = (h / a)(a - r) /
+  // sqrt(r (2a - r)), and eq 19's F_N = (F / a) sqrt(r (2a - r)). By hand, with q = h / a = 0.4:
+  //   r = a/5:  sqrt(r (2a - r)) = 3a/5,        s = 4q/3,          F_N = 3F/5: push (8/15) q F
+  //   r = a/2:  sqrt(r (2a - r)) = sqrt(3) a/2, s = q / sqrt(3),   F_N = sqrt(3) F/2:
+  //             push q F (1/sqrt(3) - 1/2)
+  //   r = 4a/5: sqrt(r (2a - r)) = 2 sqrt(6) a/5, s = q / (2 sqrt(6)), F_N = 2 sqrt(6) F/5:
+  //             push q F (1 - 2 sqrt(6)/5) / (2 sqrt(6))
+  //   r = 6/5 a: on the flat surface, no push.
+  BoltOnSurfaceOptions o;
+  const double a = o.contact.hole_radius, h = 2e-3, q = h / a, f = 10, m = 0.1;
+  REQUIRE(a == 5e-3);
+  BoltOnSurface plant(o);
+  auto context = plant.CreateDefaultContext();
+  context->SetNumericParameter(Param(plant, "edge_depth"), h);
+  struct Case {
+    double r, push;
+  };
+  const double s6 = std::sqrt(6.0);
+  for (const Case& k :
+       {Case{a / 5, 8.0 / 15 * q * f}, Case{a / 2, q * f * (1 / std::sqrt(3.0) - 0.5)},
+        Case{4 * a / 5, q * f * (1 - 2 * s6 / 5) / (2 * s6)}, Case{1.2 * a, 0.0}}) {
+    INFO("r = " << k.r << " m, push " << k.push << " N");
+    const Eigen::Vector2d p = k.r * Eigen::Vector2d(0.6, 0.8);
+    Fix(context.get(), p, 0, f);
+    Vector x0 = Vector::Zero(6);
+    x0[BoltOnSurface::kX] = p.x();
+    x0[BoltOnSurface::kY] = p.y();
+    context->SetContinuousState(x0);
+    Vector xdot = Vector::Zero(6);
+    plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 6));
+    CHECK(m * xdot[BoltOnSurface::kVx] == Approx(-0.6 * k.push).margin(1e-12));
+    CHECK(m * xdot[BoltOnSurface::kVy] == Approx(-0.8 * k.push).margin(1e-12));
+  }
+  // The slope itself at r = a/5 (radial over axial component of the ellipse's normal), and a
+  // sharp edge (h = 0) that pushes nothing.
+  CHECK(EdgeSlope(a, h, a / 5) == Approx(4 * q / 3));
+  CHECK(EdgeSlope(a, 0.0, a / 5) == 0.0);
 }
 
 TEST_CASE("with the grasp stiffness input the bolt uses G(0,0), G(1,1) and G(5,5)") {
