@@ -4,21 +4,26 @@
 #include <cmath>
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 GfTuner::GfTuner(const GfTunerSettings& s) : period_(s.period), n_(s.samples_above_F_L1) {
-  auto fail = [](const std::string& what, double value) {
-    throw DiagramError("GfTuner: " + what + ", not " + std::to_string(value));
-  };
-  if (!(s.period > 0) || !std::isfinite(s.period))
-    fail("the sample period must be > 0 s and finite", s.period);
-  if (s.samples_above_F_L1 < 1) fail("samples_above_F_L1 (N) must be >= 1", s.samples_above_F_L1);
-  if (!(s.initial_G_f > 0) || !std::isfinite(s.initial_G_f))
-    fail("initial_G_f must be > 0 m/(N*s^2) and finite", s.initial_G_f);
-  if (!(s.F_L1 >= 0) || !std::isfinite(s.F_L1)) fail("F_L1 must be >= 0 N and finite", s.F_L1);
-  if (!(s.F_L2 >= s.F_L1) || !std::isfinite(s.F_L2))
-    fail("F_L2 must be >= F_L1 (" + std::to_string(s.F_L1) + " N) and finite", s.F_L2);
-  if (!(s.decay > 0 && s.decay <= 1)) fail("decay must lie in (0, 1]", s.decay);
+  HANDSIM_THROW_UNLESS(s.period > 0 && std::isfinite(s.period), *this,
+                       "the sample period must be > 0 s and finite, not " + FormatNumber(s.period));
+  HANDSIM_THROW_UNLESS(
+      s.samples_above_F_L1 >= 1, *this,
+      "samples_above_F_L1 (N) must be >= 1, not " + std::to_string(s.samples_above_F_L1));
+  HANDSIM_THROW_UNLESS(
+      s.initial_G_f > 0 && std::isfinite(s.initial_G_f), *this,
+      "initial_G_f must be > 0 m/(N*s^2) and finite, not " + FormatNumber(s.initial_G_f));
+  HANDSIM_THROW_UNLESS(s.F_L1 >= 0 && std::isfinite(s.F_L1), *this,
+                       "F_L1 must be >= 0 N and finite, not " + FormatNumber(s.F_L1));
+  HANDSIM_THROW_UNLESS(s.F_L2 >= s.F_L1 && std::isfinite(s.F_L2), *this,
+                       "F_L2 must be >= F_L1 (" + FormatNumber(s.F_L1) + " N) and finite, not " +
+                           FormatNumber(s.F_L2));
+  HANDSIM_THROW_UNLESS(s.decay > 0 && s.decay <= 1, *this,
+                       "decay must lie in (0, 1], not " + FormatNumber(s.decay));
 
   initial_g_f_ = DeclarePositiveParameter("initial_G_f", s.initial_G_f, "m/(N*s^2)",
                                           "G_f before tuning (large: very compliant)");

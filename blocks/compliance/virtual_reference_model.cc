@@ -3,18 +3,16 @@
 #include <cmath>
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 namespace {
-void RequireFinite(double value, const char* what) {
-  if (!std::isfinite(value))
-    throw DiagramError(std::string("VirtualReferenceModel: ") + what + " must be finite, not " +
-                       std::to_string(value));
-}
+// The static helpers' one check, named by the function that failed.
 void RequirePositive(double value, const char* function, const char* what) {
-  if (!(value > 0) || !std::isfinite(value))
-    throw DiagramError(std::string("VirtualReferenceModel::") + function + ": " + what +
-                       " must be > 0 and finite, not " + std::to_string(value));
+  HANDSIM_THROW_UNLESS(value > 0 && std::isfinite(value),
+                       std::string("VirtualReferenceModel::") + function,
+                       std::string(what) + " must be > 0 and finite, not " + FormatNumber(value));
 }
 }  // namespace
 
@@ -22,17 +20,16 @@ VirtualReferenceModel::VirtualReferenceModel(const ReferenceModelGains& gains, d
                                              double initial_r_r_dot, bool demand_derivative_inputs,
                                              bool G_f_input)
     : with_derivatives_(demand_derivative_inputs) {
-  RequireFinite(initial_r_r, "initial_r_r");
-  RequireFinite(initial_r_r_dot, "initial_r_r_dot");
-  if (!(gains.K_s > 0) || !std::isfinite(gains.K_s))
-    throw DiagramError("VirtualReferenceModel: K_s must be > 0 1/s and finite, not " +
-                       std::to_string(gains.K_s));
-  if (!(gains.K_i > 0) || !std::isfinite(gains.K_i))
-    throw DiagramError("VirtualReferenceModel: K_i must be > 0 1/s^2 and finite, not " +
-                       std::to_string(gains.K_i));
-  if (!G_f_input && (!(gains.G_f >= 0) || !std::isfinite(gains.G_f)))
-    throw DiagramError("VirtualReferenceModel: G_f must be >= 0 m/(N*s^2) and finite, not " +
-                       std::to_string(gains.G_f));
+  HANDSIM_THROW_UNLESS(std::isfinite(initial_r_r), *this,
+                       "initial_r_r must be finite, not " + FormatNumber(initial_r_r));
+  HANDSIM_THROW_UNLESS(std::isfinite(initial_r_r_dot), *this,
+                       "initial_r_r_dot must be finite, not " + FormatNumber(initial_r_r_dot));
+  HANDSIM_THROW_UNLESS(gains.K_s > 0 && std::isfinite(gains.K_s), *this,
+                       "K_s must be > 0 1/s and finite, not " + FormatNumber(gains.K_s));
+  HANDSIM_THROW_UNLESS(gains.K_i > 0 && std::isfinite(gains.K_i), *this,
+                       "K_i must be > 0 1/s^2 and finite, not " + FormatNumber(gains.K_i));
+  HANDSIM_THROW_UNLESS(G_f_input || (gains.G_f >= 0 && std::isfinite(gains.G_f)), *this,
+                       "G_f must be >= 0 m/(N*s^2) and finite, not " + FormatNumber(gains.G_f));
   k_s_ = DeclarePositiveParameter("K_s", gains.K_s, "1/s",
                                   "damping coefficient of the reference model (2 zeta omega_n)");
   k_i_ = DeclarePositiveParameter("K_i", gains.K_i, "1/s^2",
@@ -98,9 +95,8 @@ double VirtualReferenceModel::NaturalFrequency(double K_i) {
 
 double VirtualReferenceModel::DampingRatio(double K_s, double K_i) {
   RequirePositive(K_i, "DampingRatio", "K_i");
-  if (!(K_s >= 0) || !std::isfinite(K_s))
-    throw DiagramError("VirtualReferenceModel::DampingRatio: K_s must be >= 0 and finite, not " +
-                       std::to_string(K_s));
+  HANDSIM_THROW_UNLESS(K_s >= 0 && std::isfinite(K_s), "VirtualReferenceModel::DampingRatio",
+                       "K_s must be >= 0 and finite, not " + FormatNumber(K_s));
   return K_s / (2 * std::sqrt(K_i));
 }
 

@@ -320,6 +320,22 @@ TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsist
   CHECK_THROWS_AS(GfTuner(bad), DiagramError);
 }
 
+TEST_CASE("a block's error prints a tiny value readably and names the block's type") {
+  // std::to_string would print -1e-7 as "-0.000000"; inside the constructor the block has no
+  // name yet, so the message names its C++ type.
+  GfTunerSettings bad;
+  bad.initial_G_f = -1e-7;
+  CHECK_THROWS_WITH(GfTuner(bad),
+                    "handsim::GfTuner: initial_G_f must be > 0 m/(N*s^2) and "
+                    "finite, not -1e-07");
+  bad = {};
+  bad.F_L1 = 0.25;
+  bad.F_L2 = 1.5e-9;
+  CHECK_THROWS_WITH(GfTuner(bad),
+                    "handsim::GfTuner: F_L2 must be >= F_L1 (0.25 N) and finite, "
+                    "not 1.5e-09");
+}
+
 TEST_CASE("with a G_f input the model uses the input's gain and has no G_f parameter") {
   const double r_d = 0.05, force = 0.1, g_f = 0.8, k_s = 4, k_i = 25;
   DiagramBuilder b;
