@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim::assembly {
 namespace {
@@ -11,32 +13,42 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMostGrooves = 1e6;
 
-void Require(bool ok, const char* who, const char* field, const char* allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << who << ": '" << field << "' must be " << allowed << ", not " << value;
-  throw DiagramError(msg.str());
+// One check list for both overloads: `who` is the System (named by path or type) or a function.
+template <typename Who>
+void CheckHoleContact(const HoleContactParameters& p, const Who& who) {
+  const auto not_allowed = [](const char* field, const char* allowed, double value) {
+    return std::string("'") + field + "' must be " + allowed + ", not " + FormatNumber(value);
+  };
+  HANDSIM_THROW_UNLESS(std::isfinite(p.pressing_force) && p.pressing_force >= 0, who,
+                       not_allowed("pressing_force", "finite and >= 0 N", p.pressing_force));
+  HANDSIM_THROW_UNLESS(std::isfinite(p.hole_radius) && p.hole_radius > 0, who,
+                       not_allowed("hole_radius", "finite and > 0 m", p.hole_radius));
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(p.friction_coefficient) && p.friction_coefficient >= 0, who,
+      not_allowed("friction_coefficient", "finite and >= 0", p.friction_coefficient));
+  HANDSIM_THROW_UNLESS(
+      p.centring_tolerance > 0 && p.centring_tolerance <= p.hole_radius, who,
+      not_allowed("centring_tolerance", "in (0, hole_radius] m", p.centring_tolerance));
+  HANDSIM_THROW_UNLESS(p.groove_count >= 1 && p.groove_count <= kMostGrooves, who,
+                       not_allowed("groove_count", "in [1, 1e6]", p.groove_count));
+  HANDSIM_THROW_UNLESS(std::isfinite(p.groove_angle), who,
+                       not_allowed("groove_angle", "finite (rad)", p.groove_angle));
+  // Beyond half the groove period the ramp would never reach F_C: no misalignment is larger.
+  HANDSIM_THROW_UNLESS(
+      p.alignment_tolerance > 0 && p.alignment_tolerance <= kPi / p.groove_count, who,
+      not_allowed("alignment_tolerance", "in (0, pi / groove_count] rad", p.alignment_tolerance));
+  HANDSIM_THROW_UNLESS(std::isfinite(p.slip_velocity) && p.slip_velocity > 0, who,
+                       not_allowed("slip_velocity", "finite and > 0 m/s", p.slip_velocity));
 }
 
 }  // namespace
 
-void CheckHoleContactParameters(const HoleContactParameters& p, const char* who) {
-  Require(std::isfinite(p.pressing_force) && p.pressing_force >= 0, who, "pressing_force",
-          "finite and >= 0 N", p.pressing_force);
-  Require(std::isfinite(p.hole_radius) && p.hole_radius > 0, who, "hole_radius", "finite and > 0 m",
-          p.hole_radius);
-  Require(std::isfinite(p.friction_coefficient) && p.friction_coefficient >= 0, who,
-          "friction_coefficient", "finite and >= 0", p.friction_coefficient);
-  Require(p.centring_tolerance > 0 && p.centring_tolerance <= p.hole_radius, who,
-          "centring_tolerance", "in (0, hole_radius] m", p.centring_tolerance);
-  Require(p.groove_count >= 1 && p.groove_count <= kMostGrooves, who, "groove_count", "in [1, 1e6]",
-          p.groove_count);
-  Require(std::isfinite(p.groove_angle), who, "groove_angle", "finite (rad)", p.groove_angle);
-  // Beyond half the groove period the ramp would never reach F_C: no misalignment is larger.
-  Require(p.alignment_tolerance > 0 && p.alignment_tolerance <= kPi / p.groove_count, who,
-          "alignment_tolerance", "in (0, pi / groove_count] rad", p.alignment_tolerance);
-  Require(std::isfinite(p.slip_velocity) && p.slip_velocity > 0, who, "slip_velocity",
-          "finite and > 0 m/s", p.slip_velocity);
+void CheckHoleContactParameters(const HoleContactParameters& p, const System& who) {
+  CheckHoleContact(p, who);
+}
+
+void CheckHoleContactParameters(const HoleContactParameters& p, std::string_view who) {
+  CheckHoleContact(p, who);
 }
 
 double EdgeContactForce(double pressing_force, double hole_radius, double r) {
@@ -89,7 +101,7 @@ Wrench PaperContactWrench(double normal_force, double friction_coefficient) {
 }
 
 EnvironmentContactForce::EnvironmentContactForce(const HoleContactParameters& p) {
-  CheckHoleContactParameters(p, "EnvironmentContactForce");
+  CheckHoleContactParameters(p, *this);
   pressing_force_ = DeclareNumericParameter("pressing_force", p.pressing_force, "N", 0.0, kInfinity,
                                             "F_C: normal force on the flat surface");
   hole_radius_ = DeclarePositiveParameter("hole_radius", p.hole_radius, "m",

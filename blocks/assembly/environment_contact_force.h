@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <string_view>
 
 #include "framework/leaf_system.h"
 
@@ -38,7 +39,9 @@ struct HoleContactParameters {
 };
 
 /// Throws DiagramError, naming `who` and the field, unless every field is in its range above.
-void CheckHoleContactParameters(const HoleContactParameters& p, const char* who);
+/// A System is named by its path or, inside its constructor, by its C++ type.
+void CheckHoleContactParameters(const HoleContactParameters& p, const System& who);
+void CheckHoleContactParameters(const HoleContactParameters& p, std::string_view who);
 
 /// Eq 19-20 (corrected): the normal force at distance r >= 0 from the hole centre,
 ///   F_C                                  for r >= a   (on the surface),

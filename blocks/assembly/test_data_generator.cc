@@ -3,18 +3,15 @@
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "blocks/assembly/assembly_strategy.h"
+#include "framework/check.h"
 
 namespace handsim::assembly {
 
 namespace {
-
-void Require(bool ok, const char* field, const char* allowed) {
-  if (!ok)
-    throw DiagramError(std::string("GenerateTestData: option ") + field + " must be " + allowed);
-}
 
 // Appends rows while the bolt moves; keeps the current pose.
 class Recorder {
@@ -95,21 +92,25 @@ void LineMinimum(Recorder* rec, Eigen::Vector2d dir, double h) {
 
 TestDataTable GenerateTestData(const TestDataOptions& o, const Eigen::Vector2d& start,
                                double start_rotation) {
-  CheckHoleContactParameters(o.contact, "GenerateTestData");
-  Require(o.contact.pressing_force > 0, "contact.pressing_force", "> 0");
-  Require(o.e_max > 0, "e_max", "> 0");
-  Require(o.square_spacing > 0, "square_spacing", "> 0");
-  Require(o.coarse_step > 0, "coarse_step", "> 0");
-  Require(o.fine_step > 0, "fine_step", "> 0");
-  Require(o.min_step > 0, "min_step", "> 0");
-  Require(o.centre_force_ratio > 0 && o.centre_force_ratio < 1, "centre_force_ratio", "in (0, 1)");
-  Require(o.zero_force_ratio > 0 && o.zero_force_ratio < 1, "zero_force_ratio", "in (0, 1)");
-  Require(o.rotation_step > 0, "rotation_step", "> 0");
-  Require(o.depth_step > 0, "depth_step", "> 0");
-  Require(o.required_depth > 0, "required_depth", "> 0");
-  Require(o.time_step > 0, "time_step", "> 0");
-  Require(o.force_to_torque.rows() == 9 && o.force_to_torque.cols() == 6, "force_to_torque",
-          "9 x 6");
+  constexpr std::string_view kFunction = "GenerateTestData";
+  CheckHoleContactParameters(o.contact, kFunction);
+  HANDSIM_THROW_UNLESS(o.contact.pressing_force > 0, kFunction,
+                       "option contact.pressing_force must be > 0");
+  HANDSIM_THROW_UNLESS(o.e_max > 0, kFunction, "option e_max must be > 0");
+  HANDSIM_THROW_UNLESS(o.square_spacing > 0, kFunction, "option square_spacing must be > 0");
+  HANDSIM_THROW_UNLESS(o.coarse_step > 0, kFunction, "option coarse_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.fine_step > 0, kFunction, "option fine_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.min_step > 0, kFunction, "option min_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.centre_force_ratio > 0 && o.centre_force_ratio < 1, kFunction,
+                       "option centre_force_ratio must be in (0, 1)");
+  HANDSIM_THROW_UNLESS(o.zero_force_ratio > 0 && o.zero_force_ratio < 1, kFunction,
+                       "option zero_force_ratio must be in (0, 1)");
+  HANDSIM_THROW_UNLESS(o.rotation_step > 0, kFunction, "option rotation_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.depth_step > 0, kFunction, "option depth_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.required_depth > 0, kFunction, "option required_depth must be > 0");
+  HANDSIM_THROW_UNLESS(o.time_step > 0, kFunction, "option time_step must be > 0");
+  HANDSIM_THROW_UNLESS(o.force_to_torque.rows() == 9 && o.force_to_torque.cols() == 6, kFunction,
+                       "option force_to_torque must be 9 x 6");
   const double fc = o.contact.pressing_force;
 
   TestDataTable table;

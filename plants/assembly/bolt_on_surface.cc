@@ -10,7 +10,7 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
     : grasp_input_(o.grasp_stiffness_input),
       hole_input_(o.hole_position_input),
       environment_input_(o.environment_force_input) {
-  CheckHoleContactParameters(o.contact, "BoltOnSurface");
+  CheckHoleContactParameters(o.contact, *this);
   const HoleContactParameters& c = o.contact;
   // A value taken from an input, or a term the mode does not have, is not also a parameter
   // (it would do nothing): "stiffness" and "rotational_stiffness" only without the
