@@ -4,15 +4,16 @@
 #include <string>
 #include <utility>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 DiscretePidController::DiscretePidController(const PidGains& gains, double period,
                                              const PidUnits& units)
     : period_(period) {
-  if (!(period > 0) || !std::isfinite(period))
-    throw DiagramError("DiscretePidController: the sample period must be > 0 s and finite, not " +
-                       std::to_string(period));
-  internal::CheckPidGains("DiscretePidController", gains, /*discrete=*/true);
+  HANDSIM_THROW_UNLESS(period > 0 && std::isfinite(period), *this,
+                       "the sample period must be > 0 s and finite, not " + FormatNumber(period));
+  internal::CheckPidGains(*this, gains, /*discrete=*/true);
   std::vector<ParameterSpec> specs = internal::PidParameterSpecs(gains, units, true);
   p_.kp = DeclareNumericParameter(std::move(specs[0]));
   p_.ki = DeclareNumericParameter(std::move(specs[1]));

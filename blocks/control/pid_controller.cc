@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <string>
 #include <utility>
+
+#include "framework/check.h"
 
 namespace handsim {
 
@@ -28,38 +30,35 @@ std::string Per(const std::string& a, const std::string& b) {
   return (a.find('/') != std::string::npos ? "(" + a + ")" : a) + "/" + den;
 }
 
-[[noreturn]] void Fail(const std::string& block, const std::string& field, double value,
-                       const std::string& allowed) {
-  std::ostringstream msg;
-  msg << block << ": gains." << field << " = " << value << " is not allowed; it must be "
-      << allowed;
-  throw DiagramError(msg.str());
-}
-
 }  // namespace
 
-void CheckPidGains(const std::string& block, const PidGains& g, bool discrete) {
-  if (!std::isfinite(g.kp)) Fail(block, "kp", g.kp, "finite");
-  if (!std::isfinite(g.ki)) Fail(block, "ki", g.ki, "finite");
-  if (!std::isfinite(g.kd)) Fail(block, "kd", g.kd, "finite");
+void CheckPidGains(const System& block, const PidGains& g, bool discrete) {
+  const auto not_allowed = [](const char* field, double value, const std::string& allowed) {
+    return std::string("gains.") + field + " = " + FormatNumber(value) +
+           " is not allowed; it must be " + allowed;
+  };
+  HANDSIM_THROW_UNLESS(std::isfinite(g.kp), block, not_allowed("kp", g.kp, "finite"));
+  HANDSIM_THROW_UNLESS(std::isfinite(g.ki), block, not_allowed("ki", g.ki, "finite"));
+  HANDSIM_THROW_UNLESS(std::isfinite(g.kd), block, not_allowed("kd", g.kd, "finite"));
   if (discrete) {
-    if (!(g.tf >= 0) || !std::isfinite(g.tf)) Fail(block, "tf", g.tf, ">= 0 s and finite");
-    if (g.kb != 0)
-      Fail(block, "kb", g.kb,
-           "0: the discrete controller uses clamping anti-windup, not back-calculation");
+    HANDSIM_THROW_UNLESS(g.tf >= 0 && std::isfinite(g.tf), block,
+                         not_allowed("tf", g.tf, ">= 0 s and finite"));
+    HANDSIM_THROW_UNLESS(
+        g.kb == 0, block,
+        not_allowed("kb", g.kb,
+                    "0: the discrete controller uses clamping anti-windup, not back-calculation"));
   } else {
-    if (!(g.tf > 0) || !std::isfinite(g.tf)) Fail(block, "tf", g.tf, "> 0 s and finite");
-    if (!(g.kb >= 0) || !std::isfinite(g.kb)) Fail(block, "kb", g.kb, ">= 0 1/s and finite");
+    HANDSIM_THROW_UNLESS(g.tf > 0 && std::isfinite(g.tf), block,
+                         not_allowed("tf", g.tf, "> 0 s and finite"));
+    HANDSIM_THROW_UNLESS(g.kb >= 0 && std::isfinite(g.kb), block,
+                         not_allowed("kb", g.kb, ">= 0 1/s and finite"));
   }
-  if (std::isnan(g.u_min) || g.u_min == kInfinity)
-    Fail(block, "u_min", g.u_min, "a number below +inf");
-  if (std::isnan(g.u_max) || g.u_max == -kInfinity)
-    Fail(block, "u_max", g.u_max, "a number above -inf");
-  if (!(g.u_min <= g.u_max)) {
-    std::ostringstream allowed;
-    allowed << "<= u_max = " << g.u_max;
-    Fail(block, "u_min", g.u_min, allowed.str());
-  }
+  HANDSIM_THROW_UNLESS(!std::isnan(g.u_min) && g.u_min != kInfinity, block,
+                       not_allowed("u_min", g.u_min, "a number below +inf"));
+  HANDSIM_THROW_UNLESS(!std::isnan(g.u_max) && g.u_max != -kInfinity, block,
+                       not_allowed("u_max", g.u_max, "a number above -inf"));
+  HANDSIM_THROW_UNLESS(g.u_min <= g.u_max, block,
+                       not_allowed("u_min", g.u_min, "<= u_max = " + FormatNumber(g.u_max)));
 }
 
 std::vector<ParameterSpec> PidParameterSpecs(const PidGains& g, const PidUnits& units,
@@ -86,7 +85,7 @@ std::vector<ParameterSpec> PidParameterSpecs(const PidGains& g, const PidUnits& 
 }  // namespace internal
 
 PidController::PidController(const PidGains& gains, const PidUnits& units) {
-  internal::CheckPidGains("PidController", gains, /*discrete=*/false);
+  internal::CheckPidGains(*this, gains, /*discrete=*/false);
   std::vector<ParameterSpec> specs = internal::PidParameterSpecs(gains, units, false);
   p_.kp = DeclareNumericParameter(std::move(specs[0]));
   p_.ki = DeclareNumericParameter(std::move(specs[1]));

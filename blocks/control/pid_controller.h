@@ -38,9 +38,9 @@ namespace internal {
 struct PidParameterIndices {
   ParameterIndex kp, ki, kd, tf, u_min, u_max, kb;
 };
-/// Checks `gains` for `block` ("PidController" or "DiscretePidController"); throws DiagramError
-/// naming the offending field.
-void CheckPidGains(const std::string& block, const PidGains& gains, bool discrete);
+/// Checks `gains` for `block` (a PidController or DiscretePidController, usually *this in its
+/// constructor); throws DiagramError naming the block and the offending field.
+void CheckPidGains(const System& block, const PidGains& gains, bool discrete);
 /// The parameter specs (Kp, Ki, Kd, Tf, u_min, u_max, and Kb unless discrete), in that order.
 std::vector<ParameterSpec> PidParameterSpecs(const PidGains& gains, const PidUnits& units,
                                              bool discrete);
