@@ -1,36 +1,18 @@
 #include "blocks/math/saturation.h"
 
-#include <sstream>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim {
-namespace {
-
-void CheckLimits(const Vector& lower, const Vector& upper) {
-  if (lower.size() != upper.size() || lower.size() == 0) {
-    std::ostringstream msg;
-    msg << "Saturation: lower and upper must have the same size >= 1, not " << lower.size()
-        << " and " << upper.size();
-    throw DiagramError(msg.str());
-  }
-  for (Eigen::Index i = 0; i < lower.size(); ++i) {
-    // Written so that NaN fails too.
-    if (!(lower[i] <= upper[i])) {
-      std::ostringstream msg;
-      msg << "Saturation: lower must be <= upper, but element " << i << " has lower = " << lower[i]
-          << " and upper = " << upper[i];
-      throw DiagramError(msg.str());
-    }
-  }
-}
-
-}  // namespace
 
 Saturation::Saturation(double lower, double upper, int size, std::string unit)
     : scalar_limits_(true) {
-  if (size < 1) {
-    throw DiagramError("Saturation: size must be >= 1, not " + std::to_string(size));
-  }
-  CheckLimits(Vector::Constant(1, lower), Vector::Constant(1, upper));
+  HANDSIM_THROW_UNLESS(size >= 1, *this, "size must be >= 1, not " + std::to_string(size));
+  // Written so that NaN fails too.
+  HANDSIM_THROW_UNLESS(lower <= upper, *this,
+                       "lower must be <= upper, but element 0 has lower = " + FormatNumber(lower) +
+                           " and upper = " + FormatNumber(upper));
   lower_ = DeclareNumericParameter("lower", lower, unit, -kInfinity, kInfinity,
                                    "smallest output, for every element");
   upper_ = DeclareNumericParameter("upper", upper, unit, -kInfinity, kInfinity,
@@ -41,7 +23,15 @@ Saturation::Saturation(double lower, double upper, int size, std::string unit)
 
 Saturation::Saturation(const Vector& lower, const Vector& upper, std::string unit)
     : scalar_limits_(false) {
-  CheckLimits(lower, upper);
+  HANDSIM_THROW_UNLESS(lower.size() == upper.size() && lower.size() != 0, *this,
+                       "lower and upper must have the same size >= 1, not " +
+                           std::to_string(lower.size()) + " and " + std::to_string(upper.size()));
+  for (Eigen::Index i = 0; i < lower.size(); ++i)
+    // Written so that NaN fails too.
+    HANDSIM_THROW_UNLESS(lower[i] <= upper[i], *this,
+                         "lower must be <= upper, but element " + std::to_string(i) +
+                             " has lower = " + FormatNumber(lower[i]) +
+                             " and upper = " + FormatNumber(upper[i]));
   lower_ = DeclareNumericParameter(
       {"lower", lower, unit, -kInfinity, kInfinity, "smallest output, per element"});
   upper_ = DeclareNumericParameter(
@@ -59,10 +49,8 @@ void Saturation::CalcOutput(const Context& context, VectorView y) const {
   // crossed is a mistake to report, not to clip silently to one of them.
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     if (!(lower[i] <= upper[i])) {
-      std::ostringstream msg;
-      msg << "Saturation '" << path() << "': parameter lower = " << lower[i]
-          << " is above upper = " << upper[i];
-      throw SimulationError(msg.str());
+      throw SimulationError("Saturation '" + path() + "': parameter lower = " +
+                            FormatNumber(lower[i]) + " is above upper = " + FormatNumber(upper[i]));
     }
   }
   if (scalar_limits_) {
