@@ -2,53 +2,57 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim::assembly {
 namespace {
 
 enum StateIndex { kCurrent = 0, kAngle = 1, kSpeed = 2 };
 
-void Require(bool ok, const char* who, const char* field, const char* allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << who << ": '" << field << "' must be " << allowed << ", not " << value;
-  throw DiagramError(msg.str());
-}
-
 // The checks of the motor-model fields that FingerMotor and FingerJointServo share.
-void CheckMotorModel(const FingerMotorParameters& p, const char* who) {
-  Require(p.resistance > 0 && p.resistance <= 1e6, who, "resistance", "in (0, 1e6] ohm",
-          p.resistance);
-  Require(p.torque_constant > 0 && p.torque_constant <= 100, who, "torque_constant",
-          "in (0, 100] N*m/A", p.torque_constant);
-  Require(p.back_emf_constant > 0 && p.back_emf_constant <= 100, who, "back_emf_constant",
-          "in (0, 100] V*s/rad", p.back_emf_constant);
-  Require(p.gear_ratio > 0 && p.gear_ratio <= 1e5, who, "gear_ratio", "in (0, 1e5]", p.gear_ratio);
-  Require(p.gear_efficiency > 0 && p.gear_efficiency <= 1, who, "gear_efficiency", "in (0, 1]",
-          p.gear_efficiency);
+void CheckMotorModel(const FingerMotorParameters& p, const System& who) {
+  HANDSIM_THROW_UNLESS(p.resistance > 0 && p.resistance <= 1e6, who,
+                       "'resistance' must be in (0, 1e6] ohm, not " + FormatNumber(p.resistance));
+  HANDSIM_THROW_UNLESS(
+      p.torque_constant > 0 && p.torque_constant <= 100, who,
+      "'torque_constant' must be in (0, 100] N*m/A, not " + FormatNumber(p.torque_constant));
+  HANDSIM_THROW_UNLESS(
+      p.back_emf_constant > 0 && p.back_emf_constant <= 100, who,
+      "'back_emf_constant' must be in (0, 100] V*s/rad, not " + FormatNumber(p.back_emf_constant));
+  HANDSIM_THROW_UNLESS(p.gear_ratio > 0 && p.gear_ratio <= 1e5, who,
+                       "'gear_ratio' must be in (0, 1e5], not " + FormatNumber(p.gear_ratio));
+  HANDSIM_THROW_UNLESS(
+      p.gear_efficiency > 0 && p.gear_efficiency <= 1, who,
+      "'gear_efficiency' must be in (0, 1], not " + FormatNumber(p.gear_efficiency));
 }
 
 }  // namespace
 
 FingerMotor::FingerMotor(const FingerMotorParameters& p) : defaults_(p) {
-  constexpr const char* kWho = "FingerMotor";
-  CheckMotorModel(p, kWho);
-  Require(p.inductance > 0 && p.inductance <= 10, kWho, "inductance", "in (0, 10] H", p.inductance);
-  Require(p.rotor_inertia >= 0 && p.rotor_inertia <= 100, kWho, "rotor_inertia",
-          "in [0, 100] kg*m^2", p.rotor_inertia);
-  Require(p.motor_damping >= 0 && p.motor_damping <= 1e3, kWho, "motor_damping",
-          "in [0, 1e3] N*m*s/rad", p.motor_damping);
-  Require(p.load_inertia >= 0 && p.load_inertia <= 100, kWho, "load_inertia", "in [0, 100] kg*m^2",
-          p.load_inertia);
-  Require(p.load_damping >= 0 && p.load_damping <= 1e6, kWho, "load_damping",
-          "in [0, 1e6] N*m*s/rad", p.load_damping);
+  CheckMotorModel(p, *this);
+  HANDSIM_THROW_UNLESS(p.inductance > 0 && p.inductance <= 10, *this,
+                       "'inductance' must be in (0, 10] H, not " + FormatNumber(p.inductance));
+  HANDSIM_THROW_UNLESS(
+      p.rotor_inertia >= 0 && p.rotor_inertia <= 100, *this,
+      "'rotor_inertia' must be in [0, 100] kg*m^2, not " + FormatNumber(p.rotor_inertia));
+  HANDSIM_THROW_UNLESS(
+      p.motor_damping >= 0 && p.motor_damping <= 1e3, *this,
+      "'motor_damping' must be in [0, 1e3] N*m*s/rad, not " + FormatNumber(p.motor_damping));
+  HANDSIM_THROW_UNLESS(
+      p.load_inertia >= 0 && p.load_inertia <= 100, *this,
+      "'load_inertia' must be in [0, 100] kg*m^2, not " + FormatNumber(p.load_inertia));
+  HANDSIM_THROW_UNLESS(
+      p.load_damping >= 0 && p.load_damping <= 1e6, *this,
+      "'load_damping' must be in [0, 1e6] N*m*s/rad, not " + FormatNumber(p.load_damping));
   const double reflected = p.load_inertia + p.gear_ratio * p.gear_ratio * p.rotor_inertia;
-  Require(reflected > 0, kWho, "load_inertia + gear_ratio^2 rotor_inertia", "> 0 kg*m^2",
-          reflected);
-  Require(std::isfinite(p.initial_current) && std::isfinite(p.initial_angle) &&
-              std::isfinite(p.initial_speed),
-          kWho, "initial state", "finite", 0.0);
+  HANDSIM_THROW_UNLESS(reflected > 0, *this,
+                       "'load_inertia + gear_ratio^2 rotor_inertia' must be > 0 kg*m^2, not " +
+                           FormatNumber(reflected));
+  HANDSIM_THROW_UNLESS(std::isfinite(p.initial_current) && std::isfinite(p.initial_angle) &&
+                           std::isfinite(p.initial_speed),
+                       *this, "'initial state' must be finite, not 0");
 
   resistance_ =
       DeclarePositiveParameter("resistance", p.resistance, "ohm", "R: armature resistance", 1e6);
@@ -151,11 +155,12 @@ void FingerMotor::CalcTorque(const Context& context, VectorView y) const {
 
 FingerJointServo::FingerJointServo(const FingerMotorParameters& motor,
                                    const FingerJointServoOptions& o) {
-  constexpr const char* kWho = "FingerJointServo";
-  CheckMotorModel(motor, kWho);
-  Require(o.damping >= 0 && o.damping <= 1e6, kWho, "damping", "in [0, 1e6] N*m*s/rad", o.damping);
-  Require(o.supply_voltage > 0 && o.supply_voltage <= 1e4, kWho, "supply_voltage", "in (0, 1e4] V",
-          o.supply_voltage);
+  CheckMotorModel(motor, *this);
+  HANDSIM_THROW_UNLESS(o.damping >= 0 && o.damping <= 1e6, *this,
+                       "'damping' must be in [0, 1e6] N*m*s/rad, not " + FormatNumber(o.damping));
+  HANDSIM_THROW_UNLESS(
+      o.supply_voltage > 0 && o.supply_voltage <= 1e4, *this,
+      "'supply_voltage' must be in (0, 1e4] V, not " + FormatNumber(o.supply_voltage));
   resistance_ =
       DeclarePositiveParameter("resistance", motor.resistance, "ohm", "R of the motor model", 1e6);
   torque_constant_ = DeclarePositiveParameter("torque_constant", motor.torque_constant, "N*m/A",

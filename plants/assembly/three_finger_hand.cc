@@ -1,8 +1,10 @@
 #include "plants/assembly/three_finger_hand.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim::assembly {
 namespace {
@@ -18,18 +20,6 @@ constexpr double kMaxElasticModulus = 1e13;  // [Pa]: above any solid (diamond ~
 // can only be reached if ThreeFingerBoltGrasp's l1 is vertical too.
 static_assert(Dimensions::kLinkInclinations[0] == 0,
               "ThreeFingerHand assumes l1 parallel to the bolt axis in ThreeFingerBoltGrasp");
-
-// `field` (optionally indexed) must satisfy `ok`; the message is built only on failure so that
-// validating a good geometry allocates nothing.
-void Require(bool ok, const char* who, const char* field, int index, const char* allowed,
-             double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << who << ": '" << field;
-  if (index >= 0) msg << "[" << index << "]";
-  msg << "' must be " << allowed << ", not " << value;
-  throw DiagramError(msg.str());
-}
 
 bool InHalfOpen(double x, double max) { return x > 0 && x <= max; }
 
@@ -48,29 +38,43 @@ void AbductedAxes(const Eigen::Vector3d& e_t, double q1, Eigen::Vector3d* z_turn
   *e_t_turned = c * e_t - s * z;
 }
 
+// The checks of Validate, for either kind of `who` (a System or a name); each message is built
+// only on failure so that validating a good geometry allocates nothing.
+template <typename Who>
+void ValidateGeometry(const ThreeFingerHandGeometry& g, const Who& who) {
+  const auto not_allowed = [](const char* field, int index, const char* allowed, double value) {
+    return std::string("'") + field + (index >= 0 ? "[" + std::to_string(index) + "]" : "") +
+           "' must be " + allowed + ", not " + FormatNumber(value);
+  };
+  for (int k = 0; k < kFingerJoints; ++k)
+    HANDSIM_THROW_UNLESS(InHalfOpen(g.link_lengths[k], kMaxLinkLength), who,
+                         not_allowed("link_lengths", k, "in (0, 1] m", g.link_lengths[k]));
+  for (int i = 0; i < kHandFingers; ++i) {
+    HANDSIM_THROW_UNLESS(std::isfinite(g.finger_azimuths[i]), who,
+                         not_allowed("finger_azimuths", i, "finite (rad)", g.finger_azimuths[i]));
+    for (int j = 0; j < 3; ++j)
+      HANDSIM_THROW_UNLESS(
+          std::isfinite(g.finger_roots[i][j]), who,
+          not_allowed("finger_roots", i, "finite in every component (m)", g.finger_roots[i][j]));
+  }
+  HANDSIM_THROW_UNLESS(InHalfOpen(g.link_diameter, kMaxLinkDiameter), who,
+                       not_allowed("link_diameter", -1, "in (0, 0.1] m", g.link_diameter));
+  HANDSIM_THROW_UNLESS(InHalfOpen(g.youngs_modulus, kMaxElasticModulus), who,
+                       not_allowed("youngs_modulus", -1, "in (0, 1e13] Pa", g.youngs_modulus));
+  HANDSIM_THROW_UNLESS(InHalfOpen(g.shear_modulus, kMaxElasticModulus), who,
+                       not_allowed("shear_modulus", -1, "in (0, 1e13] Pa", g.shear_modulus));
+  HANDSIM_THROW_UNLESS(
+      g.contact == stiffness::ContactType::kPointWithFriction ||
+          g.contact == stiffness::ContactType::kRigid,
+      who,
+      not_allowed("contact", -1, "kPointWithFriction or kRigid", static_cast<double>(g.contact)));
+}
+
 }  // namespace
 
-void ThreeFingerHandGeometry::Validate(const char* who) const {
-  for (int k = 0; k < kFingerJoints; ++k)
-    Require(InHalfOpen(link_lengths[k], kMaxLinkLength), who, "link_lengths", k, "in (0, 1] m",
-            link_lengths[k]);
-  for (int i = 0; i < kHandFingers; ++i) {
-    Require(std::isfinite(finger_azimuths[i]), who, "finger_azimuths", i, "finite (rad)",
-            finger_azimuths[i]);
-    for (int j = 0; j < 3; ++j)
-      Require(std::isfinite(finger_roots[i][j]), who, "finger_roots", i,
-              "finite in every component (m)", finger_roots[i][j]);
-  }
-  Require(InHalfOpen(link_diameter, kMaxLinkDiameter), who, "link_diameter", -1, "in (0, 0.1] m",
-          link_diameter);
-  Require(InHalfOpen(youngs_modulus, kMaxElasticModulus), who, "youngs_modulus", -1,
-          "in (0, 1e13] Pa", youngs_modulus);
-  Require(InHalfOpen(shear_modulus, kMaxElasticModulus), who, "shear_modulus", -1,
-          "in (0, 1e13] Pa", shear_modulus);
-  Require(contact == stiffness::ContactType::kPointWithFriction ||
-              contact == stiffness::ContactType::kRigid,
-          who, "contact", -1, "kPointWithFriction or kRigid", static_cast<double>(contact));
-}
+void ThreeFingerHandGeometry::Validate(const char* who) const { ValidateGeometry(*this, who); }
+
+void ThreeFingerHandGeometry::Validate(const System& who) const { ValidateGeometry(*this, who); }
 
 std::array<Eigen::Vector3d, kHandFingers> ThreeFingerHandGeometry::BoltGraspFingerRoots() {
   std::array<Eigen::Vector3d, kHandFingers> roots;
@@ -213,7 +217,7 @@ stiffness::HandStiffnessModel ThreeFingerHandKinematics::StiffnessModel(
 }
 
 ThreeFingerHand::ThreeFingerHand(const ThreeFingerHandGeometry& geometry) : geometry_(geometry) {
-  geometry_.Validate("ThreeFingerHand");
+  geometry_.Validate(*this);
   const char* const names[kFingerJoints] = {"l1", "l2", "l3"};
   const char* const descriptions[kFingerJoints] = {
       "length of link 1 of every finger (joint 1 to joint 2)",

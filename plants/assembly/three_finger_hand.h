@@ -25,8 +25,8 @@
 #include <numbers>
 
 #include "blocks/stiffness/grasp_stiffness.h"
-#include "plants/assembly/three_finger_bolt_grasp.h"
 #include "framework/leaf_system.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 
 namespace handsim::assembly {
 
@@ -66,8 +66,10 @@ struct ThreeFingerHandGeometry {
   stiffness::ContactType contact = stiffness::ContactType::kPointWithFriction;
 
   /// Throws DiagramError naming `who`, the field, its unit and valid range for a value outside
-  /// the ranges above. Allocates nothing when every field is valid.
+  /// the ranges above. Allocates nothing when every field is valid. A System `who` (a block
+  /// checking its geometry, usually *this) is named by its path or C++ type.
   void Validate(const char* who = "ThreeFingerHandGeometry") const;
+  void Validate(const System& who) const;
 
   /// Finger i's joint 1 in ThreeFingerBoltGrasp: reached from its contact point
   /// kBoltRadius e_r by walking back along l3, l2, l1 at the grasp inclinations.

@@ -2,17 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
-
-void Require(bool ok, const char* field, const char* allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "GraspedObject: parameter '" << field << "' must be " << allowed << ", not " << value;
-  throw DiagramError(msg.str());
-}
 
 // x^n for x > 0; the exponents of the factory objects (linear, Hertz) without std::pow, which
 // was most of the contact law's time. x * sqrt(x) is within an ulp or so of pow(x, 1.5).
@@ -41,14 +36,23 @@ double StaticPenetration(const GraspedObjectParameters& p, double force) {
 }
 
 GraspedObject::GraspedObject(const GraspedObjectParameters& p) {
-  Require(p.radius > 0 && p.radius <= 1, "radius", "in (0, 1] m", p.radius);
-  Require(p.pad_radius >= 0 && p.pad_radius <= 0.1, "pad_radius", "in [0, 0.1] m", p.pad_radius);
-  Require(p.stiffness > 0 && p.stiffness <= 1e8, "stiffness", "in (0, 1e8] N/m", p.stiffness);
-  Require(p.reference_penetration > 0 && p.reference_penetration <= 0.1, "reference_penetration",
-          "in (0, 0.1] m", p.reference_penetration);
+  HANDSIM_THROW_UNLESS(p.radius > 0 && p.radius <= 1, *this,
+                       "parameter 'radius' must be in (0, 1] m, not " + FormatNumber(p.radius));
+  HANDSIM_THROW_UNLESS(
+      p.pad_radius >= 0 && p.pad_radius <= 0.1, *this,
+      "parameter 'pad_radius' must be in [0, 0.1] m, not " + FormatNumber(p.pad_radius));
+  HANDSIM_THROW_UNLESS(
+      p.stiffness > 0 && p.stiffness <= 1e8, *this,
+      "parameter 'stiffness' must be in (0, 1e8] N/m, not " + FormatNumber(p.stiffness));
+  HANDSIM_THROW_UNLESS(p.reference_penetration > 0 && p.reference_penetration <= 0.1, *this,
+                       "parameter 'reference_penetration' must be in (0, 0.1] m, not " +
+                           FormatNumber(p.reference_penetration));
   // n < 1 would give an infinite slope at first touch (a stiff, ill-posed start of contact).
-  Require(p.exponent >= 1 && p.exponent <= 3, "exponent", "in [1, 3]", p.exponent);
-  Require(p.damping >= 0 && p.damping <= 1e4, "damping", "in [0, 1e4] s/m", p.damping);
+  HANDSIM_THROW_UNLESS(p.exponent >= 1 && p.exponent <= 3, *this,
+                       "parameter 'exponent' must be in [1, 3], not " + FormatNumber(p.exponent));
+  HANDSIM_THROW_UNLESS(
+      p.damping >= 0 && p.damping <= 1e4, *this,
+      "parameter 'damping' must be in [0, 1e4] s/m, not " + FormatNumber(p.damping));
   radius_ = DeclarePositiveParameter("radius", p.radius, "m", "radius R of the sphere", 1.0);
   pad_radius_ = DeclareNumericParameter("pad_radius", p.pad_radius, "m", 0.0, 0.1,
                                         "radius of the fingertip pad; touch at r = R + pad");

@@ -1,9 +1,10 @@
 #include "plants/berul/pressure_sensor.h"
 
 #include <cmath>
-#include <sstream>
+#include <string>
 
 #include "blocks/sources/signal_generator.h"
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
@@ -11,24 +12,21 @@ namespace {
 // Seeds are double parameters, which hold every integer up to 2^53 exactly.
 constexpr double kLargestSeed = 9007199254740992.0;
 
-void Require(bool ok, const char* field, const char* allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "PressureSensor: parameter '" << field << "' must be " << allowed << ", not " << value;
-  throw DiagramError(msg.str());
-}
-
 }  // namespace
 
 PressureSensor::PressureSensor(const PressureSensorParameters& p)
     : sample_period_(p.sample_period) {
-  Require(std::isfinite(p.sample_period) && p.sample_period > 0, "sample_period",
-          "finite and > 0 s", p.sample_period);
-  Require(std::isfinite(p.gain) && p.gain > 0, "gain", "finite and > 0 N/V", p.gain);
-  Require(std::isfinite(p.noise_std) && p.noise_std >= 0, "noise_std", "finite and >= 0 V",
-          p.noise_std);
-  Require(static_cast<double>(p.seed) <= kLargestSeed, "seed", "<= 2^53",
-          static_cast<double>(p.seed));
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(p.sample_period) && p.sample_period > 0, *this,
+      "parameter 'sample_period' must be finite and > 0 s, not " + FormatNumber(p.sample_period));
+  HANDSIM_THROW_UNLESS(std::isfinite(p.gain) && p.gain > 0, *this,
+                       "parameter 'gain' must be finite and > 0 N/V, not " + FormatNumber(p.gain));
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(p.noise_std) && p.noise_std >= 0, *this,
+      "parameter 'noise_std' must be finite and >= 0 V, not " + FormatNumber(p.noise_std));
+  HANDSIM_THROW_UNLESS(
+      static_cast<double>(p.seed) <= kLargestSeed, *this,
+      "parameter 'seed' must be <= 2^53, not " + FormatNumber(static_cast<double>(p.seed)));
   gain_ = DeclarePositiveParameter("gain", p.gain, "N/V", "force per output volt");
   noise_std_ = DeclareNumericParameter("noise_std", p.noise_std, "V", 0.0, kInfinity,
                                        "standard deviation of the output noise");
