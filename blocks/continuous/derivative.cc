@@ -4,13 +4,15 @@
 #include <limits>
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 Derivative::Derivative(double tau, int size) {
-  if (!(tau > 0) || !std::isfinite(tau))
-    throw DiagramError("Derivative: the filter time constant tau must be > 0 s and finite, not " +
-                       std::to_string(tau));
-  if (size < 1) throw DiagramError("Derivative: size must be >= 1, not " + std::to_string(size));
+  HANDSIM_THROW_UNLESS(
+      tau > 0 && std::isfinite(tau), *this,
+      "the filter time constant tau must be > 0 s and finite, not " + FormatNumber(tau));
+  HANDSIM_THROW_UNLESS(size >= 1, *this, "size must be >= 1, not " + std::to_string(size));
   tau_ = DeclarePositiveParameter("tau", tau, "s",
                                   "time constant of the derivative filter s/(tau s + 1)");
   DeclareVectorInputPort("u", size);

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <sstream>
+#include <string>
 
 #include "framework/check.h"
 #include "learning/teaching_stiffness.h"
@@ -14,10 +14,9 @@ namespace {
 constexpr const char* kBlock = "PerturbationInterface";
 
 void RequireOption(bool ok, const char* option, const std::string& allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "option '" << option << "' must be " << allowed << ", not " << value;
-  ThrowDiagramError(kBlock, msg.str());
+  HANDSIM_THROW_UNLESS(
+      ok, kBlock,
+      std::string("option '") + option + "' must be " + allowed + ", not " + FormatNumber(value));
 }
 
 // The options are checked here, before BandPassFilter sees them, so that errors name this block.

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
+#include <string>
+
+#include "framework/check.h"
 
 namespace handsim {
 namespace {
@@ -46,14 +48,6 @@ double FirstTimeAfterEdge(double t, double t_edge, const After& after) {
 // The fractional part in [0, 1), also for negative arguments.
 double Fraction(double x) { return x - std::floor(x); }
 
-void Require(bool ok, Waveform waveform, const char* option, const char* allowed, double value) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "SignalGenerator (" << WaveformName(waveform) << "): option '" << option << "' must be "
-      << allowed << ", not " << value;
-  throw DiagramError(msg.str());
-}
-
 }  // namespace
 
 const char* WaveformName(Waveform waveform) {
@@ -84,50 +78,67 @@ SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions
   const bool phased = waveform == Waveform::kSine || waveform == Waveform::kSquare ||
                       waveform == Waveform::kSawtooth || waveform == Waveform::kChirp;
   const bool random = waveform == Waveform::kRandom;
+  // "(sine) ", the waveform that an error's option belongs to.
+  const auto kind = [waveform] { return std::string("(") + WaveformName(waveform) + ") "; };
 
-  Require(std::isfinite(o.amplitude), waveform, "amplitude", "finite", o.amplitude);
-  Require(!random || o.amplitude >= 0, waveform, "amplitude", ">= 0 (it is the standard deviation)",
-          o.amplitude);
-  Require(std::isfinite(o.offset), waveform, "offset", "finite", o.offset);
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(o.amplitude), *this,
+      kind() + "option 'amplitude' must be finite, not " + FormatNumber(o.amplitude));
+  HANDSIM_THROW_UNLESS(!random || o.amplitude >= 0, *this,
+                       kind() +
+                           "option 'amplitude' must be >= 0 (it is the standard deviation), not " +
+                           FormatNumber(o.amplitude));
+  HANDSIM_THROW_UNLESS(std::isfinite(o.offset), *this,
+                       kind() + "option 'offset' must be finite, not " + FormatNumber(o.offset));
   amplitude_ = DeclareNumericParameter(
       "amplitude", o.amplitude, unit, random ? 0.0 : -kInfinity, kInfinity,
       random ? "standard deviation of the output" : "peak deviation of the output from offset");
   offset_ = DeclareNumericParameter("offset", o.offset, unit, -kInfinity, kInfinity,
                                     "constant added to the waveform");
   if (periodic) {
-    Require(std::isfinite(o.frequency) && o.frequency >= 0, waveform, "frequency",
-            "finite and >= 0 Hz", o.frequency);
+    HANDSIM_THROW_UNLESS(
+        std::isfinite(o.frequency) && o.frequency >= 0, *this,
+        kind() + "option 'frequency' must be finite and >= 0 Hz, not " + FormatNumber(o.frequency));
     frequency_ = DeclareNumericParameter("frequency", o.frequency, "Hz", 0.0, kInfinity,
                                          "cycles per second");
   }
   if (phased) {
-    Require(std::isfinite(o.phase), waveform, "phase", "finite (rad)", o.phase);
+    HANDSIM_THROW_UNLESS(
+        std::isfinite(o.phase), *this,
+        kind() + "option 'phase' must be finite (rad), not " + FormatNumber(o.phase));
     phase_ =
         DeclareNumericParameter("phase", o.phase, "rad", -kInfinity, kInfinity, "phase at t = 0");
   }
   switch (waveform) {
     case Waveform::kStep:
-      Require(std::isfinite(o.step_time), waveform, "step_time", "finite (s)", o.step_time);
+      HANDSIM_THROW_UNLESS(
+          std::isfinite(o.step_time), *this,
+          kind() + "option 'step_time' must be finite (s), not " + FormatNumber(o.step_time));
       step_time_ = DeclareNumericParameter("step_time", o.step_time, "s", -kInfinity, kInfinity,
                                            "time of the step");
       break;
     case Waveform::kPulse:
-      Require(o.duty_cycle > 0 && o.duty_cycle <= 1, waveform, "duty_cycle", "in (0, 1]",
-              o.duty_cycle);
-      Require(std::isfinite(o.delay) && o.delay >= 0, waveform, "delay", "finite and >= 0 s",
-              o.delay);
+      HANDSIM_THROW_UNLESS(
+          o.duty_cycle > 0 && o.duty_cycle <= 1, *this,
+          kind() + "option 'duty_cycle' must be in (0, 1], not " + FormatNumber(o.duty_cycle));
+      HANDSIM_THROW_UNLESS(
+          std::isfinite(o.delay) && o.delay >= 0, *this,
+          kind() + "option 'delay' must be finite and >= 0 s, not " + FormatNumber(o.delay));
       duty_cycle_ = DeclarePositiveParameter("duty_cycle", o.duty_cycle, "1",
                                              "fraction of each period the pulse is on", 1.0);
       delay_ = DeclareNumericParameter("delay", o.delay, "s", 0.0, kInfinity,
                                        "start of the first pulse");
       break;
     case Waveform::kChirp:
-      Require(std::isfinite(o.start_frequency) && o.start_frequency >= 0, waveform,
-              "start_frequency", "finite and >= 0 Hz", o.start_frequency);
-      Require(std::isfinite(o.target_frequency) && o.target_frequency >= 0, waveform,
-              "target_frequency", "finite and >= 0 Hz", o.target_frequency);
-      Require(std::isfinite(o.target_time) && o.target_time > 0, waveform, "target_time",
-              "finite and > 0 s", o.target_time);
+      HANDSIM_THROW_UNLESS(std::isfinite(o.start_frequency) && o.start_frequency >= 0, *this,
+                           kind() + "option 'start_frequency' must be finite and >= 0 Hz, not " +
+                               FormatNumber(o.start_frequency));
+      HANDSIM_THROW_UNLESS(std::isfinite(o.target_frequency) && o.target_frequency >= 0, *this,
+                           kind() + "option 'target_frequency' must be finite and >= 0 Hz, not " +
+                               FormatNumber(o.target_frequency));
+      HANDSIM_THROW_UNLESS(std::isfinite(o.target_time) && o.target_time > 0, *this,
+                           kind() + "option 'target_time' must be finite and > 0 s, not " +
+                               FormatNumber(o.target_time));
       start_frequency_ = DeclareNumericParameter("start_frequency", o.start_frequency, "Hz", 0.0,
                                                  kInfinity, "frequency at t = 0");
       target_frequency_ = DeclareNumericParameter("target_frequency", o.target_frequency, "Hz", 0.0,
@@ -136,10 +147,12 @@ SignalGenerator::SignalGenerator(Waveform waveform, const SignalGeneratorOptions
                                               "when target_frequency is reached");
       break;
     case Waveform::kRandom:
-      Require(std::isfinite(o.sample_period) && o.sample_period > 0, waveform, "sample_period",
-              "finite and > 0 s", o.sample_period);
-      Require(static_cast<double>(o.seed) <= kLargestSeed, waveform, "seed", "<= 2^53",
-              static_cast<double>(o.seed));
+      HANDSIM_THROW_UNLESS(std::isfinite(o.sample_period) && o.sample_period > 0, *this,
+                           kind() + "option 'sample_period' must be finite and > 0 s, not " +
+                               FormatNumber(o.sample_period));
+      HANDSIM_THROW_UNLESS(static_cast<double>(o.seed) <= kLargestSeed, *this,
+                           kind() + "option 'seed' must be <= 2^53, not " +
+                               FormatNumber(static_cast<double>(o.seed)));
       sample_period_ = DeclarePositiveParameter("sample_period", o.sample_period, "s",
                                                 "how long each random value is held");
       seed_ = DeclareNumericParameter("seed", static_cast<double>(o.seed), "1", 0.0, kLargestSeed,

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 namespace {
@@ -10,10 +12,10 @@ constexpr double kPi = std::numbers::pi;
 }
 
 SmoothRamp::SmoothRamp(const SmoothRampOptions& o, std::string unit) {
-  if (!(o.duration > 0) || !(o.start_time >= 0))
-    throw DiagramError("SmoothRamp: duration must be > 0 s and start_time >= 0 s, got " +
-                       std::to_string(o.duration) + " s and " + std::to_string(o.start_time) +
-                       " s");
+  HANDSIM_THROW_UNLESS(o.duration > 0 && o.start_time >= 0, *this,
+                       "duration must be > 0 s and start_time >= 0 s, got " +
+                           FormatNumber(o.duration) + " s and " + FormatNumber(o.start_time) +
+                           " s");
   start_ = DeclareNumericParameter("start", o.start, unit, -kInfinity, kInfinity,
                                    "value before the ramp");
   end_ = DeclareNumericParameter("end", o.end, unit, -kInfinity, kInfinity, "value after the ramp");
