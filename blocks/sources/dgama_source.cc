@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "framework/check.h"
 #include "framework/csv.h"
 
 namespace handsim {
@@ -41,12 +42,6 @@ bool ParseNumber(std::string_view text, double* value) {
 }
 
 // The shortest text that reads back as `x`.
-std::string Shortest(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) {
@@ -164,8 +159,9 @@ DGamaSource::DGamaSource(const TimeTable& table, const std::vector<std::string>&
   for (Eigen::Index k = 0; k < samples; ++k) {
     if (!std::isfinite(table.time[k])) Fail("time[" + std::to_string(k) + "] is not finite");
     if (k > 0 && table.time[k] < table.time[k - 1]) {
-      Fail("the time goes backwards: time[" + std::to_string(k) + "] = " + Shortest(table.time[k]) +
-           " after time[" + std::to_string(k - 1) + "] = " + Shortest(table.time[k - 1]));
+      Fail("the time goes backwards: time[" + std::to_string(k) +
+           "] = " + FormatNumber(table.time[k]) + " after time[" + std::to_string(k - 1) +
+           "] = " + FormatNumber(table.time[k - 1]));
     }
   }
   if (!table.values.allFinite()) Fail("the table holds a value that is not finite");

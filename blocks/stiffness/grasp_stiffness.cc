@@ -1,15 +1,15 @@
 #include "blocks/stiffness/grasp_stiffness.h"
 
-#include "solvers/levenberg_marquardt.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+
+#include "framework/check.h"
+#include "solvers/levenberg_marquardt.h"
 
 namespace handsim::stiffness {
 
@@ -21,16 +21,10 @@ constexpr double kLargeCost = std::numeric_limits<double>::infinity();
   throw std::invalid_argument("handsim::stiffness::" + function + ": " + what);
 }
 
-std::string Number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
 void RequirePositive(const std::string& function, const std::string& name, double value,
                      const std::string& unit) {
   if (!(value > 0) || !std::isfinite(value))
-    Fail(function, name + " must be finite and > 0 " + unit + ", not " + Number(value));
+    Fail(function, name + " must be finite and > 0 " + unit + ", not " + FormatNumber(value));
 }
 
 // The inverse of a symmetric positive semi-definite matrix, refused (with `why`) when it is
@@ -408,7 +402,7 @@ Matrix6d InverseSquareRoot(const std::string& function, const std::string& name,
   Eigen::SelfAdjointEigenSolver<Matrix6d> eig(0.5 * (K + K.transpose()));
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0))
     Fail(function, name + " must be positive definite (smallest eigenvalue " +
-                       Number(eig.eigenvalues().minCoeff()) + ")");
+                       FormatNumber(eig.eigenvalues().minCoeff()) + ")");
   return eig.eigenvectors() * eig.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal() *
          eig.eigenvectors().transpose();
 }
@@ -513,8 +507,8 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
   RequirePositive(f, "k_min", options.k_min, "N*m/rad");
   RequirePositive(f, "k_max", options.k_max, "N*m/rad");
   if (options.k_min > options.k_max)
-    Fail(f, "k_min (" + Number(options.k_min) + " N*m/rad) must not exceed k_max (" +
-                Number(options.k_max) + " N*m/rad)");
+    Fail(f, "k_min (" + FormatNumber(options.k_min) + " N*m/rad) must not exceed k_max (" +
+                FormatNumber(options.k_max) + " N*m/rad)");
   if (options.max_iterations < 1) Fail(f, "max_iterations must be >= 1");
   const Eigen::MatrixXd G = GraspMatrix(hand);
   Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
@@ -538,7 +532,7 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
   for (int a = 0; a < 6; ++a)
     if (!(options.weights[a] >= 0) || !std::isfinite(options.weights[a]))
       Fail(f, "weight " + std::to_string(a) + " must be finite and >= 0, not " +
-                  Number(options.weights[a]));
+                  FormatNumber(options.weights[a]));
   if (!(options.weights.maxCoeff() > 0)) Fail(f, "at least one weight must be > 0");
   const InverseProblem problem(hand, desired_grasp_stiffness, options.weights);
   const int m = problem.num_joints();

@@ -1,19 +1,14 @@
 #include "blocks/stiffness/stiffness_subsystem.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "framework/check.h"
 
 namespace handsim {
 
 namespace {
-
-std::string Number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 
 [[noreturn]] void Refuse(const std::string& what) {
   throw DiagramError("StiffnessSubsystem: " + what);
@@ -21,7 +16,7 @@ std::string Number(double x) {
 
 void RequirePositive(const std::string& name, double value, const std::string& unit) {
   if (!(value > 0) || !std::isfinite(value))
-    Refuse(name + " must be finite and > 0 " + unit + ", not " + Number(value));
+    Refuse(name + " must be finite and > 0 " + unit + ", not " + FormatNumber(value));
 }
 
 void CheckSettings(const StiffnessStrategySettings& s) {
@@ -31,19 +26,19 @@ void CheckSettings(const StiffnessStrategySettings& s) {
   RequirePositive("k_rot_high", s.k_rot_high, "N*m/rad");
   RequirePositive("k_rot_low", s.k_rot_low, "N*m/rad");
   if (s.k_low > s.k_high)
-    Refuse("k_low (" + Number(s.k_low) + " N/m) must not exceed k_high (" + Number(s.k_high) +
-           " N/m)");
+    Refuse("k_low (" + FormatNumber(s.k_low) + " N/m) must not exceed k_high (" +
+           FormatNumber(s.k_high) + " N/m)");
   if (s.k_rot_low > s.k_rot_high)
-    Refuse("k_rot_low (" + Number(s.k_rot_low) + " N*m/rad) must not exceed k_rot_high (" +
-           Number(s.k_rot_high) + " N*m/rad)");
+    Refuse("k_rot_low (" + FormatNumber(s.k_rot_low) + " N*m/rad) must not exceed k_rot_high (" +
+           FormatNumber(s.k_rot_high) + " N*m/rad)");
   if (!(s.compliance_centre_offset >= 0) || !std::isfinite(s.compliance_centre_offset))
     Refuse("compliance_centre_offset must be finite and >= 0 m, not " +
-           Number(s.compliance_centre_offset));
+           FormatNumber(s.compliance_centre_offset));
   RequirePositive("joint_stiffness_min", s.joint_stiffness_min, "N*m/rad");
   RequirePositive("joint_stiffness_max", s.joint_stiffness_max, "N*m/rad");
   if (s.joint_stiffness_min > s.joint_stiffness_max)
-    Refuse("joint_stiffness_min (" + Number(s.joint_stiffness_min) +
-           " N*m/rad) must not exceed joint_stiffness_max (" + Number(s.joint_stiffness_max) +
+    Refuse("joint_stiffness_min (" + FormatNumber(s.joint_stiffness_min) +
+           " N*m/rad) must not exceed joint_stiffness_max (" + FormatNumber(s.joint_stiffness_max) +
            " N*m/rad)");
   RequirePositive("the sample period", s.period, "s");
   if (s.initial_step < 1 || s.initial_step > 3)

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "framework/check.h"
 #include "plants/robots/robot_model_impl.h"
 
 namespace handsim {
@@ -29,7 +30,8 @@ namespace {
 class CollectingHandler final : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      messages += (messages.empty() ? "" : "; ") + text;
   }
   std::string messages;
 };
@@ -39,15 +41,10 @@ class CollectingHandler final : public console_bridge::OutputHandler {
 }
 
 KDL::Vector ToKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
-KDL::Rotation ToKdl(const urdf::Rotation& r) { return KDL::Rotation::Quaternion(r.x, r.y, r.z, r.w); }
-KDL::Frame ToKdl(const urdf::Pose& p) { return KDL::Frame(ToKdl(p.rotation), ToKdl(p.position)); }
-
-std::string Num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
+KDL::Rotation ToKdl(const urdf::Rotation& r) {
+  return KDL::Rotation::Quaternion(r.x, r.y, r.z, r.w);
 }
+KDL::Frame ToKdl(const urdf::Pose& p) { return KDL::Frame(ToKdl(p.rotation), ToKdl(p.position)); }
 
 // A link's inertia about its own frame, checked: mass > 0, rotational inertia about the centre
 // of mass positive definite and physically realisable (principal moments obey the triangle
@@ -56,16 +53,17 @@ KDL::RigidBodyInertia CheckedInertia(const std::string& source, const urdf::Link
   const urdf::Inertial& in = *link.inertial;
   const std::string where = "link '" + link.name + "': <inertial>";
   if (!(in.mass > 0) || !std::isfinite(in.mass))
-    Fail(source, where + " has mass " + Num(in.mass) + " kg; give <mass value> > 0");
+    Fail(source, where + " has mass " + FormatNumber(in.mass) + " kg; give <mass value> > 0");
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
   const Eigen::Vector3d m = eig.eigenvalues();  // ascending
   const double tol = 1e-12 * std::max(1e-12, m.cwiseAbs().maxCoeff());
-  const std::string values = " (ixx " + Num(in.ixx) + ", iyy " + Num(in.iyy) + ", izz " +
-                             Num(in.izz) + ", ixy " + Num(in.ixy) + ", ixz " + Num(in.ixz) +
-                             ", iyz " + Num(in.iyz) + " kg*m^2; principal moments " + Num(m[0]) +
-                             ", " + Num(m[1]) + ", " + Num(m[2]) + ")";
+  const std::string values = " (ixx " + FormatNumber(in.ixx) + ", iyy " + FormatNumber(in.iyy) +
+                             ", izz " + FormatNumber(in.izz) + ", ixy " + FormatNumber(in.ixy) +
+                             ", ixz " + FormatNumber(in.ixz) + ", iyz " + FormatNumber(in.iyz) +
+                             " kg*m^2; principal moments " + FormatNumber(m[0]) + ", " +
+                             FormatNumber(m[1]) + ", " + FormatNumber(m[2]) + ")";
   if (!I.allFinite() || !(m[0] > 0))
     Fail(source, where + " has an <inertia> that is not positive definite" + values +
                      "; give principal moments > 0 about the centre of mass");
@@ -87,26 +85,35 @@ KDL::RigidBodyInertia CheckedInertia(const std::string& source, const urdf::Link
 void AddChildren(const std::string& source, const urdf::Link& link, RobotModel::Impl* impl) {
   for (const urdf::LinkSharedPtr& child : link.child_links) {
     const urdf::Joint& j = *child->parent_joint;
-    const std::string where = "joint '" + j.name + "' (parent '" + j.parent_link_name +
-                              "', child '" + child->name + "')";
+    const std::string where =
+        "joint '" + j.name + "' (parent '" + j.parent_link_name + "', child '" + child->name + "')";
     const KDL::Frame origin = ToKdl(j.parent_to_joint_origin_transform);
     bool movable = true;
     KDL::Joint::JointType type = KDL::Joint::None;
     switch (j.type) {
       case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: type = KDL::Joint::RotAxis; break;
-      case urdf::Joint::PRISMATIC: type = KDL::Joint::TransAxis; break;
-      case urdf::Joint::FIXED: movable = false; break;
+      case urdf::Joint::CONTINUOUS:
+        type = KDL::Joint::RotAxis;
+        break;
+      case urdf::Joint::PRISMATIC:
+        type = KDL::Joint::TransAxis;
+        break;
+      case urdf::Joint::FIXED:
+        movable = false;
+        break;
       case urdf::Joint::FLOATING:
       case urdf::Joint::PLANAR:
-        Fail(source, where + " is of type " + (j.type == urdf::Joint::FLOATING ? "floating" : "planar") +
+        Fail(source, where + " is of type " +
+                         (j.type == urdf::Joint::FLOATING ? "floating" : "planar") +
                          ": handsim's robots have a fixed base and revolute, continuous, prismatic "
                          "or fixed joints; model a free object as its own plant");
-      default: Fail(source, where + " has an unknown type; use revolute, continuous, prismatic or fixed");
+      default:
+        Fail(source, where + " has an unknown type; use revolute, continuous, prismatic or fixed");
     }
     if (j.mimic)
-      Fail(source, where + " has a <mimic>: coupled joints are not supported; give it its own "
-                           "actuator or couple it in the controller");
+      Fail(source, where +
+                       " has a <mimic>: coupled joints are not supported; give it its own "
+                       "actuator or couple it in the controller");
     KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();
     if (child->inertial) {
       inertia = CheckedInertia(source, *child);
@@ -118,8 +125,7 @@ void AddChildren(const std::string& source, const urdf::Link& link, RobotModel::
     KDL::Joint joint(j.name, KDL::Joint::None);
     if (movable) {
       const KDL::Vector axis = ToKdl(j.axis);
-      if (!(axis.Norm() > 1e-9))
-        Fail(source, where + " has a zero <axis>; give a unit vector");
+      if (!(axis.Norm() > 1e-9)) Fail(source, where + " has a zero <axis>; give a unit vector");
       joint = KDL::Joint(j.name, origin.p, origin.M * (axis / axis.Norm()), type);
       JointData data;
       if (j.type != urdf::Joint::CONTINUOUS) {
@@ -128,8 +134,8 @@ void AddChildren(const std::string& source, const urdf::Link& link, RobotModel::
         data.lower = j.limits->lower;
         data.upper = j.limits->upper;
         if (!(data.lower <= data.upper))
-          Fail(source, where + ": <limit> lower " + Num(data.lower) + " > upper " +
-                           Num(data.upper) + "; give lower <= upper");
+          Fail(source, where + ": <limit> lower " + FormatNumber(data.lower) + " > upper " +
+                           FormatNumber(data.upper) + "; give lower <= upper");
       }
       if (j.limits) {
         if (j.limits->effort > 0) data.effort = j.limits->effort;
@@ -138,7 +144,8 @@ void AddChildren(const std::string& source, const urdf::Link& link, RobotModel::
       if (j.dynamics) {
         data.damping = j.dynamics->damping;
         if (!(data.damping >= 0))
-          Fail(source, where + ": <dynamics damping> " + Num(data.damping) + " < 0; give >= 0");
+          Fail(source,
+               where + ": <dynamics damping> " + FormatNumber(data.damping) + " < 0; give >= 0");
       }
       impl->joint_data[j.name] = data;
     }
@@ -328,8 +335,9 @@ std::string RobotModelPath(const std::string& file_name) {
 RobotModel RobotModel::FromUrdfFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw ModelError(path + ": cannot open the URDF file (missing or unreadable); check the "
-                            "path, or use RobotModelPath(name) for a file shipped with handsim");
+    throw ModelError(path +
+                     ": cannot open the URDF file (missing or unreadable); check the "
+                     "path, or use RobotModelPath(name) for a file shipped with handsim");
   std::stringstream text;
   text << in.rdbuf();
   return RobotModel(ReadUrdf(text.str(), path));
@@ -350,8 +358,7 @@ RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
 RobotModel::~RobotModel() = default;
 
 RobotModel RobotModel::WithMounted(const RobotModel& child, const std::string& at_frame,
-                                   const Eigen::Matrix4d& offset,
-                                   const std::string& prefix) const {
+                                   const Eigen::Matrix4d& offset, const std::string& prefix) const {
   FrameIndex(at_frame);  // throws for an unknown frame
   auto impl = std::make_unique<Impl>(*impl_);
   impl->name = impl_->name + "+" + child.name();
@@ -532,7 +539,9 @@ inline SpatialForce Times(const SpatialInertia& I, const SpatialMotion& m) {
   r.n += I.h.cross(m.v);
   return r;
 }
-inline double Dot(const SpatialMotion& m, const SpatialForce& f) { return m.v.dot(f.f) + m.w.dot(f.n); }
+inline double Dot(const SpatialMotion& m, const SpatialForce& f) {
+  return m.v.dot(f.f) + m.w.dot(f.n);
+}
 // Adds the child's inertia I, expressed in the parent frame, to `to`.
 inline void AddToParent(const RigidPose& X, const SpatialInertia& I, SpatialInertia* to) {
   const Vector3d hr = X.R * I.h;
@@ -566,8 +575,8 @@ void Kinematics(const RobotModel::Impl& m, const double* q, RobotEvaluation::Scr
 
 // Recursive Newton-Euler: joint forces for rates qd, accelerations qdd (null: zero) and a base
 // acceleration a0 (minus gravity, linear), with X already computed.
-void NewtonEuler(const RobotModel::Impl& m, const double* qd, const double* qdd,
-                 const Vector3d& a0, RobotEvaluation::Scratch* s, double* tau) {
+void NewtonEuler(const RobotModel::Impl& m, const double* qd, const double* qdd, const Vector3d& a0,
+                 RobotEvaluation::Scratch* s, double* tau) {
   const int n = static_cast<int>(m.bodies.size());
   SpatialMotion base_a;
   base_a.v = a0;
