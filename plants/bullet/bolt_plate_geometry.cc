@@ -1,8 +1,9 @@
 #include "plants/bullet/bolt_plate_geometry.h"
 
 #include <cmath>
-#include <sstream>
+#include <string>
 
+#include "framework/check.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -11,11 +12,7 @@ namespace {
 
 using Polygon = std::vector<Eigen::Vector2d>;
 
-std::string Metres(double x) {
-  std::ostringstream s;
-  s << x << " m";
-  return s.str();
-}
+std::string Metres(double x) { return FormatNumber(x) + " m"; }
 
 // Keeps the part of the convex polygon where a . p <= c (one Sutherland-Hodgman pass).
 Polygon Clip(const Polygon& poly, const Eigen::Vector2d& a, double c) {
@@ -73,10 +70,10 @@ void ValidateBoltPlateGeometry(const BoltPlateGeometry& g, const std::string& ow
                                                   {"plate_thickness", g.plate_thickness},
                                                   {"plate_half_width", g.plate_half_width}};
   for (const auto& [name, value] : sizes)
-    if (!(std::isfinite(value) && value > 0))
-      throw DiagramError(owner + ": " + name + " = " + Metres(value) +
-                         " is not allowed: every size must be finite and > 0");
-  const auto refuse = [&](const std::string& why) { throw DiagramError(owner + ": " + why); };
+    HANDSIM_THROW_UNLESS(std::isfinite(value) && value > 0, owner,
+                         name + std::string(" = ") + Metres(value) +
+                             " is not allowed: every size must be finite and > 0");
+  const auto refuse = [&](const std::string& why) { ThrowDiagramError(owner, why); };
   if (g.segments < 8 || g.segments > 1024)
     refuse("segments = " + std::to_string(g.segments) + " is not allowed: use 8 to 1024");
   if (g.key_width >= 2 * g.bolt_radius)

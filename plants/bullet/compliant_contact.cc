@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/check.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -24,9 +25,9 @@ ContactForce CompliantContactForce(const ContactPoint& contact,
 void ValidateCompliantContactParameters(const CompliantContactParameters& p,
                                         const std::string& owner) {
   const auto check = [&](const char* name, double value, bool ok, const char* allowed) {
-    if (!ok)
-      throw DiagramError(owner + ": contact parameter " + name + " = " + std::to_string(value) +
-                         " is not allowed: it must be " + allowed);
+    HANDSIM_THROW_UNLESS(ok, owner,
+                         std::string("contact parameter ") + name + " = " + FormatNumber(value) +
+                             " is not allowed: it must be " + allowed);
   };
   check("stiffness", p.stiffness, std::isfinite(p.stiffness) && p.stiffness > 0, "> 0 [N/m]");
   check("damping", p.damping, std::isfinite(p.damping) && p.damping >= 0, ">= 0 [N*s/m]");

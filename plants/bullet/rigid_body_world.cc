@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "framework/check.h"
 #include "plants/bullet/bullet_internal.h"
 
 namespace handsim {
@@ -14,9 +15,9 @@ using bullet_internal::ToBt;
 
 void ValidateRigidBodyWorldSpec(const RigidBodyWorldSpec& spec, const std::string& owner) {
   if (spec.bodies.empty()) throw DiagramError(owner + ": the world has no bodies");
-  if (!(std::isfinite(spec.period) && spec.period > 0))
-    throw DiagramError(owner + ": period = " + std::to_string(spec.period) +
-                       " s is not allowed: it must be > 0");
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(spec.period) && spec.period > 0, owner,
+      "period = " + FormatNumber(spec.period) + " s is not allowed: it must be > 0");
   if (spec.solver_iterations < 1) throw DiagramError(owner + ": solver_iterations must be >= 1");
   if (!spec.gravity.allFinite()) throw DiagramError(owner + ": gravity must be finite");
   std::set<std::string> names;
@@ -25,9 +26,9 @@ void ValidateRigidBodyWorldSpec(const RigidBodyWorldSpec& spec, const std::strin
     if (body.name.empty()) throw DiagramError(owner + ": a body has no name");
     if (!names.insert(body.name).second)
       throw DiagramError(owner + ": two bodies are called '" + body.name + "'");
-    if (!(std::isfinite(body.mass) && body.mass >= 0))
-      throw DiagramError(who + ": mass = " + std::to_string(body.mass) +
-                         " kg is not allowed: it must be >= 0 (0 for a fixed body)");
+    HANDSIM_THROW_UNLESS(std::isfinite(body.mass) && body.mass >= 0, who,
+                         "mass = " + FormatNumber(body.mass) +
+                             " kg is not allowed: it must be >= 0 (0 for a fixed body)");
     if (!body.inertia.allFinite() || (body.inertia.array() < 0).any())
       throw DiagramError(who + ": inertia must be finite and >= 0");
     if (!(body.friction >= 0) || !(body.restitution >= 0) || !std::isfinite(body.friction) ||

@@ -1,8 +1,9 @@
 #include "plants/bullet/shape.h"
 
 #include <cmath>
-#include <sstream>
+#include <string>
 
+#include "framework/check.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -80,23 +81,23 @@ void ValidateShape(const Shape& shape, const std::string& owner) {
   if (shape.pieces.empty()) throw DiagramError(owner + ": the shape has no pieces");
   for (size_t i = 0; i < shape.pieces.size(); ++i) {
     const ShapePiece& p = shape.pieces[i];
-    std::ostringstream where;
-    where << owner << ": shape piece " << i;
-    const auto fail = [&](const std::string& why) { throw DiagramError(where.str() + " " + why); };
+    const auto fail = [&](const std::string& why) {
+      ThrowDiagramError(owner, "shape piece " + std::to_string(i) + " " + why);
+    };
     switch (p.kind) {
       case ShapePiece::Kind::kSphere:
         if (!PositiveFinite(p.radius))
-          fail("(sphere) needs radius > 0, got " + std::to_string(p.radius));
+          fail("(sphere) needs radius > 0, got " + FormatNumber(p.radius));
         break;
       case ShapePiece::Kind::kBox:
         for (int k = 0; k < 3; ++k)
           if (!PositiveFinite(p.half_extents[k]))
-            fail("(box) needs half_extents > 0, got " + std::to_string(p.half_extents[k]));
+            fail("(box) needs half_extents > 0, got " + FormatNumber(p.half_extents[k]));
         break;
       case ShapePiece::Kind::kCylinder:
         if (!PositiveFinite(p.radius) || !PositiveFinite(p.half_length))
-          fail("(cylinder) needs radius > 0 and half_length > 0, got " + std::to_string(p.radius) +
-               " and " + std::to_string(p.half_length));
+          fail("(cylinder) needs radius > 0 and half_length > 0, got " + FormatNumber(p.radius) +
+               " and " + FormatNumber(p.half_length));
         break;
       case ShapePiece::Kind::kConvexHull:
         for (const auto& v : p.vertices)

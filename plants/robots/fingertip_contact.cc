@@ -2,14 +2,15 @@
 
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 FingertipContact::FingertipContact(const FingertipContactOptions& o)
     : num_tips_(static_cast<int>(o.fingertips.size())) {
   if (num_tips_ < 1) throw DiagramError("FingertipContact: give at least one fingertip");
-  if (!(o.tip_radius > 0))
-    throw DiagramError("FingertipContact: tip_radius must be > 0 m, got " +
-                       std::to_string(o.tip_radius));
+  HANDSIM_THROW_UNLESS(o.tip_radius > 0, *this,
+                       "tip_radius must be > 0 m, got " + FormatNumber(o.tip_radius));
   ValidateCompliantContactParameters(o.law, "FingertipContact");
   DeclareContactLawParameters(o.law);
   object_body_ = geometry_.AddBody("object", o.object);
@@ -20,8 +21,8 @@ FingertipContact::FingertipContact(const FingertipContactOptions& o)
   }
   DeclareVectorInputPort("object_pose", 7);
   DeclareVectorInputPort("object_velocity", 6);
-  const OutputPort& all = DeclareVectorOutputPort("contacts", 10 * num_tips_ + 6,
-                                                  &FingertipContact::CalcContacts);
+  const OutputPort& all =
+      DeclareVectorOutputPort("contacts", 10 * num_tips_ + 6, &FingertipContact::CalcContacts);
   for (int i = 0; i < num_tips_; ++i) {
     const std::string& tip = o.fingertips[i];
     DeclareVectorOutputSlice("wrench_" + tip, all, 10 * i, 6);
@@ -35,7 +36,8 @@ FingertipContact::FingertipContact(const FingertipContactOptions& o)
 void FingertipContact::CalcContacts(const Context& context, VectorView y) const {
   const CompliantContactParameters law = GetLaw(context);
   const ConstVectorView object_pose = EvalVectorInput(context, InputPortIndex(2 * num_tips_));
-  const ConstVectorView object_velocity = EvalVectorInput(context, InputPortIndex(2 * num_tips_ + 1));
+  const ConstVectorView object_velocity =
+      EvalVectorInput(context, InputPortIndex(2 * num_tips_ + 1));
   const Pose object = PoseFromVector(object_pose.data());
   const Eigen::Vector3d vo = object_velocity.head<3>(), wo = object_velocity.tail<3>();
   y.setZero();

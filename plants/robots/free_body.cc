@@ -2,17 +2,22 @@
 
 #include <string>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 FreeBody::FreeBody(const FreeBodyOptions& o) {
   const Eigen::Vector3d& I = o.inertia;
-  if (!(I.minCoeff() > 0) || I[0] + I[1] < I[2] || I[1] + I[2] < I[0] || I[0] + I[2] < I[1])
-    throw DiagramError("FreeBody: inertia must be positive principal moments obeying the triangle "
-                       "inequality, got " + std::to_string(I[0]) + ", " + std::to_string(I[1]) +
-                       ", " + std::to_string(I[2]) + " kg*m^2");
+  const bool unphysical =
+      !(I.minCoeff() > 0) || I[0] + I[1] < I[2] || I[1] + I[2] < I[0] || I[0] + I[2] < I[1];
+  HANDSIM_THROW_UNLESS(
+      !unphysical, *this,
+      "inertia must be positive principal moments obeying the triangle inequality, got " +
+          FormatNumber(I[0]) + ", " + FormatNumber(I[1]) + ", " + FormatNumber(I[2]) + " kg*m^2");
   mass_ = DeclarePositiveParameter("mass", o.mass, "kg", "mass of the object");
-  inertia_ = DeclareNumericParameter(MakeParameterSpec(
-      "inertia", Vector(I), "kg*m^2", 0, kInfinity, "principal moments of inertia, body axes", true));
+  inertia_ =
+      DeclareNumericParameter(MakeParameterSpec("inertia", Vector(I), "kg*m^2", 0, kInfinity,
+                                                "principal moments of inertia, body axes", true));
   gravity_ = DeclareNumericParameter(
       MakeParameterSpec("gravity", Vector(o.gravity), "m/s^2", -100, 100, "gravity, world axes"));
   DeclareVectorInputPort("contact_wrench", 6);
@@ -30,7 +35,8 @@ void FreeBody::DoCalcTimeDerivatives(const Context& context, VectorView d) const
   const ConstVectorView x = context.get_continuous_state();
   const Eigen::Quaterniond q = Eigen::Quaterniond(x[3], x[4], x[5], x[6]).normalized();
   const Eigen::Vector3d v = x.segment<3>(7), w = x.segment<3>(10);
-  const ConstVectorView a = EvalVectorInput(context, InputPortIndex(0)), b = EvalVectorInput(context, InputPortIndex(1));
+  const ConstVectorView a = EvalVectorInput(context, InputPortIndex(0)),
+                        b = EvalVectorInput(context, InputPortIndex(1));
   const double m = context.get_numeric_parameter_scalar(mass_);
   const ConstVectorView Ib = context.get_numeric_parameter(inertia_);
   const ConstVectorView g = context.get_numeric_parameter(gravity_);
