@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "framework/check.h"
+
 namespace handsim {
 
 namespace {
@@ -33,12 +35,12 @@ Logger::Logger(std::vector<Input> inputs, double period, double offset) : period
       throw DiagramError("Logger: two inputs are named '" + in.name +
                          "'; the input names must be unique");
   }
-  if (!std::isfinite(period) || period < 0)
-    throw DiagramError("Logger: period must be finite and >= 0 s (0 logs every step), got " +
-                       std::to_string(period));
-  if (!std::isfinite(offset) || offset < 0 || (period == 0 && offset != 0))
-    throw DiagramError("Logger: offset must be finite and >= 0 s, and 0 when period is 0; got " +
-                       std::to_string(offset));
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(period) && period >= 0, *this,
+      "period must be finite and >= 0 s (0 logs every step), got " + FormatNumber(period));
+  HANDSIM_THROW_UNLESS(
+      std::isfinite(offset) && offset >= 0 && !(period == 0 && offset != 0), *this,
+      "offset must be finite and >= 0 s, and 0 when period is 0; got " + FormatNumber(offset));
   columns_ = ColumnNames(inputs);
   // Input "a" of size 1 and input "a[0]" would give two columns of one name.
   std::set<std::string> column_names;
