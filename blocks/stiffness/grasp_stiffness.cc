@@ -358,7 +358,9 @@ Eigen::VectorXd ContactForceVariation(const Eigen::MatrixXd& contact_stiffness,
     Fail("ContactForceVariation", "G must be h x 6 and K_P h x h");
   // The object moves by dX = K_C^-1 F_ext, its contact points by G dX, and the fingertips,
   // pushed by as much, carry K_P G dX.
-  return contact_stiffness * (grasp_matrix * ObjectDisplacement(grasp_stiffness, external_wrench));
+  const Eigen::VectorXd contact_motion =
+      grasp_matrix * ObjectDisplacement(grasp_stiffness, external_wrench);
+  return contact_stiffness * contact_motion;
 }
 
 Eigen::VectorXd JointTorqueVariation(const HandStiffnessModel& hand,
