@@ -24,6 +24,7 @@
 #include "blocks/stiffness/stiffness_subsystem.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
+#include "framework/check.h"
 #include "framework/diagram_builder.h"
 #include "plants/assembly/bolt_on_surface.h"
 #include "plants/assembly/three_finger_bolt_grasp.h"
@@ -271,7 +272,7 @@ StudyEntry MonteCarloStudy() {
       k.push_back({label + ": success rate", static_cast<double>(inserted) / kHoles, "1", "",
                    std::to_string(inserted) + " of " + std::to_string(kHoles) + " holes"});
       k.push_back({label + ": mean time to insertion", inserted ? total_time / inserted : -1, "s",
-                   "", "slowest " + std::to_string(worst_time) + " s"});
+                   "", "slowest " + FormatNumber(worst_time) + " s"});
     }
     return k;
   };
