@@ -6,7 +6,7 @@
 //
 //   diagram: mass_spring_pid   # a registered diagram (handsim list)
 //   duration: 2.0              # simulated time per run [s]; default: the diagram's
-//   integrator: cvode-bdf      # cvode-bdf, cvode-adams, arkode-erk, rk4, euler; default: the
+//   integrator: cvode-bdf      # cvode-bdf, cvode-adams, arkode-erk, rk4, rk2, euler; default: the
 //   rtol: 1e-6                 #   diagram's, as are the other simulator settings: atol,
 //   atol: 1e-8                 #   max_step, fixed_step, max_steps (framework/simulator_config.h)
 //   out: out/batch_msd         # output directory, relative to the current directory

@@ -1,6 +1,7 @@
 // ARKODE's explicit Runge-Kutta stepper behind the OdeSolver interface: "arkode-erk" is the
-// adaptive Dormand-Prince 5(4) pair; "rk4" and "euler" are the classical fixed-step methods,
-// given to ARKODE as Butcher tables so that they share its stop times and root finding.
+// adaptive Dormand-Prince 5(4) pair; "rk4", "rk2" (Heun) and "euler" are the
+// classical fixed-step methods, given to ARKODE as Butcher tables so that they share its stop
+// times and root finding.
 #include <arkode/arkode_erkstep.h>
 
 #include <cstdlib>
@@ -38,6 +39,19 @@ ARKodeButcherTable FixedStepTable(const std::string& name, bool first_same_as_la
   if (name == "euler") {
     double c[] = {0}, A[] = {0}, b[] = {1};
     return ARKodeButcherTable_Create(1, 1, 0, c, A, b, nullptr);
+  }
+  if (name == "rk2") {
+    // Heun's method, second order: k1 = f(t, y), k2 = f(t + h, y + h k1), y_n+1 = y_n + h (k1 +
+    // k2) / 2. Its last node is 1, so it is handled as rk4 is (below): a restart before every
+    // step, or with witnesses a weightless third stage f(t + h, y_n+1). The explicit midpoint
+    // rule, whose last node is 1/2, would make ARKODE evaluate f(t + h, y_n+1) after every step
+    // for its interpolant: a wasted third evaluation whenever a periodic update restarts it.
+    if (!first_same_as_last) {
+      double c[] = {0, 1}, A[] = {0, 0, 1, 0}, b[] = {0.5, 0.5};
+      return ARKodeButcherTable_Create(2, 2, 0, c, A, b, nullptr);
+    }
+    double c[] = {0, 1, 1}, A[] = {0, 0, 0, 1, 0, 0, 0.5, 0.5, 0}, b[] = {0.5, 0.5, 0};
+    return ARKodeButcherTable_Create(3, 2, 0, c, A, b, nullptr);
   }
   if (!first_same_as_last) {
     double c[] = {0, 0.5, 0.5, 1};
@@ -77,7 +91,8 @@ class ArkodeSolver final : public OdeSolver {
         throw DiagramError("integrator '" + config.integrator +
                            "' needs a fixed step > 0 (SimulatorConfig::fixed_step)");
       // Euler's single stage has c = 0: nothing is reused, no restarts are needed.
-      restart_each_step_ = config.integrator == "rk4" && root_directions.empty();
+      restart_each_step_ =
+          (config.integrator == "rk4" || config.integrator == "rk2") && root_directions.empty();
       table_ = FixedStepTable(config.integrator, !restart_each_step_);
       Check(ERKStepSetTable(mem_, table_), "ERKStepSetTable");
       Check(ERKStepSetFixedStep(mem_, config.fixed_step), "ERKStepSetFixedStep");

@@ -3,8 +3,8 @@
 namespace handsim {
 
 const std::vector<std::string>& IntegratorNames() {
-  static const std::vector<std::string> names = {"cvode-bdf", "cvode-adams", "arkode-erk", "rk4",
-                                                 "euler"};
+  static const std::vector<std::string> names = {"cvode-bdf", "cvode-adams", "arkode-erk",
+                                                 "rk4",       "rk2",         "euler"};
   return names;
 }
 
@@ -19,7 +19,7 @@ std::unique_ptr<OdeSolver> MakeOdeSolver(const SimulatorConfig& config, SolverHo
   if (config.max_step < 0) throw DiagramError("integrator '" + name + "': max_step must be >= 0");
   if (name == "cvode-bdf" || name == "cvode-adams")
     return MakeCvodeSolver(config, hooks, y, ctx, t0, root_directions, analytic_jacobian);
-  if (name == "arkode-erk" || name == "rk4" || name == "euler")
+  if (name == "arkode-erk" || name == "rk4" || name == "rk2" || name == "euler")
     return MakeArkodeSolver(config, hooks, y, ctx, t0, root_directions);
   std::string known;
   for (const auto& n : IntegratorNames()) known += (known.empty() ? "" : ", ") + n;

@@ -56,7 +56,7 @@ const std::vector<SimulatorConfigField>& SimulatorConfigFields() {
                  &SimulatorConfig::atol});
     f.push_back({"max_step", Kind::kReal, "s", "largest integrator step", "no limit", nullptr,
                  &SimulatorConfig::max_step});
-    f.push_back({"fixed_step", Kind::kReal, "s", "step of the fixed-step integrators rk4 and euler",
+    f.push_back({"fixed_step", Kind::kReal, "s", "step of the fixed-step integrators rk4, rk2 and euler",
                  "", nullptr, &SimulatorConfig::fixed_step});
     f.push_back({"max_steps", Kind::kCount, "1", "most integrator steps of one run", "no limit",
                  nullptr, nullptr, &SimulatorConfig::max_steps});

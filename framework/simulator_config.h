@@ -17,12 +17,12 @@ bool SampledOutputCheckDefault();
 
 struct SimulatorConfig {
   /// "cvode-bdf" (stiff, dense direct solver), "cvode-adams", "arkode-erk" (Dormand-Prince 5(4)),
-  /// "rk4" and "euler" (fixed step, for reference).
+  /// "rk4", "rk2" (Heun) and "euler" (fixed step).
   std::string integrator = "cvode-bdf";
   double rtol = 1e-6;        ///< relative tolerance (adaptive integrators)
   double atol = 1e-8;        ///< absolute tolerance (adaptive integrators)
   double max_step = 0;       ///< largest step in s; 0 means no limit
-  double fixed_step = 1e-3;  ///< step of rk4 and euler, in s
+  double fixed_step = 1e-3;  ///< step of rk4, rk2 and euler, in s
   /// Most integrator steps one AdvanceTo may take before it gives up with a SimulationError
   /// (a simulation that grinds with ever smaller steps); 0 means no limit.
   long max_steps = 0;

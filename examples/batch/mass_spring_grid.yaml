@@ -8,7 +8,7 @@
 diagram: mass_spring_pid
 # Simulated time of each run [s]. Optional; default: the diagram's own (4 s here).
 duration: 2.0
-# The integrator: cvode-bdf, cvode-adams, arkode-erk, rk4 or euler. Optional; default: the
+# The integrator: cvode-bdf, cvode-adams, arkode-erk, rk4, rk2 or euler. Optional; default: the
 # diagram's. rtol and atol (both > 0) are the adaptive integrators' tolerances, also optional.
 integrator: cvode-bdf
 rtol: 1.0e-6

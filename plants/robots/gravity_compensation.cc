@@ -11,7 +11,7 @@ GravityCompensation::GravityCompensation(std::shared_ptr<const RobotModel> model
   DeclareVectorInputPort("q", n);
   // Scratch space per Context (a record: nothing the dynamics depend on is kept in it), so one
   // diagram can run in many threads; allocated with the Context, reused at every evaluation.
-  workspace_ = DeclareRecord(Workspace{model_->MakeEvaluation(), Vector::Zero(n)});
+  workspace_ = DeclareRecord(Workspace{model_->MakeEvaluation()});
   DeclareVectorOutputPort("torque", n, &GravityCompensation::CalcTorque);
 }
 
@@ -19,8 +19,7 @@ void GravityCompensation::CalcTorque(const Context& context, VectorView torque) 
   Workspace& w = context.get_mutable_record<Workspace>(workspace_);
   const ConstVectorView q = EvalVectorInput(context, InputPortIndex(0));
   const ConstVectorView g = context.get_numeric_parameter(gravity_);
-  model_->InverseDynamics(q.data(), w.zeros.data(), w.zeros.data(),
-                          Eigen::Vector3d(g[0], g[1], g[2]), &w.scratch, torque.data());
+  model_->GravityTorque(q.data(), Eigen::Vector3d(g[0], g[1], g[2]), &w.scratch, torque.data());
 }
 
 }  // namespace handsim

@@ -13,15 +13,14 @@ namespace handsim {
 
 class GravityCompensation final : public LeafSystem {
  public:
-  /// Input "q" (n) [rad]; output "torque" (n) [N*m] = g(q) by recursive Newton-Euler with zero
-  /// rates and accelerations. Parameter "gravity" (3) [m/s^2] in the base frame.
+  /// Input "q" (n) [rad]; output "torque" (n) [N*m] = g(q), from each subtree's mass and
+  /// centre of mass (RobotModel::GravityTorque). Parameter "gravity" (3) [m/s^2] in the base frame.
   explicit GravityCompensation(std::shared_ptr<const RobotModel> model,
                                const Eigen::Vector3d& gravity = Eigen::Vector3d(0, 0, -9.81));
 
  private:
   struct Workspace {
     RobotEvaluation scratch;
-    Vector zeros;
   };
   void CalcTorque(const Context& context, VectorView torque) const;
 

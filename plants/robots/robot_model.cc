@@ -473,6 +473,8 @@ RobotEvaluation RobotModel::MakeEvaluation(const std::vector<int>& frame_indices
   s.T.resize(n);
   s.v.resize(n);
   s.a.resize(n);
+  s.base_velocity.resize(n);
+  s.base_acceleration.resize(n);
   s.f.resize(n);
   s.composite.resize(n);
   s.frame_indices = frame_indices;
@@ -619,6 +621,55 @@ void NewtonEuler(const RobotModel::Impl& m, const double* qd, const double* qdd,
   }
 }
 
+// C(q, qd) qd by Newton-Euler in base coordinates about the base origin, with s->v holding each
+// joint's S_i and s->composite each body's own inertia, both in those coordinates. A vector fixed
+// in body i changes in base coordinates as V_i x (.), so a body's acceleration at qdd = 0 gains
+// V_i x S_i qd_i over its parent's; forces are summed up the tree without transforms.
+void BaseFrameCoriolis(const RobotModel::Impl& m, const double* qd, RobotEvaluation::Scratch* s,
+                       double* coriolis) {
+  const int n = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const RobotBody& b = m.bodies[i];
+    const SpatialMotion& S = s->v[i];
+    const SpatialMotion vj{S.v * qd[i], S.w * qd[i]};
+    SpatialMotion& V = s->base_velocity[i];
+    SpatialMotion& acc = s->base_acceleration[i];
+    if (b.parent >= 0) {
+      V.v = s->base_velocity[b.parent].v + vj.v;
+      V.w = s->base_velocity[b.parent].w + vj.w;
+      acc = s->base_acceleration[b.parent];
+    } else {
+      V = vj;
+      acc = SpatialMotion{};
+    }
+    const SpatialMotion c = CrossMotion(V, vj);
+    acc.v += c.v;
+    acc.w += c.w;
+    const SpatialInertia& I = s->composite[i];
+    const SpatialForce Ia = Times(I, acc);
+    const SpatialForce vIv = CrossForce(V, Times(I, V));
+    s->f[i].f = Ia.f + vIv.f;
+    s->f[i].n = Ia.n + vIv.n;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    coriolis[i] = Dot(s->v[i], s->f[i]);
+    const int parent = m.bodies[i].parent;
+    if (parent >= 0) {
+      s->f[parent].f += s->f[i].f;
+      s->f[parent].n += s->f[i].n;
+    }
+  }
+}
+
+// The torque at a joint of motion S (base coordinates, about the base origin) that holds a
+// subtree of mass `mass` and first moment `moment` (base coordinates) still against `gravity`:
+// S . (I_c a) with a the base's upward acceleration -gravity, i.e. the force -m g at the origin
+// with the moment -h x g.
+inline double HoldingTorque(const SpatialMotion& S, double mass, const Vector3d& moment,
+                            const Vector3d& gravity) {
+  return -mass * S.v.dot(gravity) - S.w.dot(moment.cross(gravity));
+}
+
 }  // namespace
 
 void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector3d& gravity,
@@ -648,13 +699,17 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
       f.jacobian.block<3, 1>(0, j) = v;
       f.jacobian.block<3, 1>(3, j) = w;
     }
-    f.velocity.noalias() = f.jacobian * Eigen::Map<const Eigen::VectorXd>(qd, n);
+    // Only the columns of the frame's ancestors are non-zero (a fixed-size sum: Eigen's dynamic
+    // matrix-vector product costs more than the Jacobian for a 7-joint arm).
+    f.velocity.setZero();
+    for (int j = ref.body; j >= 0; j = m.bodies[j].parent)
+      f.velocity += f.jacobian.block<6, 1>(0, j) * qd[j];
   }
   if (!dynamics) return;
-  // C(q, qd) qd: Newton-Euler without gravity and joint accelerations.
-  NewtonEuler(m, qd, nullptr, Vector3d::Zero(), &s, out->coriolis.data());
-  // M and g: composite rigid bodies in base coordinates about the base origin, where a subtree's
-  // inertia is a plain sum and M_ij = S_j . (I_c,i S_i) needs no transforms up the tree.
+  // Everything below is in base coordinates about the base origin: S_i, each body's inertia and
+  // the composites. There a joint's motion needs no transform to its parent frame, so both
+  // passes are plain sums down and up the tree (about half the work of Newton-Euler in body
+  // frames), and a subtree's inertia is the sum of its bodies'.
   for (int i = 0; i < n; ++i) {
     const RigidPose& T = s.T[i];
     SpatialMotion& S = s.v[i];  // reused as S_i in base coordinates
@@ -664,7 +719,8 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
     s.composite[i] = SpatialInertia{};
     AddToParent(T, m.bodies[i].inertia, &s.composite[i]);
   }
-  const SpatialMotion up{-gravity, Vector3d::Zero()};
+  BaseFrameCoriolis(m, qd, &s, out->coriolis.data());
+  // M and g: composite rigid bodies, M_ij = S_j . (I_c,i S_i) with no transforms up the tree.
   for (int i = n - 1; i >= 0; --i) {
     const RobotBody& b = m.bodies[i];
     const SpatialInertia& Ic = s.composite[i];
@@ -678,9 +734,37 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
     out->mass(i, i) = Dot(s.v[i], F);
     for (int j = b.parent; j >= 0; j = m.bodies[j].parent)
       out->mass(i, j) = out->mass(j, i) = Dot(s.v[j], F);
-    // g: holding everything beyond joint i still against gravity takes S_i . (I_c,i a), with a
-    // the base's upward acceleration -gravity.
-    out->gravity[i] = Dot(s.v[i], Times(Ic, up));
+    out->gravity[i] = HoldingTorque(s.v[i], Ic.m, Ic.h, gravity);
+  }
+}
+
+void RobotModel::GravityTorque(const double* q, const Eigen::Vector3d& gravity,
+                               RobotEvaluation* scratch, double* tau) const {
+  const Impl& m = *impl_;
+  RobotEvaluation::Scratch& s = *scratch->scratch_;
+  const int n = num_joints();
+  Kinematics(m, q, &s);
+  // Only each subtree's mass and first moment matter: gravity acts at its centre of mass.
+  for (int i = 0; i < n; ++i) {
+    const RigidPose& T = s.T[i];
+    const SpatialInertia& I = m.bodies[i].inertia;
+    s.composite[i].m = I.m;
+    s.composite[i].h.noalias() = T.R * I.h;
+    s.composite[i].h += I.m * T.p;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const RobotBody& b = m.bodies[i];
+    const RigidPose& T = s.T[i];
+    SpatialMotion S;
+    S.w.noalias() = T.R * b.motion.w;
+    S.v.noalias() = T.R * b.motion.v;
+    S.v += T.p.cross(S.w);
+    const SpatialInertia& Ic = s.composite[i];
+    tau[i] = HoldingTorque(S, Ic.m, Ic.h, gravity);
+    if (b.parent >= 0) {
+      s.composite[b.parent].m += Ic.m;
+      s.composite[b.parent].h += Ic.h;
+    }
   }
 }
 

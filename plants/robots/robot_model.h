@@ -43,9 +43,9 @@ class RobotEvaluation {
   RobotEvaluation& operator=(RobotEvaluation&&) noexcept;
   ~RobotEvaluation();
 
-  Matrix mass;            ///< M(q) [kg*m^2, kg*m, kg], n x n (when evaluated with dynamics)
-  Vector coriolis;        ///< C(q, qd) qd [N*m or N], n
-  Vector gravity;         ///< g(q): the torques that hold the robot still [N*m or N], n
+  Matrix mass;      ///< M(q) [kg*m^2, kg*m, kg], n x n (when evaluated with dynamics)
+  Vector coriolis;  ///< C(q, qd) qd [N*m or N], n
+  Vector gravity;   ///< g(q): the torques that hold the robot still [N*m or N], n
   /// One entry per requested frame, all in the base frame.
   struct FrameState {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m]
@@ -116,8 +116,13 @@ class RobotModel {
                 RobotEvaluation* out) const;
   /// Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). Allocates nothing.
   void InverseDynamics(const double* q, const double* qd, const double* qdd,
-                       const Eigen::Vector3d& gravity, RobotEvaluation* scratch,
-                       double* tau) const;
+                       const Eigen::Vector3d& gravity, RobotEvaluation* scratch, double* tau) const;
+
+  /// g(q), the torques that hold the robot still against `gravity` [m/s^2] in the base frame,
+  /// from each subtree's mass and centre of mass (cheaper than InverseDynamics at rest).
+  /// Allocates nothing.
+  void GravityTorque(const double* q, const Eigen::Vector3d& gravity, RobotEvaluation* scratch,
+                     double* tau) const;
 
   // Conveniences for tests and set-up (they allocate).
   Matrix MassMatrix(const Vector& q) const;

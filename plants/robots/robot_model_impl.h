@@ -83,6 +83,8 @@ struct RobotEvaluation::Scratch {
   std::vector<RigidPose> X;  ///< body -> parent at q
   std::vector<RigidPose> T;  ///< body -> base at q
   std::vector<SpatialMotion> v, a;
+  /// The base-frame Coriolis pass: velocities and accelerations in base coordinates.
+  std::vector<SpatialMotion> base_velocity, base_acceleration;
   std::vector<SpatialForce> f;
   std::vector<SpatialInertia> composite;
   std::vector<int> frame_indices;

@@ -52,6 +52,67 @@ TEST_CASE("euler converges at first order: halving the step halves the error") {
   CHECK(e1 / e2 == Approx(2.0).epsilon(0.05));
 }
 
+TEST_CASE("rk2 (Heun) converges at second order with two RHS per step") {
+  const double e1 = OscillatorError("rk2", 0, 2e-3);
+  const double e2 = OscillatorError("rk2", 0, 1e-3);
+  CHECK(e1 / e2 == Approx(4.0).epsilon(0.05));
+  // On x'' = -w^2 x a second-order step multiplies by 1 + z + z^2 / 2 (z = i w h): amplitude
+  // error (w h)^4 / 8 per step, over 10 s at 1 ms with w = 2 pi 1e4 * (2 pi 1e-3)^4 / 8 =
+  // 1.9e-6; phase error (w h)^3 / 6 per step, 1e4 * 4.1e-8 = 4.1e-4 rad: |x - cos| about 4e-4.
+  CHECK(e2 < 6e-4);
+  CHECK(e2 > 2e-4);
+  HarmonicOscillator osc(2 * M_PI);
+  SimulatorConfig config;
+  config.integrator = "rk2";
+  config.fixed_step = 1e-3;
+  Simulator sim(osc, nullptr, config);
+  sim.AdvanceTo(1.0);
+  CHECK(sim.statistics().rhs_evaluations <= 2 * sim.statistics().steps + 2);
+}
+
+namespace {
+// x' = -x + u with u = x / 2 sampled every millisecond and held.
+class SampledDecay final : public LeafSystem {
+ public:
+  SampledDecay() {
+    DeclareContinuousState(Vector::Ones(1));
+    DeclareDiscreteState(Vector::Zero(1));
+    DeclarePeriodicDiscreteUpdateEvent(1e-3, 0, &SampledDecay::Sample);
+  }
+  void DoCalcTimeDerivatives(const Context& c, VectorView d) const override {
+    d[0] = -c.get_continuous_state()[0] + c.get_discrete_state()[0];
+  }
+
+ private:
+  void Sample(const Context& c, DiscreteValues* next) const {
+    next->get_mutable_vector()[0] = 0.5 * c.get_continuous_state()[0];
+  }
+};
+}  // namespace
+
+TEST_CASE("rk2 costs two RHS evaluations per step also when a periodic update restarts it") {
+  // A 1 ms update restarts the integrator before every step: nothing of the last step may be
+  // evaluated for a next step that will not use it.
+  SampledDecay system;
+  SimulatorConfig config;
+  config.integrator = "rk2";
+  config.fixed_step = 1e-3;
+  Simulator sim(system, nullptr, config);
+  sim.AdvanceTo(0.1);
+  INFO(sim.statistics().rhs_evaluations << " RHS evaluations in " << sim.statistics().steps
+                                        << " steps");
+  CHECK(sim.statistics().steps == 100);
+  CHECK(sim.statistics().rhs_evaluations <= 2 * sim.statistics().steps + 2);
+  // Exact for the sampled loop: between samples x' = -x + u with u held, so each 1 ms step maps
+  // x to u + (x - u) e^-h; rk2 matches that to O(h^3) per step.
+  double x = 1, u = 0;
+  for (int k = 0; k < 100; ++k) {
+    u = 0.5 * x;
+    x = u + (x - u) * std::exp(-1e-3);
+  }
+  CHECK(sim.get_context().get_continuous_state()[0] == Approx(x).epsilon(1e-6));
+}
+
 TEST_CASE("rk4 converges at fourth order") {
   const double e1 = OscillatorError("rk4", 0, 2e-2);
   const double e2 = OscillatorError("rk4", 0, 1e-2);
@@ -107,6 +168,32 @@ TEST_CASE("rk4 is the classical method exactly, at four RHS evaluations per step
     // Without witnesses each step evaluates its four stages; with them the table's weightless
     // fifth stage f(t + h, y_new) is evaluated too (and reused as the next first stage).
     CHECK(sim.statistics().rhs_evaluations == (watched ? 401 : 400));
+  }
+}
+
+TEST_CASE("rk2 is Heun's method exactly, at two RHS evaluations per step") {
+  // For x' = A x one Heun step multiplies x by R = I + hA + (hA)^2 / 2; 100 steps give R^100 x0.
+  const double omega = 3.0, h = 0.01;
+  Eigen::Matrix2d A;
+  A << 0, 1, -omega * omega, 0;
+  const Eigen::Matrix2d hA = h * A;
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() + hA + hA * hA / 2;
+  Eigen::Vector2d expected(1.0, 0.0);
+  for (int k = 0; k < 100; ++k) expected = R * expected;
+  for (const bool watched : {false, true}) {
+    INFO("with a witness: " << watched);
+    WatchedOscillator osc(omega, watched);
+    SimulatorConfig config;
+    config.integrator = "rk2";
+    config.fixed_step = h;
+    Simulator sim(osc, nullptr, config);
+    sim.AdvanceTo(100 * h);
+    const auto x = sim.get_context().get_continuous_state();
+    CHECK(x[0] == Approx(expected[0]).margin(1e-13));
+    CHECK(x[1] == Approx(expected[1]).margin(1e-12));
+    CHECK(sim.statistics().steps == 100);
+    // With witnesses the weightless third stage f(t + h, y_new) is the next first stage.
+    CHECK(sim.statistics().rhs_evaluations == (watched ? 201 : 200));
   }
 }
 

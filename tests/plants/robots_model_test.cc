@@ -244,6 +244,11 @@ TEST_CASE("the LWR's and the WAM's M, C qd and g equal KDL's ChainDynParam") {
     CHECK((lwr.MassMatrix(q) - kM.data).norm() < 1e-12);
     CHECK((lwr.CoriolisTimesQd(q, qd) - kc.data).norm() < 1e-11);
     CHECK((lwr.GravityTorque(q, Eigen::Vector3d(g.x(), g.y(), g.z())) - kg.data).norm() < 1e-11);
+    // The allocation-free g(q) of the gravity compensator (subtree masses and centres of mass).
+    RobotEvaluation scratch = lwr.MakeEvaluation();
+    Vector held(7);
+    lwr.GravityTorque(q.data(), Eigen::Vector3d(g.x(), g.y(), g.z()), &scratch, held.data());
+    CHECK((held - kg.data).norm() < 1e-11);
     // And a different FK solver of KDL's.
     KDL::ChainFkSolverPos_recursive fk(chain);
     KDL::Frame flange;
@@ -283,6 +288,13 @@ TEST_CASE("the hand on the arm: M qdd + C qd + g equals KDL's tree Newton-Euler"
       const Vector ours = model->MassMatrix(q) * qdd + model->CoriolisTimesQd(q, qd) +
                           model->GravityTorque(q, g);
       for (int i = 0; i < n; ++i) CHECK(ours[i] == Approx(ktau(kdl_index[i])).margin(1e-11));
+      // At rest the same solver gives g(q), which the allocation-free GravityTorque must match.
+      KDL::JntArray zero(n), kg(n);
+      REQUIRE(rne.CartToJnt(kq, zero, zero, KDL::WrenchMap(), kg) >= 0);
+      RobotEvaluation scratch = model->MakeEvaluation();
+      Vector held(n);
+      model->GravityTorque(q.data(), g, &scratch, held.data());
+      for (int i = 0; i < n; ++i) CHECK(held[i] == Approx(kg(kdl_index[i])).margin(1e-11));
     }
   }
 }
