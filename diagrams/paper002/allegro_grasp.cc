@@ -32,7 +32,7 @@ const std::vector<std::string>& ContactFrames() {
 }
 
 // A pre-grasp pose (chosen): index and middle flexed towards the palm normal, the thumb turned
-// into opposition; the ring finger straight.
+// into opposition (the ring finger is locked straight).
 Vector PreGraspPose(const RobotModel& hand) {
   Vector q = Vector::Zero(hand.num_joints());
   auto set = [&](const std::string& joint, double value) { q[hand.JointIndex(joint)] = value; };
@@ -51,8 +51,12 @@ Vector PreGraspPose(const RobotModel& hand) {
 }  // namespace
 
 std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
+  // The paper grasps with three fingers: the ring finger is locked straight, which spares the
+  // stiff solver its 8 states (its finite-difference Jacobian and dense LU grow with them).
   static const auto hand = std::make_shared<const RobotModel>(
-      RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf")));
+      RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf"))
+          .WithJointsLocked({"ring_joint_0", "ring_joint_1", "ring_joint_2", "ring_joint_3"},
+                            Vector::Zero(4)));
   const double tip_radius = 0.012;
   const Vector q0 = PreGraspPose(*hand);
   // The sphere sits at the tips' centroid, as large as lets the nearest contact sphere just

@@ -188,18 +188,24 @@ std::unique_ptr<RobotModel::Impl> ReadUrdf(const std::string& xml, const std::st
   return impl;
 }
 
-// Copies the subtree below `element` of `from` into `to` under `hook`, prefixing names.
+// Copies the subtree below `element` of `from` into `to` under `hook`, prefixing names. A joint
+// named in `locked` becomes a fixed joint at the given position: its segment keeps its tip frame
+// (the pose at that position) and with it its inertia, which KDL expresses in the tip frame.
 void CopySubtree(const KDL::Tree& from, KDL::SegmentMap::const_iterator element,
-                 const std::string& hook, const std::string& prefix, KDL::Tree* to) {
+                 const std::string& hook, const std::string& prefix, KDL::Tree* to,
+                 const std::map<std::string, double>& locked = {}) {
   for (const KDL::SegmentMap::const_iterator& child : GetTreeElementChildren(element->second)) {
     const KDL::Segment& s = GetTreeElementSegment(child->second);
     const KDL::Joint& j = s.getJoint();
     KDL::Joint joint(prefix + j.getName(), KDL::Joint::None);
-    if (j.getType() != KDL::Joint::None)
+    KDL::Frame tip = s.getFrameToTip();
+    const auto lock = locked.find(j.getName());
+    if (lock != locked.end())
+      tip = s.pose(lock->second);
+    else if (j.getType() != KDL::Joint::None)
       joint = KDL::Joint(prefix + j.getName(), j.JointOrigin(), j.JointAxis(), j.getType());
-    to->addSegment(KDL::Segment(prefix + s.getName(), joint, s.getFrameToTip(), s.getInertia()),
-                   hook);
-    CopySubtree(from, child, prefix + s.getName(), prefix, to);
+    to->addSegment(KDL::Segment(prefix + s.getName(), joint, tip, s.getInertia()), hook);
+    CopySubtree(from, child, prefix + s.getName(), prefix, to, locked);
   }
 }
 
@@ -389,6 +395,33 @@ RobotModel RobotModel::WithMounted(const RobotModel& child, const std::string& a
                                      mount, child.impl_->root_inertia),
                         at_frame);
   CopySubtree(ct, croot, root_name, prefix, &impl->tree);
+  impl->Flatten();
+  return RobotModel(std::move(impl));
+}
+
+RobotModel RobotModel::WithJointsLocked(const std::vector<std::string>& joints,
+                                        const Vector& positions) const {
+  if (static_cast<int>(joints.size()) != positions.size())
+    throw ModelError(impl_->source + ": " + std::to_string(joints.size()) + " joints to lock but " +
+                     std::to_string(positions.size()) + " positions; give one per joint");
+  std::map<std::string, double> locked;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const int i = JointIndex(joints[k]);  // throws for a name that is not a movable joint
+    const double q = positions[static_cast<int>(k)];
+    if (!(q >= impl_->lower[i] && q <= impl_->upper[i]))
+      throw ModelError(impl_->source + ": joint '" + joints[k] + "' locked at " + FormatNumber(q) +
+                       ", outside its limits [" + FormatNumber(impl_->lower[i]) + ", " +
+                       FormatNumber(impl_->upper[i]) + "]");
+    if (!locked.emplace(joints[k], q).second)
+      throw ModelError(impl_->source + ": joint '" + joints[k] + "' is listed twice to lock");
+  }
+  if (locked.size() == impl_->joint_names.size())
+    throw ModelError(impl_->source + ": locking every joint leaves nothing to simulate");
+  auto impl = std::make_unique<Impl>(*impl_);
+  const KDL::SegmentMap::const_iterator root = impl_->tree.getRootSegment();
+  impl->tree = KDL::Tree(root->first);
+  CopySubtree(impl_->tree, root, root->first, "", &impl->tree, locked);
+  for (const auto& [name, q] : locked) impl->joint_data.erase(name);
   impl->Flatten();
   return RobotModel(std::move(impl));
 }

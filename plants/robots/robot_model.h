@@ -84,6 +84,12 @@ class RobotModel {
                          const Eigen::Matrix4d& offset = Eigen::Matrix4d::Identity(),
                          const std::string& prefix = "") const;
 
+  /// This robot with the joints `joints` fixed at `positions` (one each, within the limits): a
+  /// part of a robot the experiment does not use (a hand's fourth finger) costs nothing in the
+  /// simulation. The other joints keep their order; every link stays a frame.
+  RobotModel WithJointsLocked(const std::vector<std::string>& joints,
+                              const Vector& positions) const;
+
   const std::string& name() const;
   /// The file it was read from, or the string's source name (for messages).
   const std::string& source() const;

@@ -299,6 +299,57 @@ TEST_CASE("the hand on the arm: M qdd + C qd + g equals KDL's tree Newton-Euler"
   }
 }
 
+TEST_CASE("a robot with joints locked is the full robot with those joints held still") {
+  // Holding joints still removes their rows and columns from M, C qd and g, and leaves every
+  // frame where the full robot at those positions puts it: the hand without its ring finger,
+  // and the LWR carrying the hand with the arm's wrist locked.
+  for (const auto& [model, lock] :
+       std::vector<std::pair<const RobotModel*, std::vector<std::string>>>{
+           {&Allegro(), {"ring_joint_0", "ring_joint_1", "ring_joint_2", "ring_joint_3"}},
+           {&LwrWithAllegro(), {"lwr_joint_6", "lwr_joint_7", "thumb_joint_2"}}}) {
+    INFO(model->name());
+    std::mt19937 rng(3);
+    const Vector q = RandomWithinLimits(*model, rng);
+    Vector qd = Vector::Random(model->num_joints());
+    Vector at(static_cast<int>(lock.size()));
+    for (std::size_t k = 0; k < lock.size(); ++k) {
+      at[static_cast<int>(k)] = q[model->JointIndex(lock[k])];
+      qd[model->JointIndex(lock[k])] = 0;
+    }
+    const RobotModel fewer = model->WithJointsLocked(lock, at);
+    REQUIRE(fewer.num_joints() == model->num_joints() - static_cast<int>(lock.size()));
+    std::vector<int> kept;
+    for (const std::string& j : fewer.joint_names()) kept.push_back(model->JointIndex(j));
+    Vector qk(fewer.num_joints()), qdk(fewer.num_joints());
+    for (int i = 0; i < fewer.num_joints(); ++i) {
+      qk[i] = q[kept[i]];
+      qdk[i] = qd[kept[i]];
+    }
+    const Eigen::Vector3d g(0.2, -0.4, -9.81);
+    const Matrix M = model->MassMatrix(q), Mk = fewer.MassMatrix(qk);
+    const Vector c = model->CoriolisTimesQd(q, qd), ck = fewer.CoriolisTimesQd(qk, qdk);
+    const Vector gq = model->GravityTorque(q, g), gk = fewer.GravityTorque(qk, g);
+    for (int i = 0; i < fewer.num_joints(); ++i) {
+      for (int j = 0; j < fewer.num_joints(); ++j)
+        CHECK(Mk(i, j) == Approx(M(kept[i], kept[j])).margin(1e-12));
+      CHECK(ck[i] == Approx(c[kept[i]]).margin(1e-11));
+      CHECK(gk[i] == Approx(gq[kept[i]]).margin(1e-11));
+    }
+    for (const std::string& link : model->link_names())
+      CHECK((fewer.FramePose(qk, link) - model->FramePose(q, link)).norm() < 1e-12);
+    CHECK(fewer.total_mass() == Approx(model->total_mass()).epsilon(1e-12));
+  }
+  const RobotModel& hand = Allegro();
+  CHECK_THROWS_WITH(hand.WithJointsLocked({"ring_joint_9"}, Vector::Zero(1)),
+                    Catch::Contains("no movable joint named 'ring_joint_9'"));
+  CHECK_THROWS_WITH(hand.WithJointsLocked({"ring_joint_1"}, Vector::Constant(1, 5.0)),
+                    Catch::Contains("outside its limits"));
+  CHECK_THROWS_WITH(hand.WithJointsLocked({"ring_joint_1", "ring_joint_1"}, Vector::Zero(2)),
+                    Catch::Contains("listed twice"));
+  CHECK_THROWS_WITH(hand.WithJointsLocked({"ring_joint_1"}, Vector::Zero(2)),
+                    Catch::Contains("give one per joint"));
+}
+
 TEST_CASE("the shipped robots load with their joints, limits and masses") {
   const RobotModel& lwr = Lwr();
   CHECK(lwr.total_mass() == Approx(4 * 2.303 + 1.601 + 1.493 + 0.109));
