@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/control/orientation_error.h"
 #include "framework/check.h"
 
 namespace handsim {
@@ -52,15 +53,11 @@ void CartesianImpedanceController::CalcLaw(const Context& context, double* tau) 
   const double* J = frame.data() + 18;
   const double* pd = pose_d.data();
   const double* Rd = pose_d.data() + 3;
-  // The pose error e = [p_d - p; e_R] in base axes.
+  // The pose error e = [p_d - p; e_R] in base axes, e_R from the quaternion of R_d R^T.
   double e[6] = {pd[0] - p[0], pd[1] - p[1], pd[2] - p[2], 0, 0, 0};
-  for (int c = 0; c < 3; ++c) {
-    const double* r = R + 3 * c;
-    const double* rd = Rd + 3 * c;
-    e[3] += 0.5 * (r[1] * rd[2] - r[2] * rd[1]);
-    e[4] += 0.5 * (r[2] * rd[0] - r[0] * rd[2]);
-    e[5] += 0.5 * (r[0] * rd[1] - r[1] * rd[0]);
-  }
+  const Eigen::Vector3d e_R = OrientationError(Eigen::Map<const Eigen::Matrix3d>(R),
+                                               Eigen::Map<const Eigen::Matrix3d>(Rd));
+  for (int i = 0; i < 3; ++i) e[3 + i] = e_R[i];
   double F[6];
   if (gains_ == CartesianGains::kDiagonal) {
     DiagonalWrench(context, e, v, F);

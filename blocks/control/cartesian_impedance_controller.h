@@ -1,12 +1,14 @@
 // CartesianImpedanceController: the impedance law the papers' arms and hands share,
 //
-//   tau = J^T (K e - D v) + tau_F,   e = [p_d - p; e_R],   e_R = 1/2 sum_i r_i x r_d,i
+//   tau = J^T (K e - D v) + tau_F,   e = [p_d - p; e_R],   e_R = 2 sign(eta) eps
 //
 // sampled every `period` and held (a digital controller board), or continuous for period 0 (an
 // analogue law: no discrete updates, which an implicit integrator would restart at). p, R (columns
 // r_i), the frame's spatial velocity v = [v; w] and its Jacobian J come from one input laid out as
-// a RigidBodyTreePlant frame output; e_R is the rotation error in base axes (angle * axis for small
-// errors). The gains are inputs, so that a learned or scheduled stiffness can drive them.
+// a RigidBodyTreePlant frame output; e_R is the rotation error in base axes from the unit
+// quaternion (eta, eps) of R_d R^T: 2 sin(theta / 2) about the turn's axis, the shorter way
+// (angle * axis for small errors, largest at 180 degrees). The gains are inputs, so that a learned
+// or scheduled stiffness can drive them.
 //
 // Two ways to give the gains (CartesianGains):
 //  - kDiagonal: K and D diagonal, both inputs, in base axes (papers 002 and 004's lwr_impedance).

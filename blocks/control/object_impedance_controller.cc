@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "blocks/control/orientation_error.h"
+
 namespace handsim {
 
 namespace {
@@ -73,14 +75,14 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
   }
   const Eigen::LDLT<Eigen::Matrix3d> A_factor(A);
   const Eigen::Vector3d wo = A_factor.solve(b);
-  // Eq 4: f_o = D (xd_r - xd) + K (x_r - x); the rotation error in base axes.
+  // Eq 4: f_o = D (xd_r - xd) + K (x_r - x); the rotation error in base axes from the
+  // quaternion of R_r R^T (OrientationError).
   const ConstVectorView xr = EvalVectorInput(context, InputPortIndex{kXr});
   const ConstVectorView xdr = EvalVectorInput(context, InputPortIndex{kXdr});
   const ConstVectorView K = EvalVectorInput(context, InputPortIndex{kK}),
                         D = EvalVectorInput(context, InputPortIndex{kD});
-  Eigen::Vector3d eR = Eigen::Vector3d::Zero();
-  for (int c = 0; c < 3; ++c)
-    eR += 0.5 * vf.rotation.col(c).cross(Eigen::Vector3d(xr[3 + 3 * c], xr[4 + 3 * c], xr[5 + 3 * c]));
+  const Eigen::Vector3d eR =
+      OrientationError(vf.rotation, Eigen::Map<const Eigen::Matrix3d>(xr.data() + 3));
   Eigen::Vector3d force, moment;
   for (int k = 0; k < 3; ++k) {
     force[k] = D[k] * (xdr[k] - vo[k]) + K[k] * (xr[k] - vf.origin[k]);

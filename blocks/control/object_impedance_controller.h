@@ -5,7 +5,9 @@
 // fingertips with least norm (sum f_i = force, sum (p_i - p_o) x f_i = moment); each fingertip
 // also gets its stable-grasp spring f_g,i = K_g,i (|dp_i| - L_i) dp_i / |dp_i|, dp_i = p_o - p_i
 // (eq 5); tau = sum_i J_i^T (f_o,i + f_g,i) + tau_F (eq 6). The VF's angular velocity is the
-// least-squares rigid motion of the three points. Continuous; the gains are inputs.
+// least-squares rigid motion of the three points; its rotation error is OrientationError(R, R_r)
+// (the quaternion of R_r R^T, blocks/control/orientation_error.h). Continuous; the gains are
+// inputs.
 #pragma once
 
 #include "framework/leaf_system.h"

@@ -5,6 +5,7 @@
 // D = nu K^1/2 per joint; both refuse stiffness inputs outside what eq 3-6 allow. In a loop with a
 // 1 kg point mass, eq 4 damping gives critical damping along each eigenvector of K_P, against
 // the closed form a (1 + w t) exp(-w t).
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -117,9 +118,9 @@ TEST_CASE("eq 2-4 impedance: F = K_P dx - Q (nu Lambda^1/2) Q^T v and K_R about 
   SECTION("nu = 2 (paper 004)") {
     const Vector tau = rig.Torque();
     const Eigen::Vector3d force = HandK() * rig.dp - HandD(1.0) * rig.v;
-    // e_R = R (sin a, 0, 0): the moment about the tool's x axis (base y) is k_R,x sin a = 4 sin a;
-    // D_R = 2 sqrt(k_R) = (4, 6, 8): w = 0.3 about base z = tool z gives -8 * 0.3.
-    const Eigen::Vector3d moment(0, 4 * std::sin(rig.angle), -8 * 0.3);
+    // e_R = R (2 sin(a / 2), 0, 0): the moment about the tool's x axis (base y) is k_R,x times
+    // that; D_R = 2 sqrt(k_R) = (4, 6, 8): w = 0.3 about base z = tool z gives -8 * 0.3.
+    const Eigen::Vector3d moment(0, 4 * 2 * std::sin(rig.angle / 2), -8 * 0.3);
     for (int i = 0; i < 3; ++i) {
       CHECK(tau[i] == Approx(force[i] + rig.feedforward[i]).margin(1e-12));
       CHECK(tau[3 + i] == Approx(moment[i] + rig.feedforward[3 + i]).margin(1e-12));
@@ -145,6 +146,47 @@ TEST_CASE("eq 2-4 impedance: F = K_P dx - Q (nu Lambda^1/2) Q^T v and K_R about 
     rig.k_R[1] = -1;
     CHECK_THROWS_WITH(rig.Torque(), Contains("k_R[1]"));
   }
+}
+
+TEST_CASE("the orientation error is the quaternion's: 2 sin(theta / 2) the shorter way round") {
+  // kDiagonal with K_R = (2, 3, 5) N*m/rad, no damping, J = I: the moment is K_R e_R. The set
+  // point is the frame turned by theta about a unit axis a (base axes): e_R = 2 sin(theta / 2) a
+  // for |theta| <= 180 degrees; past 180 degrees the shorter turn is the other way round.
+  CartesianImpedanceController controller(6, 0.0);
+  auto context = controller.CreateDefaultContext();
+  const Eigen::Vector3d a = Eigen::Vector3d(1, 2, 2) / 3;
+  const Eigen::Vector3d k_R(2, 3, 5);
+  Eigen::Matrix3d R;  // the frame's orientation: 40 degrees about base z
+  R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+  auto moment = [&](double theta) {
+    const Eigen::Matrix3d R_d = Eigen::AngleAxisd(theta, a).toRotationMatrix() * R;
+    Vector frame = Vector::Zero(18 + 36);
+    frame.segment<9>(3) = Eigen::Map<const Vector>(R.data(), 9);
+    for (int j = 0; j < 6; ++j) frame[18 + 6 * j + j] = 1;
+    Vector pose_d = Vector::Zero(12), k(6), d = Vector::Zero(6);
+    pose_d.tail<9>() = Eigen::Map<const Vector>(R_d.data(), 9);
+    k << 0, 0, 0, k_R;
+    context->FixInputPort(0, frame);
+    context->FixInputPort(1, pose_d);
+    context->FixInputPort(2, k);
+    context->FixInputPort(3, d);
+    context->FixInputPort(4, Vector::Zero(6));
+    return Eigen::Vector3d(controller.get_output_port("torque").Eval(*context).tail<3>());
+  };
+  for (const double degrees : {0.5, 30.0, 90.0, 170.0, 179.0}) {
+    INFO("theta = " << degrees << " degrees");
+    const double theta = degrees * std::numbers::pi / 180;
+    const Eigen::Vector3d expected = k_R.cwiseProduct(2 * std::sin(theta / 2) * a);
+    CHECK((moment(theta) - expected).norm() < 1e-12);
+    CHECK((moment(-theta) + expected).norm() < 1e-12);
+  }
+  // 190 degrees one way is 170 degrees the other.
+  const double t190 = 190 * std::numbers::pi / 180, t170 = 170 * std::numbers::pi / 180;
+  CHECK((moment(t190) - moment(-t170)).norm() < 1e-12);
+  // Small errors: theta * axis to third order (theta - 2 sin(theta / 2) <= theta^3 / 24).
+  const double small = 1e-3;
+  CHECK((moment(small) - small * k_R.cwiseProduct(a)).norm() <=
+        1.001 * std::pow(small, 3) / 24 * k_R.cwiseProduct(a).norm());
 }
 
 TEST_CASE("the eigenbasis controller has no damping input and the diagonal one keeps its ports") {

@@ -1,7 +1,7 @@
 // Paper 002's object-level impedance (blocks/control ObjectImpedanceController), used with the
 // URDF hands, against statics and hand computations: the virtual frame of eq 7-8 for three
 // given points; the fingertip forces add up to K times the VF's offset, their moments to K_rot
-// sin(angle) about the rotation's axis, to -D_rot w for a rigid spin; each stable-grasp spring
+// 2 sin(angle / 2) about the rotation's axis (the quaternion error), also past 90 degrees, to -D_rot w for a rigid spin; each stable-grasp spring
 // pulls its fingertip towards the VF's origin with K_g (|dp| - L) (eq 5).
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -83,15 +83,19 @@ TEST_CASE("the object impedance's fingertip forces realise K and D on the virtua
     CHECK((F - Eigen::Vector3d(1.0, -4.0, 9.0)).norm() < 1e-12);
     CHECK(M.norm() < 1e-12);
   }
-  SECTION("a turned reference: the moments add up to K_rot sin(angle) about its axis") {
+  SECTION("a turned reference: the moments add up to K_rot 2 sin(angle / 2) about its axis") {
+    // The quaternion error of R_r R^T: 2 sin(angle / 2) * axis, growing up to 180 degrees.
     rig.HoldAtVirtualFrame();
     const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 2).normalized();
-    const Eigen::Matrix3d Rr = Eigen::AngleAxisd(0.2, axis).toRotationMatrix() * vf.rotation;
-    for (int c = 0; c < 3; ++c) rig.x_r.segment<3>(3 + 3 * c) = Rr.col(c);
-    rig.K << 0, 0, 0, 5, 5, 5;
-    const auto [F, M] = total(rig.Forces());
-    CHECK(F.norm() < 1e-12);
-    CHECK((M - 5 * std::sin(0.2) * axis).norm() < 1e-12);
+    for (const double angle : {0.2, 2.5}) {
+      INFO("angle " << angle << " rad");
+      const Eigen::Matrix3d Rr = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * vf.rotation;
+      for (int c = 0; c < 3; ++c) rig.x_r.segment<3>(3 + 3 * c) = Rr.col(c);
+      rig.K << 0, 0, 0, 5, 5, 5;
+      const auto [F, M] = total(rig.Forces());
+      CHECK(F.norm() < 1e-12);
+      CHECK((M - 5 * 2 * std::sin(angle / 2) * axis).norm() < 1e-12);
+    }
   }
   SECTION("a rigid spin of the points: the moments add up to -D_rot w") {
     rig.HoldAtVirtualFrame();
