@@ -248,6 +248,26 @@ void RegisterCase1(DiagramRegistry* registry) {
 }
 
 // ---- cases 2 and 3: posture while enclosing a ball; tracking an opening/closing demand ----
+
+// Case 2's posture gains (section 5.2). The paper's: K_SL = 16 (index) and 160 (thumb) 1/s^2,
+// K_v = 4 rad^2/s, the weights (3, 3) and (2, 2) 1/rad^2 and the index finger's phi = (0.45,
+// 1.5) rad. K_SL scales M-hat (eq 11), so it is an acceleration and carries over to any hand in
+// any torque unit; it is used here. Chosen (the study berul_case2_paper_gains runs the paper's):
+//  - K_dp: the loops' 0.05 N*m*s/rad. The paper's 2 N*m*s/rad is a torque per joint speed, which
+//    belongs to its hand's inertia; here the null-space motion, sampled at 1 kHz, is stable only
+//    for K_dp T / M < 2, M ~ 5.4e-4 kg*m^2 (reflected actuator inertia plus links), i.e.
+//    K_dp < ~1.1: with 2 both fingers diverge within 20 ms (K_dp = 1 still runs).
+//  - the thumb's phi: (0.4, 0.6) rad of DefaultFingerLoopOptions. The paper's (-2.5, 1.5) rad is
+//    in its thumb's joint convention (Fig 3, lost); read in this thumb's (push-rod theta_0,
+//    abduction psi) it is a push-rod bent 2.5 rad backwards: U stays at 17 (from 17.5), and the
+//    lowest U the thumb can reach with its tip on the ball is 9.9, at theta_0 = -1.0 rad and
+//    psi = 3.2 rad (thumb hyperextended and turned over).
+//  - delta_SL = K_SL T, the loops' rule (the paper gives none): the boundary-layer rate
+//    K_SL / delta_SL is 1 / T.
+constexpr double kCase2IndexSlidingGain = 16;   // K_SL [1/s^2], section 5.2 (index)
+constexpr double kCase2ThumbSlidingGain = 160;  // K_SL [1/s^2], section 5.2 (thumb)
+constexpr double kControlPeriod = 1e-3;         // [s]: the loops' 1 kHz
+
 std::vector<FingerLoopOptions> Case2Loops() {
   std::vector<FingerLoopOptions> loops;
   for (BerulDigit d : {BerulDigit::kThumb, BerulDigit::kIndex}) {
@@ -256,6 +276,9 @@ std::vector<FingerLoopOptions> Case2Loops() {
     o.object = SpongyBallParameters();  // "a ball with a diameter of about 6 cm"
     o.demand.depth = o.object_gap + 0.003;
     o.demand.approach_time = 2.0;
+    o.posture_settings.K_SL =
+        d == BerulDigit::kThumb ? kCase2ThumbSlidingGain : kCase2IndexSlidingGain;
+    o.posture_settings.delta_SL = o.posture_settings.K_SL * kControlPeriod;
     loops.push_back(o);
   }
   return loops;
@@ -280,9 +303,10 @@ std::vector<FingerLoopOptions> Case3Loops(bool ismc = true, double mass_scale = 
 void RegisterCases2And3(DiagramRegistry* registry) {
   DiagramEntry c2 = LoopEntry(
       "berul_case2_posture",
-      "case 2: thumb and index finger close on a 6 cm ball while the posture controller (eq 11-13, "
-      "the paper's gains) pulls the redundant joints towards the nominal posture",
-      6.0, [] { return BuildHand(Case2Loops(), "berul_case2_posture"); });
+      "case 2: thumb and index finger close on a 6 cm ball while the posture controller (eq 11-13; "
+      "the paper's K_SL 160 / 16, K_v, weights and index phi; chosen K_dp 0.05 and thumb phi (0.4, "
+      "0.6): see berul_case2_paper_gains) pulls the redundant joints towards the nominal posture",
+      15.0, [] { return BuildHand(Case2Loops(), "berul_case2_posture"); });
   for (const char* d : {"thumb.", "index."}) {
     c2.units.merge(LoopUnits(d));
     const auto f = LoopFigures(d, std::string(d) + " ", true, true);
@@ -416,8 +440,9 @@ void RegisterStudies(DiagramRegistry* registry) {
   trends.paper = "003";
   trends.description =
       "The tuner's trends stated in sections 5.4-5.5 and 6: on the same object a higher F_L2 gives "
-      "a lower G_f (Tables I, II); at the same F_L2 the softer object gives the lower G_f (Tables "
-      "III, IV). Runs the four berul_grasp diagrams.";
+      "a lower G_f (Tables I, II) and a higher force; at the same F_L2 the softer object gives the "
+      "lower G_f (Tables III, IV). Runs the four berul_grasp diagrams (tested in "
+      "tests/diagrams/paper003/berul_finger_loop_test.cc).";
   trends.run = [] {
     // Looked up when the study runs: the registry being filled here is copied into place.
     std::map<std::string, SignalLog> logs;
@@ -432,6 +457,12 @@ void RegisterStudies(DiagramRegistry* registry) {
       const double balloon = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_balloon"], p)));
       k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
                    "m/(V*s^2)", "< 0", high < low ? "holds" : "does NOT hold"});
+      const std::string f = std::string(DigitName(d)) + ".f_s";
+      const double force_low = FinalValue(LoggedSignal(logs["berul_grasp"], f));
+      const double force_high = FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], f));
+      k.push_back({std::string(DigitName(d)) + ": final f_s(0.04 V) - f_s(0.01 V), rubber",
+                   force_high - force_low, "N", "> 0",
+                   force_high > force_low ? "holds" : "does NOT hold"});
       k.push_back({std::string(DigitName(d)) + ": G_f(balloon) - G_f(spongy), 0.02 V",
                    balloon - spongy, "m/(V*s^2)", "< 0",
                    balloon < spongy ? "holds" : "does NOT hold"});
@@ -486,6 +517,53 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(starts);
+
+  // Issue 19: case 2 with the paper's values that berul_case2_posture does not use (its K_dp and
+  // the thumb's phi; the comment at Case2Loops says why), one at a time and together. A run that
+  // diverges is reported with the time it failed, not hidden.
+  StudyEntry case2;
+  case2.name = "berul_case2_paper_gains";
+  case2.paper = "003";
+  case2.description =
+      "berul_case2_posture with the paper's posture values it does not use (section 5.2): K_dp = "
+      "2 N*m*s/rad on both fingers, the thumb's phi = (-2.5, 1.5) rad read in this thumb's "
+      "coordinates, and both; K_dp = 1 shows the 1 kHz sampling limit K_dp T / M < 2.";
+  case2.run = [] {
+    const PreparedDiagram prepared(BuiltinDiagrams().Find("berul_case2_posture"));
+    Matrix paper_thumb_phi(2, 1);
+    paper_thumb_phi << -2.5, 1.5;  // [rad], section 5.2
+    auto k_dp = [](double value) {
+      return std::vector<ParameterAssignment>{
+          {"thumb.posture.K_dp", Matrix::Constant(1, 1, value)},
+          {"index.posture.K_dp", Matrix::Constant(1, 1, value)}};
+    };
+    struct Variant {
+      std::string label;
+      std::vector<ParameterAssignment> set;
+    };
+    std::vector<Variant> variants = {
+        {"the paper's K_dp = 2", k_dp(2.0)},
+        {"K_dp = 1", k_dp(1.0)},
+        {"the paper's thumb phi", {{"thumb.posture.nominal", paper_thumb_phi}}},
+        {"the paper's K_dp and thumb phi", k_dp(2.0)}};
+    variants.back().set.push_back({"thumb.posture.nominal", paper_thumb_phi});
+    std::vector<KeyFigure> k;
+    for (const Variant& v : variants) {
+      RunRequest request = prepared.DefaultRequest();
+      request.parameters = v.set;
+      const RunResult result = prepared.Run(request);
+      k.push_back({v.label + ": simulated time reached", result.t_reached, "s", "",
+                   result.ok ? "completed" : "diverged: " + result.error});
+      if (!result.ok) continue;
+      for (const std::string d : {"thumb", "index"}) {
+        const std::vector<double> U = result.log.Column(d + ".U");
+        k.push_back({v.label + ", " + d + ": posture cost U at the end", U.back(), "1", "",
+                     "after the first sample " + Fixed(U.at(1))});
+      }
+    }
+    return k;
+  };
+  registry->AddStudy(case2);
 
   StudyEntry robust;
   robust.name = "ismc_vs_feedback_linearisation";

@@ -26,8 +26,13 @@ constexpr double kControlPeriod = 1e-3;  // [s]: the paper's 1 kHz dSPACE loops
 // inertia, ~800 1/s) slow enough for a fixed 1 ms explicit step. (delta stays at the
 // task_space_models value: at 0.005 m/s the ring finger hunted in stick-slip on the rubber ball.)
 constexpr double kActuatorInertia = 5e-4;
-constexpr double kPostureDamping = 0.05;     // K_dp [N*m*s/rad]: K_dp T / M < 2 at 1 kHz
-constexpr double kPostureSlidingGain = 200;  // K_SL [1/s^2]: above |B M^-1 G| (eq 29)
+// Posture gains, chosen (the paper's K_dp = 2, K_SL = 16 / 160: section 5.2). K_dp: the sampled
+// null-space damping needs K_dp T / M < 2 at 1 kHz, M ~ 5.4e-4 kg*m^2 here, so K_dp < ~1.1 (the
+// paper's 2 diverges in 20 ms: study berul_case2_paper_gains). K_SL: above |B M^-1 G| (eq 29);
+// berul_case2_posture uses the paper's 16 / 160, which also hold but bring the index finger's
+// posture in ~10x slower.
+constexpr double kPostureDamping = 0.05;     // K_dp [N*m*s/rad], chosen
+constexpr double kPostureSlidingGain = 200;  // K_SL [1/s^2], chosen
 
 // The hand is "kept upright" in the paper's cases 2 and 3: the fingers point up, so gravity acts
 // along -x of each finger's base frame (x runs along the extended finger).

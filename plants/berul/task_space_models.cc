@@ -177,7 +177,10 @@ IsmcSettings ThumbIsmcSettings() {
 // index finger's working range, ~260 for the thumb; with K_SL = 100-300 the index finger sags to
 // U ~ 2). Chosen: K_dp = 5e-4 N m s/rad (20x below the limit), K_SL = 2000 1/s^2, and
 // delta_SL = K_SL T = 2 rad/s so that the boundary-layer rate K_SL / delta_SL is 1 / T. K_v = 4
-// and the index finger's cost (w = 3, 3 1/rad^2, phi = 0.45, 1.5 rad) are the paper's.
+// and the index finger's cost (w = 3, 3 1/rad^2, phi = 0.45, 1.5 rad) are the paper's. (These
+// hold for the fingers without actuator inertia; the paper-003 loops add a reflected 5e-4
+// kg*m^2, which lowers |B M^-1 G| and the sampling limit of K_dp alike, and set their own K_dp
+// and K_SL: diagrams/paper003/berul_finger_loop.cc.)
 
 namespace {
 // The chosen gains above, shared by the index finger and the thumb.
@@ -200,7 +203,9 @@ PostureSettings IndexFingerPostureSettings() {
 
 // The paper's thumb weights (2, 2); its nominal (-2.5, 1.5) rad is in its own joint convention
 // (Fig 3, not given), so phi is chosen for this thumb: push-rod 0.4 rad, abduction 0.6 rad, which
-// turns the chain plane towards the default object centre (atan2(0.02, 0.03) = 0.59 rad).
+// turns the chain plane towards the default object centre (atan2(0.02, 0.03) = 0.59 rad). Read in
+// this thumb's (push-rod, abduction) the paper's phi bends the push-rod 2.5 rad backwards; in
+// case 2 it keeps U near 17 (study berul_case2_paper_gains).
 PostureSettings ThumbPostureSettings() {
   PostureSettings s = ChosenPostureGains();
   s.weights = Eigen::Vector2d(2, 2);

@@ -53,9 +53,11 @@ class ThumbTaskSpaceModel final : public TaskSpaceModel {
 IsmcSettings IndexFingerIsmcSettings();
 IsmcSettings RingFingerIsmcSettings();
 IsmcSettings ThumbIsmcSettings();
-/// The paper's posture cost (index: w = 3, 3, phi = 0.45, 1.5 rad; thumb: w = 2, 2,
-/// phi = -2.5, 1.5 rad) and K_v = 4, with K_dp, K_SL, delta_SL scaled to our light fingers:
-/// see the .cc.
+/// Posture settings. The paper's (section 5.2): K_v = 4, the index finger's cost (w = 3, 3,
+/// phi = 0.45, 1.5 rad) and the thumb's weights (w = 2, 2). Chosen: the thumb's phi = 0.4, 0.6 rad
+/// (the paper's -2.5, 1.5 rad is in its own thumb convention: see the .cc), and K_dp, K_SL,
+/// delta_SL for these fingers without actuator inertia (the paper's K_dp 2, K_SL 16 / 160 and
+/// the loops' values: see the .cc and diagrams/paper003/berul_experiments.cc, Case2Loops).
 PostureSettings IndexFingerPostureSettings();
 PostureSettings ThumbPostureSettings();
 

@@ -1,6 +1,7 @@
 // Paper 003's Fig 4 loop in closed loop on the BERUL plants: the static grasp force against the
 // equilibrium of the reference model and the object's law, the yield under a push against the
-// reference model's closed form, and the G_f tuner's trends with F_L2 and with the object.
+// reference model's closed form, and the G_f tuner's trends of sections 5.4-5.5 in the
+// registered grasps at the paper's force levels.
 #include "diagrams/paper003/berul_finger_loop.h"
 
 #include <algorithm>
@@ -61,21 +62,6 @@ double Step(double K_s, double K_i, double t) {
                  (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
 }
 
-FingerLoopOptions RingOn(const GraspedObjectParameters& object, double F_L2) {
-  FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kRing);
-  o.gains = ReferenceModelGains{8, 18, 0.5};
-  o.object = object;
-  o.demand.depth = o.object_gap + 0.02;
-  o.demand.approach_time = 2.0;
-  GfTunerSettings t;
-  t.initial_G_f = 2.3;
-  t.F_L1 = 0.02;
-  t.F_L2 = F_L2;
-  t.decay = 0.9995;  // faster than the diagrams' so the test stays short
-  o.tuner = t;
-  return o;
-}
-
 }  // namespace
 
 TEST_CASE("pressing the rubber ball, the index finger settles at the reference model's force") {
@@ -132,22 +118,100 @@ TEST_CASE("a 0.108 N push makes the ring finger yield as the reference model's c
   CHECK(worst < 0.5 * scale);  // and the yield is the reference model's, not noise
 }
 
-TEST_CASE("the tuner freezes a lower G_f for a higher F_L2, and for the softer object") {
-  // At the initial G_f the static force would be K_i * 2 cm / 2.3 = 0.157 N: both levels need
-  // the tuner to lower G_f (to about 1.8 and 1.2).
-  const FingerLoopOptions low = RingOn(RubberBallParameters(), 0.2);
-  const FingerLoopOptions high = RingOn(RubberBallParameters(), 0.3);
-  const FingerLoopOptions soft = RingOn(BalloonParameters(), 0.2);
-  const SignalLog a = RunLoop(low, 6.0), b = RunLoop(high, 6.0), c = RunLoop(soft, 6.0);
-  const double g_low = a.Column("G_f").back(), g_high = b.Column("G_f").back();
-  const double g_soft = c.Column("G_f").back();
-  CHECK(g_high < g_low);
-  CHECK(g_soft < g_low);
-  CHECK(g_low < 2.3);  // each really tuned
-  // Frozen: the last G_f was reached when f_s first passed F_L2, and stays.
-  for (const auto* log : {&a, &b, &c}) {
-    const std::vector<double> g = log->Column("G_f");
-    CHECK(g[g.size() - 1] == g[g.size() - 200]);
+namespace {
+
+// A registered grasp run with its defaults, and the value of one of its parameters as used.
+struct GraspRun {
+  RunResult result;
+  double Parameter(const std::string& path) const {
+    for (std::size_t i = 0; i < result.parameters.size(); ++i)
+      if (result.parameters[i].path == path) return result.parameter_values[i](0, 0);
+    FAIL("no parameter " << path);
+    return 0;
+  }
+  double Final(const std::string& signal) const { return result.log.Column(signal).back(); }
+};
+
+GraspRun RunGrasp(const std::string& name) {
+  const PreparedDiagram prepared(BuiltinDiagrams().Find(name));
+  GraspRun run{prepared.Run(prepared.DefaultRequest())};
+  INFO(name << ": " << run.result.error);
+  REQUIRE(run.result.ok);
+  return run;
+}
+
+constexpr double kNewtonsPerVolt = 4.33;  // paper 003, section 5 (errata: all force levels)
+const char* const kGraspDigits[] = {"thumb", "index", "ring"};
+
+}  // namespace
+
+// Section 5.4 (Tables I and II, hard rubber ball): at F_L2 = 0.04 V (0.1733 N) the tuner ends
+// with a lower G_f than at 0.01 V (0.0433 N), and the fingers press harder. The registered runs,
+// whole (16 s each, ~0.2 s of wall time), at the paper's levels.
+TEST_CASE("the registered rubber-ball grasps: a higher F_L2 gives a lower G_f and more force") {
+  const GraspRun low = RunGrasp("berul_grasp"), high = RunGrasp("berul_grasp_rubber_40mV");
+  for (const std::string d : kGraspDigits) {
+    INFO(d);
+    CHECK(low.Parameter(d + ".tuner.F_L2") == Approx(0.01 * kNewtonsPerVolt));   // 0.0433 N
+    CHECK(high.Parameter(d + ".tuner.F_L2") == Approx(0.04 * kNewtonsPerVolt));  // 0.1733 N
+    const double g_low = low.Final(d + ".G_f"), g_high = high.Final(d + ".G_f");
+    CHECK(g_high < g_low);
+    // The 0.1733 N run really tuned (below its start); the 0.0433 N run keeps its start value
+    // (README: the touch passes F_L2 before the tuner may begin), so the trend rests on it.
+    CHECK(g_high < high.Parameter(d + ".tuner.initial_G_f"));
+    // "the pressures exerted on the object must be higher for 0.04 V".
+    CHECK(high.Final(d + ".f_s") > low.Final(d + ".f_s"));
+    // Frozen: G_f no longer changes over the last second (200 rows of 5 ms).
+    for (const GraspRun* run : {&low, &high}) {
+      const std::vector<double> g = run->result.log.Column(d + ".G_f");
+      CHECK(g[g.size() - 1] == g[g.size() - 200]);
+    }
+  }
+}
+
+// Section 5.5 (Tables III and IV, F_L2 = 0.02 V = 0.0866 N): the soft balloon ends with a lower
+// G_f than the hard spongy ball, for each finger.
+TEST_CASE("the registered spongy-ball and balloon grasps: the softer object gives the lower G_f") {
+  const GraspRun spongy = RunGrasp("berul_grasp_spongy");
+  const GraspRun balloon = RunGrasp("berul_grasp_balloon");
+  for (const std::string d : kGraspDigits) {
+    INFO(d);
+    CHECK(spongy.Parameter(d + ".tuner.F_L2") == Approx(0.02 * kNewtonsPerVolt));
+    CHECK(balloon.Parameter(d + ".tuner.F_L2") == Approx(0.02 * kNewtonsPerVolt));
+    const double g_spongy = spongy.Final(d + ".G_f"), g_balloon = balloon.Final(d + ".G_f");
+    CHECK(g_spongy < spongy.Parameter(d + ".tuner.initial_G_f"));  // both really tuned
+    CHECK(g_balloon < g_spongy);
+  }
+}
+
+// Case 2 (section 5.2): the registered diagram runs the paper's K_SL, K_v, weights and index
+// phi; its K_dp is chosen because the paper's 2 N*m*s/rad is past the 1 kHz limit of sampled
+// damping, K_dp T / M < 2 with the null-space inertia M >= the reflected 5e-4 kg*m^2 (hand
+// computation: the limit lies between 1 and 2 N*m*s/rad for M in [5e-4, 1e-3] kg*m^2).
+TEST_CASE("case 2 runs the paper's posture gains, and the paper's K_dp diverges at 1 kHz") {
+  const PreparedDiagram prepared(BuiltinDiagrams().Find("berul_case2_posture"));
+  RunRequest request = prepared.DefaultRequest();
+  request.t_final = 0.1;
+  const RunResult defaults = prepared.Run(request);
+  REQUIRE(defaults.ok);
+  auto value = [&](const std::string& path) {
+    for (std::size_t i = 0; i < defaults.parameters.size(); ++i)
+      if (defaults.parameters[i].path == path) return Matrix(defaults.parameter_values[i]);
+    FAIL("no parameter " << path);
+    return Matrix();
+  };
+  CHECK(value("index.posture.K_SL")(0, 0) == 16);
+  CHECK(value("thumb.posture.K_SL")(0, 0) == 160);
+  for (const std::string d : {"index", "thumb"}) CHECK(value(d + ".posture.K_v")(0, 0) == 4);
+  CHECK(value("index.posture.weights").isApprox(Eigen::Vector2d(3, 3)));
+  CHECK(value("thumb.posture.weights").isApprox(Eigen::Vector2d(2, 2)));
+  CHECK(value("index.posture.nominal").isApprox(Eigen::Vector2d(0.45, 1.5)));
+  for (const double k_dp : {1.0, 2.0}) {
+    request.parameters = {{"thumb.posture.K_dp", Matrix::Constant(1, 1, k_dp)},
+                          {"index.posture.K_dp", Matrix::Constant(1, 1, k_dp)}};
+    const RunResult run = prepared.Run(request);
+    INFO("K_dp " << k_dp << ": " << run.error);
+    CHECK(run.ok == (k_dp < 1.5));
   }
 }
 
