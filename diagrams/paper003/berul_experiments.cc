@@ -256,14 +256,18 @@ void RegisterCase1(DiagramRegistry* registry) {
 //  - K_dp: the loops' 0.05 N*m*s/rad. The paper's 2 N*m*s/rad is a torque per joint speed, which
 //    belongs to its hand's inertia; here the null-space motion, sampled at 1 kHz, is stable only
 //    for K_dp T / M < 2, M ~ 5.4e-4 kg*m^2 (reflected actuator inertia plus links), i.e.
-//    K_dp < ~1.1: with 2 both fingers diverge within 20 ms (K_dp = 1 still runs).
-//  - the thumb's phi: (0.4, 0.6) rad of DefaultFingerLoopOptions. The paper's (-2.5, 1.5) rad is
-//    in its thumb's joint convention (Fig 3, lost); read in this thumb's (push-rod theta_0,
-//    abduction psi) it is a push-rod bent 2.5 rad backwards: U stays at 17 (from 17.5), and the
-//    lowest U the thumb can reach with its tip on the ball is 9.9, at theta_0 = -1.0 rad and
-//    psi = 3.2 rad (thumb hyperextended and turned over).
+//    K_dp < ~1.1: with 2 both fingers diverge within 20 ms (K_dp = 1 runs, but against
+//    K_SL = 16 it holds the index finger near its start, U 4.19).
+//  - the thumb's phi: (0.4, 0.6) rad of DefaultFingerLoopOptions. The paper's (-2.5, 1.5) rad (it
+//    says rad, as for the index finger's 0.45, 1.5; degrees would be an almost straight thumb,
+//    not one "in front of the object") is in its thumb's joint convention (Fig 3, lost). Read in
+//    this thumb's (push-rod theta_0, abduction psi) it bends the push-rod 2.5 rad backwards: U
+//    stays at 17 (from 17.5), and the lowest U with the tip on the ball is 9.9, at theta_0 =
+//    -1.0 rad and psi = 3.2 rad (the thumb hyperextended and turned over).
 //  - delta_SL = K_SL T, the loops' rule (the paper gives none): the boundary-layer rate
 //    K_SL / delta_SL is 1 / T.
+// The paper prints no unit for K_SL; read as 1/s^2 (M-hat s_hat / |s_hat| times K_SL is a
+// torque), the only reading under which eq 11 is a torque in any unit system.
 constexpr double kCase2IndexSlidingGain = 16;   // K_SL [1/s^2], section 5.2 (index)
 constexpr double kCase2ThumbSlidingGain = 160;  // K_SL [1/s^2], section 5.2 (thumb)
 constexpr double kControlPeriod = 1e-3;         // [s]: the loops' 1 kHz
