@@ -459,8 +459,13 @@ void RegisterStudies(DiagramRegistry* registry) {
           PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], p)));
       const double spongy = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_spongy"], p)));
       const double balloon = PaperUnitsGf(FinalValue(LoggedSignal(logs["berul_grasp_balloon"], p)));
+      // A run whose tuner never lowered G_f ends at its start value: say so beside the trend.
+      const std::vector<double> low_log = logs["berul_grasp"].Column(p);
+      const bool low_tuned = low_log.back() < low_log.front();
       k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
-                   "m/(V*s^2)", "< 0", high < low ? "holds" : "does NOT hold"});
+                   "m/(V*s^2)", "< 0",
+                   std::string(high < low ? "holds" : "does NOT hold") +
+                       (low_tuned ? "" : "; at 0.01 V G_f is the start value, never lowered")});
       const std::string f = std::string(DigitName(d)) + ".f_s";
       const double force_low = FinalValue(LoggedSignal(logs["berul_grasp"], f));
       const double force_high = FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], f));
