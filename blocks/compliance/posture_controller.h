@@ -23,6 +23,9 @@ namespace handsim {
 ///    K_SL / delta_SL (exactly, for M-hat a multiple of M: B N B = B), which 1 kHz sampling
 ///    needs at or below 1 / T.
 /// plants/berul/task_space_models.h has the per-finger settings with the paper's posture costs.
+/// (With the reflected actuator inertia of the paper-003 loops M is ~5e-4 kg m^2: there the
+/// paper's K_SL = 16 / 160 holds the null space and berul_case2_posture uses it, while K_dp = 2
+/// still diverges, the limit being ~1.1.)
 struct PostureSettings {
   double K_dp = 5e-4;     ///< [N m s/rad] > 0 (the paper's 2 is for its hand)
   double K_SL = 2000;     ///< [1/s^2] > 0 (multiplies M-hat s_hat/(|s_hat|+delta_SL)); paper 16
