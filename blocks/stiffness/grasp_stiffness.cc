@@ -501,10 +501,12 @@ double GraspStiffnessDistance(const Matrix6d& realised, const Matrix6d& desired)
   return eig.eigenvalues().array().log().matrix().norm();
 }
 
-InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
-                                           const Matrix6d& desired_grasp_stiffness,
-                                           const InverseStiffnessOptions& options) {
-  const std::string f = "SolveJointStiffness";
+namespace {
+
+// The checks shared by SolveJointStiffness and SolveJointStiffnessGlobally (named `f` in the
+// messages); the bounds in u = log k.
+void CheckInverseProblem(const std::string& f, const HandStiffnessModel& hand,
+                         const InverseStiffnessOptions& options) {
   CheckHand(f, hand);
   RequirePositive(f, "k_min", options.k_min, "N*m/rad");
   RequirePositive(f, "k_max", options.k_max, "N*m/rad");
@@ -530,12 +532,33 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
                   ", so its joints do not move the contact point independently and their "
                   "stiffnesses cannot be told apart");
   }
-
   for (int a = 0; a < 6; ++a)
     if (!(options.weights[a] >= 0) || !std::isfinite(options.weights[a]))
       Fail(f, "weight " + std::to_string(a) + " must be finite and >= 0, not " +
                   FormatNumber(options.weights[a]));
   if (!(options.weights.maxCoeff() > 0)) Fail(f, "at least one weight must be > 0");
+}
+
+InverseStiffnessResult MakeResult(const HandStiffnessModel& hand,
+                                  const InverseStiffnessOptions& options,
+                                  const solvers::LevenbergMarquardtResult& best) {
+  InverseStiffnessResult result;
+  result.joint_stiffness = best.u.array().exp();
+  // Exactly within the bounds despite exp(log(.)) round-off.
+  result.joint_stiffness = result.joint_stiffness.cwiseMax(options.k_min).cwiseMin(options.k_max);
+  result.grasp_stiffness = GraspStiffness(hand, result.joint_stiffness);
+  result.residual = std::sqrt(2 * best.cost);
+  result.iterations = best.iterations;
+  result.converged = best.converged;
+  return result;
+}
+
+}  // namespace
+
+InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
+                                           const Matrix6d& desired_grasp_stiffness,
+                                           const InverseStiffnessOptions& options) {
+  CheckInverseProblem("SolveJointStiffness", hand, options);
   const InverseProblem problem(hand, desired_grasp_stiffness, options.weights);
   const int m = problem.num_joints();
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(m, std::log(options.k_min));
@@ -563,16 +586,37 @@ InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
         problem, start, lower, upper, {options.max_iterations, options.tolerance});
     if (r.cost < best.cost) best = std::move(r);
   }
+  return MakeResult(hand, options, best);
+}
 
-  InverseStiffnessResult result;
-  result.joint_stiffness = best.u.array().exp();
-  // Exactly within the bounds despite exp(log(.)) round-off.
-  result.joint_stiffness = result.joint_stiffness.cwiseMax(options.k_min).cwiseMin(options.k_max);
-  result.grasp_stiffness = GraspStiffness(hand, result.joint_stiffness);
-  result.residual = std::sqrt(2 * best.cost);
-  result.iterations = best.iterations;
-  result.converged = best.converged;
-  return result;
+InverseStiffnessResult SolveJointStiffnessGlobally(const HandStiffnessModel& hand,
+                                                   const Matrix6d& desired_grasp_stiffness,
+                                                   const InverseStiffnessOptions& options,
+                                                   const solvers::GlobalBoxSearchOptions& search) {
+  CheckInverseProblem("SolveJointStiffnessGlobally", hand, options);
+  const InverseProblem problem(hand, desired_grasp_stiffness, options.weights);
+  const int m = problem.num_joints();
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(m, std::log(options.k_min));
+  const Eigen::VectorXd upper = Eigen::VectorXd::Constant(m, std::log(options.k_max));
+  // 0.5 ||r||^2 and its gradient J^T r.
+  const solvers::BoxObjective cost = [&](const Eigen::VectorXd& u, Eigen::VectorXd* gradient) {
+    Eigen::Matrix<double, 21, Eigen::Dynamic> jac;
+    const Eigen::Matrix<double, 21, 1> r =
+        problem.Residual(u, gradient != nullptr ? &jac : nullptr);
+    if (gradient != nullptr) *gradient = jac.transpose() * r;
+    return 0.5 * r.squaredNorm();
+  };
+  const solvers::GlobalBoxSearchResult found = solvers::MinimiseOverBox(cost, lower, upper, search);
+  // Levenberg-Marquardt from there: the exact Jacobian converges fast near the minimum (a
+  // quasi-Newton search on the squared distance is slow where the residual is nearly zero). It only
+  // accepts steps that lower the cost, so it keeps the global point's basin.
+  solvers::LevenbergMarquardtResult best = solvers::MinimiseLeastSquares<21>(
+      problem, found.x, lower, upper, {options.max_iterations, options.tolerance});
+  if (!(best.cost <= found.value)) {
+    best.u = found.x;
+    best.cost = found.value;
+  }
+  return MakeResult(hand, options, best);
 }
 
 }  // namespace handsim::stiffness

@@ -23,6 +23,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "solvers/global_box_search.h"
+
 namespace handsim::stiffness {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -251,5 +253,17 @@ struct InverseStiffnessResult {
 InverseStiffnessResult SolveJointStiffness(const HandStiffnessModel& hand,
                                            const Matrix6d& desired_grasp_stiffness,
                                            const InverseStiffnessOptions& options = {});
+
+/// The same problem as SolveJointStiffness (the same weighted distance in u = log k over the same
+/// box, the same checks), searched globally: solvers::MinimiseOverBox on 0.5 ||r(u)||^2 with its
+/// exact gradient J^T r (a multistart of bounded SLSQP searches from a Sobol sequence, or
+/// DIRECT-L), then Levenberg-Marquardt from the best point found, which keeps it if no step lowers
+/// the distance. A check of the local solver: on a problem with several basins it is not misled by
+/// its starts. Much slower (`search.max_evaluations` forward models). `iterations` counts the
+/// final Levenberg-Marquardt's, `converged` is its own.
+InverseStiffnessResult SolveJointStiffnessGlobally(
+    const HandStiffnessModel& hand, const Matrix6d& desired_grasp_stiffness,
+    const InverseStiffnessOptions& options = {},
+    const solvers::GlobalBoxSearchOptions& search = {});
 
 }  // namespace handsim::stiffness

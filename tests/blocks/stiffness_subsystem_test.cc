@@ -4,13 +4,14 @@
 // forward model (eq 5-11); step 3's desired stiffness has its compliance centre at the bolt tip;
 // bad settings and singular configurations are refused.
 #include "blocks/stiffness/stiffness_subsystem.h"
-#include "plants/assembly/three_finger_bolt_grasp.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
+#include "blocks/stiffness/achievable_stiffness.h"
 #include "framework/simulator.h"
+#include "plants/assembly/three_finger_bolt_grasp.h"
 
 using namespace handsim;
 using Catch::Contains;
@@ -88,17 +89,20 @@ TEST_CASE("step 1's joint stiffness makes the grasp stiff along Oy and soft alon
     // The truth: the forward model (eq 5-11) from the block's joint stiffnesses.
     const Matrix6d K = stiffness::GraspStiffness(hand, k);
     CHECK((K - block.solution(step).grasp_stiffness).norm() < 1e-9 * K.norm());
+    // What the hand achieves (the inverse model is at the global optimum of its distance, see
+    // achievable_stiffness_test.cc), with 2 % margins: asked 10, measured K_y / K_x = 7.15 in
+    // step 1 and K_x / K_y = 2.51 in step 2. Less contrast in step 2: with finger 0 alone on the
+    // y axis, the two fingers that stiffen Ox also load Oy with a quarter of their radial
+    // stiffness, and the distance trades the contrast against the other axes.
     if (step == 1) {
-      CHECK(K(1, 1) > 5 * K(0, 0));  // stiff along Oy, soft along Ox
+      CHECK(1 / stiffness::LateralStiffnessRatio(K) == Approx(7.145).epsilon(0.02));
     } else {
-      // Ox stiff, Oy soft. Less contrast than step 1 can reach: with finger 0 alone on the y
-      // axis, the two fingers that stiffen Ox also load Oy with a quarter of their radial
-      // stiffness.
-      CHECK(K(0, 0) > 2 * K(1, 1));
+      CHECK(stiffness::LateralStiffnessRatio(K) == Approx(2.515).epsilon(0.02));
     }
-    // High rotational stiffness about Ox and Oy: within 30 % of k_rot_high.
-    CHECK(K(3, 3) == Approx(s.k_rot_high).epsilon(0.3));
-    CHECK(K(4, 4) == Approx(s.k_rot_high).epsilon(0.3));
+    // High rotational stiffness about Ox and Oy: measured within 6.6 % of k_rot_high (0.0972,
+    // 0.0934 in step 1; 0.0947, 0.0975 in step 2), checked within 8 %.
+    CHECK(K(3, 3) == Approx(s.k_rot_high).epsilon(0.08));
+    CHECK(K(4, 4) == Approx(s.k_rot_high).epsilon(0.08));
   }
 }
 
@@ -131,16 +135,18 @@ TEST_CASE("step 3's desired stiffness has its compliance centre at the bolt tip"
   CHECK(K2(0, 0) == s.k_high);
   CHECK(K2(1, 1) == s.k_low);
 
-  // The realised step-3 grasp cannot put its compliance centre 40 mm away (its contacts lie in
-  // one plane), but the inverse model moves it towards the tip compared with step 1: the point on
-  // the axis where a lateral force does not turn the bolt is z = -C(ry, x) / C(ry, ry).
+  // The realised step-3 grasp cannot put its compliance centre 40 mm away: no joint stiffness in
+  // the box puts it beyond 25.8 mm (achievable_stiffness_test.cc). The inverse model's best
+  // compromise with the other axes puts it at 16.4 mm (measured; checked within 2 %), above step
+  // 1's 4.9 mm: the point on the axis where a lateral force does not turn the bolt,
+  // z = -C(ry, x) / C(ry, ry). Its own definition, checked on the desired step-3 stiffness.
+  CHECK(stiffness::ComplianceCentreHeight(K3) == Approx(d).epsilon(1e-12));
   const StiffnessSubsystem& block = DefaultBlock();
   auto centre = [&](int step) {
-    const Matrix6d C = block.solution(step).grasp_stiffness.inverse();
-    return -C(4, 0) / C(4, 4);
+    return stiffness::ComplianceCentreHeight(block.solution(step).grasp_stiffness);
   };
-  CHECK(centre(3) > 2 * centre(1));
-  CHECK(centre(3) > 0);
+  CHECK(centre(3) == Approx(0.01643).epsilon(0.02));
+  CHECK(centre(1) == Approx(0.004927).epsilon(0.02));
 }
 
 TEST_CASE("the stiffness subsystem lists its settings as fixed parameters with units") {
