@@ -67,8 +67,9 @@ TEST_CASE("the global inverse model recovers a joint stiffness that realises the
 }
 
 TEST_CASE("the local inverse model is at the global optimum of the strategy's three steps") {
-  // Measured: the local and the global residuals agree to 9 digits (step 1: 0.7808, step 2: 1.2322,
-  // step 3: 5.6828) and so do their joint stiffnesses; the tolerance is 1e-6 of the residual.
+  // Measured: the local and the global residuals agree to 9 digits in step 1 (0.7808) and differ
+  // by less than 4e-13 of themselves in steps 2 and 3 (1.2322, 5.6828; study
+  // inverse_stiffness_limit), and their joint stiffnesses agree; the tolerance is 1e-6.
   const HandStiffnessModel hand = ThreeFingerBoltGrasp();
   const StiffnessStrategySettings settings;
   InverseStiffnessOptions options;
