@@ -86,6 +86,26 @@ std::vector<KeyFigure> RunInverseStiffnessLimit() {
     }
   }
 
+  // Step 2's compromise moved by the weights: the other four axes (z, rx, ry, rz) weighted w.
+  const stiffness::Matrix6d step2 = StiffnessSubsystem::DesiredGraspStiffness(2, settings);
+  for (double w : {0.5, 0.3, 0.1}) {
+    stiffness::InverseStiffnessOptions weighted = options;
+    weighted.weights << 1, 1, w, w, w, w;
+    const InverseStiffnessResult local = stiffness::SolveJointStiffness(hand, step2, weighted);
+    const InverseStiffnessResult global =
+        stiffness::SolveJointStiffnessGlobally(hand, step2, weighted, multistart);
+    const stiffness::Matrix6d& K = local.grasp_stiffness;
+    k.push_back({"step 2 with weights (1, 1, w, w, w, w), w = " + FormatNumber(w) +
+                     ": K_x / K_y, local solver",
+                 LateralStiffnessRatio(K), "1", "",
+                 "distance local " + Short(local.residual) + ", global " + Short(global.residual) +
+                     "; K_x " + Short(K(0, 0)) + ", K_y " + Short(K(1, 1)) + ", K_z " +
+                     Short(K(2, 2)) + " N/m, K_rx " + Short(K(3, 3)) + ", K_ry " + Short(K(4, 4)) +
+                     " N*m/rad (asked " + FormatNumber(settings.k_high) + ", " +
+                     FormatNumber(settings.k_low) + ", " + FormatNumber(settings.k_axial) +
+                     " N/m, " + FormatNumber(settings.k_rot_high) + " N*m/rad)"});
+  }
+
   // What any joint stiffness in the box can realise, against the bounds.
   for (double bound_ratio : kBoundRatios) {
     const double k_min = settings.joint_stiffness_min, k_max = k_min * bound_ratio;

@@ -29,7 +29,7 @@ TEST_CASE(
   CHECK(study.paper == "000");
   std::map<std::string, double> value;
   for (const KeyFigure& k : study.run()) value[k.name] = k.value;
-  REQUIRE(value.size() == 10 + 3 * 5);
+  REQUIRE(value.size() == 10 + 3 + 3 * 5);
   for (const std::string step : {"step 2: ", "step 3: "}) {
     INFO(step);
     const double local = value.at(step + "distance, local solver");
@@ -39,6 +39,9 @@ TEST_CASE(
   }
   CHECK(value.at("step 2: K_x / K_y, local solver") ==
         Approx(value.at("step 2: K_x / K_y, global optimum of the distance")).epsilon(1e-4));
+  // Weighting the other axes down buys contrast.
+  CHECK(value.at("step 2 with weights (1, 1, w, w, w, w), w = 0.1: K_x / K_y, local solver") >
+        2 * value.at("step 2: K_x / K_y, local solver"));
   const double step3_centre = value.at("step 3: compliance-centre height, local solver");
   double last_ratio = 0, last_centre = 0;
   for (const std::string bounds : {"10 (k_max 0.5", "100 (k_max 5", "1000 (k_max 50",
