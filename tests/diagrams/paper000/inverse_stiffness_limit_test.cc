@@ -11,21 +11,14 @@
 
 using namespace handsim;
 
-namespace {
-
-const StudyEntry& FindStudy(const std::string& name) {
-  for (const StudyEntry& s : BuiltinDiagrams().studies())
-    if (s.name == name) return s;
-  FAIL("no study " << name);
-  throw 0;  // not reached
-}
-
-}  // namespace
-
 TEST_CASE(
     "inverse_stiffness_limit: the local solver is at the global optimum, the limits grow with the "
     "box") {
-  const StudyEntry& study = FindStudy("inverse_stiffness_limit");
+  const StudyEntry* found = nullptr;
+  for (const StudyEntry& s : BuiltinDiagrams().studies())
+    if (s.name == "inverse_stiffness_limit") found = &s;
+  REQUIRE(found != nullptr);
+  const StudyEntry& study = *found;
   CHECK(study.paper == "000");
   std::map<std::string, double> value;
   for (const KeyFigure& k : study.run()) value[k.name] = k.value;
