@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "blocks/sources/signal_generator.h"
 #include "framework/check.h"
 
 namespace handsim::assembly {
@@ -173,6 +174,15 @@ AssemblyStrategy::AssemblyStrategy(const AssemblyStrategyOptions& o) : period_(o
   max_repeats_ = DeclareNumericParameter("max_repeats", o.max_repeats, "1", 0, 1e6,
                                          "centring repeats before the search resumes");
   timeout_ = DeclarePositiveParameter("timeout", o.timeout, "s", "failed if not done by then");
+  force_noise_std_ =
+      DeclareNumericParameter("force_noise_std", o.force_noise_std, "N", 0, kInfinity,
+                              "standard deviation of the noise on each sampled force reading");
+  position_noise_std_ = DeclareNumericParameter(
+      "position_noise_std", o.position_noise_std, "m", 0, kInfinity,
+      "standard deviation of the noise on each sampled position reading, per axis");
+  noise_seed_ = DeclareNumericParameter(
+      "noise_seed", static_cast<double>(o.noise_seed), "1", 0, 9007199254740992.0,
+      "selects the sensor noise sequence; the fraction is ignored");
 
   Vector initial = Vector::Zero(kSlots);
   initial[kStatus] = static_cast<double>(StrategyStatus::kSearching);
@@ -415,6 +425,17 @@ void AssemblyStrategy::Update(const Context& context, DiscreteValues* next_value
   in.depth = EvalVectorInput(context, InputPortIndex{1})[0];
   in.pos_x = pos[0];
   in.pos_y = pos[1];
+  // Sensor noise, one independent draw per sample k and channel (a pure function of the seed
+  // and k, so runs are reproducible on any thread).
+  const double force_noise = P(context, force_noise_std_);
+  const double position_noise = P(context, position_noise_std_);
+  if (force_noise > 0 || position_noise > 0) {
+    const auto seed = static_cast<std::uint64_t>(P(context, noise_seed_));
+    const std::int64_t k = std::llround(in.t / period_);
+    in.force += force_noise * SignalGenerator::StandardNormalSample(seed, 3 * k);
+    in.pos_x += position_noise * SignalGenerator::StandardNormalSample(seed, 3 * k + 1);
+    in.pos_y += position_noise * SignalGenerator::StandardNormalSample(seed, 3 * k + 2);
+  }
   in.fc = P(context, pressing_force_);
   in.spacing = P(context, square_spacing_);
   in.e_max = P(context, e_max_);

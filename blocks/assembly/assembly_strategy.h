@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 
 #include "framework/leaf_system.h"
 
@@ -69,6 +70,11 @@ struct AssemblyStrategyOptions {
   double rotation_speed = 2.0;     ///< [rad/s], > 0: about the bolt axis in step 3
   double max_repeats = 3;          ///< [1], >= 0: centring repeats before the search resumes
   double timeout = 60.0;           ///< [s], > 0: failed if not done by then
+  /// Gaussian noise on the sensor readings the strategy samples (issue 19's failure cases), each
+  /// sample independent: the force [N] and the bolt position (per axis) [m], >= 0; 0 is off.
+  double force_noise_std = 0;
+  double position_noise_std = 0;
+  std::uint64_t noise_seed = 0;  ///< selects the noise sequence, in [0, 2^53]
 };
 
 /// Inputs: "force" (1) [N] measured normal contact force; "depth" (1) [m] penetration depth;
@@ -100,6 +106,7 @@ class AssemblyStrategy final : public LeafSystem {
   ParameterIndex pressing_force_, e_max_, search_speed_, square_spacing_, centring_speed_,
       centring_range_, detection_ratio_, hysteresis_ratio_, settle_tolerance_, settle_time_,
       required_depth_, engaged_depth_, rotation_speed_, max_repeats_, timeout_;
+  ParameterIndex force_noise_std_, position_noise_std_, noise_seed_;
 };
 
 }  // namespace handsim::assembly

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <thread>
 
@@ -209,10 +210,54 @@ DiagramEntry BoltInsertionEntry(bool bullet) {
   return e;
 }
 
-// The Monte Carlo of the issue as a study the report can show: for each e_max, 500 holes spread
-// uniformly over the disc of radius e_max by a golden-angle spiral (r = e_max sqrt((i + 1/2) / N),
-// bearing i * 2.39996 rad: deterministic and evenly covering, where random draws would need
-// many more runs for the same coverage). Each run stops when the strategy is done (the entry's
+// Holes spread uniformly over a disc by a golden-angle spiral: hole i of n at r = radius
+// sqrt((i + 1/2) / n), bearing i * 2.39996 rad -- deterministic and evenly covering, where random
+// draws would need many more runs for the same coverage.
+std::vector<ParameterAssignment> SpiralHole(int i, int n, double radius) {
+  const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
+  return {
+      {"hole.disc_radius", Matrix::Constant(1, 1, radius)},
+      {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / n)},
+      {"hole.bearing", Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))}};
+}
+
+// Runs `n` requests on the machine's cores (`setup(i)` gives run i's parameters) and returns each
+// run's time to insertion (step 4), NaN where the bolt was not inserted.
+std::vector<double> InsertionTimes(
+    const PreparedDiagram& prepared, int n, double t_final,
+    const std::function<std::vector<ParameterAssignment>(int)>& setup) {
+  std::vector<double> times(static_cast<std::size_t>(n), NAN);
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) {
+      RunRequest request = prepared.DefaultRequest();
+      request.t_final = t_final;
+      request.parameters = setup(i);
+      const RunResult result = prepared.Run(request);
+      if (!result.ok) continue;
+      const std::vector<double> step = result.log.Column("step");
+      for (int r = 0; r < result.log.rows(); ++r)
+        if (step[r] > 3.5) {
+          times[static_cast<std::size_t>(i)] = result.log.times[r];
+          break;
+        }
+    }
+  };
+  const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return times;
+}
+
+int CountInserted(const std::vector<double>& times) {
+  return static_cast<int>(
+      std::count_if(times.begin(), times.end(), [](double t) { return !std::isnan(t); }));
+}
+
+// The Monte Carlo of the issue as a study the report can show: for each e_max, 500 holes on the
+// spiral over the disc of radius e_max. Each run stops when the strategy is done (the entry's
 // stop condition); the runs are shared by the machine's cores. The random 500-run batches are
 // examples/batch/bolt_insertion_emax_*.yaml (handsim batch).
 StudyEntry MonteCarloStudy() {
@@ -225,45 +270,20 @@ StudyEntry MonteCarloStudy() {
       "with the search path)";
   study.run = [] {
     constexpr int kHoles = 500;
-    const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
     const PreparedDiagram prepared(BoltInsertionEntry(false));
-    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
     std::vector<KeyFigure> k;
     for (const auto& [e_max, timeout] : {std::pair{0.010, 12.0}, {0.025, 38.0}, {0.040, 60.0}}) {
-      // Time to insertion of each hole, or NaN when it was not inserted.
-      std::vector<double> times(kHoles, NAN);
-      std::atomic<int> next{0};
-      auto work = [&, e_max = e_max, timeout = timeout] {
-        for (int i = next++; i < kHoles; i = next++) {
-          RunRequest request = prepared.DefaultRequest();
-          request.t_final = timeout + 2;
-          request.parameters = {
-              {"hole.disc_radius", Matrix::Constant(1, 1, e_max)},
-              {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / kHoles)},
-              {"hole.bearing",
-               Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))},
-              {"strategy.e_max", Matrix::Constant(1, 1, e_max)},
-              {"strategy.timeout", Matrix::Constant(1, 1, timeout)},
-          };
-          const RunResult result = prepared.Run(request);
-          if (!result.ok) continue;
-          const std::vector<double> step = result.log.Column("step");
-          for (int r = 0; r < result.log.rows(); ++r)
-            if (step[r] > 3.5) {
-              times[i] = result.log.times[r];
-              break;
-            }
-        }
-      };
-      std::vector<std::thread> pool;
-      for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-      work();
-      for (std::thread& t : pool) t.join();
-      int inserted = 0;
+      const std::vector<double> times =
+          InsertionTimes(prepared, kHoles, timeout + 2, [e_max = e_max, timeout = timeout](int i) {
+            std::vector<ParameterAssignment> set = SpiralHole(i, kHoles, e_max);
+            set.push_back({"strategy.e_max", Matrix::Constant(1, 1, e_max)});
+            set.push_back({"strategy.timeout", Matrix::Constant(1, 1, timeout)});
+            return set;
+          });
+      const int inserted = CountInserted(times);
       double total_time = 0, worst_time = 0;
       for (double t : times)
         if (!std::isnan(t)) {
-          ++inserted;
           total_time += t;
           worst_time = std::max(worst_time, t);
         }
@@ -279,12 +299,99 @@ StudyEntry MonteCarloStudy() {
   return study;
 }
 
+// Issue 19: the Monte Carlo above inserts (almost) every hole by construction -- the squares'
+// 4 mm spacing is below twice the detection radius, every hole lies inside the searched disc and
+// the sensors are exact. This study adds the cases where the strategy can fail, each on 100
+// spiral holes with the registered e_max of 25 mm: holes beyond the searched area (a disc of
+// 1.5 e_max), a smaller hole, noise on the force the strategy samples (F_c = 10 N: the edge is
+// detected below 9.5 N, 0.5 N down) and noise on the sampled bolt position (it steers the
+// centring). The noise draws differ per hole (the seed is the hole's index).
+StudyEntry FailureModesStudy() {
+  StudyEntry study;
+  study.name = "bolt_insertion_failure_modes";
+  study.paper = "000";
+  study.description =
+      "bolt_insertion where it can fail: 100 holes each, as registered, beyond the searched disc, "
+      "a smaller hole, force sensor noise and position sensor noise; success rates";
+  study.run = [] {
+    constexpr int kHoles = 100;
+    constexpr double kEmax = 0.025, kTimeout = 38.0;
+    const PreparedDiagram prepared(BoltInsertionEntry(false));
+    struct Case {
+      std::string label, note;
+      double disc_radius;
+      std::vector<ParameterAssignment> extra;
+    };
+    auto one = [](const char* path, double v) {
+      return ParameterAssignment{path, Matrix::Constant(1, 1, v)};
+    };
+    const std::vector<Case> cases = {
+        {"as registered", "holes within e_max = 25 mm, exact sensors", kEmax, {}},
+        {"holes out to 1.5 e_max", "", 1.5 * kEmax, {}},
+        {"hole radius 2 mm",
+         "a = 2 mm instead of 5 mm: the force dip is narrower than the "
+         "squares' 4 mm spacing",
+         kEmax,
+         {one("bolt.hole_radius", 0.002)}},
+        {"force noise 0.05 N",
+         "sigma per 2 ms sample; the edge is 0.5 N (10 sigma) down",
+         kEmax,
+         {one("strategy.force_noise_std", 0.05)}},
+        {"force noise 0.25 N",
+         "sigma per 2 ms sample; the edge is 0.5 N (2 sigma) down",
+         kEmax,
+         {one("strategy.force_noise_std", 0.25)}},
+        {"force noise 0.5 N",
+         "sigma per 2 ms sample (1 sigma of the edge)",
+         kEmax,
+         {one("strategy.force_noise_std", 0.5)}},
+        {"position noise 0.02 mm",
+         "sigma per axis per sample; settled means within 0.05 mm",
+         kEmax,
+         {one("strategy.position_noise_std", 2e-5)}},
+        {"position noise 0.2 mm",
+         "sigma per axis per sample, 4x the 0.05 mm settle tolerance",
+         kEmax,
+         {one("strategy.position_noise_std", 2e-4)}},
+    };
+    std::vector<KeyFigure> k;
+    for (const Case& c : cases) {
+      const std::vector<double> times = InsertionTimes(prepared, kHoles, kTimeout + 2, [&](int i) {
+        std::vector<ParameterAssignment> set = SpiralHole(i, kHoles, c.disc_radius);
+        set.insert(set.end(), c.extra.begin(), c.extra.end());
+        set.push_back({"strategy.noise_seed", Matrix::Constant(1, 1, i)});
+        return set;
+      });
+      const int inserted = CountInserted(times);
+      std::string note = c.note;
+      if (c.disc_radius > kEmax) {
+        // Spiral holes within the searched disc, and within the outermost square (half-side
+        // e_max), which reaches beyond the disc at its corners.
+        const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
+        int in_disc = 0, in_square = 0;
+        for (int i = 0; i < kHoles; ++i) {
+          const double r = c.disc_radius * std::sqrt((i + 0.5) / kHoles), b = i * golden_angle;
+          if (r <= kEmax) ++in_disc;
+          if (std::abs(r * std::cos(b)) <= kEmax && std::abs(r * std::sin(b)) <= kEmax) ++in_square;
+        }
+        note = std::to_string(in_disc) + " lie within e_max, " + std::to_string(in_square) +
+               " within the outermost square (half-side e_max)";
+      }
+      k.push_back({c.label + ": success rate", static_cast<double>(inserted) / kHoles, "1", "",
+                   std::to_string(inserted) + " of " + std::to_string(kHoles) + " holes; " + note});
+    }
+    return k;
+  };
+  return study;
+}
+
 }  // namespace
 
 void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
   registry->Add(BoltInsertionEntry(false));
   registry->Add(BoltInsertionEntry(true));
   registry->AddStudy(MonteCarloStudy());
+  registry->AddStudy(FailureModesStudy());
 }
 
 HANDSIM_REGISTER_DIAGRAMS(RegisterBoltInsertionDiagrams);

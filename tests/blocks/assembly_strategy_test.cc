@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "blocks/assembly/environment_contact_force.h"
+#include "blocks/sources/signal_generator.h"
 #include "framework/simulator.h"
 
 using namespace handsim;
@@ -89,6 +90,35 @@ TEST_CASE("the block commands the square path at the search speed and never more
   // Lowering F_c in the context lowers the command at once.
   sim.get_mutable_context().SetNumericParameter(ParameterIndex{0}, 3.0);
   CHECK(Out(sim, strategy, kForceOut) <= 3.0);
+}
+
+TEST_CASE("force noise on the samples makes a flat surface look like the hole's edge at once") {
+  // A flat surface pressed with F_c everywhere: without noise the search never detects an edge;
+  // with sigma = 1 N the reading at sample k is F_c + sigma N(seed, 3k) (the documented draw),
+  // and the first k where it falls below 0.95 F_c starts the centring.
+  AssemblyStrategyOptions o;
+  o.period = 1e-3;
+  o.pressing_force = 7.0;
+  o.force_noise_std = 1.0;
+  o.noise_seed = 5;
+  int first = -1;
+  for (int k = 0; k < 1000 && first < 0; ++k)
+    if (7.0 + SignalGenerator::StandardNormalSample(5, 3 * k) < 0.95 * 7.0) first = k;
+  REQUIRE(first > 0);  // not at the first sample, so that the test sees the switch
+  AssemblyStrategy strategy(o);
+  Simulator sim(strategy);
+  FixInputs(&sim, 7.0, 0, Eigen::Vector2d::Zero());
+  sim.AdvanceTo(first * o.period);  // the samples 0 .. first - 1
+  CHECK(Out(sim, strategy, kStatusOut) == static_cast<double>(StrategyStatus::kSearching));
+  sim.AdvanceTo((first + 1) * o.period);
+  CHECK(Out(sim, strategy, kStatusOut) == static_cast<double>(StrategyStatus::kCentring));
+  // The same with sigma = 0: still searching long after.
+  o.force_noise_std = 0;
+  AssemblyStrategy quiet(o);
+  Simulator quiet_sim(quiet);
+  FixInputs(&quiet_sim, 7.0, 0, Eigen::Vector2d::Zero());
+  quiet_sim.AdvanceTo(0.5);
+  CHECK(Out(quiet_sim, quiet, kStatusOut) == static_cast<double>(StrategyStatus::kSearching));
 }
 
 TEST_CASE("on a synthetic hole the strategy centres, penetrates with rotation and is done") {

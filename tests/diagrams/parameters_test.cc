@@ -82,6 +82,11 @@ const LateParameter kLateParameters[] = {
     {"bolt_insertion", "bolt.hole_radius", 40.0, "the hole is met after 0.3 s"},
     {"bolt_insertion", "bolt.insertion_damping", 40.0, "the bolt goes in after 0.3 s"},
     {"bolt_insertion", "bolt.rotational_damping", 40.0, "the rotation of step 3"},
+    {"bolt_insertion", "strategy.force_noise_std", 40.0,
+     "0.1 N of noise acts where the force dips at the hole's edge, after 0.3 s"},
+    {"bolt_insertion", "strategy.position_noise_std", 40.0,
+     "the sampled positions steer the centring, after the hole's edge"},
+    {"bolt_insertion", "strategy.noise_seed", 40.0, "as force_noise_std"},
     {"bolt_insertion", "bolt.wall_stiffness", 40.0, "the bolt goes in after 0.3 s"},
     {"bolt_insertion", "strategy.centring_speed", 40.0, "centring starts when the edge is found"},
     {"bolt_insertion", "strategy.detection_ratio", 40.0, "the edge is met after the approach"},
@@ -199,6 +204,8 @@ const ConditionalParameter kConditionalParameters[] = {
     {"assembly_stiffness_control_no_perturbation", "sample_period", ".amplitude",
      "the perturbation sources are there with amplitude 0"},
     {"berul_*", "sensor.seed", "sensor.noise_std", "the seed selects the noise, off by default"},
+    {"bolt_insertion", "strategy.noise_seed", "strategy.force_noise_std",
+     "the seed selects the sensor noise, off by default"},
 };
 
 // Late parameters of a diagram too slow to run long enough for each (bolt_insertion_bullet
@@ -225,6 +232,9 @@ const CostlyParameter kCostlyParameters[] = {
     HANDSIM_BULLET_STRATEGY("rotation_speed"),
     HANDSIM_BULLET_STRATEGY("max_repeats"),
     HANDSIM_BULLET_STRATEGY("timeout"),
+    HANDSIM_BULLET_STRATEGY("force_noise_std"),
+    HANDSIM_BULLET_STRATEGY("position_noise_std"),
+    HANDSIM_BULLET_STRATEGY("noise_seed"),
     // The bolt's terms once in the hole (the search reaches it at about 28 s).
     {"bolt_insertion_bullet", "bolt.engagement_depth", "bolt_insertion"},
     {"bolt_insertion_bullet", "bolt.groove_angle", "bolt_insertion"},
