@@ -1,1 +1,1 @@
-target_sources(handsim_blocks PRIVATE grasp_stiffness.cc stiffness_subsystem.cc)
+target_sources(handsim_blocks PRIVATE grasp_stiffness.cc stiffness_subsystem.cc task_stiffness.cc)
