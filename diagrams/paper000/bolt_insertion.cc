@@ -346,7 +346,8 @@ StudyEntry FailureModesStudy() {
          kEmax,
          {one("strategy.force_noise_std", 0.5)}},
         {"position noise 0.02 mm",
-         "sigma per axis per sample; settled means within 0.05 mm",
+         "sigma per axis per sample; settled means within 0.05 mm of the command and moving "
+         "less than 5 um per sample (settle_tolerance / settle_time x period)",
          kEmax,
          {one("strategy.position_noise_std", 2e-5)}},
         {"position noise 0.2 mm",
