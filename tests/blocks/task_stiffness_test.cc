@@ -42,7 +42,7 @@ TEST_CASE("EndpointStiffness: a diagonal Jacobian scales each joint stiffness by
   CHECK((K - expected).norm() < 1e-9);
 }
 
-TEST_CASE("EndpointStiffness: two-link planar finger by hand; zero out of its plane",
+TEST_CASE("EndpointStiffness: two-link planar finger by hand, zero out of its plane",
           "[task_stiffness]") {
   // K_q = diag(2, 1) N m/rad. In the plane J2 is invertible: K = J2^-T K_q J2^-1 with
   // J2^-1 = [0 10; -10 -10], giving [100 100; 100 300] N/m. The finger cannot move along z:
