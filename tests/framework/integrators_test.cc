@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 
 #include "framework/simulator.h"
 #include "test_systems.h"
@@ -141,23 +142,24 @@ class WatchedOscillator final : public LeafSystem {
 };
 }  // namespace
 
-TEST_CASE("rk4 is the classical method exactly, at four RHS evaluations per step") {
-  // For x' = A x one classical RK4 step multiplies x by R = I + hA + (hA)^2/2 + (hA)^3/6 +
-  // (hA)^4/24; 100 steps give R^100 x0. Any other 4th-order table, or a stale first stage,
-  // gives a different matrix.
+namespace {
+// x'' = -9 x (x' = A x) for 100 steps of h = 0.01 with a fixed-step method whose one step is
+// x -> R x: the state must be R^100 x0, and the method must cost `stages` RHS evaluations per
+// step (one more in all with a witness: the weightless last stage f(t + h, y_new), reused as the
+// next first stage).
+void CheckExactFixedStep(const std::string& integrator, int stages,
+                         const std::function<Eigen::Matrix2d(const Eigen::Matrix2d&)>& step) {
   const double omega = 3.0, h = 0.01;
   Eigen::Matrix2d A;
   A << 0, 1, -omega * omega, 0;
-  const Eigen::Matrix2d hA = h * A;
-  const Eigen::Matrix2d R =
-      Eigen::Matrix2d::Identity() + hA + hA * hA / 2 + hA * hA * hA / 6 + hA * hA * hA * hA / 24;
+  const Eigen::Matrix2d R = step(h * A);
   Eigen::Vector2d expected(1.0, 0.0);
   for (int k = 0; k < 100; ++k) expected = R * expected;
   for (const bool watched : {false, true}) {
-    INFO("with a witness: " << watched);
+    INFO(integrator << " with a witness: " << watched);
     WatchedOscillator osc(omega, watched);
     SimulatorConfig config;
-    config.integrator = "rk4";
+    config.integrator = integrator;
     config.fixed_step = h;
     Simulator sim(osc, nullptr, config);
     sim.AdvanceTo(100 * h);
@@ -165,36 +167,24 @@ TEST_CASE("rk4 is the classical method exactly, at four RHS evaluations per step
     CHECK(x[0] == Approx(expected[0]).margin(1e-13));
     CHECK(x[1] == Approx(expected[1]).margin(1e-12));
     CHECK(sim.statistics().steps == 100);
-    // Without witnesses each step evaluates its four stages; with them the table's weightless
-    // fifth stage f(t + h, y_new) is evaluated too (and reused as the next first stage).
-    CHECK(sim.statistics().rhs_evaluations == (watched ? 401 : 400));
+    CHECK(sim.statistics().rhs_evaluations == 100 * stages + (watched ? 1 : 0));
   }
+}
+}  // namespace
+
+TEST_CASE("rk4 is the classical method exactly, at four RHS evaluations per step") {
+  // R = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24. Any other 4th-order table, or a stale first
+  // stage, gives a different matrix.
+  CheckExactFixedStep("rk4", 4, [](const Eigen::Matrix2d& hA) {
+    return Eigen::Matrix2d(Eigen::Matrix2d::Identity() + hA + hA * hA / 2 + hA * hA * hA / 6 +
+                           hA * hA * hA * hA / 24);
+  });
 }
 
 TEST_CASE("rk2 is Heun's method exactly, at two RHS evaluations per step") {
-  // For x' = A x one Heun step multiplies x by R = I + hA + (hA)^2 / 2; 100 steps give R^100 x0.
-  const double omega = 3.0, h = 0.01;
-  Eigen::Matrix2d A;
-  A << 0, 1, -omega * omega, 0;
-  const Eigen::Matrix2d hA = h * A;
-  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() + hA + hA * hA / 2;
-  Eigen::Vector2d expected(1.0, 0.0);
-  for (int k = 0; k < 100; ++k) expected = R * expected;
-  for (const bool watched : {false, true}) {
-    INFO("with a witness: " << watched);
-    WatchedOscillator osc(omega, watched);
-    SimulatorConfig config;
-    config.integrator = "rk2";
-    config.fixed_step = h;
-    Simulator sim(osc, nullptr, config);
-    sim.AdvanceTo(100 * h);
-    const auto x = sim.get_context().get_continuous_state();
-    CHECK(x[0] == Approx(expected[0]).margin(1e-13));
-    CHECK(x[1] == Approx(expected[1]).margin(1e-12));
-    CHECK(sim.statistics().steps == 100);
-    // With witnesses the weightless third stage f(t + h, y_new) is the next first stage.
-    CHECK(sim.statistics().rhs_evaluations == (watched ? 201 : 200));
-  }
+  CheckExactFixedStep("rk2", 2, [](const Eigen::Matrix2d& hA) {
+    return Eigen::Matrix2d(Eigen::Matrix2d::Identity() + hA + hA * hA / 2);
+  });
 }
 
 TEST_CASE("Robertson: cvode-bdf solves the stiff problem in few steps and conserves mass") {
