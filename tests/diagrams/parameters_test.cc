@@ -118,6 +118,7 @@ const RunLength kRunLengths[] = {
      "r = r_d and no friction, gain or push parameter can act"},
     {"lwr_impedance", 1.5,
      "the arm holds its pose until the push ramps in at 1 s: before it nothing moves"},
+    {"teaching_drawing", 2.0, "the line starts at 1 s and the first impulse at 1.5 s"},
 };
 
 // Parameters the diagram does not reach in any run of its defaults: the limit they set is
@@ -139,6 +140,11 @@ const UnreachedParameter kUnreachedParameters[] = {
     {"lwr_impedance", "lwr.upper_limits", "the arm stays far from its joint limits"},
     {"lwr_impedance", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
     {"lwr_impedance", "lwr.limit_damping", "the arm stays far from its joint limits"},
+    {"teaching_drawing", "lwr.effort_limits", "the drawing's torques stay below the efforts"},
+    {"teaching_drawing", "lwr.lower_limits", "the arm stays far from its joint limits"},
+    {"teaching_drawing", "lwr.upper_limits", "the arm stays far from its joint limits"},
+    {"teaching_drawing", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
+    {"teaching_drawing", "lwr.limit_damping", "the arm stays far from its joint limits"},
     {"teaching_fig2*", "lwr.effort_limits", "the wiggle's torques stay below the efforts"},
     {"teaching_fig2*", "lwr.lower_limits", "the arm stays far from its joint limits"},
     {"teaching_fig2*", "lwr.upper_limits", "the arm stays far from its joint limits"},
@@ -459,6 +465,7 @@ const char* const kDiagrams[] = {
     "lwr_impedance",
     "teaching_fig2",
     "teaching_fig2_pressure",
+    "teaching_drawing",
 };
 
 }  // namespace
@@ -528,6 +535,7 @@ HANDSIM_PARAMETERS_ACT("berul_grasp_balloon")
 HANDSIM_PARAMETERS_ACT("lwr_impedance")
 HANDSIM_PARAMETERS_ACT("teaching_fig2")
 HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
+HANDSIM_PARAMETERS_ACT("teaching_drawing")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));
