@@ -54,15 +54,14 @@ std::unique_ptr<Diagram> BuildDrawing(const DrawingOptions& o) {
   // K_P = diag(stiffness) in base axes, K_R about the flange's axes: eq 2's block-diagonal K.
   auto* controller = b.AddNamedSystem<CartesianImpedanceController>(
       "impedance", 7, o.controller_period, CartesianGains::kEigenbasis);
-  auto* stiffness = b.AddNamedSystem<Constant>("stiffness", Vector(o.stiffness), "N/m");
-  Matrix diagonal = Matrix::Zero(9, 3);
-  for (int i = 0; i < 3; ++i) diagonal(4 * i, i) = 1;  // column-major K_P: entries 0, 4, 8
-  auto* stiffness_matrix = b.AddNamedSystem<Gain>("stiffness_matrix", diagonal);
+  // K_P column-major, so that a taught (full) K_P can be set as it is.
+  const Eigen::Matrix3d k_p = o.stiffness.asDiagonal();
+  auto* stiffness = b.AddNamedSystem<Constant>(
+      "stiffness", Vector(Eigen::Map<const Vector>(k_p.data(), 9)), "N/m");
   auto* rotational = b.AddNamedSystem<Constant>(
       "rotational_stiffness", Vector::Constant(3, o.rotational_stiffness), "N*m/rad");
   auto* gains = b.AddNamedSystem<Mux>("gains", std::vector<int>{9, 3});
-  b.Connect(*stiffness, "y", *stiffness_matrix, "u");
-  b.Connect(*stiffness_matrix, "y", *gains, "u0");
+  b.Connect(*stiffness, "y", *gains, "u0");
   b.Connect(*rotational, "y", *gains, "u1");
   b.Connect(*gains, "y", *controller, "stiffness");
   b.Connect(*arm.plant, "lwr_flange", *controller, "frame");
@@ -145,6 +144,23 @@ DrawingOutcome EvaluateDrawing(const SignalLog& log) {
   return out;
 }
 
+Matrix TaughtDrawingStiffness(const PreparedDiagram& teaching, double wiggle, double grip) {
+  RunRequest request = teaching.DefaultRequest();
+  auto all = [](double v) { return Matrix::Constant(4, 1, v); };
+  request.parameters = {{"teacher.frequencies", all(3.0)},
+                        {"teacher.durations", all(1.0)},
+                        {"teacher.grip_forces", all(grip)},
+                        {"teacher.amplitude", Matrix::Constant(1, 1, wiggle)},
+                        {"teacher.direction", Eigen::Vector3d(0, 0, 1)}};
+  request.t_final = 4.0;
+  const RunResult result = teaching.Run(request);
+  if (!result.ok) throw SimulationError("drawing_teaching: " + result.error);
+  Matrix k(9, 1);
+  for (int i = 0; i < 9; ++i)
+    k(i) = result.log.Column("stiffness[" + std::to_string(i) + "]").back();
+  return k;
+}
+
 namespace {
 
 DiagramEntry DrawingEntry() {
@@ -182,6 +198,23 @@ DiagramEntry DrawingEntry() {
   return e;
 }
 
+Matrix DiagonalStiffness(double kx, double ky, double kz) {
+  Matrix k = Matrix::Zero(9, 1);
+  k(0) = kx;
+  k(4) = ky;
+  k(8) = kz;
+  return k;
+}
+
+// One trial of teaching_drawing with K_P = `k` (9, column-major); a failed run is an error.
+DrawingOutcome DrawWith(const PreparedDiagram& drawing, const Matrix& k, const std::string& study) {
+  RunRequest request = drawing.DefaultRequest();
+  request.parameters.push_back({"stiffness.value", k});
+  const RunResult result = drawing.Run(request);
+  if (!result.ok) throw SimulationError(study + ": " + result.error);
+  return EvaluateDrawing(result.log);
+}
+
 std::string Format(const char* format, double a, double b) {
   char text[96];
   std::snprintf(text, sizeof text, format, a, b);
@@ -199,13 +232,7 @@ StudyEntry StiffnessMapStudy() {
     const PreparedDiagram prepared(DrawingEntry());
     const std::vector<double> levels = {70, 200, 535, 1000};
     auto run = [&](double kx, double ky, double kz) {
-      RunRequest request = prepared.DefaultRequest();
-      Matrix k(3, 1);
-      k << kx, ky, kz;
-      request.parameters.push_back({"stiffness.value", k});
-      RunResult result = prepared.Run(request);
-      if (!result.ok) throw SimulationError("drawing_stiffness_map: " + result.error);
-      return EvaluateDrawing(result.log);
+      return DrawWith(prepared, DiagonalStiffness(kx, ky, kz), "drawing_stiffness_map");
     };
     std::vector<KeyFigure> figures;
     double least_kx = 1e300, most_kz = 0;
@@ -242,11 +269,58 @@ StudyEntry StiffnessMapStudy() {
   return study;
 }
 
+StudyEntry TeachingStudy() {
+  StudyEntry study;
+  study.name = "drawing_teaching";
+  study.paper = "004";
+  study.description =
+      "a simulated teacher sets teaching_drawing's stiffness through the interfaces of "
+      "teaching_fig2_pressure, from k_d = 535 N/m: after an aborted trial it wiggles 2 N harder "
+      "along z, after a wobbly one it squeezes 10 N harder; the trials until a success";
+  study.run = [] {
+    const PreparedDiagram drawing(DrawingEntry());
+    const PreparedDiagram teaching(BuiltinDiagrams().Find("teaching_fig2_pressure"));
+    // The teacher's steps (chosen): a fifth of the span between the interfaces' thresholds, in
+    // force -- the wiggle's variance A^2 / 2 spans lambda_low..lambda_high = 5..40 N^2 over about
+    // 3..9 N, the grip spans psi_low..psi_high over 10..50 N. The number of trials follows from
+    // these steps; it is not comparable with the paper's human teachers (Table 2).
+    constexpr double kWiggleStep = 2.0, kGripStep = 10.0;
+    constexpr int kMaxTrials = 20;
+    double wiggle = 0, grip = 0;
+    std::vector<KeyFigure> figures;
+    int trials = 0;
+    DrawingOutcome last;
+    Matrix k;
+    while (trials < kMaxTrials && !last.success) {
+      ++trials;
+      k = TaughtDrawingStiffness(teaching, wiggle, grip);
+      last = DrawWith(drawing, k, "drawing_teaching");
+      char note[200];
+      std::snprintf(note, sizeof note,
+                    "wiggle %.0f N, grip %.0f N -> K_P diagonal (%.0f, %.0f, %.0f) N/m; largest "
+                    "force %.1f N; %s",
+                    wiggle, grip, k(0), k(4), k(8), last.max_contact_force,
+                    last.aborted ? "aborted" : (last.success ? "success" : "too far off the line"));
+      figures.push_back({"trial " + std::to_string(trials) + ": std across the line",
+                         last.deviation_std, "m", "", note});
+      if (last.aborted) wiggle += kWiggleStep;
+      if (!last.success && last.deviation_std >= kDrawingDeviationThreshold) grip += kGripStep;
+    }
+    figures.push_back({"trials until a successful one", static_cast<double>(trials), "1",
+                       "PHRI 5.4 (2.2), GUI 11.0 (6.9) (human teachers)",
+                       last.success ? "the simulated teacher's; its steps are chosen"
+                                    : "no success within 20 trials"});
+    return figures;
+  };
+  return study;
+}
+
 }  // namespace
 
 void RegisterDrawingDiagrams(DiagramRegistry* registry) {
   registry->Add(DrawingEntry());
   registry->AddStudy(StiffnessMapStudy());
+  registry->AddStudy(TeachingStudy());
 }
 
 }  // namespace handsim

@@ -62,8 +62,9 @@ inline constexpr double kDrawingDeviationThreshold = 0.002;
 /// Exported outputs: "flange_position" (3) [m], "pose_d" (12) [m] the reference [p_d; R_d],
 /// "contact_force" (1) [N] the board's normal force on the pen, "impulse" (1) [N] along x,
 /// "board_wrench" (6) [N, N*m] the board's wrench on the pen about the tip's centre, "q" (7)
-/// [rad], "torque" (7) [N*m]. Parameters of note: "stiffness.value" (3) = K_P's
-/// diagonal [N/m], "impulse.amplitude" [N], "depth.end" [m], "line.end" [m].
+/// [rad], "torque" (7) [N*m]. Parameters of note: "stiffness.value" (9) = K_P [N/m],
+/// column-major (the diagonal of `stiffness` by default), "impulse.amplitude" [N], "depth.end"
+/// [m], "line.end" [m].
 std::unique_ptr<Diagram> BuildDrawing(const DrawingOptions& options = {});
 
 /// What one drawing run gives, from its log (the columns above).
@@ -76,5 +77,13 @@ struct DrawingOutcome {
 /// "While drawing" is read from the log: the rows at which the reference has left the line's
 /// start and not yet reached its end, so that parameters set by path are honoured.
 DrawingOutcome EvaluateDrawing(const SignalLog& log);
+
+class PreparedDiagram;
+/// K_P (9, column-major) [N/m] as paper 004's two interfaces leave it after a simulated teacher
+/// has wiggled the arm along base z with force amplitude `wiggle` [N] at 3 Hz (inside the 2-10 Hz
+/// band) while squeezing it with `grip` [N], for 4 s: the last sample of `teaching` (the
+/// registered teaching_fig2_pressure), whose 1 s window then holds only the steady wiggle. The
+/// study "drawing_teaching" sets teaching_drawing's stiffness this way between trials.
+Matrix TaughtDrawingStiffness(const PreparedDiagram& teaching, double wiggle, double grip);
 
 }  // namespace handsim

@@ -27,8 +27,10 @@ ParameterAssignment Set(const char* path, double value) {
 }
 
 ParameterAssignment Stiffness(double kx, double ky, double kz) {
-  Matrix k(3, 1);
-  k << kx, ky, kz;
+  Matrix k = Matrix::Zero(9, 1);  // K_P column-major
+  k(0) = kx;
+  k(4) = ky;
+  k(8) = kz;
   return {"stiffness.value", k};
 }
 
@@ -86,4 +88,23 @@ TEST_CASE("drawing: the outcome is judged from the log, over the rows the refere
   CHECK_FALSE(o.success);
   // 60 samples alternating +-1 mm: mean 0, sample standard deviation 1 mm sqrt(60 / 59).
   CHECK(o.deviation_std == Approx(1e-3 * std::sqrt(60.0 / 59.0)));
+}
+
+TEST_CASE("the drawing's teacher: a wiggle along z and a squeeze give eq 12's K_P") {
+  // Independent truth, eq 12 by hand with teaching_fig2_pressure's thresholds: a wiggle of
+  // amplitude A has the in-band variance A^2 / 2 along z, so k_z = k_d - (k_d - k_min)
+  // (A^2 / 2 - lambda_low) / (lambda_high - lambda_low); the grip F on the 4e-3 m^2 palm is the
+  // pressure psi = F / 4e-3 Pa, raising every direction by (k_max - k_d) (psi - psi_low) /
+  // (psi_high - psi_low). k_d = 535, k_min = 70, k_max = 1000 N/m; lambda 5..40 N^2; psi
+  // 2500..12500 Pa.
+  const PreparedDiagram teaching(BuiltinDiagrams().Find("teaching_fig2_pressure"));
+  const double wiggle = 6.0, grip = 30.0;
+  const double raise = (1000 - 535) * (grip / 4e-3 - 2500) / (12500 - 2500);
+  const double lower = (535 - 70) * (wiggle * wiggle / 2 - 5) / (40 - 5);
+  const Matrix k = TaughtDrawingStiffness(teaching, wiggle, grip);
+  INFO("K_P = " << k.transpose());
+  CHECK(k(0) == Approx(535 + raise).epsilon(1e-3));
+  CHECK(k(4) == Approx(535 + raise).epsilon(1e-3));
+  CHECK(k(8) == Approx(535 + raise - lower).epsilon(5e-3));
+  for (int i : {1, 2, 3, 5, 6, 7}) CHECK(std::abs(k(i)) < 1.0);
 }
