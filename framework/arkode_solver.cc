@@ -72,6 +72,18 @@ ARKodeButcherTable FixedStepTable(const std::string& name, bool first_same_as_la
   return ARKodeButcherTable_Create(5, 4, 0, c, A, b, nullptr);
 }
 
+// True when ARKODE would take the table's last stage as the next step's first (its node is 1)
+// while that stage is not f(t_n+1, y_n+1) (its row of A is not b): the step must then restart
+// from a fresh f, or the table must carry the exact last stage (FixedStepTable's
+// first_same_as_last).
+bool ReusesInexactLastStage(ARKodeButcherTable table) {
+  const int s = table->stages;
+  if (s < 2 || table->c[s - 1] != 1.0) return false;
+  for (int j = 0; j < s; ++j)
+    if (table->A[s - 1][j] != table->b[j]) return true;
+  return false;
+}
+
 class ArkodeSolver final : public OdeSolver {
  public:
   ArkodeSolver(const SimulatorConfig& config, SolverHooks* hooks, N_Vector y, SUNContext ctx,
@@ -91,9 +103,15 @@ class ArkodeSolver final : public OdeSolver {
         throw DiagramError("integrator '" + config.integrator +
                            "' needs a fixed step > 0 (SimulatorConfig::fixed_step)");
       // Euler's single stage has c = 0: nothing is reused, no restarts are needed.
-      restart_each_step_ =
-          (config.integrator == "rk4" || config.integrator == "rk2") && root_directions.empty();
-      table_ = FixedStepTable(config.integrator, !restart_each_step_);
+      table_ = FixedStepTable(config.integrator, false);
+      if (ReusesInexactLastStage(table_)) {
+        if (root_directions.empty()) {
+          restart_each_step_ = true;
+        } else {
+          ARKodeButcherTable_Free(table_);
+          table_ = FixedStepTable(config.integrator, true);
+        }
+      }
       Check(ERKStepSetTable(mem_, table_), "ERKStepSetTable");
       Check(ERKStepSetFixedStep(mem_, config.fixed_step), "ERKStepSetFixedStep");
     }

@@ -213,12 +213,23 @@ DiagramEntry BoltInsertionEntry(bool bullet) {
 // Holes spread uniformly over a disc by a golden-angle spiral: hole i of n at r = radius
 // sqrt((i + 1/2) / n), bearing i * 2.39996 rad -- deterministic and evenly covering, where random
 // draws would need many more runs for the same coverage.
-std::vector<ParameterAssignment> SpiralHole(int i, int n, double radius) {
+struct SpiralPoint {
+  double area_fraction;  ///< (i + 1/2) / n: r = radius sqrt(area_fraction)
+  double radius;         ///< [m]
+  double bearing;        ///< [rad], in [0, 2 pi)
+};
+SpiralPoint SpiralHolePosition(int i, int n, double disc_radius) {
   const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
-  return {
-      {"hole.disc_radius", Matrix::Constant(1, 1, radius)},
-      {"hole.area_fraction", Matrix::Constant(1, 1, (i + 0.5) / n)},
-      {"hole.bearing", Matrix::Constant(1, 1, std::fmod(i * golden_angle, 2 * std::numbers::pi))}};
+  const double fraction = (i + 0.5) / n;
+  return {fraction, disc_radius * std::sqrt(fraction),
+          std::fmod(i * golden_angle, 2 * std::numbers::pi)};
+}
+
+std::vector<ParameterAssignment> SpiralHole(int i, int n, double radius) {
+  const SpiralPoint p = SpiralHolePosition(i, n, radius);
+  return {{"hole.disc_radius", Matrix::Constant(1, 1, radius)},
+          {"hole.area_fraction", Matrix::Constant(1, 1, p.area_fraction)},
+          {"hole.bearing", Matrix::Constant(1, 1, p.bearing)}};
 }
 
 // Runs `n` requests on the machine's cores (`setup(i)` gives run i's parameters) and returns each
@@ -368,12 +379,13 @@ StudyEntry FailureModesStudy() {
       if (c.disc_radius > kEmax) {
         // Spiral holes within the searched disc, and within the outermost square (half-side
         // e_max), which reaches beyond the disc at its corners.
-        const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
         int in_disc = 0, in_square = 0;
         for (int i = 0; i < kHoles; ++i) {
-          const double r = c.disc_radius * std::sqrt((i + 0.5) / kHoles), b = i * golden_angle;
-          if (r <= kEmax) ++in_disc;
-          if (std::abs(r * std::cos(b)) <= kEmax && std::abs(r * std::sin(b)) <= kEmax) ++in_square;
+          const SpiralPoint p = SpiralHolePosition(i, kHoles, c.disc_radius);
+          if (p.radius <= kEmax) ++in_disc;
+          if (std::abs(p.radius * std::cos(p.bearing)) <= kEmax &&
+              std::abs(p.radius * std::sin(p.bearing)) <= kEmax)
+            ++in_square;
         }
         note = std::to_string(in_disc) + " lie within e_max, " + std::to_string(in_square) +
                " within the outermost square (half-side e_max)";
