@@ -181,8 +181,8 @@ TEST_CASE("every robot's frame Jacobians equal finite differences of its forward
           const Eigen::Matrix4d Tm = c.model->FramePose(qm, frame);
           fd.block<3, 1>(0, j) = (Tp.topRightCorner<3, 1>() - Tm.topRightCorner<3, 1>()) / (2 * h);
           // Angular: the rotation from Tm to Tp, in base axes, per unit of q.
-          const Eigen::AngleAxisd w(Eigen::Matrix3d(Tp.topLeftCorner<3, 3>() *
-                                                    Tm.topLeftCorner<3, 3>().transpose()));
+          const Eigen::AngleAxisd w(
+              Eigen::Matrix3d(Tp.topLeftCorner<3, 3>() * Tm.topLeftCorner<3, 3>().transpose()));
           fd.block<3, 1>(3, j) = w.axis() * w.angle() / (2 * h);
         }
         CHECK((J - fd).cwiseAbs().maxCoeff() < 1e-7);
@@ -222,40 +222,40 @@ TEST_CASE("the LWR's and the WAM's M, C qd and g equal KDL's ChainDynParam") {
   for (const auto& [robot, base, tip] :
        std::vector<std::tuple<const RobotModel*, std::string, std::string>>{
            {&Lwr(), "lwr_base", "lwr_flange"}, {&Wam(), "wam_base", "wam_flange"}}) {
-  INFO(robot->name());
-  const RobotModel& lwr = *robot;
-  KDL::Chain chain;
-  REQUIRE(lwr.impl().tree.getChain(base, tip, chain));
-  REQUIRE(chain.getNrOfJoints() == 7);
-  const KDL::Vector g(0.3, -1.2, -9.7);
-  KDL::ChainDynParam dyn(chain, g);
-  std::mt19937 rng(11);
-  for (int trial = 0; trial < 4; ++trial) {
-    const Vector q = RandomWithinLimits(lwr, rng);
-    const Vector qd = Vector::Random(7) * 2;
-    KDL::JntArray kq(7), kqd(7), kc(7), kg(7);
-    kq.data = q;
-    kqd.data = qd;
-    KDL::JntSpaceInertiaMatrix kM(7);
-    dyn.JntToMass(kq, kM);
-    dyn.JntToCoriolis(kq, kqd, kc);
-    dyn.JntToGravity(kq, kg);
-    INFO("q = " << q.transpose());
-    CHECK((lwr.MassMatrix(q) - kM.data).norm() < 1e-12);
-    CHECK((lwr.CoriolisTimesQd(q, qd) - kc.data).norm() < 1e-11);
-    CHECK((lwr.GravityTorque(q, Eigen::Vector3d(g.x(), g.y(), g.z())) - kg.data).norm() < 1e-11);
-    // The allocation-free g(q) of the gravity compensator (subtree masses and centres of mass).
-    RobotEvaluation scratch = lwr.MakeEvaluation();
-    Vector held(7);
-    lwr.GravityTorque(q.data(), Eigen::Vector3d(g.x(), g.y(), g.z()), &scratch, held.data());
-    CHECK((held - kg.data).norm() < 1e-11);
-    // And a different FK solver of KDL's.
-    KDL::ChainFkSolverPos_recursive fk(chain);
-    KDL::Frame flange;
-    fk.JntToCart(kq, flange);
-    const Eigen::Matrix4d T = lwr.FramePose(q, tip);
-    for (int r = 0; r < 3; ++r) CHECK(T(r, 3) == Approx(flange.p(r)).margin(1e-13));
-  }
+    INFO(robot->name());
+    const RobotModel& lwr = *robot;
+    KDL::Chain chain;
+    REQUIRE(lwr.impl().tree.getChain(base, tip, chain));
+    REQUIRE(chain.getNrOfJoints() == 7);
+    const KDL::Vector g(0.3, -1.2, -9.7);
+    KDL::ChainDynParam dyn(chain, g);
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Vector q = RandomWithinLimits(lwr, rng);
+      const Vector qd = Vector::Random(7) * 2;
+      KDL::JntArray kq(7), kqd(7), kc(7), kg(7);
+      kq.data = q;
+      kqd.data = qd;
+      KDL::JntSpaceInertiaMatrix kM(7);
+      dyn.JntToMass(kq, kM);
+      dyn.JntToCoriolis(kq, kqd, kc);
+      dyn.JntToGravity(kq, kg);
+      INFO("q = " << q.transpose());
+      CHECK((lwr.MassMatrix(q) - kM.data).norm() < 1e-12);
+      CHECK((lwr.CoriolisTimesQd(q, qd) - kc.data).norm() < 1e-11);
+      CHECK((lwr.GravityTorque(q, Eigen::Vector3d(g.x(), g.y(), g.z())) - kg.data).norm() < 1e-11);
+      // The allocation-free g(q) of the gravity compensator (subtree masses and centres of mass).
+      RobotEvaluation scratch = lwr.MakeEvaluation();
+      Vector held(7);
+      lwr.GravityTorque(q.data(), Eigen::Vector3d(g.x(), g.y(), g.z()), &scratch, held.data());
+      CHECK((held - kg.data).norm() < 1e-11);
+      // And a different FK solver of KDL's.
+      KDL::ChainFkSolverPos_recursive fk(chain);
+      KDL::Frame flange;
+      fk.JntToCart(kq, flange);
+      const Eigen::Matrix4d T = lwr.FramePose(q, tip);
+      for (int r = 0; r < 3; ++r) CHECK(T(r, 3) == Approx(flange.p(r)).margin(1e-13));
+    }
   }
 }
 
@@ -285,8 +285,8 @@ TEST_CASE("the hand on the arm: M qdd + C qd + g equals KDL's tree Newton-Euler"
         kqdd(kdl_index[i]) = qdd[i];
       }
       REQUIRE(rne.CartToJnt(kq, kqd, kqdd, KDL::WrenchMap(), ktau) >= 0);
-      const Vector ours = model->MassMatrix(q) * qdd + model->CoriolisTimesQd(q, qd) +
-                          model->GravityTorque(q, g);
+      const Vector ours =
+          model->MassMatrix(q) * qdd + model->CoriolisTimesQd(q, qd) + model->GravityTorque(q, g);
       for (int i = 0; i < n; ++i) CHECK(ours[i] == Approx(ktau(kdl_index[i])).margin(1e-11));
       // At rest the same solver gives g(q), which the allocation-free GravityTorque must match.
       KDL::JntArray zero(n), kg(n);
@@ -352,7 +352,8 @@ TEST_CASE("a robot with joints locked is the full robot with those joints held s
 
 TEST_CASE("the shipped robots load with their joints, limits and masses") {
   const RobotModel& lwr = Lwr();
-  CHECK(lwr.total_mass() == Approx(4 * 2.303 + 1.601 + 1.493 + 0.109));
+  // Issue 14's masses, which are the ISIR CAD model's rounded to 1 g (the file uses the latter).
+  CHECK(lwr.total_mass() == Approx(4 * 2.303 + 1.601 + 1.493 + 0.109).epsilon(1e-4));
   CHECK(lwr.upper_limits()[1] == Approx(120 * M_PI / 180));
   CHECK(lwr.effort_limits()[0] == 176);
   CHECK(lwr.effort_limits()[6] == 38);
@@ -360,8 +361,8 @@ TEST_CASE("the shipped robots load with their joints, limits and masses") {
   CHECK(allegro.num_joints() == 16);
   for (int i = 0; i < 16; ++i) CHECK(allegro.effort_limits()[i] == 0.7);
   CHECK(Wam().num_joints() == 7);
-  CHECK(Wam().total_mass() ==
-        Approx(10.7677 + 3.8749 + 1.8023 + 2.4007 + 0.1235 + 0.4179 + 0.0691));
+  CHECK(Wam().total_mass() == Approx(10.76768767 + 3.87493756 + 1.80228141 + 2.40016804 +
+                                     0.12376019 + 0.41797364 + 0.06864753));
   CHECK(Clash().num_joints() == 6);
   CHECK(LwrWithClash().num_joints() == 13);
   const RobotModel& both = LwrWithAllegro();
@@ -428,13 +429,13 @@ TEST_CASE("malformed robot descriptions are refused with the file, the element a
           with(ixx + " iyy='" + std::to_string(0.8 * arm.I1) + "'", "ixx='0.01' iyy='0.012'"),
           "arm.urdf");
     });
-    CHECK_THAT(e2, Catch::Contains("link 'link1'") &&
-                       Catch::Contains("add up to at least the largest"));
+    CHECK_THAT(
+        e2, Catch::Contains("link 'link1'") && Catch::Contains("add up to at least the largest"));
   }
   SECTION("a zero mass") {
     const std::string e = ErrorOf([&] {
-      RobotModel::FromUrdfString(with("mass value='" + std::to_string(arm.m2) + "'", "mass value='0'"),
-                                 "arm.urdf");
+      RobotModel::FromUrdfString(
+          with("mass value='" + std::to_string(arm.m2) + "'", "mass value='0'"), "arm.urdf");
     });
     CHECK_THAT(e, Catch::Contains("link 'link2'") && Catch::Contains("mass value> > 0"));
   }
@@ -445,8 +446,8 @@ TEST_CASE("malformed robot descriptions are refused with the file, the element a
   SECTION("a frame name that does not exist") {
     const RobotModel m = RobotModel::FromUrdfString(good, "arm.urdf");
     const std::string e = ErrorOf([&] { m.FrameIndex("gripper"); });
-    CHECK_THAT(e, Catch::Contains("arm.urdf: no link (frame) named 'gripper'") &&
-                      Catch::Contains("tip"));
+    CHECK_THAT(
+        e, Catch::Contains("arm.urdf: no link (frame) named 'gripper'") && Catch::Contains("tip"));
     CHECK_THAT(ErrorOf([&] { Lwr().WithMounted(Allegro(), "lwr_hand"); }),
                Catch::Contains("'lwr_hand'"));
     CHECK_THAT(ErrorOf([&] { Lwr().WithMounted(Lwr(), "lwr_flange"); }),

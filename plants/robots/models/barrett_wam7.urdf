@@ -7,9 +7,9 @@
      the z axis of the previous DH frame; the fixed part of DH transform i (Trans(a, 0, d) Rx(alpha))
      is the origin of joint i + 1 (and of the flange for i = 7). Joint limits (rad) -2.6 .. 2.6,
      -2.0 .. 2.0, -2.8 .. 2.8, -0.9 .. 3.1, -4.76 .. 1.24, -1.6 .. 1.6, -3.0 .. 3.0 (Barrett's
-     WAM user manual). Link masses 10.7677, 3.8749, 1.8023, 2.4007, 0.1235, 0.4179, 0.0691 kg
-     (Barrett's WAM inertial specification, as we recall it: check against the document before
-     relying on it).
+     WAM user manual). Link masses 10.76768767, 3.87493756, 1.80228141, 2.40016804, 0.12376019,
+     0.41797364, 0.06864753 kg: Barrett Technology, "WAM Arm Inertial Specifications" (document
+     AC-02), as several public WAM models quote it.
      CHOSEN by us: each centre of mass (on the segment each link carries: link 3 halfway along the
      upper arm, link 4 along the forearm, link 5 at the wrist end) and rotational inertias of
      uniform cylinders or spheres; joint efforts 60, 60, 45, 30, 10, 10, 3 N*m (of the order of the
@@ -19,8 +19,8 @@
   <link name="wam_link_1">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="10.7677"/>
-      <inertia ixx="0.119521" iyy="0.119521" izz="0.0775274" ixy="0" ixz="0" iyz="0"/>
+      <mass value="10.76768767"/>
+      <inertia ixx="0.119521" iyy="0.119521" izz="0.0775273" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_1" type="revolute">
@@ -34,8 +34,8 @@
   <link name="wam_link_2">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="3.8749"/>
-      <inertia ixx="0.0187545" iyy="0.0187545" izz="0.0187545" ixy="0" ixz="0" iyz="0"/>
+      <mass value="3.87493756"/>
+      <inertia ixx="0.0187547" iyy="0.0187547" izz="0.0187547" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_2" type="revolute">
@@ -49,8 +49,8 @@
   <link name="wam_link_3">
     <inertial>
       <origin xyz="0.0225 0 0.275" rpy="0 0 0"/>
-      <mass value="1.8023"/>
-      <inertia ixx="0.0461539" iyy="0.0461539" izz="0.00144184" ixy="0" ixz="0" iyz="0"/>
+      <mass value="1.80228141"/>
+      <inertia ixx="0.0461534" iyy="0.0461534" izz="0.00144183" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_3" type="revolute">
@@ -64,8 +64,8 @@
   <link name="wam_link_4">
     <inertial>
       <origin xyz="-0.045 -0.13 0" rpy="0 0 0"/>
-      <mass value="2.4007"/>
-      <inertia ixx="0.0189655" iyy="0.00192056" izz="0.0189655" ixy="0" ixz="0" iyz="0"/>
+      <mass value="2.40016804"/>
+      <inertia ixx="0.0189613" iyy="0.00192013" izz="0.0189613" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_4" type="revolute">
@@ -79,8 +79,8 @@
   <link name="wam_link_5">
     <inertial>
       <origin xyz="0 0 0.28" rpy="0 0 0"/>
-      <mass value="0.1235"/>
-      <inertia ixx="4.446e-05" iyy="4.446e-05" izz="4.446e-05" ixy="0" ixz="0" iyz="0"/>
+      <mass value="0.12376019"/>
+      <inertia ixx="4.45537e-05" iyy="4.45537e-05" izz="4.45537e-05" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_5" type="revolute">
@@ -94,8 +94,8 @@
   <link name="wam_link_6">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="0.4179"/>
-      <inertia ixx="0.000267456" iyy="0.000267456" izz="0.000267456" ixy="0" ixz="0" iyz="0"/>
+      <mass value="0.41797364"/>
+      <inertia ixx="0.000267503" iyy="0.000267503" izz="0.000267503" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_6" type="revolute">
@@ -109,8 +109,8 @@
   <link name="wam_link_7">
     <inertial>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
-      <mass value="0.0691"/>
-      <inertia ixx="1.78508e-05" iyy="1.78508e-05" izz="3.1095e-05" ixy="0" ixz="0" iyz="0"/>
+      <mass value="0.06864753"/>
+      <inertia ixx="1.77339e-05" iyy="1.77339e-05" izz="3.08914e-05" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
   <joint name="wam_joint_7" type="revolute">

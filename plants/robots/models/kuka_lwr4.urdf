@@ -6,19 +6,28 @@
      0.078 m beyond the wrist; axes z, -y, z, y, z, -y, z, all intersecting the arm's line at
      q = 0 (the arm upright along +z). Limits +-170 / 120 / 170 / 120 / 170 / 120 / 170 deg;
      efforts 176, 176, 100, 100, 100, 38, 38 N*m (KUKA's specification as quoted in issue 14).
-     Masses: links 1-4 2.303 kg each, link 5 1.601 kg, link 6 1.493 kg, link 7 0.109 kg, the
-     CAD-derived values quoted in issue 14. CHOSEN by us (not published): each link's centre of
-     mass halfway along its segment of the arm's line and its rotational inertia that of a uniform
-     solid cylinder along the link (radius 0.06 m for links 1-5, 0.05 m for link 6, 0.04 m for
-     link 7), I_axial = m r^2 / 2, I_transverse = m (3 r^2 + L^2) / 12. Velocity limits 110 / 110
-     / 128 / 128 / 204 / 184 / 184 deg/s (KUKA data sheet). Damping 0: the plant's parameter. -->
+     Masses, centres of mass and inertias (about the centre of mass): the CAD-derived model of
+     the LWR 4+ by ISIR (github.com/kuka-isir/rtt_lwr, lwr_description/urdf/lwr.urdf.xacro), its
+     centres of mass moved from that model's link frames (at 0.102, 0.3105, 0.502, 0.7105, 0.902,
+     1.1005 and 1.1785 m up the arm at q = 0) into ours (at the joints: 0, 0.3105, 0.5105,
+     0.7105, 0.9105, 1.1005 and 1.1005 m); products of inertia and offsets below 2e-6 (kg*m^2,
+     m) rounded to 0. Read differently from the source, each said here: link 1's tensor is the
+     source's divided by 10 -- its links 1 and 3 are the same casting mirrored (masses 2.3034 kg,
+     centres of mass +-0.0233 m off the axis), and every entry of link 1's is 10x link 3's (iyz
+     with the mirror's sign), a slipped decimal; links 6 and 7 keep CHOSEN inertias because the
+     source's are not physical for their masses (link 7: 0.070 kg*m^2 for 0.109 kg, a radius of
+     gyration of 0.8 m; link 6: 0.03 kg*m^2 for 1.49 kg, 0.14 m, on a wrist of about 0.07 m
+     radius): uniform solid cylinders along the link, radius 0.05 m (link 6, length 0.078 m) and
+     0.04 m (link 7), I_axial = m r^2 / 2, I_transverse = m (3 r^2 + L^2) / 12. Velocity limits
+     110 / 110 / 128 / 128 / 204 / 184 / 184 deg/s (KUKA data sheet). Damping 0: the plant's
+     parameter. -->
 <robot name="kuka_lwr4">
   <link name="lwr_base"/>
   <link name="lwr_link_1">
     <inertial>
-      <origin xyz="0 0 0.15525" rpy="0 0 0"/>
-      <mass value="2.303"/>
-      <inertia ixx="0.0205754" iyy="0.0205754" izz="0.0041454" ixy="0" ixz="0" iyz="0"/>
+      <origin xyz="0 0.0233273 0.220146" rpy="0 0 0"/>
+      <mass value="2.30340"/>
+      <inertia ixx="0.0156081" iyy="0.0153468" izz="0.00440736" ixy="0" ixz="0" iyz="0.00319169"/>
     </inertial>
   </link>
   <joint name="lwr_joint_1" type="revolute">
@@ -31,9 +40,9 @@
   </joint>
   <link name="lwr_link_2">
     <inertial>
-      <origin xyz="0 0 0.1" rpy="0 0 0"/>
-      <mass value="2.303"/>
-      <inertia ixx="0.00974937" iyy="0.00974937" izz="0.0041454" ixy="0" ixz="0" iyz="0"/>
+      <origin xyz="0 -0.0327465 0.0736557" rpy="0 0 0"/>
+      <mass value="2.30344"/>
+      <inertia ixx="0.0142349" iyy="0.0141320" izz="0.00424792" ixy="0" ixz="0" iyz="0.00228090"/>
     </inertial>
   </link>
   <joint name="lwr_joint_2" type="revolute">
@@ -46,9 +55,9 @@
   </joint>
   <link name="lwr_link_3">
     <inertial>
-      <origin xyz="0 0 0.1" rpy="0 0 0"/>
-      <mass value="2.303"/>
-      <inertia ixx="0.00974937" iyy="0.00974937" izz="0.0041454" ixy="0" ixz="0" iyz="0"/>
+      <origin xyz="0 -0.0233298 0.109650" rpy="0 0 0"/>
+      <mass value="2.30342"/>
+      <inertia ixx="0.0156098" iyy="0.0153477" izz="0.00440714" ixy="0" ixz="0" iyz="-0.00319216"/>
     </inertial>
   </link>
   <joint name="lwr_joint_3" type="revolute">
@@ -61,9 +70,9 @@
   </joint>
   <link name="lwr_link_4">
     <inertial>
-      <origin xyz="0 0 0.1" rpy="0 0 0"/>
-      <mass value="2.303"/>
-      <inertia ixx="0.00974937" iyy="0.00974937" izz="0.0041454" ixy="0" ixz="0" iyz="0"/>
+      <origin xyz="0 0.0327442 0.0736588" rpy="0 0 0"/>
+      <mass value="2.30344"/>
+      <inertia ixx="0.0142337" iyy="0.0141316" izz="0.00424817" ixy="0" ixz="0" iyz="-0.00228056"/>
     </inertial>
   </link>
   <joint name="lwr_joint_4" type="revolute">
@@ -76,9 +85,9 @@
   </joint>
   <link name="lwr_link_5">
     <inertial>
-      <origin xyz="0 0 0.095" rpy="0 0 0"/>
-      <mass value="1.601"/>
-      <inertia ixx="0.00625724" iyy="0.00625724" izz="0.0028818" ixy="0" ixz="0" iyz="0"/>
+      <origin xyz="0 0.0207752 0.0777054" rpy="0 0 0"/>
+      <mass value="1.60060"/>
+      <inertia ixx="0.00880807" iyy="0.00813520" izz="0.00359712" ixy="0" ixz="0" iyz="0.00261444"/>
     </inertial>
   </link>
   <joint name="lwr_joint_5" type="revolute">
@@ -91,8 +100,8 @@
   </joint>
   <link name="lwr_link_6">
     <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="1.493"/>
+      <origin xyz="0 -0.00451754 -0.00295325" rpy="0 0 0"/>
+      <mass value="1.49302"/>
       <inertia ixx="0.00169008" iyy="0.00169008" izz="0.00186625" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
@@ -106,8 +115,8 @@
   </joint>
   <link name="lwr_link_7">
     <inertial>
-      <origin xyz="0 0 0.068" rpy="0 0 0"/>
-      <mass value="0.109"/>
+      <origin xyz="0 0 0.0621853" rpy="0 0 0"/>
+      <mass value="0.108688"/>
       <inertia ixx="4.72333e-05" iyy="4.72333e-05" izz="8.72e-05" ixy="0" ixz="0" iyz="0"/>
     </inertial>
   </link>
