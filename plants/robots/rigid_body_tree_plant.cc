@@ -1,5 +1,6 @@
 #include "plants/robots/rigid_body_tree_plant.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,7 +21,10 @@ Vector SizedOrDefault(const Vector& v, const Vector& fallback, const char* name,
 
 RigidBodyTreePlant::RigidBodyTreePlant(std::shared_ptr<const RobotModel> model,
                                        RigidBodyTreeOptions options)
-    : model_(std::move(model)), n_(model_->num_joints()), saturate_effort_(options.saturate_effort) {
+    : model_(std::move(model)),
+      n_(model_->num_joints()),
+      saturate_effort_(options.saturate_effort),
+      floating_(options.floating_base) {
   const RobotModel& m = *model_;
   const std::string who = "RigidBodyTreePlant(" + m.name() + ")";
   const int n = n_;
@@ -28,24 +32,25 @@ RigidBodyTreePlant::RigidBodyTreePlant(std::shared_ptr<const RobotModel> model,
   const Vector qd0 = SizedOrDefault(options.qd0, Vector::Zero(n), "qd0", who);
   const Vector damping = SizedOrDefault(options.damping, m.damping(), "damping", who);
 
-  gravity_ = DeclareNumericParameter(MakeParameterSpec(
-      "gravity", Vector(options.gravity), "m/s^2", -100, 100, "gravity in the base frame"));
+  gravity_ = DeclareNumericParameter(
+      MakeParameterSpec("gravity", Vector(options.gravity), "m/s^2", -100, 100,
+                        floating_ ? "gravity in the world frame" : "gravity in the base frame"));
   damping_ = DeclareNumericParameter(MakeParameterSpec("damping", damping, "N*m*s/rad", 0,
                                                        kInfinity, "viscous damping per joint"));
-  lower_ = DeclareNumericParameter(MakeParameterSpec(
-      "lower_limits", m.lower_limits(), "rad", -kInfinity, kInfinity,
-      "lower position limit per joint (m for a prismatic joint); -inf: none"));
-  upper_ = DeclareNumericParameter(MakeParameterSpec(
-      "upper_limits", m.upper_limits(), "rad", -kInfinity, kInfinity,
-      "upper position limit per joint (m for a prismatic joint); inf: none"));
-  limit_stiffness_ = DeclareNumericParameter(
-      "limit_stiffness", options.limit_stiffness, "N*m/rad", 0, 1e9,
-      "stiffness of the one-sided spring beyond a joint limit");
-  limit_damping_ = DeclareNumericParameter("limit_damping", options.limit_damping, "N*m*s/rad",
-                                           0, 1e9, "damping beyond a joint limit");
-  effort_ = DeclareNumericParameter(MakeParameterSpec(
-      "effort_limits", m.effort_limits(), "N*m", 0, kInfinity,
-      "largest torque each actuator gives (N for a prismatic joint)", true));
+  lower_ = DeclareNumericParameter(
+      MakeParameterSpec("lower_limits", m.lower_limits(), "rad", -kInfinity, kInfinity,
+                        "lower position limit per joint (m for a prismatic joint); -inf: none"));
+  upper_ = DeclareNumericParameter(
+      MakeParameterSpec("upper_limits", m.upper_limits(), "rad", -kInfinity, kInfinity,
+                        "upper position limit per joint (m for a prismatic joint); inf: none"));
+  limit_stiffness_ =
+      DeclareNumericParameter("limit_stiffness", options.limit_stiffness, "N*m/rad", 0, 1e9,
+                              "stiffness of the one-sided spring beyond a joint limit");
+  limit_damping_ = DeclareNumericParameter("limit_damping", options.limit_damping, "N*m*s/rad", 0,
+                                           1e9, "damping beyond a joint limit");
+  effort_ = DeclareNumericParameter(
+      MakeParameterSpec("effort_limits", m.effort_limits(), "N*m", 0, kInfinity,
+                        "largest torque each actuator gives (N for a prismatic joint)", true));
 
   DeclareVectorInputPort("torque", n);
   for (const std::string& link : options.frames) {
@@ -65,23 +70,57 @@ RigidBodyTreePlant::RigidBodyTreePlant(std::shared_ptr<const RobotModel> model,
     DeclareVectorInputPort("wrench_" + link, 6);
   }
 
-  Vector x0(2 * n);
-  x0 << q0, qd0;
+  Vector x0(2 * n + (floating_ ? 13 : 0));
+  x0.head(2 * n) << q0, qd0;
+  if (floating_) {
+    Vector pose0(7), twist0 = Vector::Zero(6);
+    pose0 << 0, 0, 0, 1, 0, 0, 0;
+    if (options.base_pose0.size() != 0) {
+      if (options.base_pose0.size() != 7)
+        throw DiagramError(who + ": base_pose0 must be [p (3); w, x, y, z (4)], got " +
+                           std::to_string(options.base_pose0.size()) + " values");
+      pose0 = options.base_pose0;
+      const double norm = pose0.tail<4>().norm();
+      if (!(norm > 0) || !std::isfinite(norm))
+        throw DiagramError(who + ": base_pose0's quaternion must be nonzero and finite");
+      pose0.tail<4>() /= norm;
+    }
+    if (options.base_twist0.size() != 0) {
+      if (options.base_twist0.size() != 6)
+        throw DiagramError(who + ": base_twist0 must be [v_b; w_b] (6), got " +
+                           std::to_string(options.base_twist0.size()) + " values");
+      twist0 = options.base_twist0;
+    }
+    x0.segment(2 * n, 7) = pose0;
+    x0.tail(6) = twist0;
+  } else if (options.base_pose0.size() != 0 || options.base_twist0.size() != 0) {
+    throw DiagramError(who + ": base_pose0 and base_twist0 need floating_base = true");
+  }
   DeclareContinuousState(x0);
-  const OutputPort& state =
-      DeclareVectorOutputPort("state", 2 * n, &RigidBodyTreePlant::CalcState, DependsOn::NoInputs());
+  const OutputPort& state = DeclareVectorOutputPort("state", 2 * n, &RigidBodyTreePlant::CalcState,
+                                                    DependsOn::NoInputs());
   DeclareVectorOutputSlice("q", state, 0, n);
   DeclareVectorOutputSlice("qd", state, n, n);
 
   std::vector<int> indices;
   for (const std::string& link : evaluation_links_) indices.push_back(m.FrameIndex(link));
-  RigidBodyTreeTerms model_terms{m.MakeEvaluation(indices), Eigen::LLT<Matrix>(n)};
-  model_terms.mass_factor.compute(Matrix::Identity(n, n));  // sized now, not in the first step
+  const int nu = n + (floating_ ? 6 : 0);  // generalized velocities
+  RigidBodyTreeTerms model_terms;
+  model_terms.evaluation = m.MakeEvaluation(indices, floating_);
+  model_terms.mass_factor = Eigen::LLT<Matrix>(nu);
+  model_terms.mass_factor.compute(Matrix::Identity(nu, nu));  // sized now, not in the first step
+  if (floating_) model_terms.generalized_force = Vector::Zero(nu);
   terms_port_ = DeclareAbstractOutputPort("rigid_body_terms", std::move(model_terms),
                                           &RigidBodyTreePlant::CalcTerms, DependsOn::NoInputs())
                     .index();
   DeclareVectorOutputPort("gravity_torque", n, &RigidBodyTreePlant::CalcGravityTorque,
                           DependsOn::NoInputs());
+  if (floating_) {
+    DeclareVectorOutputPort("base_pose", 7, &RigidBodyTreePlant::CalcBasePose,
+                            DependsOn::NoInputs());
+    DeclareVectorOutputPort("base_velocity", 6, &RigidBodyTreePlant::CalcBaseVelocity,
+                            DependsOn::NoInputs());
+  }
   for (std::size_t k = 0; k < options.frames.size(); ++k) {
     const std::string& link = options.frames[k];
     const int kk = static_cast<int>(k);
@@ -106,8 +145,22 @@ int RigidBodyTreePlant::EvaluationFrame(const std::string& link) const {
 void RigidBodyTreePlant::CalcTerms(const Context& context, RigidBodyTreeTerms* terms) const {
   const double* x = context.get_continuous_state().data();
   const ConstVectorView g = context.get_numeric_parameter(gravity_);
-  model_->Evaluate(x, x + n_, Eigen::Vector3d(g[0], g[1], g[2]), true, &terms->evaluation);
-  terms->mass_factor.compute(terms->evaluation.mass);
+  const Eigen::Vector3d gravity(g[0], g[1], g[2]);
+  if (!floating_) {
+    model_->Evaluate(x, x + n_, gravity, true, &terms->evaluation);
+    terms->mass_factor.compute(terms->evaluation.mass);
+    return;
+  }
+  const double* base = x + 2 * n_;
+  terms->base_position = Eigen::Vector3d(base[0], base[1], base[2]);
+  // The integrated quaternion drifts off unit length slowly; its direction is the rotation.
+  terms->base_rotation =
+      Eigen::Quaterniond(base[3], base[4], base[5], base[6]).normalized().toRotationMatrix();
+  const Eigen::Vector3d gravity_in_base = terms->base_rotation.transpose() * gravity;
+  RobotEvaluation& e = terms->evaluation;
+  model_->EvaluateFloatingBase(x, x + n_, base + 7, gravity_in_base, &e);
+  terms->mass_factor.compute(e.floating_mass);
+  model_->GravityTorque(x, gravity_in_base, &e, e.gravity.data());
 }
 
 const RigidBodyTreeTerms& RigidBodyTreePlant::Terms(const Context& context) const {
@@ -124,14 +177,20 @@ void RigidBodyTreePlant::LimitTorque(const Context& context, const double* q, co
     // Beyond a limit: a spring pushing back and a damper that only resists going further in, so
     // that the stop never pulls the joint back towards itself.
     double t = 0;
-    if (q[i] > upper[i]) t = -k * (q[i] - upper[i]) - d * std::max(qd[i], 0.0);
-    else if (q[i] < lower[i]) t = k * (lower[i] - q[i]) - d * std::min(qd[i], 0.0);
+    if (q[i] > upper[i])
+      t = -k * (q[i] - upper[i]) - d * std::max(qd[i], 0.0);
+    else if (q[i] < lower[i])
+      t = k * (lower[i] - q[i]) - d * std::min(qd[i], 0.0);
     tau[i] = t;
   }
 }
 
 void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
                                                VectorView derivatives) const {
+  if (floating_) {
+    FloatingDerivatives(context, derivatives);
+    return;
+  }
   const int n = n_;
   const double* x = context.get_continuous_state().data();
   const double* q = x;
@@ -149,7 +208,8 @@ void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
     derivatives[i] = qd[i];
   }
   for (std::size_t w = 0; w < wrench_frame_.size(); ++w) {
-    const ConstVectorView wrench = EvalVectorInput(context, InputPortIndex(1 + static_cast<int>(w)));
+    const ConstVectorView wrench =
+        EvalVectorInput(context, InputPortIndex(1 + static_cast<int>(w)));
     const Matrix& J = e.frames[wrench_frame_[w]].jacobian;
     for (int i = 0; i < n; ++i) {
       double s = 0;
@@ -167,8 +227,77 @@ void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
   terms.mass_factor.solveInPlace(acceleration);
 }
 
+void RigidBodyTreePlant::FloatingDerivatives(const Context& context, VectorView derivatives) const {
+  const int n = n_;
+  const double* x = context.get_continuous_state().data();
+  const double* q = x;
+  const double* qd = x + n;
+  const double* base = x + 2 * n;
+  const Eigen::Map<const Eigen::Vector3d> v_b(base + 7), w_b(base + 10);
+  const RigidBodyTreeTerms& terms = Terms(context);
+  const RobotEvaluation& e = terms.evaluation;
+  const Eigen::Matrix3d& R = terms.base_rotation;
+  const ConstVectorView tau = EvalVectorInput(context, InputPortIndex(0));
+  const ConstVectorView damping = context.get_numeric_parameter(damping_);
+  const ConstVectorView effort = context.get_numeric_parameter(effort_);
+  double* joint_force = derivatives.data() + n;  // qdd's slot holds the joints' forces first
+  LimitTorque(context, q, qd, joint_force);
+  for (int i = 0; i < n; ++i) {
+    const double t = saturate_effort_ ? std::clamp(tau[i], -effort[i], effort[i]) : tau[i];
+    joint_force[i] += t - damping[i] * qd[i] - e.floating_bias[6 + i];
+    derivatives[i] = qd[i];
+  }
+  Eigen::Matrix<double, 6, 1> base_force = -e.floating_bias.head<6>();
+  for (std::size_t w = 0; w < wrench_frame_.size(); ++w) {
+    const ConstVectorView wrench =
+        EvalVectorInput(context, InputPortIndex(1 + static_cast<int>(w)));
+    const RobotEvaluation::FrameState& f = e.frames[wrench_frame_[w]];
+    // The world-axes wrench at the frame's origin in the root's axes.
+    const Eigen::Vector3d force = R.transpose() * Eigen::Vector3d(wrench[0], wrench[1], wrench[2]);
+    const Eigen::Vector3d moment = R.transpose() * Eigen::Vector3d(wrench[3], wrench[4], wrench[5]);
+    for (int i = 0; i < n; ++i)
+      joint_force[i] +=
+          f.jacobian.col(i).head<3>().dot(force) + f.jacobian.col(i).tail<3>().dot(moment);
+    base_force.head<3>() += force;
+    base_force.tail<3>() += moment + f.position.cross(force);
+  }
+  // Solve M u' = F with F = [base_force; joint_force] in the model's order (base first).
+  Vector& rhs = terms.generalized_force;
+  rhs.head<6>() = base_force;
+  rhs.tail(n) = Eigen::Map<const Eigen::VectorXd>(joint_force, n);
+  double* base_dot = derivatives.data() + 2 * n;
+  if (terms.mass_factor.info() != Eigen::Success) {
+    for (int i = n; i < 2 * n + 13; ++i) derivatives[i] = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  terms.mass_factor.solveInPlace(rhs);
+  Eigen::Map<Eigen::VectorXd>(derivatives.data() + n, n) = rhs.tail(n);
+  Eigen::Map<Eigen::Vector3d> position_dot(base_dot);
+  position_dot = R * v_b;  // p' in world axes
+  // q' = q (0, w_b) / 2 for the root's quaternion q = (w, x, y, z), w_b in its own axes.
+  const double qw = base[3], qx = base[4], qy = base[5], qz = base[6];
+  base_dot[3] = 0.5 * (-qx * w_b.x() - qy * w_b.y() - qz * w_b.z());
+  base_dot[4] = 0.5 * (qw * w_b.x() + qy * w_b.z() - qz * w_b.y());
+  base_dot[5] = 0.5 * (qw * w_b.y() + qz * w_b.x() - qx * w_b.z());
+  base_dot[6] = 0.5 * (qw * w_b.z() + qx * w_b.y() - qy * w_b.x());
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(base_dot + 7) = rhs.head<6>();
+}
+
+void RigidBodyTreePlant::CalcBasePose(const Context& context, VectorView y) const {
+  const double* base = context.get_continuous_state().data() + 2 * n_;
+  y.head<3>() = Eigen::Map<const Eigen::Vector3d>(base);
+  y.tail<4>() = Eigen::Map<const Eigen::Vector4d>(base + 3).normalized();
+}
+
+void RigidBodyTreePlant::CalcBaseVelocity(const Context& context, VectorView y) const {
+  const double* twist = context.get_continuous_state().data() + 2 * n_ + 7;
+  const Eigen::Matrix3d& R = Terms(context).base_rotation;
+  y.head<3>() = R * Eigen::Map<const Eigen::Vector3d>(twist);
+  y.tail<3>() = R * Eigen::Map<const Eigen::Vector3d>(twist + 3);
+}
+
 void RigidBodyTreePlant::CalcState(const Context& context, VectorView y) const {
-  y = context.get_continuous_state();
+  y = context.get_continuous_state().head(2 * n_);
 }
 
 void RigidBodyTreePlant::CalcGravityTorque(const Context& context, VectorView y) const {
@@ -176,7 +305,21 @@ void RigidBodyTreePlant::CalcGravityTorque(const Context& context, VectorView y)
 }
 
 void RigidBodyTreePlant::CalcFrame(const Context& context, int k, VectorView y) const {
-  const RobotEvaluation::FrameState& f = Terms(context).evaluation.frames[k];
+  const RigidBodyTreeTerms& terms = Terms(context);
+  const RobotEvaluation::FrameState& f = terms.evaluation.frames[k];
+  if (floating_) {
+    // From the root's axes to the world's.
+    const Eigen::Matrix3d& R = terms.base_rotation;
+    y.segment<3>(0) = terms.base_position + R * f.position;
+    for (int c = 0; c < 3; ++c) y.segment<3>(3 + 3 * c) = R * f.rotation.col(c);
+    y.segment<3>(12) = R * f.velocity.head<3>();
+    y.segment<3>(15) = R * f.velocity.tail<3>();
+    for (int j = 0; j < n_; ++j) {
+      y.segment<3>(18 + 6 * j) = R * f.jacobian.col(j).head<3>();
+      y.segment<3>(21 + 6 * j) = R * f.jacobian.col(j).tail<3>();
+    }
+    return;
+  }
   y.segment<3>(0) = f.position;
   for (int c = 0; c < 3; ++c) y.segment<3>(3 + 3 * c) = f.rotation.col(c);
   y.segment<6>(12) = f.velocity;

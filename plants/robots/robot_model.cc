@@ -438,6 +438,9 @@ const Vector& RobotModel::damping() const { return impl_->damping; }
 const std::vector<bool>& RobotModel::prismatic() const { return impl_->prismatic; }
 const std::vector<std::string>& RobotModel::link_names() const { return impl_->link_names; }
 double RobotModel::total_mass() const { return impl_->total_mass; }
+double RobotModel::total_mass_with_root() const {
+  return impl_->total_mass + impl_->root_inertia.getMass();
+}
 
 int RobotModel::JointIndex(const std::string& joint) const {
   const auto& names = impl_->joint_names;
@@ -473,6 +476,8 @@ RobotEvaluation::RobotEvaluation(const RobotEvaluation& o)
       coriolis(o.coriolis),
       gravity(o.gravity),
       frames(o.frames),
+      floating_mass(o.floating_mass),
+      floating_bias(o.floating_bias),
       scratch_(std::make_unique<Scratch>(*o.scratch_)) {}
 RobotEvaluation& RobotEvaluation::operator=(const RobotEvaluation& o) {
   if (this != &o) {
@@ -480,6 +485,8 @@ RobotEvaluation& RobotEvaluation::operator=(const RobotEvaluation& o) {
     coriolis = o.coriolis;
     gravity = o.gravity;
     frames = o.frames;
+    floating_mass = o.floating_mass;
+    floating_bias = o.floating_bias;
     *scratch_ = *o.scratch_;
   }
   return *this;
@@ -488,12 +495,17 @@ RobotEvaluation::RobotEvaluation(RobotEvaluation&&) noexcept = default;
 RobotEvaluation& RobotEvaluation::operator=(RobotEvaluation&&) noexcept = default;
 RobotEvaluation::~RobotEvaluation() = default;
 
-RobotEvaluation RobotModel::MakeEvaluation(const std::vector<int>& frame_indices) const {
+RobotEvaluation RobotModel::MakeEvaluation(const std::vector<int>& frame_indices,
+                                           bool floating_base) const {
   const int n = num_joints();
   RobotEvaluation e;
   e.mass = Matrix::Zero(n, n);
   e.coriolis = Vector::Zero(n);
   e.gravity = Vector::Zero(n);
+  if (floating_base) {
+    e.floating_mass = Matrix::Zero(6 + n, 6 + n);
+    e.floating_bias = Vector::Zero(6 + n);
+  }
   for (const int k : frame_indices) {
     if (k < 0 || k >= static_cast<int>(impl_->frames.size()))
       throw ModelError(impl_->source + ": frame index " + std::to_string(k) + " out of range");
@@ -703,14 +715,25 @@ inline double HoldingTorque(const SpatialMotion& S, double mass, const Vector3d&
   return -mass * S.v.dot(gravity) - S.w.dot(moment.cross(gravity));
 }
 
-}  // namespace
+// Each joint's S_i (into s->v) and each body's own inertia (into s->composite) in base
+// coordinates about the base origin, from Kinematics' T.
+void BaseCoordinates(const RobotModel::Impl& m, RobotEvaluation::Scratch* s) {
+  const int n = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const RigidPose& T = s->T[i];
+    SpatialMotion& S = s->v[i];  // reused as S_i in base coordinates
+    S.w.noalias() = T.R * m.bodies[i].motion.w;
+    S.v.noalias() = T.R * m.bodies[i].motion.v;
+    S.v += T.p.cross(S.w);
+    s->composite[i] = SpatialInertia{};
+    AddToParent(T, m.bodies[i].inertia, &s->composite[i]);
+  }
+}
 
-void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector3d& gravity,
-                          bool dynamics, RobotEvaluation* out) const {
-  const Impl& m = *impl_;
-  RobotEvaluation::Scratch& s = *out->scratch_;
-  const int n = num_joints();
-  Kinematics(m, q, &s);
+// The requested frames' poses, Jacobians (joint columns) and velocities relative to the base,
+// in its axes, from Kinematics' T; `base_twist` (null: a fixed base) adds the base's own motion.
+void EvaluateFrames(const RobotModel::Impl& m, const RobotEvaluation::Scratch& s, const double* qd,
+                    const double* base_twist, RobotEvaluation* out) {
   for (std::size_t k = 0; k < out->frames.size(); ++k) {
     const RobotFrameRef& ref = m.frames[s.frame_indices[k]];
     RobotEvaluation::FrameState& f = out->frames[k];
@@ -737,21 +760,30 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
     f.velocity.setZero();
     for (int j = ref.body; j >= 0; j = m.bodies[j].parent)
       f.velocity += f.jacobian.block<6, 1>(0, j) * qd[j];
+    if (base_twist != nullptr) {
+      const Vector3d vb(base_twist[0], base_twist[1], base_twist[2]);
+      const Vector3d wb(base_twist[3], base_twist[4], base_twist[5]);
+      f.velocity.head<3>() += vb + wb.cross(f.position);
+      f.velocity.tail<3>() += wb;
+    }
   }
+}
+
+}  // namespace
+
+void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector3d& gravity,
+                          bool dynamics, RobotEvaluation* out) const {
+  const Impl& m = *impl_;
+  RobotEvaluation::Scratch& s = *out->scratch_;
+  const int n = num_joints();
+  Kinematics(m, q, &s);
+  EvaluateFrames(m, s, qd, nullptr, out);
   if (!dynamics) return;
   // Everything below is in base coordinates about the base origin: S_i, each body's inertia and
   // the composites. There a joint's motion needs no transform to its parent frame, so both
   // passes are plain sums down and up the tree (about half the work of Newton-Euler in body
   // frames), and a subtree's inertia is the sum of its bodies'.
-  for (int i = 0; i < n; ++i) {
-    const RigidPose& T = s.T[i];
-    SpatialMotion& S = s.v[i];  // reused as S_i in base coordinates
-    S.w.noalias() = T.R * m.bodies[i].motion.w;
-    S.v.noalias() = T.R * m.bodies[i].motion.v;
-    S.v += T.p.cross(S.w);
-    s.composite[i] = SpatialInertia{};
-    AddToParent(T, m.bodies[i].inertia, &s.composite[i]);
-  }
+  BaseCoordinates(m, &s);
   BaseFrameCoriolis(m, qd, &s, out->coriolis.data());
   // M and g: composite rigid bodies, M_ij = S_j . (I_c,i S_i) with no transforms up the tree.
   for (int i = n - 1; i >= 0; --i) {
@@ -769,6 +801,86 @@ void RobotModel::Evaluate(const double* q, const double* qd, const Eigen::Vector
       out->mass(i, j) = out->mass(j, i) = Dot(s.v[j], F);
     out->gravity[i] = HoldingTorque(s.v[i], Ic.m, Ic.h, gravity);
   }
+}
+
+void RobotModel::EvaluateFloatingBase(const double* q, const double* qd, const double* base_twist,
+                                      const Eigen::Vector3d& gravity_in_base,
+                                      RobotEvaluation* out) const {
+  const Impl& m = *impl_;
+  RobotEvaluation::Scratch& s = *out->scratch_;
+  const int n = num_joints();
+  Kinematics(m, q, &s);
+  EvaluateFrames(m, s, qd, base_twist, out);
+  // As in Evaluate: S_i and each body's inertia in the root's coordinates about its origin. The
+  // root moves, but at this instant its axes can be taken as an inertial frame: the sums hold
+  // with every velocity offset by the root's twist V0. The root's own coordinates u_b = V0 (a
+  // body-axes twist) need no bias term: V0 x V0 = 0.
+  BaseCoordinates(m, &s);
+  const SpatialMotion V0{Vector3d(base_twist[0], base_twist[1], base_twist[2]),
+                         Vector3d(base_twist[3], base_twist[4], base_twist[5])};
+  // Gravity enters as an upward acceleration of the root, so h includes g(q).
+  const SpatialMotion a0{-gravity_in_base, Vector3d::Zero()};
+  // h: Newton-Euler at u' = 0 down the tree, then summed up it (joints: S_i . f, root: the sum).
+  for (int i = 0; i < n; ++i) {
+    const RobotBody& b = m.bodies[i];
+    const SpatialMotion& S = s.v[i];
+    const SpatialMotion vj{S.v * qd[i], S.w * qd[i]};
+    const SpatialMotion& V_parent = b.parent >= 0 ? s.base_velocity[b.parent] : V0;
+    const SpatialMotion& a_parent = b.parent >= 0 ? s.base_acceleration[b.parent] : a0;
+    SpatialMotion& V = s.base_velocity[i];
+    SpatialMotion& acc = s.base_acceleration[i];
+    V.v = V_parent.v + vj.v;
+    V.w = V_parent.w + vj.w;
+    const SpatialMotion c = CrossMotion(V, vj);
+    acc.v = a_parent.v + c.v;
+    acc.w = a_parent.w + c.w;
+    const SpatialInertia& I = s.composite[i];
+    const SpatialForce Ia = Times(I, acc);
+    const SpatialForce vIv = CrossForce(V, Times(I, V));
+    s.f[i].f = Ia.f + vIv.f;
+    s.f[i].n = Ia.n + vIv.n;
+  }
+  const SpatialInertia root = ToInertia(m.root_inertia);
+  SpatialForce base = Times(root, a0);
+  const SpatialForce root_vIv = CrossForce(V0, Times(root, V0));
+  base.f += root_vIv.f;
+  base.n += root_vIv.n;
+  Vector& h = out->floating_bias;
+  for (int i = n - 1; i >= 0; --i) {
+    h[6 + i] = Dot(s.v[i], s.f[i]);
+    SpatialForce& up = m.bodies[i].parent >= 0 ? s.f[m.bodies[i].parent] : base;
+    up.f += s.f[i].f;
+    up.n += s.f[i].n;
+  }
+  h.head<3>() = base.f;
+  h.segment<3>(3) = base.n;
+  // M by composite rigid bodies: the joints' block as in Evaluate, the base's row of joint i the
+  // momentum I_c,i S_i of its subtree, the base's block the whole robot's spatial inertia.
+  Matrix& M = out->floating_mass;
+  SpatialInertia total = root;
+  for (int i = n - 1; i >= 0; --i) {
+    const RobotBody& b = m.bodies[i];
+    const SpatialInertia& Ic = s.composite[i];
+    SpatialInertia& P = b.parent >= 0 ? s.composite[b.parent] : total;
+    P.m += Ic.m;
+    P.h += Ic.h;
+    P.I += Ic.I;
+    const SpatialForce F = Times(Ic, s.v[i]);
+    M(6 + i, 6 + i) = Dot(s.v[i], F);
+    for (int j = b.parent; j >= 0; j = m.bodies[j].parent)
+      M(6 + i, 6 + j) = M(6 + j, 6 + i) = Dot(s.v[j], F);
+    M.block<3, 1>(0, 6 + i) = F.f;
+    M.block<3, 1>(3, 6 + i) = F.n;
+    M.block<1, 3>(6 + i, 0) = F.f.transpose();
+    M.block<1, 3>(6 + i, 3) = F.n.transpose();
+  }
+  // [f; n] = [m v + w x h; I w + h x v] as a matrix acting on [v; w].
+  Matrix3d hx;
+  hx << 0, -total.h.z(), total.h.y(), total.h.z(), 0, -total.h.x(), -total.h.y(), total.h.x(), 0;
+  M.topLeftCorner<3, 3>() = total.m * Matrix3d::Identity();
+  M.block<3, 3>(0, 3) = -hx;
+  M.block<3, 3>(3, 0) = hx;
+  M.block<3, 3>(3, 3) = total.I;
 }
 
 void RobotModel::GravityTorque(const double* q, const Eigen::Vector3d& gravity,

@@ -56,6 +56,15 @@ class RobotEvaluation {
   };
   std::vector<FrameState> frames;
 
+  /// With a floating base (RobotModel::EvaluateFloatingBase; sized by MakeEvaluation's
+  /// `floating_base`): the generalized velocities are u = [v_b; w_b; qd] (6 + n), v_b the root
+  /// link's origin velocity and w_b its angular velocity, both in the root's own axes, and
+  /// M(q) u' + h(q, u) = generalized forces, the base's a wrench [f; n] (root axes, the moment
+  /// about the root's origin). `floating_mass` is M [kg, kg*m, kg*m^2] ((6 + n) x (6 + n)),
+  /// `floating_bias` h = C(q, u) u + g(q) (6 + n), gravity included.
+  Matrix floating_mass;
+  Vector floating_bias;
+
   struct Scratch;  ///< the algorithms' workspace (defined where KDL is visible)
 
  private:
@@ -113,13 +122,26 @@ class RobotModel {
   /// dynamics: it is fixed to the world; a mounted robot's root is carried, and counted).
   double total_mass() const;
 
-  /// Scratch and results for the frames `frame_indices` (from FrameIndex).
-  RobotEvaluation MakeEvaluation(const std::vector<int>& frame_indices = {}) const;
+  /// Scratch and results for the frames `frame_indices` (from FrameIndex); with `floating_base`
+  /// also floating_mass and floating_bias.
+  RobotEvaluation MakeEvaluation(const std::vector<int>& frame_indices = {},
+                                 bool floating_base = false) const;
   /// Evaluates, at joint positions q and rates qd (n each), the requested frames' poses,
   /// velocities and Jacobians and, with `dynamics`, M, C qd and g for gravity `gravity` [m/s^2]
   /// in the base frame. Allocates nothing.
   void Evaluate(const double* q, const double* qd, const Eigen::Vector3d& gravity, bool dynamics,
                 RobotEvaluation* out) const;
+  /// The same with the root link floating free (6 dof) instead of fixed to the world: q and qd
+  /// the joints' (n each), `base_twist` (6) = [v_b; w_b] the root's origin velocity and angular
+  /// velocity in its own axes, `gravity_in_base` [m/s^2] in the root's axes. Gives the requested
+  /// frames (poses and Jacobians relative to the root, in its axes; velocities including the
+  /// root's motion) and, in `out`, floating_mass and floating_bias (see RobotEvaluation). The
+  /// root link's own inertia is part of the dynamics here. Allocates nothing.
+  void EvaluateFloatingBase(const double* q, const double* qd, const double* base_twist,
+                            const Eigen::Vector3d& gravity_in_base, RobotEvaluation* out) const;
+  /// Mass of every link, the root's included [kg] (what floats with a floating base).
+  double total_mass_with_root() const;
+
   /// Inverse dynamics tau = M qdd + C qd + g (recursive Newton-Euler). Allocates nothing.
   void InverseDynamics(const double* q, const double* qd, const double* qdd,
                        const Eigen::Vector3d& gravity, RobotEvaluation* scratch, double* tau) const;

@@ -1,6 +1,6 @@
 // No heap allocation in the URDF robots' loops once they run (the LWR held by gravity
 // compensation and pushed at its flange; the Allegro hand on the LWR with every fingertip
-// exported; the Allegro grasp with fingertip contacts and the free sphere; paper 004's teaching
+// exported; the Allegro hand with a floating base; the Allegro grasp with fingertip contacts and the free sphere; paper 004's teaching
 // loop), counted with a replaced global operator new: its own executable, and not under the
 // sanitizers, whose allocator the replacement would fight.
 #include <catch2/catch.hpp>
@@ -68,6 +68,26 @@ TEST_CASE("the URDF robots allocate no heap memory once they run") {
       b.Connect(*plant, "q", *comp, "q");
       b.Connect(*comp, "torque", *plant, "torque");
       const auto d = b.Build("arm_hand_hold");
+      CHECK(AllocationsWhileRunning(*d, integrator) == 0);
+    }
+    {
+      // The Allegro hand floating free under gravity, pushed lightly at a fingertip (so lightly
+      // that no finger reaches the stiff springs at its joint limits within the run).
+      DiagramBuilder b;
+      RigidBodyTreeOptions o;
+      o.floating_base = true;
+      o.frames = {"index_tip", "thumb_tip"};
+      o.wrench_frames = {"index_tip"};
+      o.q0 = Vector::Constant(16, 0.3);
+      o.base_twist0 = Vector::Constant(6, 0.2);
+      auto* plant = b.AddNamedSystem<RigidBodyTreePlant>("hand", allegro, o);
+      auto* torque = b.AddNamedSystem<Constant>("torque", Vector::Zero(16), "N*m");
+      Vector push = Vector::Zero(6);
+      push[1] = 0.001;
+      auto* wrench = b.AddNamedSystem<Constant>("push", push, "N");
+      b.Connect(*torque, "y", *plant, "torque");
+      b.Connect(*wrench, "y", *plant, "wrench_index_tip");
+      const auto d = b.Build("floating_hand");
       CHECK(AllocationsWhileRunning(*d, integrator) == 0);
     }
   }
