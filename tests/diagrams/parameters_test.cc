@@ -466,6 +466,7 @@ const char* const kDiagrams[] = {
     "teaching_fig2",
     "teaching_fig2_pressure",
     "teaching_drawing",
+    "grasp_demonstration",
 };
 
 }  // namespace
@@ -536,6 +537,7 @@ HANDSIM_PARAMETERS_ACT("lwr_impedance")
 HANDSIM_PARAMETERS_ACT("teaching_fig2")
 HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
 HANDSIM_PARAMETERS_ACT("teaching_drawing")
+HANDSIM_PARAMETERS_ACT("grasp_demonstration")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));
