@@ -53,7 +53,7 @@ std::vector<double> AdaptationSequence(const AdaptationSchedule& s) {
 
 StiffnessAdaptationSupervisor::StiffnessAdaptationSupervisor(const AdaptationSchedule& schedule,
                                                              double try_duration,
-                                                             std::string unit) {
+                                                             const std::string& unit) {
   ValidateAdaptationSchedule(schedule, "StiffnessAdaptationSupervisor");
   if (!(try_duration > 0) || !std::isfinite(try_duration))
     throw DiagramError("StiffnessAdaptationSupervisor: try_duration must be > 0 s");

@@ -48,7 +48,7 @@ class StiffnessAdaptationSupervisor final : public LeafSystem {
   /// schedule's names ("start", "coarse_step", "fine_step", "top" [unit], "fine_zone" [unit]).
   /// Throws DiagramError for a schedule or duration outside its range.
   StiffnessAdaptationSupervisor(const AdaptationSchedule& schedule, double try_duration,
-                                std::string unit);
+                                const std::string& unit);
 
  private:
   void EndOfTry(const Context& context, DiscreteValues* next) const;

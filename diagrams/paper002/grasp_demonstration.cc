@@ -106,7 +106,7 @@ std::unique_ptr<Diagram> BuildGraspDemonstration(const DemonstrationGrasp& g) {
     SignalGeneratorOptions o;
     o.amplitude = i < 3 ? kPushForce : kPushTorque;
     o.sample_period = kPushPeriod;
-    o.seed = static_cast<std::uint64_t>(i + 1);
+    o.seed = static_cast<std::uint64_t>(i) + 1;
     auto* push = b.AddNamedSystem<SignalGenerator>(std::string("push_") + axes[i],
                                                    Waveform::kRandom, o, i < 3 ? "N" : "N*m");
     b.Connect(*push, "y", *pushes, "u" + std::to_string(i));
