@@ -105,9 +105,10 @@ RigidBodyTreePlant::RigidBodyTreePlant(std::shared_ptr<const RobotModel> model,
   std::vector<int> indices;
   for (const std::string& link : evaluation_links_) indices.push_back(m.FrameIndex(link));
   const int nu = n + (floating_ ? 6 : 0);  // generalized velocities
-  RigidBodyTreeTerms model_terms;
-  model_terms.evaluation = m.MakeEvaluation(indices, floating_);
-  model_terms.mass_factor = Eigen::LLT<Matrix>(nu);
+  // Every member initialised in place: Eigen's sized LLT leaves its info unset, so moving one
+  // (as an assignment would) reads an indeterminate value (UBSan).
+  RigidBodyTreeTerms model_terms{m.MakeEvaluation(indices, floating_), Eigen::LLT<Matrix>(nu),
+                                 Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), Vector()};
   model_terms.mass_factor.compute(Matrix::Identity(nu, nu));  // sized now, not in the first step
   if (floating_) model_terms.generalized_force = Vector::Zero(nu);
   terms_port_ = DeclareAbstractOutputPort("rigid_body_terms", std::move(model_terms),
