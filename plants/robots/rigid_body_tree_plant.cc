@@ -161,11 +161,23 @@ void RigidBodyTreePlant::CalcTerms(const Context& context, RigidBodyTreeTerms* t
   RobotEvaluation& e = terms->evaluation;
   model_->EvaluateFloatingBase(x, x + n_, base + 7, gravity_in_base, &e);
   terms->mass_factor.compute(e.floating_mass);
-  model_->GravityTorque(x, gravity_in_base, &e, e.gravity.data());
 }
 
 const RigidBodyTreeTerms& RigidBodyTreePlant::Terms(const Context& context) const {
   return context.EvalAbstractOutput(terms_port_).get<RigidBodyTreeTerms>();
+}
+
+template <class Bias>
+void RigidBodyTreePlant::JointForces(const Context& context, const double* q, const double* qd,
+                                     Bias bias, double* force) const {
+  const ConstVectorView tau = EvalVectorInput(context, InputPortIndex(0));
+  const ConstVectorView damping = context.get_numeric_parameter(damping_);
+  const ConstVectorView effort = context.get_numeric_parameter(effort_);
+  LimitTorque(context, q, qd, force);
+  for (int i = 0; i < n_; ++i) {
+    const double t = saturate_effort_ ? std::clamp(tau[i], -effort[i], effort[i]) : tau[i];
+    force[i] += bias(t, i) - damping[i] * qd[i];
+  }
 }
 
 void RigidBodyTreePlant::LimitTorque(const Context& context, const double* q, const double* qd,
@@ -198,16 +210,10 @@ void RigidBodyTreePlant::DoCalcTimeDerivatives(const Context& context,
   const double* qd = x + n;
   const RigidBodyTreeTerms& terms = Terms(context);
   const RobotEvaluation& e = terms.evaluation;
-  const ConstVectorView tau = EvalVectorInput(context, InputPortIndex(0));
-  const ConstVectorView damping = context.get_numeric_parameter(damping_);
-  const ConstVectorView effort = context.get_numeric_parameter(effort_);
   double* qdd = derivatives.data() + n;
-  LimitTorque(context, q, qd, qdd);
-  for (int i = 0; i < n; ++i) {
-    const double t = saturate_effort_ ? std::clamp(tau[i], -effort[i], effort[i]) : tau[i];
-    qdd[i] += t - e.coriolis[i] - e.gravity[i] - damping[i] * qd[i];
-    derivatives[i] = qd[i];
-  }
+  JointForces(
+      context, q, qd, [&e](double t, int i) { return t - e.coriolis[i] - e.gravity[i]; }, qdd);
+  for (int i = 0; i < n; ++i) derivatives[i] = qd[i];
   for (std::size_t w = 0; w < wrench_frame_.size(); ++w) {
     const ConstVectorView wrench =
         EvalVectorInput(context, InputPortIndex(1 + static_cast<int>(w)));
@@ -238,16 +244,10 @@ void RigidBodyTreePlant::FloatingDerivatives(const Context& context, VectorView 
   const RigidBodyTreeTerms& terms = Terms(context);
   const RobotEvaluation& e = terms.evaluation;
   const Eigen::Matrix3d& R = terms.base_rotation;
-  const ConstVectorView tau = EvalVectorInput(context, InputPortIndex(0));
-  const ConstVectorView damping = context.get_numeric_parameter(damping_);
-  const ConstVectorView effort = context.get_numeric_parameter(effort_);
   double* joint_force = derivatives.data() + n;  // qdd's slot holds the joints' forces first
-  LimitTorque(context, q, qd, joint_force);
-  for (int i = 0; i < n; ++i) {
-    const double t = saturate_effort_ ? std::clamp(tau[i], -effort[i], effort[i]) : tau[i];
-    joint_force[i] += t - damping[i] * qd[i] - e.floating_bias[6 + i];
-    derivatives[i] = qd[i];
-  }
+  JointForces(
+      context, q, qd, [&e](double t, int i) { return t - e.floating_bias[6 + i]; }, joint_force);
+  for (int i = 0; i < n; ++i) derivatives[i] = qd[i];
   Eigen::Matrix<double, 6, 1> base_force = -e.floating_bias.head<6>();
   for (std::size_t w = 0; w < wrench_frame_.size(); ++w) {
     const ConstVectorView wrench =

@@ -92,6 +92,11 @@ class RigidBodyTreePlant final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
+  // Each joint's force from the joint limits, the (saturated) commanded torque t, the bias term
+  // `bias(t, i)` returns with t included, and the viscous damping, into force[0..n).
+  template <class Bias>
+  void JointForces(const Context& context, const double* q, const double* qd, Bias bias,
+                   double* force) const;
   void CalcTerms(const Context& context, RigidBodyTreeTerms* terms) const;
   void CalcState(const Context& context, VectorView y) const;
   void CalcGravityTorque(const Context& context, VectorView y) const;

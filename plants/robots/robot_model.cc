@@ -470,27 +470,19 @@ int RobotModel::FrameIndex(const std::string& link) const {
 // The algorithms. Notation: X[i] takes body i's coordinates to its parent's, T[i] to the base's;
 // motions and forces of body i are in body i's frame about its origin.
 
-RobotEvaluation::RobotEvaluation() : scratch_(std::make_unique<Scratch>()) {}
-RobotEvaluation::RobotEvaluation(const RobotEvaluation& o)
-    : mass(o.mass),
-      coriolis(o.coriolis),
-      gravity(o.gravity),
-      frames(o.frames),
-      floating_mass(o.floating_mass),
-      floating_bias(o.floating_bias),
-      scratch_(std::make_unique<Scratch>(*o.scratch_)) {}
-RobotEvaluation& RobotEvaluation::operator=(const RobotEvaluation& o) {
-  if (this != &o) {
-    mass = o.mass;
-    coriolis = o.coriolis;
-    gravity = o.gravity;
-    frames = o.frames;
-    floating_mass = o.floating_mass;
-    floating_bias = o.floating_bias;
-    *scratch_ = *o.scratch_;
-  }
+RobotEvaluation::ScratchPtr::ScratchPtr() : p_(std::make_unique<Scratch>()) {}
+RobotEvaluation::ScratchPtr::ScratchPtr(const ScratchPtr& o)
+    : p_(std::make_unique<Scratch>(*o)) {}
+RobotEvaluation::ScratchPtr& RobotEvaluation::ScratchPtr::operator=(const ScratchPtr& o) {
+  if (this != &o) *p_ = *o;
   return *this;
 }
+RobotEvaluation::ScratchPtr::~ScratchPtr() = default;
+
+RobotEvaluation::RobotEvaluation() = default;
+// Defaulted here, where Scratch is complete: every field is copied, whatever fields are added.
+RobotEvaluation::RobotEvaluation(const RobotEvaluation&) = default;
+RobotEvaluation& RobotEvaluation::operator=(const RobotEvaluation&) = default;
 RobotEvaluation::RobotEvaluation(RobotEvaluation&&) noexcept = default;
 RobotEvaluation& RobotEvaluation::operator=(RobotEvaluation&&) noexcept = default;
 RobotEvaluation::~RobotEvaluation() = default;
@@ -873,6 +865,9 @@ void RobotModel::EvaluateFloatingBase(const double* q, const double* qd, const d
     M.block<3, 1>(3, 6 + i) = F.n;
     M.block<1, 3>(6 + i, 0) = F.f.transpose();
     M.block<1, 3>(6 + i, 3) = F.n.transpose();
+    // g(q) as in Evaluate, from the same composite: the torques that would hold the joints still
+    // were the root held (the plant's gravity_torque output), without a second kinematics pass.
+    out->gravity[i] = HoldingTorque(s.v[i], Ic.m, Ic.h, gravity_in_base);
   }
   // [f; n] = [m v + w x h; I w + h x v] as a matrix acting on [v; w].
   Matrix3d hx;

@@ -69,7 +69,24 @@ class RobotEvaluation {
 
  private:
   friend class RobotModel;
-  std::unique_ptr<Scratch> scratch_;
+  // An owning pointer that copies its pointee, so that the copy operations can be defaulted and
+  // never miss a field. Defined in robot_model.cc, where Scratch is complete.
+  class ScratchPtr {
+   public:
+    ScratchPtr();
+    ScratchPtr(const ScratchPtr& o);
+    ScratchPtr& operator=(const ScratchPtr& o);
+    ScratchPtr(ScratchPtr&&) noexcept = default;
+    ScratchPtr& operator=(ScratchPtr&&) noexcept = default;
+    ~ScratchPtr();
+    Scratch& operator*() const { return *p_; }
+    Scratch* operator->() const { return p_.get(); }
+    Scratch* get() const { return p_.get(); }
+
+   private:
+    std::unique_ptr<Scratch> p_;
+  };
+  ScratchPtr scratch_;
 };
 
 class RobotModel {

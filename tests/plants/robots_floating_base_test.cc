@@ -244,3 +244,29 @@ TEST_CASE("the floating-base mass matrix gives the kinetic energy summed link by
   }
   CHECK(model.total_mass_with_root() == Approx(TotalMass()));
 }
+
+TEST_CASE("the floating-base evaluation's g(q) is the joints' holding torque summed link by link") {
+  const RobotModel& model = *Model();
+  RobotEvaluation e = model.MakeEvaluation(
+      {model.FrameIndex("torso"), model.FrameIndex("upper"), model.FrameIndex("lower")}, true);
+  const Eigen::Vector3d gravity(0.5, -1.0, -9.81);  // in the root's axes
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Vector2d q = Eigen::Vector2d::Random() * 2.0;
+    const Eigen::Matrix<double, 8, 1> u = Eigen::Matrix<double, 8, 1>::Random();
+    model.EvaluateFloatingBase(q.data(), u.data() + 6, u.data(), gravity, &e);
+    // Holding link k still against m_k g takes -m_k g . dc_k/dq_j at each joint j; the centre
+    // of mass's Jacobian column is the origin's plus the joint's angular column x (R c_k).
+    Eigen::Vector2d holding = Eigen::Vector2d::Zero();
+    const std::vector<Link> links = Links();
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      const RobotEvaluation::FrameState& f = e.frames[k];
+      const Eigen::Vector3d rc = f.rotation * links[k].com;
+      for (int j = 0; j < 2; ++j) {
+        const Eigen::Vector3d dc =
+            f.jacobian.col(j).head<3>() + f.jacobian.col(j).tail<3>().cross(rc);
+        holding[j] -= links[k].mass * gravity.dot(dc);
+      }
+    }
+    CHECK((e.gravity - holding).norm() < 1e-12 * TotalMass() * gravity.norm());
+  }
+}
