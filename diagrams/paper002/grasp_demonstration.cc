@@ -48,41 +48,39 @@ Vector GraspDamping(const DemonstrationGrasp& g) {
 
 }  // namespace
 
+namespace {
+
+// The demonstrator's stiffness on the three axes of one group: the captions' orderings as tiers
+// (0 the softest; "~" the same tier, "<" the next), tier t at k_softest * kTierRatio^t.
+constexpr double kTierRatio = 3;  // "<": a third of an order of magnitude, clearly felt
+// The softest axis yields 10 mm to a 1-sigma push (0.5 N) and 5 deg to a 1-sigma twist
+// (5e-3 N*m): a give a hand shows without regrasping, far above motion capture's 0.1 mm.
+constexpr double kSoftestYield = 0.010, kSoftestTwist = 5 * kDegree;
+Eigen::Vector3d TierStiffness(const Eigen::Vector3i& tiers, double softest) {
+  Eigen::Vector3d k;
+  for (int i = 0; i < 3; ++i) k[i] = softest * std::pow(kTierRatio, tiers[i]);
+  return k;
+}
+Eigen::Vector3d Translational(const Eigen::Vector3i& tiers) {
+  return TierStiffness(tiers, kPushForce / kSoftestYield);
+}
+Eigen::Vector3d Rotational(const Eigen::Vector3i& tiers) {
+  return TierStiffness(tiers, kPushTorque / kSoftestTwist);
+}
+
+}  // namespace
+
 std::vector<DemonstrationGrasp> DemonstrationGrasps() {
-  const double mNm = 1e-3 / kDegree;  // 1e-3 N*m/deg in N*m/rad
+  // Tiers per axis (x, y, z), read off each caption.
   return {
-      {"glass",
-       "Fig 6",
-       {20, 240, 30},
-       {1.2 * mNm, 6 * mNm, 1.2 * mNm},
-       0.25,
-       0.035,
-       0.12,
+      {"glass", "Fig 6", Translational({0, 2, 1}), Rotational({0, 1, 0}), 0.25, 0.035, 0.12,
        "k_tx < k_tz < k_ty; k_rx ~ k_rz < k_ry"},
-      {"cup",
-       "Fig 7",
-       {25, 240, 25},
-       {1.2 * mNm, 3 * mNm, 6 * mNm},
-       0.3,
-       0.04,
-       0.10,
+      {"cup", "Fig 7", Translational({0, 1, 0}), Rotational({0, 2, 1}), 0.3, 0.04, 0.10,
        "k_tx ~ k_tz < k_ty; k_rx < k_rz < k_ry"},
-      {"screwdriver_side",
-       "Fig 8",
-       {25, 240, 25},
-       {1.2 * mNm, 6 * mNm, 1.2 * mNm},
-       0.1,
-       0.015,
-       0.20,
-       "k_tx ~ k_tz < k_ty; k_rx ~ k_rz < k_ry"},
-      {"screwdriver_top",
-       "Fig 9",
-       {25, 240, 25},
-       {3 * mNm, 0.6 * mNm, 3 * mNm},
-       0.1,
-       0.015,
-       0.20,
-       "k_tx ~ k_tz < k_ty; k_ry < k_rx ~ k_rz"},
+      {"screwdriver_side", "Fig 8", Translational({0, 1, 0}), Rotational({0, 1, 0}), 0.1, 0.015,
+       0.20, "k_tx ~ k_tz < k_ty; k_rx ~ k_rz < k_ry"},
+      {"screwdriver_top", "Fig 9", Translational({0, 1, 0}), Rotational({1, 0, 1}), 0.1, 0.015,
+       0.20, "k_tx ~ k_tz < k_ty; k_ry < k_rx ~ k_rz"},
   };
 }
 
@@ -202,7 +200,7 @@ StudyEntry RelativeStiffnessStudy() {
   study.run = [] {
     std::vector<KeyFigure> figures;
     // A control that isolates the cause of any mismatch: pushes held 1 s (quasi-static: far
-    // slower than every axis's natural period, 0.2-0.7 s) over 600 s, where Sigma = K^-1 S K^-1
+    // slower than every axis's natural period, 0.05-0.5 s) over 600 s, where Sigma = K^-1 S K^-1
     // and eq 9 must give K^2 / S -- a slope of 2 whatever the inertias.
     struct Case {
       const char* label;

@@ -8,10 +8,12 @@
 // grasps of Figs 6-9 and compares the orderings eq 9 recovers with the demonstrator's.
 //
 // Chosen, with reasons (the paper gives no human data):
-//  - The demonstrator's stiffness per grasp realises the ordering each figure's caption states.
-//    For the glass it is the paper's own controller setting (k_t = 20, 240, 30 N/m; k_r = 1.2e-3,
-//    6e-3, 1.2e-3 N*m/deg, section V.B), the only absolute values the paper gives; the others
-//    keep its magnitudes (25 / 240 N/m; 0.6e-3 ... 6e-3 N*m/deg).
+//  - The demonstrator's stiffness per grasp realises the ordering each figure's caption states,
+//    and nothing of the paper's own values (its section V.B controller setting is the result
+//    the paper learned): the axes in tiers, "~" the same tier and "<" the next at 3x (a third
+//    of an order of magnitude: a difference a hand shows clearly). The softest axis yields 10 mm
+//    to a 1-sigma push and 5 deg to a 1-sigma twist (50 N/m, 0.057 N*m/rad): a give a holding
+//    hand shows without regrasping, far above a motion capture's 0.1 mm.
 //  - Damping ratio 0.7 on every axis (a human grasp is well damped), from each axis's stiffness
 //    and the object's mass or moment of inertia.
 //  - The objects: a glass 0.25 kg (7 cm across, 12 cm tall), a cup 0.3 kg (8 cm, 10 cm), a

@@ -34,7 +34,7 @@ TEST_CASE("the demonstration's displacements: roll, pitch and yaw of a known rot
 
 TEST_CASE("eq 9 on quasi-static pushes gives the demonstrator's stiffness squared") {
   // Pushes held 1 s, far longer than the glass's slowest natural period (0.7 s at damping ratio
-  // 0.7, settled within about 0.3 s): the displacement is F / k on each axis, its variance
+  // 0.7, settled within about 0.5 s): the displacement is F / k on each axis, its variance
   // S / k^2, and eq 9's k = alpha k^2 / S. Same S on the three force axes (0.5 N) and on the
   // three torque axes, so the ratios are the squared ratios of the demonstrator's stiffness.
   // Statistical: 600 pushes per axis, fixed seeds; the settling transients bias it low a little.
