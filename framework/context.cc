@@ -88,6 +88,7 @@ void Context::Bind(ContextStorage* storage, int entry) {
   storage_ = storage;
   entry_ = entry;
   const SubsystemEntry& e = storage->plan->entries[entry_];
+  system_ = e.system;
   inputs_ = storage->plan->port_sources.data() + e.port_sources_begin;
   num_inputs_ = static_cast<int>(e.inputs.size());
   outputs_ = inputs_ + e.inputs.size();
@@ -110,7 +111,6 @@ ContextStorage& Context::storage() const { return static_cast<ContextStorage&>(*
 void Context::MarkChanged() { storage().Changed(); }
 
 const SubsystemEntry& Context::entry() const { return storage().plan->entries[entry_]; }
-const System& Context::system() const { return *entry().system; }
 
 void Context::SetTime(double t) {
   storage().time = t;

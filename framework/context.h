@@ -77,7 +77,7 @@ class Context {
   Context& operator=(const Context&) = delete;
   ~Context();
 
-  const System& system() const;
+  const System& system() const { return *system_; }
   bool is_root() const { return entry_ == 0; }
 
   // ---- Time ----
@@ -217,6 +217,7 @@ class Context {
   ConstVectorView GetDiscreteStateSlow(DiscreteStateIndex group) const;
 
   internal::ContextFastPath* storage_ = nullptr;  ///< the tree's ContextStorage
+  const System* system_ = nullptr;  ///< the system this context is of (a leaf's calcs read it)
   int entry_ = 0;
   const PortSource* inputs_ = nullptr;  ///< this system's input sources, for the fast path
   int num_inputs_ = 0;

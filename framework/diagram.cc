@@ -1,5 +1,6 @@
 #include "framework/diagram.h"
 
+#include "framework/internal/flat_index.h"
 #include "framework/internal/plan.h"
 
 namespace handsim {
@@ -8,9 +9,11 @@ Diagram::~Diagram() = default;
 
 const System& Diagram::GetSubsystemByName(std::string_view name) const {
   // The index is exact unless a subsystem was renamed after Build; then the scan below decides.
-  if (auto it = subsystem_index_.find(std::string(name)); it != subsystem_index_.end()) {
-    const System& s = *subsystems_[it->second];
-    if (s.name() == name) return s;
+  if (subsystem_index_ != nullptr) {
+    const int i = subsystem_index_->Find(
+        std::hash<std::string_view>()(name), name,
+        [this](int k) -> const std::string& { return subsystems_[k]->name(); });
+    if (i >= 0) return *subsystems_[i];
   }
   std::string names;
   for (const auto& s : subsystems_) {

@@ -6,16 +6,22 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "framework/system.h"
 
 namespace handsim {
 
+namespace internal {
+class FlatIndex;
+}
+
 struct Connection {
   const OutputPort* source;
   const InputPort* destination;
+  /// The ports' systems as indices of the diagram's subsystems, and the ports' own indices:
+  /// what Plan::Compile reads, without visiting the ports (at 100k blocks, a miss each).
+  int source_subsystem, source_port, destination_subsystem, destination_port;
 };
 
 class Diagram : public System {
@@ -51,7 +57,7 @@ class Diagram : public System {
 
   std::vector<std::unique_ptr<System>> subsystems_;
   /// Subsystem name -> index, for lookups by name in O(1) (made by Build).
-  std::unordered_map<std::string, int> subsystem_index_;
+  std::unique_ptr<const internal::FlatIndex> subsystem_index_;
   std::vector<Connection> connections_;
   std::vector<std::vector<const InputPort*>> input_map_;
   std::vector<const OutputPort*> output_map_;

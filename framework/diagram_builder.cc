@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "framework/abstract_value.h"
+#include "framework/internal/flat_index.h"
 #include "framework/internal/plan.h"
 
 namespace handsim {
@@ -27,12 +28,12 @@ void DiagramBuilder::AddSystemImpl(std::unique_ptr<System> system) {
   if (!system) throw DiagramError("DiagramBuilder: AddSystem of a null system");
   if (system->parent() != nullptr)
     throw DiagramError("system '" + system->path() + "' already belongs to a diagram");
-  owned_.insert(system.get());
+  owned_.emplace(system.get(), static_cast<int>(systems_.size()));
   systems_.push_back(std::move(system));
 }
 
-void DiagramBuilder::CheckOwned(const System& system, const char* role) const {
-  if (owned_.count(&system) != 0) return;
+int DiagramBuilder::CheckOwned(const System& system, const char* role) const {
+  if (auto it = owned_.find(&system); it != owned_.end()) return it->second;
   throw DiagramError(std::string("DiagramBuilder: the ") + role + " system '" + system.name() +
                      "' was not added to this builder (AddSystem it first)");
 }
@@ -43,8 +44,8 @@ bool DiagramBuilder::IsConnected(const InputPort& input) const {
 
 void DiagramBuilder::Connect(const OutputPort& source, const InputPort& destination) {
   if (built_) throw DiagramError("DiagramBuilder: Connect after Build");
-  CheckOwned(source.system(), "source");
-  CheckOwned(destination.system(), "destination");
+  const int from = CheckOwned(source.system(), "source");
+  const int to = CheckOwned(destination.system(), "destination");
   // The message's prefix only when it is needed: most connections are fine.
   auto fail = [&](const std::string& why) {
     throw DiagramError("cannot connect " + source.FullName() + " (" + source.Describe() + ") to " +
@@ -59,7 +60,8 @@ void DiagramBuilder::Connect(const OutputPort& source, const InputPort& destinat
   if (auto it = exported_.find(&destination); it != exported_.end())
     fail("the input is already exported as diagram input '" + inputs_[it->second].first + "'");
   driven_.emplace(&destination, &source);
-  connections_.push_back({&source, &destination});
+  connections_.push_back(
+      {&source, &destination, from, source.index().value(), to, destination.index().value()});
 }
 
 void DiagramBuilder::Connect(const System& source, std::string_view output,
@@ -119,13 +121,24 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
   built_ = true;
   if (!name.empty()) diagram->set_name(std::move(name));
   if (diagram->name().empty()) diagram->set_name("diagram");
-  // Unique names: unnamed systems get "<type>_<n>"; duplicates are an error.
+  // Unique names: unnamed systems get "<type>_<n>"; duplicates are an error. One pass over the
+  // systems for what each needs (at 100k blocks every further pass is a cache miss per system).
   // The names taken so far, each with its system's index: the diagram's index by name.
-  std::unordered_map<std::string, int> names;
-  names.reserve(systems_.size());
+  auto names = std::make_unique<internal::FlatIndex>(systems_.size());
+  auto name_of = [this](int i) -> const std::string& { return systems_[i]->name(); };
+  const std::hash<std::string_view> hash;
+  std::vector<int> unnamed;
   for (size_t i = 0; i < systems_.size(); ++i) {
-    const System& s = *systems_[i];
-    if (!s.name().empty() && !names.emplace(s.name(), static_cast<int>(i)).second)
+    System& s = *systems_[i];
+    s.parent_ = diagram;
+    if (s.name().empty()) {
+      unnamed.push_back(static_cast<int>(i));
+      continue;
+    }
+    if (s.name().find('.') != std::string::npos)
+      throw DiagramError("subsystem name '" + s.name() + "' may not contain '.'");
+    if (names->Insert(hash(s.name()), std::string_view(s.name()), static_cast<int>(i), name_of) >=
+        0)
       throw DiagramError("diagram '" + diagram->name() + "' has two subsystems named '" + s.name() +
                          "'");
   }
@@ -137,25 +150,20 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
     int next = 0;
   };
   std::unordered_map<std::type_index, Naming> naming;
-  for (size_t i = 0; i < systems_.size(); ++i) {
+  for (const int i : unnamed) {
     System* s = systems_[i].get();
-    if (!s->name().empty()) continue;
     auto [it, fresh] = naming.try_emplace(std::type_index(typeid(*s)));
     if (fresh) it->second.base = BaseTypeName(*s);
     Naming& n = it->second;
     for (;; ++n.next) {
       std::string candidate = n.base + "_" + std::to_string(n.next);
-      if (names.emplace(candidate, static_cast<int>(i)).second) {
+      if (names->Insert(hash(candidate), std::string_view(candidate), i, name_of) < 0) {
         s->set_name(std::move(candidate));
         ++n.next;
         break;
       }
     }
   }
-  for (const auto& s : systems_)
-    if (s->name().find('.') != std::string::npos)
-      throw DiagramError("subsystem name '" + s->name() + "' may not contain '.'");
-  for (const auto& s : systems_) s->parent_ = diagram;
   for (auto& [in_name, ports] : inputs_) {
     const InputPort& p = *ports.front();
     diagram->AddInputPort(in_name, p.kind(), p.size(), p.abstract_type());
@@ -168,12 +176,7 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
                            DependsOn::AllInputs());
     diagram->output_map_.push_back(port);
   }
-  // Unconnected inputs are an error here, not at simulation time.
-  for (const auto& s : systems_)
-    for (int j = 0; j < s->num_input_ports(); ++j)
-      if (!IsConnected(s->get_input_port(j)))
-        throw DiagramError("input port '" + s->get_input_port(j).FullName() +
-                           "' is not connected: connect an output to it or export it");
+  // Unconnected inputs are an error here, not at simulation time: Plan::Compile finds them.
   diagram->subsystem_index_ = std::move(names);
   diagram->subsystems_ = std::move(systems_);
   diagram->connections_ = std::move(connections_);

@@ -57,7 +57,8 @@ class DiagramBuilder {
 
  private:
   void AddSystemImpl(std::unique_ptr<System> system);
-  void CheckOwned(const System& system, const char* role) const;
+  /// The system's index among those added; throws if it was not added here.
+  int CheckOwned(const System& system, const char* role) const;
   bool IsConnected(const InputPort& input) const;
 
   std::vector<std::unique_ptr<System>> systems_;
@@ -66,7 +67,7 @@ class DiagramBuilder {
   std::vector<std::pair<std::string, const OutputPort*>> outputs_;
   // Indexes of the lists above, so that every check of a new system, connection or export is a
   // hash lookup rather than a scan (a diagram of n blocks is built in O(n), not O(n^2)).
-  std::unordered_set<const System*> owned_;
+  std::unordered_map<const System*, int> owned_;                    ///< system -> index in systems_
   std::unordered_map<const InputPort*, const OutputPort*> driven_;  ///< input -> its source
   std::unordered_map<const InputPort*, size_t> exported_;  ///< inner input -> index in inputs_
   std::unordered_map<std::string, size_t> input_names_;    ///< name -> index in inputs_

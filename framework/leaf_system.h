@@ -97,10 +97,12 @@ class LeafSystem : public System {
   const OutputPort& DeclareVectorOutputPort(std::string name, int size,
                                             void (S::*calc)(const Context&, VectorView) const,
                                             DependsOn depends_on = DependsOn::AllInputs()) {
-    const S* self = static_cast<const S*>(this);
+    // The leaf from its own context, not captured: the lambda then holds only the member
+    // pointer and fits in std::function's inline storage, so the plan's copies of it, called for
+    // every output computed, lie in one array instead of one heap object each.
     return DeclareVectorOutputPort(
         std::move(name), size,
-        [self, calc](const Context& c, VectorView y) { (self->*calc)(c, y); },
+        [calc](const Context& c, VectorView y) { (static_cast<const S&>(c.system()).*calc)(c, y); },
         std::move(depends_on));
   }
   /// Declares output `name` as elements [start, start + size) of the vector output `whole` of

@@ -7,7 +7,6 @@
 #include <boost/graph/strong_components.hpp>
 #include <functional>
 #include <sstream>
-#include <unordered_map>
 
 #include "framework/context.h"
 #include "framework/diagram.h"
@@ -29,9 +28,17 @@ struct Edge {
   int from, to, input_port;
 };
 
+// What the passes after AddEntry need of an output node, read off its leaf once (the leaves are
+// spread over the heap: at 100k blocks each further visit is a cache miss per leaf).
 struct NodeInfo {
   int entry;
   int port;
+  bool vector;
+  bool sampled;          ///< declared DependsOn::Sampled()
+  bool continuous_only;  ///< its leaf has no discrete or abstract state
+  bool time_only;        ///< its leaf has no state at all
+  int offset = 0;        ///< vector: its first double; abstract: the index of its value
+  int size = 0;
 };
 
 class Compiler {
@@ -39,15 +46,24 @@ class Compiler {
   explicit Compiler(const System& root) : plan_(std::make_shared<Plan>()) { plan_->root = &root; }
 
   std::shared_ptr<const Plan> Run() {
-    const size_t entries = CountEntries(*plan_->root);
-    plan_->entries.reserve(entries);
-    plan_->entry_of.reserve(entries);
+    const Counts counts = Count(*plan_->root);
+    plan_->entries.reserve(counts.entries);
+    plan_->entry_of.reserve(counts.entries);
+    // Sized once: at 100k blocks each doubling of these would be fresh pages to fault in.
+    nodes_.reserve(counts.outputs);
+    plan_->vector_calcs.reserve(counts.outputs);
+    feedthrough_begin_.reserve(counts.outputs);
+    feedthrough_end_.reserve(counts.outputs);
+    feedthrough_inputs_.reserve(counts.leaf_inputs);
+    leaf_inputs_ = counts.leaf_inputs;
+    discontinuous_.reserve(counts.entries);
+    children_begin_.assign(counts.entries, -1);
     AddEntry(*plan_->root, -1);
+    discontinuous_.resize(plan_->entries.size(), 0);
     ResolveDiagramOutputs();
     ResolveInputs();
     SortOutputs();
     FindDynamicsState();
-    CollectEvents();
     FlattenPortSources();
     return plan_;
   }
@@ -64,11 +80,23 @@ class Compiler {
   }
 
  private:
-  static size_t CountEntries(const System& system) {
-    size_t n = 1;
+  struct Counts {
+    size_t entries = 0, outputs = 0, leaf_inputs = 0;
+  };
+  static Counts Count(const System& system) {
+    Counts n;
+    n.entries = 1;
     if (system.is_diagram()) {
       const auto& d = static_cast<const Diagram&>(system);
-      for (int i = 0; i < d.num_subsystems(); ++i) n += CountEntries(d.get_subsystem(i));
+      for (int i = 0; i < d.num_subsystems(); ++i) {
+        const Counts c = Count(d.get_subsystem(i));
+        n.entries += c.entries;
+        n.outputs += c.outputs;
+        n.leaf_inputs += c.leaf_inputs;
+      }
+    } else {
+      n.outputs = static_cast<size_t>(system.num_output_ports());
+      n.leaf_inputs = static_cast<size_t>(system.num_input_ports());
     }
     return n;
   }
@@ -89,13 +117,18 @@ class Compiler {
     }
     if (system.is_diagram()) {
       const auto& d = static_cast<const Diagram&>(system);
-      for (int i = 0; i < d.num_subsystems(); ++i) AddEntry(d.get_subsystem(i), index);
+      const int first = static_cast<int>(child_entries_.size());
+      children_begin_[index] = first;
+      child_entries_.resize(first + d.num_subsystems());
+      for (int i = 0; i < d.num_subsystems(); ++i) {
+        child_entries_[first + i] = static_cast<int>(plan_->entries.size());
+        AddEntry(d.get_subsystem(i), index);
+      }
     } else {
       const auto& leaf = static_cast<const LeafSystem&>(system);
       SubsystemEntry& e = plan_->entries[index];
       e.leaf = &leaf;
       plan_->num_xc += leaf.num_continuous_states();
-      leaf_inputs_ += leaf.num_input_ports();
       for (int g = 0; g < leaf.num_discrete_groups(); ++g) {
         const int n = static_cast<int>(LeafSystemAttorney::initial_discrete_state(leaf, g).size());
         e.xd_groups.push_back({plan_->num_xd, n});
@@ -116,6 +149,14 @@ class Compiler {
       for (int i = 0; i < leaf.num_records(); ++i)
         plan_->record_models.push_back(&LeafSystemAttorney::initial_record(leaf, i));
       plan_->num_records += leaf.num_records();
+      CollectEvents(leaf, index);
+      discontinuous_.resize(plan_->entries.size(), 0);
+      discontinuous_[index] = LeafSystemAttorney::discontinuity_calc(leaf) ? 1 : 0;
+      // A leaf's calc sees only its own state: without discrete or abstract state, only its
+      // inputs could bring a discrete change in.
+      const bool continuous_only =
+          leaf.num_discrete_groups() == 0 && leaf.num_abstract_states() == 0;
+      const bool time_only = continuous_only && leaf.num_continuous_states() == 0;
       for (int p = 0; p < leaf.num_output_ports(); ++p) {
         const OutputPort& port = leaf.get_output_port(p);
         PortSource& src = e.outputs[p];
@@ -128,7 +169,14 @@ class Compiler {
         }
         src.kind = PortSource::kOutput;
         src.node = static_cast<int>(nodes_.size());
-        nodes_.push_back({index, p});
+        nodes_.push_back(
+            {index, p, port.is_vector(), port.depends_on().sampled(), continuous_only, time_only});
+        AddFeedthrough(leaf, port);
+        // The copy of the calc, in node order (Plan::vector_calcs): inline in the array for the
+        // member-function calcs of DeclareVectorOutputPort, which allocate nothing.
+        plan_->vector_calcs.push_back(port.is_vector()
+                                          ? LeafSystemAttorney::vector_output_calc(leaf, p)
+                                          : VectorOutputCalc());
         if (port.is_vector()) {
           src.vector = true;
           src.offset = plan_->num_output_doubles;
@@ -140,12 +188,31 @@ class Compiler {
           plan_->abstract_output_models.push_back(
               LeafSystemAttorney::abstract_output_model(leaf, p));
         }
+        nodes_.back().offset = src.vector ? src.offset : src.abstract;
+        nodes_.back().size = src.size;
       }
       if (leaf.num_continuous_states() > 0) plan_->derivative_entries.push_back(index);
     }
     SubsystemEntry& e = plan_->entries[index];
     e.xc.size = plan_->num_xc - e.xc.offset;
     e.xd.size = plan_->num_xd - e.xd.offset;
+  }
+
+  // The inputs the output `port` of `leaf` reads directly, as the next node's feedthrough list.
+  void AddFeedthrough(const LeafSystem& leaf, const OutputPort& port) {
+    const DependsOn& deps = port.depends_on();
+    feedthrough_begin_.push_back(static_cast<int>(feedthrough_inputs_.size()));
+    if (deps.all()) {
+      for (int j = 0; j < leaf.num_input_ports(); ++j) feedthrough_inputs_.push_back(j);
+    } else {
+      for (const std::string& name : deps.names()) {
+        if (!leaf.has_input_port(name))
+          throw DiagramError("output '" + port.FullName() + "' is declared to depend on input '" +
+                             name + "', which the system does not have");
+        feedthrough_inputs_.push_back(leaf.get_input_port(name).index().value());
+      }
+    }
+    feedthrough_end_.push_back(static_cast<int>(feedthrough_inputs_.size()));
   }
 
   int EntryOf(const System& s) const { return plan_->entry_of.at(&s); }
@@ -188,21 +255,20 @@ class Compiler {
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       if (plan_->entries[i].leaf != nullptr) continue;
       const auto& d = static_cast<const Diagram&>(*plan_->entries[i].system);
-      auto slot = [&](const InputPort& input) -> PortSource& {
-        return plan_->entries[EntryOf(input.system())].inputs[input.index().value()];
-      };
+      const int* child = child_entries_.data() + children_begin_[i];  // subsystem -> entry
       for (const Connection& c : d.connections())
-        slot(*c.destination) =
-            plan_->entries[EntryOf(c.source->system())].outputs[c.source->index().value()];
+        plan_->entries[child[c.destination_subsystem]].inputs[c.destination_port] =
+            plan_->entries[child[c.source_subsystem]].outputs[c.source_port];
       for (int k = 0; k < d.num_input_ports(); ++k)
         for (const InputPort* inner : d.exported_input(InputPortIndex(k)))
-          slot(*inner) = plan_->entries[i].inputs[k];
+          plan_->entries[EntryOf(inner->system())].inputs[inner->index().value()] =
+              plan_->entries[i].inputs[k];
       for (int c = 0; c < d.num_subsystems(); ++c) {
-        const System& child = d.get_subsystem(c);
-        const SubsystemEntry& ce = plan_->entries[EntryOf(child)];
-        for (int j = 0; j < child.num_input_ports(); ++j)
+        const SubsystemEntry& ce = plan_->entries[child[c]];
+        for (size_t j = 0; j < ce.inputs.size(); ++j)
           if (ce.inputs[j].kind == PortSource::kOutput && ce.inputs[j].node < 0)
-            throw DiagramError("input port '" + child.get_input_port(j).FullName() +
+            throw DiagramError("input port '" +
+                               ce.system->get_input_port(static_cast<int>(j)).FullName() +
                                "' is not connected: connect an output to it or export it");
       }
     }
@@ -256,44 +322,22 @@ class Compiler {
   }
 
   void SortOutputs() {
-    // Sized once: at 100k blocks each doubling of these would be fresh pages to fault in.
-    std::vector<Edge> edges;
+    std::vector<Edge>& edges = edges_;
     edges.reserve(leaf_inputs_);
-    feedthrough_inputs_.reserve(leaf_inputs_);
     plan_->eval_order.reserve(nodes_.size());
-    feedthrough_begin_.assign(nodes_.size(), 0);
-    feedthrough_end_.assign(nodes_.size(), 0);
-    for (size_t i = 0; i < plan_->entries.size(); ++i) {
-      const SubsystemEntry& e = plan_->entries[i];
-      if (e.leaf == nullptr) continue;
-      const LeafSystem& leaf = *e.leaf;
-      for (int p = 0; p < leaf.num_output_ports(); ++p) {
-        if (LeafSystemAttorney::output_slice_of(leaf, p) >= 0)
-          continue;  // its whole output's node has the edges
-        const DependsOn& deps = leaf.get_output_port(p).depends_on();
-        const int node = e.outputs[p].node;
-        feedthrough_begin_[node] = static_cast<int>(feedthrough_inputs_.size());
-        std::vector<int>& inputs = feedthrough_inputs_;
-        if (deps.all()) {
-          for (int j = 0; j < leaf.num_input_ports(); ++j) inputs.push_back(j);
-        } else {
-          for (const std::string& name : deps.names()) {
-            if (!leaf.has_input_port(name))
-              throw DiagramError("output '" + leaf.get_output_port(p).FullName() +
-                                 "' is declared to depend on input '" + name +
-                                 "', which the system does not have");
-            inputs.push_back(leaf.get_input_port(name).index().value());
-          }
-        }
-        feedthrough_end_[node] = static_cast<int>(feedthrough_inputs_.size());
-        for (int k = feedthrough_begin_[node]; k < feedthrough_end_[node]; ++k) {
-          const int j = feedthrough_inputs_[k];
-          const PortSource& src = e.inputs[j];
-          if (src.kind != PortSource::kOutput) continue;
-          edges.push_back({src.node, node, j});
-        }
+    // The edges come out sorted by the node they feed: in_begin[node] is its first.
+    std::vector<int>& in_begin = in_begin_;
+    in_begin.resize(nodes_.size() + 1);
+    for (size_t node = 0; node < nodes_.size(); ++node) {
+      in_begin[node] = static_cast<int>(edges.size());
+      const SubsystemEntry& e = plan_->entries[nodes_[node].entry];
+      for (auto [j, end] = Feedthrough(static_cast<int>(node)); j != end; ++j) {
+        const PortSource& src = e.inputs[*j];
+        if (src.kind != PortSource::kOutput) continue;
+        edges.push_back({src.node, static_cast<int>(node), *j});
       }
     }
+    in_begin[nodes_.size()] = static_cast<int>(edges.size());
     std::vector<int> reversed;
     if (!TopologicalOrder(edges, &reversed)) {
       // Only now the graph that names the loop's ports.
@@ -306,33 +350,21 @@ class Compiler {
         time_node(nodes_.size(), 0);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
       const NodeInfo& n = nodes_[*it];
-      const PortSource& src = plan_->entries[n.entry].outputs[n.port];
-      const LeafSystem& leaf = *plan_->entries[n.entry].leaf;
-      bool sampled = leaf.get_output_port(n.port).depends_on().sampled();
-      // A leaf's calc sees only its own state: without discrete or abstract state, only its
-      // inputs could bring a discrete change in.
-      bool continuous_only = leaf.num_discrete_groups() == 0 && leaf.num_abstract_states() == 0;
-      bool time_only = continuous_only && leaf.num_continuous_states() == 0;
-      for (auto [j, end] = Feedthrough(*it); j != end; ++j) {
-        const PortSource& in = plan_->entries[n.entry].inputs[*j];
-        if (in.kind != PortSource::kOutput) continue;
-        if (!sampled_node[in.node]) sampled = false;
-        if (!continuous_node[in.node]) continuous_only = false;
-        if (!time_node[in.node]) time_only = false;
+      bool sampled = n.sampled;
+      bool continuous_only = n.continuous_only;
+      bool time_only = n.time_only;
+      for (int k = in_begin[*it]; k < in_begin[*it + 1]; ++k) {
+        const int from = edges[k].from;
+        if (!sampled_node[from]) sampled = false;
+        if (!continuous_node[from]) continuous_only = false;
+        if (!time_node[from]) time_only = false;
       }
       sampled_node[*it] = sampled;
       continuous_node[*it] = continuous_only;
       time_node[*it] = time_only;
-      plan_->eval_order.push_back({n.entry, n.port, src.vector ? src.offset : src.abstract,
-                                   src.size, src.vector, static_cast<int>(*it), sampled,
-                                   continuous_only, time_only, nullptr});
-    }
-    plan_->vector_calcs.resize(nodes_.size());
-    for (size_t node = 0; node < nodes_.size(); ++node) {
-      const NodeInfo& n = nodes_[node];
-      if (plan_->entries[n.entry].system->get_output_port(n.port).is_vector())
-        plan_->vector_calcs[node] =
-            LeafSystemAttorney::vector_output_calc(*plan_->entries[n.entry].leaf, n.port);
+      plan_->eval_order.push_back({n.entry, n.port, n.offset, n.size, n.vector,
+                                   static_cast<int>(*it), sampled, continuous_only, time_only,
+                                   nullptr});
     }
     for (EvalStep& step : plan_->eval_order) {
       if (step.vector) step.vector_calc = &plan_->vector_calcs[step.node];
@@ -363,24 +395,23 @@ class Compiler {
         visit_input(entry, static_cast<int>(j));
     };
     for (int e : plan_->derivative_entries) start(e);
-    for (size_t i = 0; i < plan_->entries.size(); ++i) {
-      const LeafSystem* leaf = plan_->entries[i].leaf;
-      if (leaf != nullptr && !LeafSystemAttorney::witnesses(*leaf).empty())
-        start(static_cast<int>(i));
-    }
+    for (const WitnessEntry& w : plan_->witnesses)
+      if (!influencing[w.entry]) start(w.entry);
     while (!stack.empty()) {
       const int node = stack.back();
       stack.pop_back();
       influencing[nodes_[node].entry] = 1;
-      for (auto [j, end] = Feedthrough(node); j != end; ++j) visit_input(nodes_[node].entry, *j);
+      for (int k = in_begin_[node]; k < in_begin_[node + 1]; ++k)  // its feedthrough inputs
+        if (const int from = edges_[k].from; !seen_node[from]) {
+          seen_node[from] = 1;
+          stack.push_back(from);
+        }
     }
     // A jump the derivatives and witnesses cannot see needs no stop (a source logged only, or
     // read only by a sample-and-hold's update).
-    for (size_t i = 0; i < plan_->entries.size(); ++i) {
-      const LeafSystem* leaf = plan_->entries[i].leaf;
-      if (leaf != nullptr && influencing[i] && LeafSystemAttorney::discontinuity_calc(*leaf))
+    for (size_t i = 0; i < plan_->entries.size(); ++i)
+      if (influencing[i] && discontinuous_[i])
         plan_->discontinuity_entries.push_back(static_cast<int>(i));
-    }
     for (size_t i = 0; i < plan_->entries.size(); ++i) {
       const SubsystemEntry& e = plan_->entries[i];
       if (e.leaf == nullptr || !influencing[i] || e.xd.size == 0) continue;
@@ -450,27 +481,24 @@ class Compiler {
     return msg.str();
   }
 
-  void CollectEvents() {
-    for (size_t i = 0; i < plan_->entries.size(); ++i) {
-      const LeafSystem* leaf = plan_->entries[i].leaf;
-      if (leaf == nullptr) continue;
-      for (const EventSpec& ev : LeafSystemAttorney::events(*leaf)) {
-        EventEntry entry{static_cast<int>(i), ev};
-        switch (ev.trigger) {
-          case EventTrigger::kPeriodic:
-            plan_->periodic_events.push_back(entry);
-            break;
-          case EventTrigger::kPerStep:
-            plan_->per_step_events.push_back(entry);
-            break;
-          case EventTrigger::kInitialization:
-            plan_->initialization_events.push_back(entry);
-            break;
-        }
+  // The leaf's events and witnesses, in entry order (AddEntry meets the leaves in that order).
+  void CollectEvents(const LeafSystem& leaf, int i) {
+    for (const EventSpec& ev : LeafSystemAttorney::events(leaf)) {
+      EventEntry entry{i, ev};
+      switch (ev.trigger) {
+        case EventTrigger::kPeriodic:
+          plan_->periodic_events.push_back(entry);
+          break;
+        case EventTrigger::kPerStep:
+          plan_->per_step_events.push_back(entry);
+          break;
+        case EventTrigger::kInitialization:
+          plan_->initialization_events.push_back(entry);
+          break;
       }
-      for (size_t w = 0; w < LeafSystemAttorney::witnesses(*leaf).size(); ++w)
-        plan_->witnesses.push_back({static_cast<int>(i), static_cast<int>(w)});
     }
+    for (size_t w = 0; w < LeafSystemAttorney::witnesses(leaf).size(); ++w)
+      plan_->witnesses.push_back({i, static_cast<int>(w)});
   }
 
   std::shared_ptr<Plan> plan_;
@@ -478,6 +506,13 @@ class Compiler {
   size_t leaf_inputs_ = 0;  ///< input ports of all leaves: the usual size of the feedthrough lists
   /// Per output node: the inputs it reads, feedthrough_inputs_[begin[node], end[node]).
   std::vector<int> feedthrough_inputs_, feedthrough_begin_, feedthrough_end_;
+  std::vector<char> discontinuous_;  ///< per entry: a leaf that declares discontinuity times
+  /// Per diagram entry: its subsystems' entries, child_entries_[children_begin_[entry] + i].
+  std::vector<int> child_entries_, children_begin_;
+  /// The output graph: edge from -> to where `to` reads `from` directly, sorted by `to`; the
+  /// edges into node k are edges_[in_begin_[k], in_begin_[k + 1]).
+  std::vector<Edge> edges_;
+  std::vector<int> in_begin_;
 };
 
 std::string FirstNonFinite(const ConstVectorView& v, int* index) {

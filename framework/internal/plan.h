@@ -69,6 +69,9 @@ struct EvalStep {
 struct Plan {
   const System* root = nullptr;
   std::vector<SubsystemEntry> entries;
+  // A node map, not a flat table: the leaves are allocated in the order they are added, so
+  // their addresses, and with them the buckets, are visited almost in sequence while the plan is
+  // compiled (a flat table's scattered probes were slower at 200k blocks).
   std::unordered_map<const System*, int> entry_of;  ///< system -> its index in entries
   /// Every entry's inputs then outputs, in entry order (SubsystemEntry::port_sources_begin).
   std::vector<PortSource> port_sources;

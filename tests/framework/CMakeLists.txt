@@ -2,6 +2,7 @@ handsim_add_tests(framework_tests
   context_test.cc
   csv_test.cc
   diagram_test.cc
+  flat_index_test.cc
   events_test.cc
   integrators_test.cc
   parameter_paths_test.cc

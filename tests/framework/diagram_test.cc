@@ -228,6 +228,64 @@ TEST_CASE("duplicate subsystem names are refused, missing names are generated") 
   CHECK(c2->name() == "constant_1");
 }
 
+TEST_CASE("generated names skip the names given, and every name is found") {
+  // Each unnamed system takes the smallest free "<type>_<n>", the given names included.
+  DiagramBuilder b;
+  auto* a = b.AddSystem<Constant>(1.0);
+  b.AddNamedSystem<Constant>("constant_1", 2.0);
+  auto* c = b.AddSystem<Constant>(3.0);
+  auto* gain = b.AddNamedSystem<Gain>("constant_3", 1.0);
+  auto* e = b.AddSystem<Constant>(4.0);
+  std::vector<const Gain*> gains;
+  for (int i = 0; i < 2000; ++i)
+    gains.push_back(b.AddNamedSystem<Gain>("g" + std::to_string(i), 1.0));
+  for (const Gain* g : gains) b.Connect(*a, *g);
+  b.Connect(*c, *gain);
+  auto d = b.Build("named");
+  CHECK(a->name() == "constant_0");
+  CHECK(c->name() == "constant_2");
+  CHECK(e->name() == "constant_4");
+  for (int i = 0; i < 2000; ++i) CHECK(&d->GetSubsystemByName("g" + std::to_string(i)) == gains[i]);
+  CHECK(&d->GetSubsystemByName("constant_2") == c);
+  CHECK_THROWS_WITH(d->GetSubsystemByName("g2000"), Contains("has no subsystem 'g2000'"));
+  // Renamed after Build: the index misses it, the scan behind it finds it.
+  const_cast<Gain*>(gains[7])->set_name("renamed");
+  CHECK(&d->GetSubsystemByName("renamed") == gains[7]);
+  CHECK_THROWS_WITH(d->GetSubsystemByName("g7"), Contains("has no subsystem 'g7'"));
+}
+
+TEST_CASE("a subsystem name with a dot is refused") {
+  DiagramBuilder b;
+  b.AddNamedSystem<Constant>("a.b", 1.0);
+  CHECK_THROWS_WITH((void)b.Build(), Contains("'a.b' may not contain '.'"));
+}
+
+TEST_CASE("a connection records its systems' subsystem indices and its ports' indices") {
+  DiagramBuilder b;
+  auto* c = b.AddNamedSystem<Constant>("c", 1.0);
+  auto* x = b.AddNamedSystem<Integrator>("x", Vector::Constant(1, 0.0));
+  auto* g = b.AddNamedSystem<Gain>("g", 2.0);
+  b.Connect(*g, *x);
+  b.Connect(*c, *g);
+  auto d = b.Build();
+  REQUIRE(d->connections().size() == 2);
+  for (const Connection& k : d->connections()) {
+    CHECK(&d->get_subsystem(k.source_subsystem) == &k.source->system());
+    CHECK(&d->get_subsystem(k.destination_subsystem) == &k.destination->system());
+    CHECK(k.source_port == k.source->index().value());
+    CHECK(k.destination_port == k.destination->index().value());
+  }
+  CHECK(d->connections()[0].source_subsystem == 2);
+  CHECK(d->connections()[0].destination_subsystem == 1);
+}
+
+TEST_CASE("an unconnected input of a nested diagram is refused, naming it") {
+  DiagramBuilder b;
+  b.AddNamedSystem<Constant>("c", 1.0);
+  b.AddSystem(GainStage(2.0, "stage"));
+  CHECK_THROWS_WITH((void)b.Build("outer"), Contains("stage.u") && Contains("not connected"));
+}
+
 TEST_CASE("unknown port names are refused with the names that exist") {
   Gain g(1.0);
   CHECK_THROWS_WITH(g.get_input_port("x"), Contains("no input port 'x'") && Contains("u"));
