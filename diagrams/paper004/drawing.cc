@@ -64,10 +64,7 @@ std::unique_ptr<Diagram> BuildDrawing(const DrawingOptions& o) {
   b.Connect(*stiffness, "y", *gains, "u0");
   b.Connect(*rotational, "y", *gains, "u1");
   b.Connect(*gains, "y", *controller, "stiffness");
-  b.Connect(*arm.plant, "lwr_flange", *controller, "frame");
-  b.Connect(*pose_d, "y", *controller, "pose_d");
-  b.Connect(*arm.gravity, "torque", *controller, "feedforward");
-  b.Connect(*controller, "torque", *arm.plant, "torque");
+  ConnectImpedanceController(&b, arm, *controller, &pose_d->get_output_port("y"));
 
   // The board: a fixed box whose top face the pen's tip touches at the start.
   FingertipContactOptions contact_options;
@@ -124,20 +121,16 @@ DrawingOutcome EvaluateDrawing(const SignalLog& log) {
   for (double f : force) out.max_contact_force = std::max(out.max_contact_force, f);
   // While drawing: the reference strictly between the line's first and last point.
   const double first = line.front(), last = line.back(), margin = 1e-9 * (1 + std::abs(last));
-  double sum = 0, sum_sq = 0;
-  int n = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (std::abs(line[i] - first) <= margin || std::abs(line[i] - last) <= margin) continue;
-    sum += x[i];
-    ++n;
-  }
-  if (n > 1) {
-    const double mean = sum / n;
-    for (size_t i = 0; i < x.size(); ++i) {
-      if (std::abs(line[i] - first) <= margin || std::abs(line[i] - last) <= margin) continue;
-      sum_sq += (x[i] - mean) * (x[i] - mean);
-    }
-    out.deviation_std = std::sqrt(sum_sq / (n - 1));
+  std::vector<double> drawing;  // x across the line while drawing
+  for (size_t i = 0; i < x.size(); ++i)
+    if (std::abs(line[i] - first) > margin && std::abs(line[i] - last) > margin)
+      drawing.push_back(x[i]);
+  if (drawing.size() > 1) {
+    double sum = 0, sum_sq = 0;
+    for (double v : drawing) sum += v;
+    const double mean = sum / static_cast<double>(drawing.size());
+    for (double v : drawing) sum_sq += (v - mean) * (v - mean);
+    out.deviation_std = std::sqrt(sum_sq / static_cast<double>(drawing.size() - 1));
   }
   out.aborted = out.max_contact_force > kDrawingAbortForce;
   out.success = !out.aborted && out.deviation_std < kDrawingDeviationThreshold;

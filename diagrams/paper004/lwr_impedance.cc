@@ -41,9 +41,11 @@ LwrArm AddLwrArm(DiagramBuilder* builder) {
 }
 
 void ConnectImpedanceController(DiagramBuilder* builder, const LwrArm& arm,
-                                const CartesianImpedanceController& controller) {
+                                const CartesianImpedanceController& controller,
+                                const OutputPort* pose_source) {
   builder->Connect(*arm.plant, "lwr_flange", controller, "frame");
-  builder->Connect(*arm.pose_d, "y", controller, "pose_d");
+  builder->Connect(pose_source != nullptr ? *pose_source : arm.pose_d->get_output_port("y"),
+                   controller.get_input_port("pose_d"));
   builder->Connect(*arm.gravity, "torque", controller, "feedforward");
   builder->Connect(controller, "torque", *arm.plant, "torque");
 }

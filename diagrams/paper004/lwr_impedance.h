@@ -30,10 +30,12 @@ struct LwrArm {
   Constant* pose_d;
 };
 LwrArm AddLwrArm(DiagramBuilder* builder);
-/// Closes the arm's loop through a Cartesian impedance controller: the flange frame and pose_d
-/// in, the gravity torque as its feedforward, its torque to the arm. The gains are the caller's.
+/// Closes the arm's loop through a Cartesian impedance controller: the flange frame and the
+/// desired pose in (`pose_source`, or the arm's constant pose_d if null), the gravity torque as
+/// its feedforward, its torque to the arm. The gains are the caller's.
 void ConnectImpedanceController(DiagramBuilder* builder, const LwrArm& arm,
-                                const CartesianImpedanceController& controller);
+                                const CartesianImpedanceController& controller,
+                                const OutputPort* pose_source = nullptr);
 
 struct LwrImpedanceOptions {
   double stiffness = 1000;           ///< translational K [N/m], each axis
