@@ -122,15 +122,14 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
   if (!name.empty()) diagram->set_name(std::move(name));
   if (diagram->name().empty()) diagram->set_name("diagram");
   // Unique names: unnamed systems get "<type>_<n>"; duplicates are an error. One pass over the
-  // systems for what each needs (at 100k blocks every further pass is a cache miss per system).
+  // systems checks the names given (at 100k blocks every pass is a cache miss per system).
   // The names taken so far, each with its system's index: the diagram's index by name.
   auto names = std::make_unique<internal::FlatIndex>(systems_.size());
   auto name_of = [this](int i) -> const std::string& { return systems_[i]->name(); };
   const std::hash<std::string_view> hash;
   std::vector<int> unnamed;
   for (size_t i = 0; i < systems_.size(); ++i) {
-    System& s = *systems_[i];
-    s.parent_ = diagram;
+    const System& s = *systems_[i];
     if (s.name().empty()) {
       unnamed.push_back(static_cast<int>(i));
       continue;
@@ -164,6 +163,8 @@ void DiagramBuilder::BuildInto(Diagram* diagram, std::string name) {
       }
     }
   }
+  // Only now that every name is valid: a failed Build leaves the systems without a parent.
+  for (const auto& s : systems_) s->parent_ = diagram;
   for (auto& [in_name, ports] : inputs_) {
     const InputPort& p = *ports.front();
     diagram->AddInputPort(in_name, p.kind(), p.size(), p.abstract_type());

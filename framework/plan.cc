@@ -52,14 +52,13 @@ class Compiler {
     // Sized once: at 100k blocks each doubling of these would be fresh pages to fault in.
     nodes_.reserve(counts.outputs);
     plan_->vector_calcs.reserve(counts.outputs);
-    feedthrough_begin_.reserve(counts.outputs);
-    feedthrough_end_.reserve(counts.outputs);
+    feedthrough_begin_.reserve(counts.outputs + 1);
     feedthrough_inputs_.reserve(counts.leaf_inputs);
     leaf_inputs_ = counts.leaf_inputs;
-    discontinuous_.reserve(counts.entries);
+    discontinuous_.assign(counts.entries, 0);
     children_begin_.assign(counts.entries, -1);
     AddEntry(*plan_->root, -1);
-    discontinuous_.resize(plan_->entries.size(), 0);
+    feedthrough_begin_.push_back(static_cast<int>(feedthrough_inputs_.size()));  // the last end
     ResolveDiagramOutputs();
     ResolveInputs();
     SortOutputs();
@@ -150,7 +149,6 @@ class Compiler {
         plan_->record_models.push_back(&LeafSystemAttorney::initial_record(leaf, i));
       plan_->num_records += leaf.num_records();
       CollectEvents(leaf, index);
-      discontinuous_.resize(plan_->entries.size(), 0);
       discontinuous_[index] = LeafSystemAttorney::discontinuity_calc(leaf) ? 1 : 0;
       // A leaf's calc sees only its own state: without discrete or abstract state, only its
       // inputs could bring a discrete change in.
@@ -212,7 +210,6 @@ class Compiler {
         feedthrough_inputs_.push_back(leaf.get_input_port(name).index().value());
       }
     }
-    feedthrough_end_.push_back(static_cast<int>(feedthrough_inputs_.size()));
   }
 
   int EntryOf(const System& s) const { return plan_->entry_of.at(&s); }
@@ -282,7 +279,7 @@ class Compiler {
   // The inputs output node `node` reads directly.
   std::pair<const int*, const int*> Feedthrough(int node) const {
     const int* base = feedthrough_inputs_.data();
-    return {base + feedthrough_begin_[node], base + feedthrough_end_[node]};
+    return {base + feedthrough_begin_[node], base + feedthrough_begin_[node + 1]};
   }
 
   // Depth-first, out-edges in the order they were added, as boost::topological_sort: the same
@@ -504,8 +501,8 @@ class Compiler {
   std::shared_ptr<Plan> plan_;
   std::vector<NodeInfo> nodes_;
   size_t leaf_inputs_ = 0;  ///< input ports of all leaves: the usual size of the feedthrough lists
-  /// Per output node: the inputs it reads, feedthrough_inputs_[begin[node], end[node]).
-  std::vector<int> feedthrough_inputs_, feedthrough_begin_, feedthrough_end_;
+  /// Per output node: the inputs it reads, feedthrough_inputs_[begin[node], begin[node + 1]).
+  std::vector<int> feedthrough_inputs_, feedthrough_begin_;
   std::vector<char> discontinuous_;  ///< per entry: a leaf that declares discontinuity times
   /// Per diagram entry: its subsystems' entries, child_entries_[children_begin_[entry] + i].
   std::vector<int> child_entries_, children_begin_;
