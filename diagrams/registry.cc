@@ -10,6 +10,20 @@ namespace internal {
 void RegisterBuiltinDiagrams(DiagramRegistry* registry);
 }  // namespace internal
 
+const char* VerdictName(ClaimVerdict verdict) {
+  switch (verdict) {
+    case ClaimVerdict::kHolds:
+      return "holds";
+    case ClaimVerdict::kDoesNotHold:
+      return "does not hold";
+    case ClaimVerdict::kNotReproducible:
+      return "not reproducible";
+    case ClaimVerdict::kNone:
+      break;
+  }
+  return "";
+}
+
 void DiagramRegistry::Add(DiagramEntry entry) {
   if (entry.name.empty() || !entry.build)
     throw DiagramError("a registered diagram needs a name and a build function");

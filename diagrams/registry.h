@@ -18,12 +18,32 @@
 namespace handsim {
 
 /// A number a reproduction is judged by, next to the paper's value where the paper gives one.
+/// What a run makes of one of a paper's claims.
+enum class ClaimVerdict {
+  kNone,              ///< the figure checks no claim
+  kHolds,             ///< the simulation reproduces it
+  kDoesNotHold,       ///< the simulation contradicts it
+  kNotReproducible,   ///< the simulation cannot decide it (the paper's robot or data is missing)
+};
+/// kHolds or kDoesNotHold, from a condition the run computed.
+inline ClaimVerdict Verdict(bool holds) {
+  return holds ? ClaimVerdict::kHolds : ClaimVerdict::kDoesNotHold;
+}
+/// "holds", "does not hold", "not reproducible", or "".
+const char* VerdictName(ClaimVerdict verdict);
+
 struct KeyFigure {
   std::string name;   ///< "tracking error amplitude"
   double value = 0;   ///< what the simulation gives
   std::string unit;   ///< SI unit of value
   std::string paper;  ///< the paper's value as it prints it; "" when it gives none
   std::string note;   ///< what to compare it with, and whether the claim holds
+  /// When the figure tests one of the paper's claims: the claim in one sentence, as the paper
+  /// makes it ("Eq 9 recovers the grasp's stiffness ordering"), and the verdict -- computed from
+  /// the run by the code that makes the figure, never written in. `handsim reproduce` lists them
+  /// per paper.
+  std::string claim = "";
+  ClaimVerdict verdict = ClaimVerdict::kNone;
 };
 
 /// Several logged signals drawn on one plot (a paper figure's analogue), sharing a unit.

@@ -50,6 +50,38 @@ std::string Number(double x) {
   return buffer;
 }
 
+// A claim checked by a key figure, with where it was measured.
+struct ClaimRow {
+  KeyFigure figure;
+  std::string source;  ///< the diagram or study
+};
+
+// The paper's claims as one table: the claim, the verdict, the measured and the printed value.
+std::string ClaimTable(const std::vector<ClaimRow>& claims) {
+  std::ostringstream html;
+  html << "<table class=\"claims\"><tr><th>claim</th><th>verdict</th><th>handsim</th>"
+          "<th>paper</th><th>measured in</th></tr>\n";
+  for (const ClaimRow& c : claims) {
+    const KeyFigure& k = c.figure;
+    const char* css = k.verdict == ClaimVerdict::kHolds         ? "ok"
+                      : k.verdict == ClaimVerdict::kDoesNotHold ? "failed"
+                                                                : "open";
+    html << "<tr><td>" << Html(k.claim) << "</td><td class=\"" << css << "\">"
+         << VerdictName(k.verdict) << "</td><td>" << Html(k.name) << ": " << Number(k.value)
+         << " " << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
+         << "</td><td><a href=\"#" << Html(c.source) << "\">" << Html(c.source)
+         << "</a></td></tr>\n";
+  }
+  html << "</table>\n";
+  return html.str();
+}
+
+void CollectClaims(const std::vector<KeyFigure>& figures, const std::string& source,
+                   std::vector<ClaimRow>* claims) {
+  for (const KeyFigure& k : figures)
+    if (k.verdict != ClaimVerdict::kNone) claims->push_back({k, source});
+}
+
 std::string KeyFigureTable(const std::vector<KeyFigure>& figures) {
   std::ostringstream html;
   html << "<table><tr><th>key figure</th><th>handsim</th><th>unit</th><th>paper</th>"
@@ -63,8 +95,8 @@ std::string KeyFigureTable(const std::vector<KeyFigure>& figures) {
 }
 
 // One diagram's section of the report; its files go to dir/<name>/.
-std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std::ostream& out,
-                   std::ostream& err) {
+std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok,
+                   std::vector<ClaimRow>* claims, std::ostream& out, std::ostream& err) {
   const fs::path sub = dir / entry.name;
   fs::create_directories(sub);
   std::ostringstream html;
@@ -96,7 +128,11 @@ std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std
               "</figure>\n";
     else
       html << "<p>" << Html(drawing_note) << "</p>\n";
-    if (result.ok && entry.key_figures) html << KeyFigureTable(entry.key_figures(result.log));
+    if (result.ok && entry.key_figures) {
+      const std::vector<KeyFigure> figures = entry.key_figures(result.log);
+      CollectClaims(figures, entry.name, claims);
+      html << KeyFigureTable(figures);
+    }
     if (plotted) {
       html << "<div class=\"plots\">\n";
       for (const std::string& file : PlotFileNames(entry, result.log))
@@ -117,13 +153,16 @@ std::string RunOne(const DiagramEntry& entry, const fs::path& dir, bool* ok, std
 }
 
 // A study's section: its comparison table, or what went wrong.
-std::string RunStudy(const StudyEntry& study, bool* ok, std::ostream& out, std::ostream& err) {
+std::string RunStudy(const StudyEntry& study, bool* ok, std::vector<ClaimRow>* claims,
+                     std::ostream& out, std::ostream& err) {
   std::ostringstream html;
   html << "<section><h3 id=\"" << Html(study.name) << "\">study: " << Html(study.name)
        << "</h3>\n<p>" << Html(study.description) << "</p>\n";
   const auto start = std::chrono::steady_clock::now();
   try {
-    html << KeyFigureTable(study.run());
+    const std::vector<KeyFigure> figures = study.run();
+    CollectClaims(figures, study.name, claims);
+    html << KeyFigureTable(figures);
     *ok = true;
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -173,18 +212,23 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
   for (const auto& [paper, group] : by_paper) {
     body << "<h2>" << (paper == "~" ? std::string("Examples") : "Paper " + Html(paper))
          << "</h2>\n";
+    // The paper's claims first, as its runs and studies judged them.
+    std::ostringstream section;
+    std::vector<ClaimRow> claims;
     for (const DiagramEntry* e : group) {
       bool ok = false;
       announce(e->name);
-      body << RunOne(*e, dir, &ok, out, err);
+      section << RunOne(*e, dir, &ok, &claims, out, err);
       all_ok = all_ok && ok;
     }
     for (const StudyEntry* s : studies_by_paper[paper]) {
       bool ok = false;
       announce(s->name);
-      body << RunStudy(*s, &ok, out, err);
+      section << RunStudy(*s, &ok, &claims, out, err);
       all_ok = all_ok && ok;
     }
+    if (!claims.empty()) body << "<h3>Claims</h3>\n" << ClaimTable(claims);
+    body << section.str();
   }
   const std::time_t now = std::time(nullptr);
   char date[64];
@@ -196,7 +240,7 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
        << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
           "padding:.3em .6em;text-align:left}\n"
        << "img{max-width:100%}.plots img{width:48%}.diagram{max-height:400px}\n"
-       << ".ok{color:#1a6e1a}.failed{color:#b00020}section{border-top:1px solid #ddd;"
+       << ".ok{color:#1a6e1a}.failed{color:#b00020}.open{color:#8a6d00}section{border-top:1px solid #ddd;"
           "margin-top:2em}\n</style></head><body>\n"
        << "<h1>handsim reproductions</h1>\n<p>handsim " << Version() << ", generated " << date
        << ". Each diagram ran once with its registered defaults; values the papers leave out are "

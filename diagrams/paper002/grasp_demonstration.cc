@@ -230,7 +230,10 @@ StudyEntry RelativeStiffnessStudy() {
                            "learned k_t " + Triple(learned.translational) + " against " +
                                Triple(demonstrated.translational) + "; k_r " +
                                Triple(learned.rotational) + " against " +
-                               Triple(demonstrated.rotational) + " (each / its smallest)"});
+                               Triple(demonstrated.rotational) + " (each / its smallest)",
+                           g.figure + ": eq 9 on a perturbed demonstration recovers the grasp's "
+                                      "stiffness ordering (" + g.name + c.label + ")",
+                           Verdict(translation && rotation)});
         figures.push_back({label + ": slope of log(learned) on log(demonstrated), translation",
                            LogSlope(demonstrated.translational, learned.translational), "1", "",
                            "1 if the variance went as 1/k (eq 9's assumption)"});

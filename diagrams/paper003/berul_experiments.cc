@@ -465,16 +465,26 @@ void RegisterStudies(DiagramRegistry* registry) {
       k.push_back({std::string(DigitName(d)) + ": G_f(0.04 V) - G_f(0.01 V), rubber", high - low,
                    "m/(V*s^2)", "< 0",
                    std::string(high < low ? "holds" : "does NOT hold") +
-                       (low_tuned ? "" : "; at 0.01 V G_f is the start value, never lowered")});
+                       (low_tuned ? "" : "; at 0.01 V G_f is the start value, never lowered"),
+                   "Tables I-II: on the same object a higher F_L2 tunes a lower G_f (" +
+                       std::string(DigitName(d)) + ")",
+                   // Untuned at 0.01 V, the difference compares a tuned value with the start.
+                   low_tuned ? Verdict(high < low) : ClaimVerdict::kNotReproducible});
       const std::string f = std::string(DigitName(d)) + ".f_s";
       const double force_low = FinalValue(LoggedSignal(logs["berul_grasp"], f));
       const double force_high = FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], f));
       k.push_back({std::string(DigitName(d)) + ": final f_s(0.04 V) - f_s(0.01 V), rubber",
                    force_high - force_low, "N", "> 0",
-                   force_high > force_low ? "holds" : "does NOT hold"});
+                   force_high > force_low ? "holds" : "does NOT hold",
+                   "Section 5.4: a higher F_L2 grasps with a higher force (" +
+                       std::string(DigitName(d)) + ")",
+                   Verdict(force_high > force_low)});
       k.push_back({std::string(DigitName(d)) + ": G_f(balloon) - G_f(spongy), 0.02 V",
                    balloon - spongy, "m/(V*s^2)", "< 0",
-                   balloon < spongy ? "holds" : "does NOT hold"});
+                   balloon < spongy ? "holds" : "does NOT hold",
+                   "Tables III-IV: at the same F_L2 the softer object tunes the lower G_f (" +
+                       std::string(DigitName(d)) + ")",
+                   Verdict(balloon < spongy)});
     }
     return k;
   };

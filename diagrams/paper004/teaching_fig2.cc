@@ -120,7 +120,11 @@ std::vector<KeyFigure> PhaseFigures(const SignalLog& log, const TeachingFig2Opti
                        std::string(holds ? "holds" : "does not hold") + ": " +
                            (in_band ? "in band, expected to fall towards k_min = 70 N/m"
                                     : "out of band, expected not to fall below the default " +
-                                          FormatNumber(k_default) + " N/m")});
+                                          FormatNumber(k_default) + " N/m"),
+                       in_band ? "Fig 3: a wiggle inside the 2-10 Hz band softens the arm along it"
+                               : "Fig 3: a wiggle outside the 2-10 Hz band leaves the stiffness "
+                                 "alone",
+                       Verdict(holds)});
   }
   return figures;
 }
@@ -165,7 +169,9 @@ DiagramEntry TeachingEntry(bool pressure) {
       figures.push_back({"stiffness along the wiggle while squeezed", along[row], "N/m",
                          "rises from k_d towards k_max (eq 12)",
                          std::string(holds ? "holds" : "does not hold") + ": eq 12 at psi = " +
-                             FormatNumber(psi) + " Pa gives " + FormatNumber(expected) + " N/m"});
+                             FormatNumber(psi) + " Pa gives " + FormatNumber(expected) + " N/m",
+                         "Eq 11-12: squeezing the arm's skin stiffens it from k_d towards k_max",
+                         Verdict(holds)});
     }
     return figures;
   };

@@ -454,6 +454,34 @@ TEST_CASE("handsim reproduce writes an HTML report with the drawing, plots and k
   CHECK(unknown.output.find("unknown diagram 'nope'") != std::string::npos);
 }
 
+TEST_CASE("handsim reproduce lists a paper's claims with the verdicts its runs computed") {
+  // teaching_fig2's four wiggle phases each check Fig 3's claim for their frequency: in the
+  // 2-10 Hz band the stiffness falls, outside it does not (3 and 6 Hz in, 12 and 1 Hz out).
+  TempDir dir;
+  const Outcome r = Handsim("reproduce --only teaching_fig2 --out '" + dir.path().string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string html = ReadFile(dir / "index.html");
+  const size_t claims = html.find("<h3>Claims</h3>");
+  REQUIRE(claims != std::string::npos);
+  CHECK(claims < html.find("<h3 id=\"teaching_fig2\">"));  // before the runs it summarises
+  const std::string table = html.substr(claims, html.find("</table>", claims) - claims);
+  auto count = [&](const std::string& what) {
+    int n = 0;
+    for (size_t at = table.find(what); at != std::string::npos; at = table.find(what, at + 1)) ++n;
+    return n;
+  };
+  CHECK(count("inside the 2-10 Hz band softens") == 2);
+  CHECK(count("outside the 2-10 Hz band leaves") == 2);
+  CHECK(count("<a href=\"#teaching_fig2\">") == 4);
+  CHECK(count(">holds<") == 4);  // the verdicts the run computed (teaching_fig2_test)
+  // An example makes no claims: no claims table.
+  TempDir example;
+  REQUIRE(Handsim("reproduce --only mass_spring_pid --out '" + example.path().string() + "'")
+              .exit_code == 0);
+  CHECK(ReadFile(example / "index.html").find("Claims") == std::string::npos);
+}
+
 TEST_CASE("handsim batch runs an example spec and its summary has one row per run") {
   TempDir dir;
   const Outcome r = Handsim("batch " + std::string(HANDSIM_SOURCE_DIR) +

@@ -110,6 +110,8 @@ TEST_CASE("teaching_fig2_pressure: k_d by default, a squeeze raises the stiffnes
   for (const KeyFigure& figure : entry.key_figures(result.log)) {
     INFO(figure.name << ": " << figure.value << " " << figure.unit << " -- " << figure.note);
     CHECK(figure.note.rfind("holds", 0) == 0);
+    CHECK(figure.verdict == ClaimVerdict::kHolds);
+    CHECK(figure.claim.rfind("Fig 3: a wiggle", 0) == 0);
   }
 }
 
@@ -123,5 +125,7 @@ TEST_CASE("teaching_fig2 is registered for paper 004 and its key figures say Fig
   for (const KeyFigure& figure : figures) {
     INFO(figure.name << ": " << figure.value << " " << figure.unit << " -- " << figure.note);
     CHECK(figure.note.rfind("holds", 0) == 0);
+    CHECK(figure.verdict == ClaimVerdict::kHolds);
+    CHECK(figure.claim.rfind("Fig 3: a wiggle", 0) == 0);
   }
 }
