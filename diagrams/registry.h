@@ -20,10 +20,10 @@ namespace handsim {
 /// A number a reproduction is judged by, next to the paper's value where the paper gives one.
 /// What a run makes of one of a paper's claims.
 enum class ClaimVerdict {
-  kNone,              ///< the figure checks no claim
-  kHolds,             ///< the simulation reproduces it
-  kDoesNotHold,       ///< the simulation contradicts it
-  kNotReproducible,   ///< the simulation cannot decide it (the paper's robot or data is missing)
+  kNone,             ///< the figure checks no claim
+  kHolds,            ///< the simulation reproduces it
+  kDoesNotHold,      ///< the simulation contradicts it
+  kNotReproducible,  ///< the simulation cannot decide it (the paper's robot or data is missing)
 };
 /// kHolds or kDoesNotHold, from a condition the run computed.
 inline ClaimVerdict Verdict(bool holds) {
@@ -117,14 +117,12 @@ const DiagramRegistry& BuiltinDiagrams();
 
 /// Registers the diagrams and studies of one file: define `void Function(DiagramRegistry*)` in
 /// namespace handsim, then write `HANDSIM_REGISTER_DIAGRAMS(Function);` on a line of its own after
-/// it. The build scans the files under diagrams/ for these lines (cmake/HandsimCollectDiagrams.cmake)
-/// and calls each function from BuiltinDiagrams(), so adding a diagram edits no central list. The
-/// macro itself only checks the function's signature.
-#define HANDSIM_REGISTER_DIAGRAMS(function)                                                 \
-  static_assert(std::is_same_v<decltype(&::handsim::function),                             \
-                               void (*)(::handsim::DiagramRegistry*)>,                     \
-                "HANDSIM_REGISTER_DIAGRAMS needs a function void(DiagramRegistry*) in namespace handsim")
+/// it. The build scans the files under diagrams/ for these lines
+/// (cmake/HandsimCollectDiagrams.cmake) and calls each function from BuiltinDiagrams(), so adding a
+/// diagram edits no central list. The macro itself only checks the function's signature.
+#define HANDSIM_REGISTER_DIAGRAMS(function)                                                  \
+  static_assert(                                                                             \
+      std::is_same_v<decltype(&::handsim::function), void (*)(::handsim::DiagramRegistry*)>, \
+      "HANDSIM_REGISTER_DIAGRAMS needs a function void(DiagramRegistry*) in namespace handsim")
 
-namespace handsim {
-
-}  // namespace handsim
+namespace handsim {}  // namespace handsim

@@ -67,8 +67,8 @@ std::string ClaimTable(const std::vector<ClaimRow>& claims) {
                       : k.verdict == ClaimVerdict::kDoesNotHold ? "failed"
                                                                 : "open";
     html << "<tr><td>" << Html(k.claim) << "</td><td class=\"" << css << "\">"
-         << VerdictName(k.verdict) << "</td><td>" << Html(k.name) << ": " << Number(k.value)
-         << " " << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
+         << VerdictName(k.verdict) << "</td><td>" << Html(k.name) << ": " << Number(k.value) << " "
+         << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
          << "</td><td><a href=\"#" << Html(c.source) << "\">" << Html(c.source)
          << "</a></td></tr>\n";
   }
@@ -240,7 +240,8 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
        << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
           "padding:.3em .6em;text-align:left}\n"
        << "img{max-width:100%}.plots img{width:48%}.diagram{max-height:400px}\n"
-       << ".ok{color:#1a6e1a}.failed{color:#b00020}.open{color:#8a6d00}section{border-top:1px solid #ddd;"
+       << ".ok{color:#1a6e1a}.failed{color:#b00020}.open{color:#8a6d00}section{border-top:1px "
+          "solid #ddd;"
           "margin-top:2em}\n</style></head><body>\n"
        << "<h1>handsim reproductions</h1>\n<p>handsim " << Version() << ", generated " << date
        << ". Each diagram ran once with its registered defaults; values the papers leave out are "

@@ -231,8 +231,10 @@ StudyEntry RelativeStiffnessStudy() {
                                Triple(demonstrated.translational) + "; k_r " +
                                Triple(learned.rotational) + " against " +
                                Triple(demonstrated.rotational) + " (each / its smallest)",
-                           g.figure + ": eq 9 on a perturbed demonstration recovers the grasp's "
-                                      "stiffness ordering (" + g.name + c.label + ")",
+                           g.figure +
+                               ": eq 9 on a perturbed demonstration recovers the grasp's "
+                               "stiffness ordering (" +
+                               g.name + c.label + ")",
                            Verdict(translation && rotation)});
         figures.push_back({label + ": slope of log(learned) on log(demonstrated), translation",
                            LogSlope(demonstrated.translational, learned.translational), "1", "",

@@ -504,9 +504,13 @@ std::string TruncatingGnuplot(const TempDir& bin, const std::string& plots_dir) 
   const std::string script = bin / "gnuplot";
   WriteFile(script,
             "#!/bin/sh\n"
-            "PATH=" + std::string(std::getenv("PATH")) + " gnuplot \"$@\" || exit $?\n"
-            "for f in '" + plots_dir + "'/.tmp-*.png; do truncate -s 100 \"$f\"; done\n"
-            "exit 0\n");
+            "PATH=" +
+                std::string(std::getenv("PATH")) +
+                " gnuplot \"$@\" || exit $?\n"
+                "for f in '" +
+                plots_dir +
+                "'/.tmp-*.png; do truncate -s 100 \"$f\"; done\n"
+                "exit 0\n");
   fs::permissions(script, fs::perms::owner_all);
   return "PATH='" + bin.path().string() + "':\"$PATH\"";
 }
@@ -537,8 +541,9 @@ TEST_CASE("a rerun into a run's folder removes what the previous run wrote and t
     return;
   }
   TempDir dir;
-  REQUIRE(Handsim("run mass_spring_pid --t-final 0.1 --out '" + dir.path().string() + "'")
-              .exit_code == 0);
+  REQUIRE(
+      Handsim("run mass_spring_pid --t-final 0.1 --out '" + dir.path().string() + "'").exit_code ==
+      0);
   REQUIRE(fs::exists(dir / "position.png"));
   WriteFile(dir / "notes.txt", "mine");
   const Outcome r =
@@ -594,8 +599,8 @@ TEST_CASE("Ctrl-C during a run keeps the rows so far, says so in run.json and ex
     dup2(null, 1);
     dup2(null, 2);
     const std::string out = dir.path().string();
-    execl(HANDSIM_EXECUTABLE, "handsim", "run", "mass_spring_pid", "--t-final", "1e5",
-          "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
+    execl(HANDSIM_EXECUTABLE, "handsim", "run", "mass_spring_pid", "--t-final", "1e5", "--no-plots",
+          "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -638,8 +643,10 @@ TEST_CASE("the command gives a run a step budget unless one is set") {
               .exit_code == 0);
   CHECK(nlohmann::json::parse(ReadFile(dir / "run.json"))["max_steps"] == 0);
   // A step budget too small for the run: a failure naming the limit, with the rows so far.
-  const Outcome r = Handsim("run mass_spring_pid --integrator rk4 --fixed-step 1e-4 --max-steps "
-                            "100 --out '" + dir.path().string() + "'" + kFast);
+  const Outcome r = Handsim(
+      "run mass_spring_pid --integrator rk4 --fixed-step 1e-4 --max-steps "
+      "100 --out '" +
+      dir.path().string() + "'" + kFast);
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("max_steps = 100"));
 }
@@ -656,8 +663,8 @@ TEST_CASE("run configs: a key twice, a second document, a folder, a bad paramete
   TempDir dir;
   auto run_with = [&](const std::string& config_text) {
     WriteFile(dir / "run.yaml", config_text);
-    return Handsim("run mass_spring_pid --config '" + dir / "run.yaml" + "' --out '" +
-                   dir / "out" + "'" + kFast);
+    return Handsim("run mass_spring_pid --config '" + dir / "run.yaml" + "' --out '" + dir / "out" +
+                   "'" + kFast);
   };
   Outcome r = run_with("t_final: 0.1\nrtol: 1e-6\nt_final: 0.2\n");
   CHECK(r.exit_code == 2);

@@ -106,12 +106,14 @@ TEST_CASE("teaching_fig2_pressure: k_d by default, a squeeze raises the stiffnes
       CHECK(k_zz[r] == Approx(883.75).epsilon(1e-6));
     }
   }
-  // Every key figure says whether Fig 3's claim holds; here all do.
+  // Every key figure says whether its claim (Fig 3's per phase, eq 11-12's for the squeeze)
+  // holds; here all do.
   for (const KeyFigure& figure : entry.key_figures(result.log)) {
     INFO(figure.name << ": " << figure.value << " " << figure.unit << " -- " << figure.note);
     CHECK(figure.note.rfind("holds", 0) == 0);
     CHECK(figure.verdict == ClaimVerdict::kHolds);
-    CHECK(figure.claim.rfind("Fig 3: a wiggle", 0) == 0);
+    CHECK((figure.claim.rfind("Fig 3: a wiggle", 0) == 0 ||
+           figure.claim.rfind("Eq 11-12: squeezing", 0) == 0));
   }
 }
 
