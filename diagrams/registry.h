@@ -17,7 +17,6 @@
 
 namespace handsim {
 
-/// A number a reproduction is judged by, next to the paper's value where the paper gives one.
 /// What a run makes of one of a paper's claims.
 enum class ClaimVerdict {
   kNone,             ///< the figure checks no claim
@@ -32,6 +31,7 @@ inline ClaimVerdict Verdict(bool holds) {
 /// "holds", "does not hold", "not reproducible", or "".
 const char* VerdictName(ClaimVerdict verdict);
 
+/// A number a reproduction is judged by, next to the paper's value where the paper gives one.
 struct KeyFigure {
   std::string name;   ///< "tracking error amplitude"
   double value = 0;   ///< what the simulation gives
@@ -124,5 +124,3 @@ const DiagramRegistry& BuiltinDiagrams();
   static_assert(                                                                             \
       std::is_same_v<decltype(&::handsim::function), void (*)(::handsim::DiagramRegistry*)>, \
       "HANDSIM_REGISTER_DIAGRAMS needs a function void(DiagramRegistry*) in namespace handsim")
-
-namespace handsim {}  // namespace handsim

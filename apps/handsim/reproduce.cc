@@ -67,10 +67,10 @@ std::string ClaimTable(const std::vector<ClaimRow>& claims) {
                       : k.verdict == ClaimVerdict::kDoesNotHold ? "failed"
                                                                 : "open";
     html << "<tr><td>" << Html(k.claim) << "</td><td class=\"" << css << "\">"
-         << VerdictName(k.verdict) << "</td><td>" << Html(k.name) << ": " << Number(k.value) << " "
-         << Html(k.unit) << "</td><td>" << (k.paper.empty() ? "&mdash;" : Html(k.paper))
-         << "</td><td><a href=\"#" << Html(c.source) << "\">" << Html(c.source)
-         << "</a></td></tr>\n";
+         << VerdictName(k.verdict) << "</td><td>" << Html(k.name) << ": " << Number(k.value)
+         << (k.unit == "1" ? "" : " " + Html(k.unit)) << "</td><td>"
+         << (k.paper.empty() ? "&mdash;" : Html(k.paper)) << "</td><td><a href=\"#"
+         << Html(c.source) << "\">" << Html(c.source) << "</a></td></tr>\n";
   }
   html << "</table>\n";
   return html.str();

@@ -166,7 +166,10 @@ std::vector<KeyFigure> InsertionKeyFigures(const SignalLog& log, const std::stri
   std::vector<KeyFigure> figures;
   figures.push_back({"time to insertion", success ? t_done : -1, "s", "",
                      success ? "status done (step 4) first logged" : "not inserted (-1)"});
-  figures.push_back({"success", success ? 1.0 : 0.0, "1", "", "1: required depth reached"});
+  figures.push_back(
+      {"success", success ? 1.0 : 0.0, "1", "", "1: required depth reached",
+       "Fig 6: the strategy finds the hole at polar (2 cm, pi/6) and inserts the bolt",
+       Verdict(success)});
   figures.push_back(
       {"peak contact force", peak, "N", "", "F_c = " + std::to_string(fc) + " N; " + bound_note});
   return figures;
@@ -301,7 +304,10 @@ StudyEntry MonteCarloStudy() {
       const std::string label =
           "e_max " + std::to_string(static_cast<int>(e_max * 1e3 + 0.5)) + " mm";
       k.push_back({label + ": success rate", static_cast<double>(inserted) / kHoles, "1", "",
-                   std::to_string(inserted) + " of " + std::to_string(kHoles) + " holes"});
+                   std::to_string(inserted) + " of " + std::to_string(kHoles) + " holes",
+                   "Section 3: the concentric-square search finds a hole anywhere within e_max (" +
+                       label + ")",
+                   Verdict(inserted == kHoles)});
       k.push_back({label + ": mean time to insertion", inserted ? total_time / inserted : -1, "s",
                    "", "slowest " + FormatNumber(worst_time) + " s"});
     }

@@ -6,6 +6,7 @@
 // realise at all -- the largest K_x / K_y (alone, and with the rotational stiffnesses about Ox and
 // Oy held at k_rot_high) and the highest compliance centre -- against the bound ratio
 // k_max / k_min, with the strategy's k_min. A study writes no plot: the table is its key figures.
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -70,8 +71,12 @@ std::vector<KeyFigure> RunInverseStiffnessLimit() {
                  "relative gap to the local solver " +
                      Short((local.residual - global_d.residual) / global_d.residual)});
     if (step == 2) {
-      k.push_back({s + "K_x / K_y, local solver", LateralStiffnessRatio(local.grasp_stiffness), "1",
-                   "", "asked " + desired_ratio + " (k_high / k_low)"});
+      const double realised = LateralStiffnessRatio(local.grasp_stiffness);
+      k.push_back({s + "K_x / K_y, local solver", realised, "1", "",
+                   "asked " + desired_ratio + " (k_high / k_low)",
+                   "Step 2: the inverse model realises step 2's grasp stiffness, K_x : K_y = " +
+                       desired_ratio + " with the other axes as asked",
+                   Verdict(realised >= settings.k_high / settings.k_low)});
       k.push_back({s + "K_x / K_y, global optimum of the distance",
                    LateralStiffnessRatio(global_m.grasp_stiffness), "1", "",
                    "asked " + desired_ratio});
@@ -115,18 +120,32 @@ std::vector<KeyFigure> RunInverseStiffnessLimit() {
     const AchievableExtreme held =
         stiffness::MaximiseLateralStiffnessRatio(hand, k_min, k_max, {}, settings.k_rot_high);
     const AchievableExtreme centre = stiffness::MaximiseComplianceCentreHeight(hand, k_min, k_max);
+    // The claims are judged at the registered bounds, the hand the strategy runs on.
+    const bool registered =
+        std::abs(bound_ratio * k_min - settings.joint_stiffness_max) < 1e-9 * k_max;
     k.push_back({b + "largest K_x / K_y", ratio.value, "1", "",
                  "K_x " + Short(ratio.grasp_stiffness(0, 0)) + " N/m, K_y " +
                      Short(ratio.grasp_stiffness(1, 1)) + " N/m, K_rx " +
                      Short(ratio.grasp_stiffness(3, 3)) + ", K_ry " +
                      Short(ratio.grasp_stiffness(4, 4)) + " N*m/rad there; " +
-                     Joints(ratio.joint_stiffness)});
+                     Joints(ratio.joint_stiffness),
+                 registered ? "Step 2's K_x : K_y = " + desired_ratio +
+                                  " is within the hand's reach, the other axes left free"
+                            : "",
+                 registered ? Verdict(ratio.value >= settings.k_high / settings.k_low)
+                            : ClaimVerdict::kNone});
     k.push_back({b + "largest K_x / K_y with K_rx, K_ry >= k_rot_high", held.value, "1", "",
                  "k_rot_high = " + FormatNumber(settings.k_rot_high) + " N*m/rad; " +
                      Joints(held.joint_stiffness)});
     k.push_back({b + "highest compliance centre", centre.value, "m", "",
                  "step 3 asks " + FormatNumber(settings.compliance_centre_offset) + " m; " +
-                     Joints(centre.joint_stiffness)});
+                     Joints(centre.joint_stiffness),
+                 registered ? "Step 3: the hand's joint stiffnesses put the compliance centre " +
+                                  FormatNumber(settings.compliance_centre_offset) +
+                                  " m from the grasp, at the bolt tip"
+                            : "",
+                 registered ? Verdict(centre.value >= settings.compliance_centre_offset)
+                            : ClaimVerdict::kNone});
   }
   return k;
 }

@@ -235,8 +235,14 @@ void RegisterCase1(DiagramRegistry* registry) {
         if (log.times[i] < t0 + 5.0 && r[i] - r_d[i] > yield)
           yield = r[i] - r_d[i], yield_time = log.times[i] - t0;
       std::vector<KeyFigure> k;
+      // 3 %: the tolerance of tests/diagrams/paper003/ismc_case1_test.cc, which a swapped
+      // K_i / K_s (6 % on set c) or G_f read in V (x 4.33) fails.
       k.push_back({"largest yield r - r_d in the first push", yield, "m", "",
-                   "reference model, closed form: " + Fixed(1e3 * peak, 3) + " mm"});
+                   "reference model, closed form: " + Fixed(1e3 * peak, 3) + " mm",
+                   std::string("Fig 8: the finger yields to the push as eq 19's reference model "
+                               "with K_i ") +
+                       Fixed(set.K_i, 0) + ", K_s " + Fixed(set.K_s, 0) + " (peak within 3 %)",
+                   Verdict(std::abs(yield - peak) <= 0.03 * peak)});
       k.push_back({"time of the largest yield after the push starts", yield_time, "s", "",
                    "closed form: " + Fixed(peak_time, 3) + " s"});
       k.push_back({"RMS of r - r_r", Rms(LoggedDifference(log, "r", "r_r")), "m", "",
@@ -325,7 +331,9 @@ void RegisterCases2And3(DiagramRegistry* registry) {
       for (size_t i = 2; i < U.size(); ++i) rise = std::max(rise, U[i] - U[i - 1]);
       k.push_back({d + ": posture cost U at the end", U.back(), "1", "",
                    "after the first sample " + Fixed(U.at(1)) + "; largest rise between samples " +
-                       Fixed(rise, 5) + " (eq 17: U decreases while the task rests)"});
+                       Fixed(rise, 5) + " (eq 17: U decreases while the task rests)",
+                   "Case 2 (eq 17): the posture controller lowers the posture cost U (" + d + ")",
+                   Verdict(U.back() < U.at(1))});
       k.push_back({d + ": RMS of r - r_r", Rms(LoggedDifference(log, d + ".r", d + ".r_r")), "m",
                    "", "the task keeps priority over the posture"});
     }
@@ -348,9 +356,12 @@ void RegisterCases2And3(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     for (BerulDigit d : kDigits) {
       const std::string p = DigitName(d);
-      k.push_back({p + ": RMS tracking error r - r_d",
-                   Rms(LoggedDifference(log, p + ".r", p + ".r_d")), "m", "",
-                   "Fig 10: r follows r_d while opening and closing (stroke 20 mm)"});
+      const double rms = Rms(LoggedDifference(log, p + ".r", p + ".r_d"));
+      // The threshold is chosen: a twentieth of the 20 mm stroke (the paper shows the curves).
+      k.push_back({p + ": RMS tracking error r - r_d", rms, "m", "",
+                   "Fig 10: r follows r_d while opening and closing (stroke 20 mm)",
+                   "Fig 10: the " + p + " tracks the 2 cm close-and-open demand (RMS under 1 mm)",
+                   Verdict(rms < 0.05 * 0.020)});
     }
     return k;
   };
@@ -496,6 +507,8 @@ void RegisterStudies(DiagramRegistry* registry) {
   // (G_f > K_i * depth / F_L1), while a sensitive reference model -- virtual mass 1 / G_f -- that
   // touches a lively object bounces off it. Contact losses after the first touch count the
   // bounces.
+  // The tuner block's default G_f, 20 m/(N*s^2), in the paper's units (f_s in V).
+  constexpr double kBlockDefaultStart = 86.6;
   StudyEntry starts;
   starts.name = "gf_tuner_start";
   starts.paper = "003";
@@ -507,13 +520,14 @@ void RegisterStudies(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     for (const GraspCase& c : kGraspCases) {
       const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
-      for (double start_paper : {10.0, 20.0, 43.3, 86.6}) {
+      for (double start_paper : {10.0, 20.0, 43.3, kBlockDefaultStart}) {
         RunRequest request = prepared.DefaultRequest();
         for (BerulDigit d : kDigits)
           request.parameters.push_back({std::string(DigitName(d)) + ".tuner.initial_G_f",
                                         Matrix::Constant(1, 1, start_paper / kNewtonsPerVolt)});
         const RunResult result = prepared.Run(request);
         if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+        int steady = 0;  // fingers tuned that kept their contact
         for (int i = 0; i < 3; ++i) {
           const std::string p = DigitName(kDigits[i]);
           const std::vector<double> g = result.log.Column(p + ".G_f");
@@ -530,7 +544,16 @@ void RegisterStudies(DiagramRegistry* registry) {
                        PaperUnitsGf(g.back()), "m/(V*s^2)", Fixed(c.paper_G_f[i]),
                        std::string(tuned ? "tuning began" : "G_f never lowered") + "; " +
                            std::to_string(losses) + " contact losses after the first touch"});
+          if (tuned && losses == 0) ++steady;
         }
+        if (start_paper == kBlockDefaultStart)
+          k.push_back({std::string(c.name) + ", start " + Fixed(start_paper, 1) +
+                           ": fingers tuned without losing contact",
+                       static_cast<double>(steady), "1", "3", "of thumb, index and ring finger",
+                       "Section 4.2: from a significantly large G_f the tuner lowers it to a "
+                       "steady grasp (" +
+                           std::string(c.name) + ")",
+                       Verdict(steady == 3)});
       }
     }
     return k;
@@ -612,7 +635,11 @@ void RegisterStudies(DiagramRegistry* registry) {
       k.push_back({p + ": RMS r - r_d, ISMC", rms[1][i], "m", "",
                    rms[1][i] < rms[0][i]
                        ? "ISMC " + Fixed(rms[0][i] / rms[1][i], 1) + " x smaller: the claim holds"
-                       : "ISMC is not better here: the claim does NOT hold"});
+                       : "ISMC is not better here: the claim does NOT hold",
+                   "Section 3.1.2: the integral sliding term tracks better than feedback "
+                   "linearisation alone under a 30 % mass error and stiction (" +
+                       p + ")",
+                   Verdict(rms[1][i] < rms[0][i])});
     }
     return k;
   };

@@ -1,5 +1,6 @@
 #include "diagrams/paper004/drawing.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -186,7 +187,9 @@ DiagramEntry DrawingEntry() {
         {"standard deviation across the line while drawing", o.deviation_std, "m", "",
          "success below 2 mm (chosen: a marker stroke's width)"},
         {"successful trial", o.success ? 1.0 : 0.0, "1", "",
-         "high k_x and low k_z should succeed (section 6.2)"}};
+         "high k_x and low k_z should succeed (section 6.2)",
+         "Section 6.2: a high k_x and a low k_z draw the line (K_P = diag(1000, 535, 70) N/m)",
+         Verdict(o.success)}};
   };
   return e;
 }
@@ -230,6 +233,7 @@ StudyEntry StiffnessMapStudy() {
     std::vector<KeyFigure> figures;
     double least_kx = 1e300, most_kz = 0;
     int successes = 0;
+    bool only_stiff_x_soft_z = true;  // every success has k_x above k_z
     for (double kx : levels)
       for (double kz : levels) {
         const DrawingOutcome o = run(kx, 535, kz);
@@ -239,6 +243,7 @@ StudyEntry StiffnessMapStudy() {
                            o.deviation_std, "m", "", note});
         if (o.success) {
           ++successes;
+          only_stiff_x_soft_z = only_stiff_x_soft_z && kx > kz;
           least_kx = std::min(least_kx, kx);
           most_kz = std::max(most_kz, kz);
         }
@@ -246,12 +251,21 @@ StudyEntry StiffnessMapStudy() {
     figures.push_back({"successful settings of 16", static_cast<double>(successes), "1", "",
                        successes > 0
                            ? Format("all with k_x >= %.0f and k_z <= %.0f N/m", least_kx, most_kz)
-                           : "none"});
+                           : "none",
+                       "Section 6.2: the line is drawn with k_x high and k_z low, not otherwise",
+                       Verdict(successes > 0 && only_stiff_x_soft_z)});
     const DrawingOutcome soft_y = run(1000, 70, 70), stiff_y = run(1000, 1000, 70);
+    // "No influence" read as: the same outcome, and the std across the line within 10 %.
+    const bool same_outcome = soft_y.success == stiff_y.success &&
+                              std::abs(stiff_y.deviation_std - soft_y.deviation_std) <=
+                                  0.1 * std::max(soft_y.deviation_std, stiff_y.deviation_std);
     figures.push_back({"k_y 70 -> 1000 N/m at k_x 1000, k_z 70: change of the std across the line",
                        stiff_y.deviation_std - soft_y.deviation_std, "m",
                        "k_y has no influence (section 6.2)",
-                       Format("%.3g vs %.3g m", soft_y.deviation_std, stiff_y.deviation_std)});
+                       Format("%.3g vs %.3g m", soft_y.deviation_std, stiff_y.deviation_std),
+                       "Section 6.2: k_y has no influence on the drawing (outcome and the std "
+                       "across the line within 10 %)",
+                       Verdict(same_outcome)});
     figures.push_back(
         {"k_y 70 -> 1000 N/m at k_x 1000, k_z 70: change of the largest contact force",
          stiff_y.max_contact_force - soft_y.max_contact_force, "N",
@@ -302,7 +316,10 @@ StudyEntry TeachingStudy() {
     figures.push_back({"trials until a successful one", static_cast<double>(trials), "1",
                        "PHRI 5.4 (2.2), GUI 11.0 (6.9) (human teachers)",
                        last.success ? "the simulated teacher's; its steps are chosen"
-                                    : "no success within 20 trials"});
+                                    : "no success within 20 trials",
+                       "Table 2: teaching by wiggles and squeezes alone reaches a successful "
+                       "drawing stiffness",
+                       Verdict(last.success)});
     return figures;
   };
   return study;

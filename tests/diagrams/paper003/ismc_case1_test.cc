@@ -112,3 +112,25 @@ TEST_CASE("case 1: each reference model's yield under the 0.108 N push is eq 19'
     CHECK(std::abs(half_rise(yields) - half_rise(models)) < 0.05);
   }
 }
+
+TEST_CASE("case 1: the claims table's verdict follows the yield, and fails a wrong one") {
+  // The registered run's verdict agrees with the closed-form check above; the same run with its
+  // yield scaled by 4.33 (G_f read in V instead of N) must be judged as not holding.
+  const RunResult result = RunDefault(BuiltinDiagrams(), "ismc_case1c");
+  REQUIRE(result.ok);
+  const DiagramEntry& entry = BuiltinDiagrams().Find("ismc_case1c");
+  auto verdict = [&](const SignalLog& log) {
+    for (const KeyFigure& k : entry.key_figures(log))
+      if (!k.claim.empty()) return k.verdict;
+    return ClaimVerdict::kNone;
+  };
+  CHECK(verdict(result.log) == ClaimVerdict::kHolds);
+  SignalLog scaled = result.log;
+  const int r = scaled.ColumnIndex("r"), r_d = scaled.ColumnIndex("r_d");
+  for (int i = 0; i < scaled.rows(); ++i) {
+    double& value = scaled.values[static_cast<std::size_t>(i * scaled.cols() + r)];
+    const double rest = scaled.value(i, r_d);
+    value = rest + kNewtonsPerVolt * (value - rest);
+  }
+  CHECK(verdict(scaled) == ClaimVerdict::kDoesNotHold);
+}
