@@ -17,23 +17,35 @@ namespace handsim {
 
 namespace {
 
-const std::vector<std::string>& Tips() {
-  static const std::vector<std::string> tips = {"thumb_tip", "index_tip", "middle_tip"};
-  return tips;
-}
+const std::vector<std::string>& Tips() { return AllegroGraspTips(); }
 
 // The six contact spheres: each finger's tip and its distal phalanx (a sphere of the same
 // radius at joint 3, which touches when the finger wraps the object).
 const std::vector<std::string>& ContactFrames() {
-  static const std::vector<std::string> frames = {"thumb_tip",    "index_tip",
-                                                  "middle_tip",   "thumb_link_3",
-                                                  "index_link_3", "middle_link_3"};
+  static const std::vector<std::string> frames = {"thumb_tip",    "index_tip",    "middle_tip",
+                                                  "thumb_link_3", "index_link_3", "middle_link_3"};
   return frames;
 }
 
-// A pre-grasp pose (chosen): index and middle flexed towards the palm normal, the thumb turned
-// into opposition (the ring finger is locked straight).
-Vector PreGraspPose(const RobotModel& hand) {
+}  // namespace
+
+const std::vector<std::string>& AllegroGraspTips() {
+  static const std::vector<std::string> tips = {"thumb_tip", "index_tip", "middle_tip"};
+  return tips;
+}
+
+std::shared_ptr<const RobotModel> AllegroThreeFingerHand() {
+  // The paper grasps with three fingers: the ring finger is locked straight, which spares the
+  // stiff solver its 8 states (its finite-difference Jacobian and dense LU grow with them).
+  static const auto hand = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf"))
+          .WithJointsLocked({"ring_joint_0", "ring_joint_1", "ring_joint_2", "ring_joint_3"},
+                            Vector::Zero(4)));
+  return hand;
+}
+
+// The ring finger is locked straight.
+Vector AllegroPreGraspPose(const RobotModel& hand) {
   Vector q = Vector::Zero(hand.num_joints());
   auto set = [&](const std::string& joint, double value) { q[hand.JointIndex(joint)] = value; };
   for (const std::string f : {"index", "middle"}) {
@@ -48,17 +60,10 @@ Vector PreGraspPose(const RobotModel& hand) {
   return q;
 }
 
-}  // namespace
-
 std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
-  // The paper grasps with three fingers: the ring finger is locked straight, which spares the
-  // stiff solver its 8 states (its finite-difference Jacobian and dense LU grow with them).
-  static const auto hand = std::make_shared<const RobotModel>(
-      RobotModel::FromUrdfFile(RobotModelPath("allegro_hand_right.urdf"))
-          .WithJointsLocked({"ring_joint_0", "ring_joint_1", "ring_joint_2", "ring_joint_3"},
-                            Vector::Zero(4)));
+  const std::shared_ptr<const RobotModel> hand = AllegroThreeFingerHand();
   const double tip_radius = 0.012;
-  const Vector q0 = PreGraspPose(*hand);
+  const Vector q0 = AllegroPreGraspPose(*hand);
   // The sphere sits at the tips' centroid, as large as lets the nearest contact sphere just
   // touch it.
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
@@ -66,8 +71,8 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
   center /= 3;
   double radius = 1;
   for (const std::string& t : ContactFrames())
-    radius = std::min(radius, (hand->FramePose(q0, t).topRightCorner<3, 1>() - center).norm() -
-                                  tip_radius);
+    radius = std::min(radius,
+                      (hand->FramePose(q0, t).topRightCorner<3, 1>() - center).norm() - tip_radius);
 
   DiagramBuilder b;
   RigidBodyTreeOptions o;
@@ -100,7 +105,8 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
   d << Vector::Constant(3, options.damping), Vector::Zero(3);
   auto* stiffness = b.AddNamedSystem<Constant>("stiffness", k, "N/m");
   auto* damping = b.AddNamedSystem<Constant>("damping", d, "N*s/m");
-  auto* zero = b.AddNamedSystem<Constant>("no_feedforward", Vector::Zero(hand->num_joints()), "N*m");
+  auto* zero =
+      b.AddNamedSystem<Constant>("no_feedforward", Vector::Zero(hand->num_joints()), "N*m");
   for (const std::string& frame : ContactFrames()) {
     b.Connect(*plant, frame + "_position", *contact, frame + "_position");
     b.Connect(*plant, frame + "_velocity", *contact, frame + "_velocity");
@@ -110,8 +116,8 @@ std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options) {
     const std::string& tip = Tips()[i];
     // Each fingertip is pulled towards the sphere's centre where it started: the sphere stops
     // it, so it presses with about K times the distance.
-    auto* c = b.AddNamedSystem<CartesianImpedanceController>(tip + "_impedance",
-                                                             hand->num_joints(), options.period);
+    auto* c = b.AddNamedSystem<CartesianImpedanceController>(tip + "_impedance", hand->num_joints(),
+                                                             options.period);
     Vector pose_d = Vector::Zero(12);
     pose_d.head(3) = center;
     pose_d.segment(3, 9) << 1, 0, 0, 0, 1, 0, 0, 0, 1;
@@ -151,7 +157,9 @@ void RegisterAllegroGraspDiagrams(DiagramRegistry* registry) {
   e.simulator.rtol = 1e-4;  // the stiff contacts; the regularised stick creeps below 1e-3 m/s
   e.simulator.atol = 1e-6;
   e.build = [] { return BuildAllegroGrasp(); };
-  e.units = {{"object_pose", "m"}, {"object_velocity", "m/s"}, {"q", "rad"},
+  e.units = {{"object_pose", "m"},
+             {"object_velocity", "m/s"},
+             {"q", "rad"},
              {"object_contact_wrench", "N"}};
   for (const std::string& t : ContactFrames()) {
     e.units["normal_force_" + t] = "N";

@@ -7,16 +7,19 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "framework/diagram.h"
+#include "plants/robots/robot_model.h"
 
 namespace handsim {
 
 struct AllegroGraspOptions {
-  double stiffness = 40;     ///< fingertip impedance K [N/m] (squeeze ~ K * 0.045 m ~ 1.8 N)
-  double damping = 0.5;      ///< fingertip D [N*s/m]
-  double object_mass = 0.05;   ///< [kg]
-  double friction = 0.8;     ///< mu
+  double stiffness = 40;      ///< fingertip impedance K [N/m] (squeeze ~ K * 0.045 m ~ 1.8 N)
+  double damping = 0.5;       ///< fingertip D [N*s/m]
+  double object_mass = 0.05;  ///< [kg]
+  double friction = 0.8;      ///< mu
   /// Controller sample period [s]; 0 (the default): continuous, so that cvode-bdf, which the
   /// stiff contacts need, is not restarted at every sample.
   double period = 0;
@@ -27,5 +30,14 @@ struct AllegroGraspOptions {
 /// middle_tip, thumb_link_3, index_link_3, middle_link_3), "object_contact_wrench" (6)
 /// [N, N*m] (the fingertips' total on the sphere), "q" (16) [rad].
 std::unique_ptr<Diagram> BuildAllegroGrasp(const AllegroGraspOptions& options = {});
+
+/// The Allegro hand (URDF) as paper 002 grasps with it: the ring finger locked straight, 12
+/// joints (index, middle, thumb). Loaded once.
+std::shared_ptr<const RobotModel> AllegroThreeFingerHand();
+/// The grasping fingertips' frames: "thumb_tip", "index_tip", "middle_tip".
+const std::vector<std::string>& AllegroGraspTips();
+/// The pre-grasp pose (chosen): index and middle flexed towards the palm normal, the thumb turned
+/// into opposition.
+Vector AllegroPreGraspPose(const RobotModel& hand);
 
 }  // namespace handsim
