@@ -1,2 +1,2 @@
-target_sources(handsim_blocks PRIVATE achievable_stiffness.cc grasp_stiffness.cc stiffness_adaptation.cc stiffness_subsystem.cc
+target_sources(handsim_blocks PRIVATE achievable_stiffness.cc grasp_stiffness.cc stiffness_adaptation.cc stiffness_decoupling.cc stiffness_subsystem.cc
                                       task_stiffness.cc)

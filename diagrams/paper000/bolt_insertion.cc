@@ -12,6 +12,10 @@
 // point of the disc is within 0.5 mm of the path) and the bolt starts with its key facing the
 // slot (a misaligned key rests on the plate: F_c everywhere, nothing to detect). The plant drops
 // the bolt when the Bullet force falls below half the pressing force.
+// Both registered diagrams keep the bolt without tilt. The study bolt_compliance_centre (issue
+// 19) runs bolt_insertion with the tilting bolt (BoltOnSurfaceOptions::tilt: the whole 6 x 6
+// grasp stiffness, the contact at the tip 40 mm below the grasp centre) for three compliance
+// centres.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -22,6 +26,8 @@
 #include "blocks/assembly/assembly_strategy.h"
 #include "blocks/math/demux.h"
 #include "blocks/math/sum.h"
+#include "blocks/stiffness/achievable_stiffness.h"
+#include "blocks/stiffness/stiffness_decoupling.h"
 #include "blocks/stiffness/stiffness_subsystem.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
@@ -76,7 +82,21 @@ CompliantContactParameters BulletContactLaw() {
   return law;
 }
 
-std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
+// Which grasp stiffness the bolt feels, for bolt_compliance_centre (issue 19): the realised one
+// (as registered), the realised one with its translation-rotation coupling removed (compliance
+// centre at the grasp centre), or the desired one (step 3's centre at the bolt tip).
+enum class GraspStiffnessSource { kRealised, kRealisedDecoupled, kDesired };
+
+struct BoltInsertionVariant {
+  bool bullet = false;
+  /// BoltOnSurfaceOptions::tilt: the bolt tilts under the whole 6 x 6 grasp stiffness, and the
+  /// diagram exports "tilt_x", "tilt_y" [rad]. Not with bullet.
+  bool tilt = false;
+  GraspStiffnessSource stiffness = GraspStiffnessSource::kRealised;  ///< ignored with bullet
+};
+
+std::unique_ptr<Diagram> BuildBoltInsertion(const BoltInsertionVariant& variant) {
+  const bool bullet = variant.bullet;
   DiagramBuilder b;
   assembly::AssemblyStrategyOptions strategy_options;
   strategy_options.timeout = 38.0;  // the whole disc's square path takes about 23 s
@@ -104,6 +124,7 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   // stiffer for the integrator, which restarts at every 1 ms strategy update, for no visible
   // difference at search speeds of centimetres per second).
   bolt_options.contact.slip_velocity = 1e-3;
+  bolt_options.tilt = variant.tilt && !bullet;
   auto* bolt = b.AddNamedSystem<assembly::BoltOnSurface>("bolt", bolt_options);
   auto* split = b.AddNamedSystem<Demux>("split", std::vector<int>{1, 1});
 
@@ -115,8 +136,16 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   // the seams between the plate's convex pieces, and with the realised (stiffer) Oy the strategy
   // took such a dip for the hole's edge at 8.6 s, centred on nothing for 20 s and timed out; it
   // keeps the desired stiffness until the edge detection is made robust to seams.
-  b.Connect(*stiffness, bullet ? "grasp_stiffness" : "realised_grasp_stiffness", *bolt,
-            "grasp_stiffness");
+  if (bullet || variant.stiffness == GraspStiffnessSource::kRealised) {
+    b.Connect(*stiffness, bullet ? "grasp_stiffness" : "realised_grasp_stiffness", *bolt,
+              "grasp_stiffness");
+  } else if (variant.stiffness == GraspStiffnessSource::kDesired) {
+    b.Connect(*stiffness, "grasp_stiffness", *bolt, "grasp_stiffness");
+  } else {
+    auto* decoupling = b.AddNamedSystem<StiffnessDecoupling>("decoupling");
+    b.Connect(*stiffness, "realised_grasp_stiffness", *decoupling, "u");
+    b.Connect(*decoupling, "y", *bolt, "grasp_stiffness");
+  }
   b.Connect(*strategy, "position_command", *bolt, "position_command");
   b.Connect(*strategy, "rotation_command", *bolt, "rotation_command");
   b.Connect(*strategy, "force_command", *bolt, "force_command");
@@ -150,6 +179,12 @@ std::unique_ptr<Diagram> BuildBoltInsertion(bool bullet) {
   b.ExportOutput(bolt->get_output_port("depth"), "depth");
   b.ExportOutput(bolt->get_output_port("rotation"), "rotation");
   b.ExportOutput(strategy->get_output_port("force_command"), "force_command");
+  if (bolt_options.tilt) {
+    auto* tilt = b.AddNamedSystem<Demux>("split_tilt", std::vector<int>{1, 1});
+    b.Connect(*bolt, "tilt", *tilt, "u");
+    b.ExportOutput(tilt->get_output_port("y0"), "tilt_x");
+    b.ExportOutput(tilt->get_output_port("y1"), "tilt_y");
+  }
   return b.Build(bullet ? "bolt_insertion_bullet" : "bolt_insertion");
 }
 
@@ -193,7 +228,9 @@ DiagramEntry BoltInsertionEntry(bool bullet) {
   // tolerances (0.1 um on positions of centimetres; the clearance is 0.5 mm).
   e.simulator.rtol = bullet ? 1e-4 : 1e-6;
   e.simulator.atol = bullet ? 1e-7 : 1e-9;
-  e.build = [bullet] { return BuildBoltInsertion(bullet); };
+  e.build = [bullet] {
+    return BuildBoltInsertion({bullet, false, GraspStiffnessSource::kRealised});
+  };
   e.units = {{"x", "m"},      {"y", "m"},     {"contact_force", "N"}, {"step", "1"},
              {"status", "1"}, {"depth", "m"}, {"rotation", "rad"},    {"force_command", "N"}};
   e.paper = "000";
@@ -404,6 +441,103 @@ StudyEntry FailureModesStudy() {
   return study;
 }
 
+// Issue 19: the tilting bolt (BoltOnSurfaceOptions::tilt) in bolt_insertion, with the grasp
+// stiffness's compliance centre at the grasp centre (the realised K without its
+// translation-rotation coupling, StiffnessDecoupling), where the hand realises it (16 mm along
+// the axis in step 3, StiffnessSubsystem's realised_grasp_stiffness, as registered) and at the
+// bolt tip (40 mm: the desired stiffness, which also differs in steps 1 and 2). One run each at
+// the default hole and at a near one (3 mm at 2 rad, as in bolt_insertion's test); nothing
+// tuned. Removing the coupling keeps K's diagonal, so it also changes the stiffness about the
+// compliance centre: the "tilt per tip force" figure says what each K does statically.
+StudyEntry ComplianceCentreStudy() {
+  StudyEntry study;
+  study.name = "bolt_compliance_centre";
+  study.paper = "000";
+  study.description =
+      "bolt_insertion with the tilting bolt (tip 40 mm below the grasp centre, the whole 6 x 6 "
+      "grasp stiffness acting) and the compliance centre at the grasp (coupling removed), at the "
+      "realised 16 mm and at the tip (desired stiffness): time to insertion, success, peak tilt";
+  study.run = [] {
+    struct Case {
+      std::string label, note;
+      GraspStiffnessSource source;
+    };
+    const std::vector<Case> cases = {
+        {"centre at the grasp", "realised K, translation-rotation coupling removed",
+         GraspStiffnessSource::kRealisedDecoupled},
+        {"centre at 16 mm", "realised K (eq 11), as the registered bolt_insertion",
+         GraspStiffnessSource::kRealised},
+        {"centre at the tip", "desired K (step 3's centre at 40 mm; steps 1-2 as desired too)",
+         GraspStiffnessSource::kDesired},
+    };
+    struct Hole {
+      std::string label;
+      double distance, bearing;  ///< [m], [rad] from the bolt's start
+    };
+    const std::vector<Hole> holes = {{"hole at (20 mm, pi/6)", 0.02, std::numbers::pi / 6},
+                                     {"hole at (3 mm, 2 rad)", 0.003, 2.0}};
+    std::vector<KeyFigure> k;
+    const StiffnessSubsystem stiffness(assembly::ThreeFingerBoltGrasp());
+    for (const Case& c : cases) {
+      DiagramEntry entry = BoltInsertionEntry(false);
+      entry.build = [source = c.source] { return BuildBoltInsertion({false, true, source}); };
+      entry.units["tilt_x"] = "rad";
+      entry.units["tilt_y"] = "rad";
+      const PreparedDiagram prepared(entry);
+      stiffness::Matrix6d k3 = stiffness.solution(3).grasp_stiffness;
+      if (c.source == GraspStiffnessSource::kDesired) k3 = stiffness.desired_grasp_stiffness(3);
+      if (c.source == GraspStiffnessSource::kRealisedDecoupled) {
+        k3.topRightCorner<3, 3>().setZero();
+        k3.bottomLeftCorner<3, 3>().setZero();
+      }
+      for (const Hole& h : holes) {
+        const std::string label = c.label + ", " + h.label;
+        RunRequest request = prepared.DefaultRequest();
+        request.parameters = {
+            {"hole.area_fraction", Matrix::Constant(1, 1, std::pow(h.distance / 0.02, 2))},
+            {"hole.bearing", Matrix::Constant(1, 1, h.bearing)}};
+        const RunResult result = prepared.Run(request);
+        if (!result.ok) {
+          k.push_back({label + ": run failed", 0, "1", "", result.error});
+          continue;
+        }
+        const std::vector<double> status = result.log.Column("status");
+        const std::vector<double> step = result.log.Column("step");
+        const std::vector<double> tx = result.log.Column("tilt_x");
+        const std::vector<double> ty = result.log.Column("tilt_y");
+        double t_done = NAN, peak = 0, peak_step3 = 0;
+        for (int r = 0; r < result.log.rows(); ++r) {
+          if (std::isnan(t_done) && status[r] == 3) t_done = result.log.times[r];
+          const double tilt = std::hypot(tx[r], ty[r]);
+          peak = std::max(peak, tilt);
+          if (step[r] > 2.5 && step[r] < 3.5) peak_step3 = std::max(peak_step3, tilt);
+        }
+        const bool success = !std::isnan(t_done);
+        const double final_status = status.empty() ? -1 : status.back();
+        k.push_back(
+            {label + ": time to insertion", success ? t_done : -1, "s", "",
+             c.note + "; " +
+                 (success ? std::string("status done first logged")
+                          : "not inserted (-1), final status " + FormatNumber(final_status) +
+                                " at " + FormatNumber(result.log.times.back()) + " s")});
+        k.push_back({label + ": success", success ? 1.0 : 0.0, "1", "", "1: required depth"});
+        k.push_back({label + ": peak tilt", peak, "rad", "", "max |theta| over the run"});
+        k.push_back({label + ": peak tilt in step 3", peak_step3, "rad", "",
+                     "step 3's compliance centre " +
+                         FormatNumber(1e3 * stiffness::ComplianceCentreHeight(k3)) + " mm"});
+      }
+      // The static tilt about y per newton along x at the tip (0, 0, L): (K^-1 (1, 0, 0, 0, L,
+      // 0))_ry = C(ry,x) + L C(ry,ry) = C(ry,ry) (L - z_c) -- what step 3's K lets a tip force do.
+      const double l = 0.04;  // BoltOnSurface's default tip_offset
+      const stiffness::Matrix6d compliance = k3.inverse();
+      k.push_back({c.label + ": step 3 tilt per tip force", compliance(4, 0) + l * compliance(4, 4),
+                   "rad/N", "", "static, small angles, from step 3's K with the tip 40 mm below"});
+    }
+    return k;
+  };
+  return study;
+}
+
 }  // namespace
 
 void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
@@ -411,6 +545,7 @@ void RegisterBoltInsertionDiagrams(DiagramRegistry* registry) {
   registry->Add(BoltInsertionEntry(true));
   registry->AddStudy(MonteCarloStudy());
   registry->AddStudy(FailureModesStudy());
+  registry->AddStudy(ComplianceCentreStudy());
 }
 
 HANDSIM_REGISTER_DIAGRAMS(RegisterBoltInsertionDiagrams);

@@ -9,8 +9,13 @@ namespace handsim::assembly {
 BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
     : grasp_input_(o.grasp_stiffness_input),
       hole_input_(o.hole_position_input),
-      environment_input_(o.environment_force_input) {
+      environment_input_(o.environment_force_input),
+      tilt_(o.tilt) {
   CheckHoleContactParameters(o.contact, *this);
+  if (tilt_ && !grasp_input_)
+    throw DiagramError("BoltOnSurface: tilt needs grasp_stiffness_input (the 6 x 6 K drives it)");
+  if (tilt_ && environment_input_)
+    throw DiagramError("BoltOnSurface: tilt is not available with environment_force_input");
   const HoleContactParameters& c = o.contact;
   // A value taken from an input, or a term the mode does not have, is not also a parameter
   // (it would do nothing): "stiffness" and "rotational_stiffness" only without the
@@ -71,6 +76,18 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
         "drop_force_ratio", 0.5, "1",
         "the bolt drops in when the environment force falls below this fraction of F_cmd", 1.0);
 
+  if (tilt_) {
+    tip_offset_ = DeclarePositiveParameter(
+        "tip_offset", 0.04, "m",
+        "L: the bolt tip (the contact) below the grasp centre along the bolt axis");
+    tilt_inertia_ = DeclarePositiveParameter("tilt_inertia", 5e-5, "kg*m^2",
+                                             "I: moment of inertia of the bolt's tilts about the "
+                                             "grasp centre");
+    tilt_tolerance_ = DeclarePositiveParameter("tilt_tolerance", 0.1, "rad",
+                                               "tilt at which the bolt wedges: the insertion stops",
+                                               std::numbers::pi / 2);
+  }
+
   DeclareVectorInputPort("position_command", 2);
   DeclareVectorInputPort("rotation_command", 1);
   DeclareVectorInputPort("force_command", 1);
@@ -80,7 +97,7 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
     environment_force_port_ = DeclareVectorInputPort("environment_force", 1).index();
     environment_wrench_port_ = DeclareVectorInputPort("environment_wrench", 6).index();
   }
-  DeclareContinuousState(6);
+  DeclareContinuousState(tilt_ ? 10 : 6);
   DeclareVectorOutputPort("position", 2, &BoltOnSurface::CalcPosition, DependsOn::NoInputs());
   DeclareVectorOutputPort("velocity", 2, &BoltOnSurface::CalcVelocity, DependsOn::NoInputs());
   DeclareVectorOutputPort("rotation", 1, &BoltOnSurface::CalcRotation, DependsOn::NoInputs());
@@ -92,6 +109,21 @@ BoltOnSurface::BoltOnSurface(const BoltOnSurfaceOptions& o)
     DeclareVectorOutputPort("force", 1, &BoltOnSurface::CalcForce,
                             hole_input_ ? DependsOn::Inputs({"force_command", "hole_position"})
                                         : DependsOn::Inputs({"force_command"}));
+  if (tilt_) {
+    DeclareVectorOutputPort("tilt", 2, &BoltOnSurface::CalcTilt, DependsOn::NoInputs());
+    DeclareVectorOutputPort("tip_position", 2, &BoltOnSurface::CalcTipPosition,
+                            DependsOn::NoInputs());
+  }
+}
+
+Eigen::Vector2d BoltOnSurface::ContactPoint(const Context& context) const {
+  const ConstVectorView s = context.get_continuous_state();
+  if (!tilt_) return Eigen::Vector2d(s[kX], s[kY]);
+  const double l = context.get_numeric_parameter_scalar(tip_offset_);
+  // R_x(theta_x) R_y(theta_y) (0, 0, L): the tip's lateral displacement by the tilt (see the
+  // header); (L theta_y, -L theta_x) for small angles, theta x (0, 0, L).
+  return Eigen::Vector2d(s[kX] + l * std::sin(s[kTiltY]),
+                         s[kY] - l * std::cos(s[kTiltY]) * std::sin(s[kTiltX]));
 }
 
 Eigen::Vector2d BoltOnSurface::Hole(const Context& context) const {
@@ -126,12 +158,17 @@ double BoltOnSurface::SurfaceForce(const Context& context) const {
   const double f_cmd = std::max(0.0, EvalVectorInput(context, InputPortIndex{2})[0]);
   const double engaged =
       SmoothStep(s[kDepth] / context.get_numeric_parameter_scalar(engagement_depth_));
-  return NormalContactForce(Contact(context, f_cmd), s[kX] - hole[0], s[kY] - hole[1],
+  const Eigen::Vector2d contact = ContactPoint(context);
+  return NormalContactForce(Contact(context, f_cmd), contact.x() - hole[0], contact.y() - hole[1],
                             s[kRotation]) *
          (1 - engaged);
 }
 
 void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdot) const {
+  if (tilt_) {
+    TiltDerivatives(context, xdot);
+    return;
+  }
   const auto param = [&context](ParameterIndex index) {
     return context.get_numeric_parameter_scalar(index);
   };
@@ -205,6 +242,83 @@ void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdo
   xdot[kRotation] =
       (kpsi * (psi_cmd - s[kRotation]) - param(groove_lock_stiffness_) * engaged * delta) /
       param(rotational_damping_);
+}
+
+void BoltOnSurface::TiltDerivatives(const Context& context, VectorView xdot) const {
+  const auto param = [&context](ParameterIndex index) {
+    return context.get_numeric_parameter_scalar(index);
+  };
+  const ConstVectorView s = context.get_continuous_state();
+  const ConstVectorView cmd = EvalVectorInput(context, InputPortIndex{0});
+  const double psi_cmd = EvalVectorInput(context, InputPortIndex{1})[0];
+  const double f_cmd = std::max(0.0, EvalVectorInput(context, InputPortIndex{2})[0]);
+  const ConstVectorView g = EvalVectorInput(context, InputPortIndex{3});
+  const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> k(g.data());
+  const double m = param(mass_), zeta = param(damping_ratio_), l = param(tip_offset_);
+  const double inertia = param(tilt_inertia_);
+  // The grasp centre's displacement from its commanded pose; z is not a state (see the header).
+  Eigen::Matrix<double, 6, 1> dx;
+  dx << s[kX] - cmd[0], s[kY] - cmd[1], 0, s[kTiltX], s[kTiltY], s[kRotation] - psi_cmd;
+  const Eigen::Matrix<double, 6, 1> restoring = -k * dx;
+
+  // The contact is at the tip: its position relative to the hole and its velocity.
+  const Eigen::Vector2d hole = Hole(context);
+  const HoleContactParameters p = Contact(context, f_cmd);
+  const Eigen::Vector2d rel = ContactPoint(context) - hole;
+  const Eigen::Vector2d v(s[kVx], s[kVy]);
+  const Eigen::Vector2d omega(s[kTiltRateX], s[kTiltRateY]);
+  // The tip's displacement's Jacobian in (theta_x, theta_y): its velocity J omega, and the
+  // generalised moments J' F of a tip force F (r x F = (-L F_y, L F_x) for small angles).
+  const double cx = std::cos(s[kTiltX]), sx = std::sin(s[kTiltX]);
+  const double cy = std::cos(s[kTiltY]), sy = std::sin(s[kTiltY]);
+  Eigen::Matrix2d jacobian;
+  jacobian << 0, l * cy, -l * cy * cx, l * sy * sx;
+  const Eigen::Vector2d v_tip = v + jacobian * omega;
+  const double r = rel.norm();
+  const double engaged = SmoothStep(s[kDepth] / param(engagement_depth_));
+  const double delta = GrooveMisalignment(s[kRotation], p.groove_angle, p.groove_count);
+  const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
+  const Wrench friction =
+      ContactWrench(normal * (1 - engaged), p.friction_coefficient, v_tip, p.slip_velocity);
+  const double r_edge = std::max(r, 0.5 * p.centring_tolerance);
+  const Eigen::Vector2d edge = -EdgeSlope(p.hole_radius, param(edge_depth_), r_edge) *
+                               (f_cmd - normal) * (1 - engaged) * rel / r_edge;
+  const Eigen::Vector2d wall = -param(wall_stiffness_) * engaged * rel;
+  const Eigen::Vector2d tip_force = friction.head<2>() + edge + wall;
+
+  const double centred = 1 - SmoothStep(r / p.centring_tolerance);
+  const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
+  const double tilt = std::hypot(s[kTiltX], s[kTiltY]);
+  const double upright = 1 - SmoothStep(tilt / param(tilt_tolerance_));
+  const double gate = upright * std::max(centred * aligned, engaged);
+
+  const auto damping = [zeta](double stiffness, double inertia_or_mass) {
+    return 2 * zeta * std::sqrt(std::max(0.0, stiffness) * inertia_or_mass);
+  };
+  xdot[kX] = v.x();
+  xdot[kY] = v.y();
+  xdot[kVx] = (restoring[0] - damping(k(0, 0), m) * v.x() + tip_force.x()) / m;
+  xdot[kVy] = (restoring[1] - damping(k(1, 1), m) * v.y() + tip_force.y()) / m;
+  xdot[kDepth] = s[kDepth] < param(hole_depth_) ? gate * f_cmd / param(insertion_damping_) : 0.0;
+  xdot[kRotation] =
+      (restoring[5] - param(groove_lock_stiffness_) * engaged * delta) / param(rotational_damping_);
+  const Eigen::Vector2d moment = jacobian.transpose() * tip_force;
+  xdot[kTiltX] = omega.x();
+  xdot[kTiltY] = omega.y();
+  xdot[kTiltRateX] = (restoring[3] - damping(k(3, 3), inertia) * omega.x() + moment.x()) / inertia;
+  xdot[kTiltRateY] = (restoring[4] - damping(k(4, 4), inertia) * omega.y() + moment.y()) / inertia;
+}
+
+void BoltOnSurface::CalcTilt(const Context& context, VectorView y) const {
+  const ConstVectorView s = context.get_continuous_state();
+  y[0] = s[kTiltX];
+  y[1] = s[kTiltY];
+}
+
+void BoltOnSurface::CalcTipPosition(const Context& context, VectorView y) const {
+  const Eigen::Vector2d tip = ContactPoint(context);
+  y[0] = tip.x();
+  y[1] = tip.y();
 }
 
 void BoltOnSurface::CalcPosition(const Context& context, VectorView y) const {

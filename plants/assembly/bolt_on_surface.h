@@ -36,6 +36,39 @@
 //        notion of depth).
 // The plant's outputs position, velocity and rotation stay state-only, so an environment with
 // direct feedthrough from them closes no algebraic loop.
+//
+// Tilt mode (BoltOnSurfaceOptions::tilt, issue 19; needs grasp_stiffness_input, not with
+// environment_force_input): the bolt also tilts about x and y, and the whole 6 x 6 grasp
+// stiffness acts. The state adds the tilts theta = (theta_x, theta_y) [rad] about the grasp
+// centre and their rates omega. Frame: StiffnessSubsystem's C
+// (ThreeFingerBoltGrasp): x, y across the bolt, z along its axis towards the tip, i.e. into the
+// hole -- so the tip is at r = (0, 0, +L) from the grasp centre, L = tip_offset (default 0.04 m,
+// StiffnessStrategySettings::compliance_centre_offset, the bolt tip of step 3's compliance
+// centre). (x, y) is the grasp centre. The stiffness acts on theta as on a small rotation
+// vector; the tip's geometry is that of R_x(theta_x) R_y(theta_y), so that it stays within L of
+// the grasp centre at large tilts (a linear tip offset let a tip caught on the edge tilt the bolt
+// by 10 rad in the closed loop):
+//   tip = (x + L sin theta_y, y - L cos theta_y sin theta_x),   v_tip = v + J omega,
+//   J = d(tip)/d(theta) = [0, L cos theta_y; -L cos theta_y cos theta_x, L sin theta_y sin
+//   theta_x]; for small angles tip = (x + L theta_y, y - L theta_x) = (x, y) + theta x r.
+//   dX = (x - x_cmd, y - y_cmd, 0, theta_x, theta_y, psi - psi_cmd),  W = -K dX (all 36 terms)
+//   m a = (W_x, W_y) - D v + F,      I omega' = (W_rx, W_ry) - D_r omega + J' F
+//   D_psi psi' = W_rz - groove_lock_stiffness e delta
+// F = f_friction + f_edge + f_wall as above, but all evaluated at the TIP (its position relative
+// to the hole, its velocity v_tip): the contact is at the tip, and J' F is its moment about the
+// grasp centre, r x F = (-L F_y, L F_x) for small angles. D = diag(2 zeta sqrt(K_ii m)) and
+// D_r = diag(2 zeta sqrt(K_rr I)) (r = rx, ry), as the existing D_i = 2 zeta sqrt(K_i m).
+// The axial row and column of K do not act: the depth stays the force-driven model above (the
+// hand presses with F_cmd along z; its axial deflection is not a state), so dz = 0 in dX and the
+// axial force is F_cmd. A tilted bolt wedges: a peg of diameter d tilted by theta fits a hole of
+// diameter D over an engaged length l only while theta < (D - d) / l, so
+//   gate = upright(theta) max(centred aligned, e),  upright = 1 - SmoothStep(|theta| /
+//   tilt_tolerance):
+// a tilt near tilt_tolerance slows the insertion and beyond it jams it, also once in. The
+// compliance centre (stiffness::ComplianceCentreHeight, z_c = K(0,4) / K(0,0) when only x and
+// theta_y couple) decides what a tip force does: the steady tilt under a tip force F_x is
+// theta_y = C(ry,ry) (L - z_c) F_x with C = K^-1 -- 0 with the centre at the tip, F_x L / K_ry
+// for a diagonal K (centre at the grasp).
 #pragma once
 
 #include "blocks/assembly/environment_contact_force.h"
@@ -56,6 +89,11 @@ struct BoltOnSurfaceOptions {
   /// surface's normal force and contact wrench (see the top of this file) instead of eq 20, and
   /// the parameter "drop_force_ratio" decides the drop into the hole.
   bool environment_force_input = false;
+  /// true: the bolt tilts about x and y under the whole 6 x 6 grasp stiffness, with the contact
+  /// at its tip (see the top of this file). Needs grasp_stiffness_input; not with
+  /// environment_force_input. Adds the state theta_x, theta_y, omega_x, omega_y, the output
+  /// "tilt" and the parameters "tip_offset", "tilt_inertia", "tilt_tolerance".
+  bool tilt = false;
 };
 
 /// Inputs: "position_command" (2) [m], "rotation_command" (1) [rad], "force_command" (1) [N]
@@ -79,6 +117,13 @@ struct BoltOnSurfaceOptions {
 /// environment_force_input not "edge_depth", "hole_radius", "friction_coefficient",
 /// "centring_tolerance", "alignment_tolerance", "slip_velocity" (the environment replaces
 /// eq 20; the groove's "groove_angle" and "groove_count" still set the groove lock once in).
+/// With tilt: output "tilt" (2) [rad] (theta_x, theta_y) and "tip_position" (2) [m] (state
+/// only; "position" stays the grasp centre, what the hand knows); parameters "tip_offset" L [m]
+/// (0, inf) 0.04 (StiffnessStrategySettings::compliance_centre_offset, the bolt tip);
+/// "tilt_inertia" I [kg*m^2] (0, inf) 5e-5 (the 0.1 kg "mass" as a rod pivoting at one end over
+/// L: m L^2 / 3 = 5.3e-5, rounded; a steel M10 x 60 bolt alone, 37 g, has 4e-5 about its end);
+/// "tilt_tolerance" [rad] (0, pi/2] 0.1 (the wedging angle (D - d) / l of plants/bullet's bolt,
+/// 1 mm diametral clearance, over l = 10 mm, half the default hole depth).
 class BoltOnSurface final : public LeafSystem {
  public:
   /// The default "edge_depth" h [m]: the default hole_radius, a quarter-circle edge profile
@@ -88,6 +133,8 @@ class BoltOnSurface final : public LeafSystem {
   explicit BoltOnSurface(const BoltOnSurfaceOptions& options = {});
 
   static constexpr int kX = 0, kY = 1, kVx = 2, kVy = 3, kDepth = 4, kRotation = 5;
+  /// Tilt mode's extra state (after the six above).
+  static constexpr int kTiltX = 6, kTiltY = 7, kTiltRateX = 8, kTiltRateY = 9;
 
  private:
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
@@ -99,8 +146,14 @@ class BoltOnSurface final : public LeafSystem {
   void CalcRotation(const Context& context, VectorView y) const;
   void CalcDepth(const Context& context, VectorView y) const;
   void CalcForce(const Context& context, VectorView y) const;
+  void CalcTilt(const Context& context, VectorView y) const;
+  void CalcTipPosition(const Context& context, VectorView y) const;
+  /// Where the contact is: the grasp centre without tilt, the tip with it.
+  Eigen::Vector2d ContactPoint(const Context& context) const;
+  void TiltDerivatives(const Context& context, VectorView derivatives) const;
 
-  bool grasp_input_, hole_input_, environment_input_;
+  bool grasp_input_, hole_input_, environment_input_, tilt_;
+  ParameterIndex tip_offset_, tilt_inertia_, tilt_tolerance_;
   InputPortIndex hole_port_, environment_force_port_, environment_wrench_port_;
   ParameterIndex drop_force_ratio_;
   ParameterIndex mass_, damping_ratio_, stiffness_, rotational_stiffness_, rotational_damping_,
