@@ -257,3 +257,37 @@ TEST_CASE("tilt needs the grasp stiffness input and refuses the environment inpu
   CHECK(plant.get_output_port("tilt").size() == 2);
   CHECK(plant.get_output_port("tip_position").size() == 2);
 }
+
+TEST_CASE("each tilt parameter changes the tilting bolt's run") {
+  // 20 ms of the bolt on the edge of a hole 2 mm along +x (the edge pushes the tip, which tilts
+  // it), centred over it after the push: each of tip_offset, tilt_inertia and tilt_tolerance
+  // doubled gives another state. tilt_tolerance acts through the drop: here the tip starts
+  // centred over the hole with the groove aligned and a tilt of 0.07 rad.
+  const auto run = [](const std::string& name, double factor) {
+    BoltOnSurfaceOptions o = TiltOptions();
+    o.hole_position = Eigen::Vector2d(2e-3, 0);
+    BoltOnSurface plant(o);
+    Simulator sim(plant, nullptr, Tight());
+    Context& c = sim.get_mutable_context();
+    c.FixInputPort(0, Vector(Eigen::Vector2d::Zero()));
+    c.FixInputPort(1, Vector::Constant(1, 0.0));
+    c.FixInputPort(2, Vector::Constant(1, 10.0));
+    c.FixInputPort(3, Rows(AboutPointOnAxis(500, 0.1, 0)));
+    if (!name.empty()) {
+      const ParameterIndex p = Param(plant, name);
+      c.SetNumericParameter(p, factor * c.get_numeric_parameter_scalar(p));
+    }
+    Vector x0 = Vector::Zero(10);
+    x0[BoltOnSurface::kTiltY] = 0.07;
+    x0[BoltOnSurface::kX] = 2e-3 - c.get_numeric_parameter_scalar(Param(plant, "tip_offset")) *
+                                       std::sin(0.07);  // the tip over the hole centre
+    c.SetContinuousState(x0);
+    sim.AdvanceTo(0.02);
+    return Vector(sim.get_context().get_continuous_state());
+  };
+  const Vector base = run("", 1);
+  for (const char* name : {"tip_offset", "tilt_inertia", "tilt_tolerance"}) {
+    INFO(name);
+    CHECK((run(name, 2) - base).norm() > 1e-9);
+  }
+}
