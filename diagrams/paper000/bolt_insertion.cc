@@ -446,9 +446,10 @@ StudyEntry FailureModesStudy() {
 // translation-rotation coupling, StiffnessDecoupling), where the hand realises it (16 mm along
 // the axis in step 3, StiffnessSubsystem's realised_grasp_stiffness, as registered) and at the
 // bolt tip (40 mm: the desired stiffness, which also differs in steps 1 and 2). One run each at
-// the default hole and at a near one (3 mm at 2 rad, as in bolt_insertion's test); nothing
-// tuned. Removing the coupling keeps K's diagonal, so it also changes the stiffness about the
-// compliance centre: the "tilt per tip force" figure says what each K does statically.
+// the default hole and at a near one (3 mm at 2 rad, as in bolt_insertion's test), and the
+// success rate over 20 spiral holes on the 20 mm disc; nothing tuned. Removing the coupling keeps
+// K's diagonal, so it also changes the stiffness about the compliance centre: the "tilt per tip
+// force" figure says what each K does statically.
 StudyEntry ComplianceCentreStudy() {
   StudyEntry study;
   study.name = "bolt_compliance_centre";
@@ -522,10 +523,27 @@ StudyEntry ComplianceCentreStudy() {
                                 " at " + FormatNumber(result.log.times.back()) + " s")});
         k.push_back({label + ": success", success ? 1.0 : 0.0, "1", "", "1: required depth"});
         k.push_back({label + ": peak tilt", peak, "rad", "", "max |theta| over the run"});
-        k.push_back({label + ": peak tilt in step 3", peak_step3, "rad", "",
-                     "step 3's compliance centre " +
-                         FormatNumber(1e3 * stiffness::ComplianceCentreHeight(k3)) + " mm"});
+        k.push_back(
+            {label + ": peak tilt in step 3", peak_step3, "rad", "",
+             "step 3's compliance centre " +
+                 FormatNumber(std::round(1e4 * stiffness::ComplianceCentreHeight(k3)) / 10 + 0.0) +
+                 " mm"});
       }
+      // Robustness: the same K over 20 spiral holes on the registered 20 mm disc (one run at a
+      // given hole can tip either way: see the study's notes).
+      constexpr int kSpiralHoles = 20;
+      const std::vector<double> times = InsertionTimes(
+          prepared, kSpiralHoles, 40.0, [](int i) { return SpiralHole(i, kSpiralHoles, 0.02); });
+      const int inserted = CountInserted(times);
+      double total_time = 0;
+      for (double t : times)
+        if (!std::isnan(t)) total_time += t;
+      k.push_back({c.label + ": success rate over 20 holes",
+                   static_cast<double>(inserted) / kSpiralHoles, "1", "",
+                   std::to_string(inserted) + " of " + std::to_string(kSpiralHoles) +
+                       " spiral holes within 20 mm"});
+      k.push_back({c.label + ": mean time to insertion over 20 holes",
+                   inserted ? total_time / inserted : -1, "s", "", "of the inserted ones"});
       // The static tilt about y per newton along x at the tip (0, 0, L): (K^-1 (1, 0, 0, 0, L,
       // 0))_ry = C(ry,x) + L C(ry,ry) = C(ry,ry) (L - z_c) -- what step 3's K lets a tip force do.
       const double l = 0.04;  // BoltOnSurface's default tip_offset

@@ -127,8 +127,8 @@ TEST_CASE("bolt_compliance_centre is a paper 000 study reporting time, success a
   CHECK(it->paper == "000");
   const std::vector<KeyFigure> figures = it->run();
   // 3 compliance centres x 2 holes x (time, success, peak tilt, peak tilt in step 3), and the
-  // static tilt per tip force of each centre's step-3 K.
-  REQUIRE(figures.size() == 3 * (2 * 4 + 1));
+  // success rate and mean time over 20 holes and the static tilt per tip force of each centre.
+  REQUIRE(figures.size() == 3 * (2 * 4 + 3));
   for (const KeyFigure& f : figures) {
     INFO(f.name);
     CHECK(f.name.find("run failed") == std::string::npos);
