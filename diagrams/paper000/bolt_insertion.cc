@@ -538,10 +538,17 @@ StudyEntry ComplianceCentreStudy() {
       double total_time = 0;
       for (double t : times)
         if (!std::isnan(t)) total_time += t;
+      // The claim is the registered hand's (realised K): Fig 6's insertion, once the bolt can
+      // tilt, over every hole of the disc as the Monte Carlo study asks of the untilting bolt.
+      const bool registered = c.source == GraspStiffnessSource::kRealised;
       k.push_back({c.label + ": success rate over 20 holes",
                    static_cast<double>(inserted) / kSpiralHoles, "1", "",
                    std::to_string(inserted) + " of " + std::to_string(kSpiralHoles) +
-                       " spiral holes within 20 mm"});
+                       " spiral holes within 20 mm",
+                   registered ? "Fig 6 with the bolt free to tilt: the hand's realised stiffness "
+                                "inserts it (every hole within 20 mm)"
+                              : "",
+                   registered ? Verdict(inserted == kSpiralHoles) : ClaimVerdict::kNone});
       k.push_back({c.label + ": mean time to insertion over 20 holes",
                    inserted ? total_time / inserted : -1, "s", "", "of the inserted ones"});
       // The static tilt about y per newton along x at the tip (0, 0, L): (K^-1 (1, 0, 0, 0, L,

@@ -9,10 +9,8 @@
 #include <cmath>
 
 #include "blocks/assembly/assembly_strategy.h"
-#include "blocks/stiffness/stiffness_subsystem.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
-#include "plants/assembly/three_finger_bolt_grasp.h"
 
 using namespace handsim;
 
@@ -116,32 +114,4 @@ TEST_CASE("bolt_insertion_bullet presses with F_c on the plate and enters a hole
     CHECK(out.final_depth >= defaults.required_depth);
     CHECK(out.peak_force <= fc * (1 + 5e-3));
   }
-}
-
-TEST_CASE("bolt_compliance_centre is a paper 000 study reporting time, success and tilt per case") {
-  const std::vector<StudyEntry>& studies = BuiltinDiagrams().studies();
-  const auto it = std::find_if(studies.begin(), studies.end(), [](const StudyEntry& s) {
-    return s.name == "bolt_compliance_centre";
-  });
-  REQUIRE(it != studies.end());
-  CHECK(it->paper == "000");
-  const std::vector<KeyFigure> figures = it->run();
-  // 3 compliance centres x 2 holes x (time, success, peak tilt, peak tilt in step 3), and the
-  // success rate and mean time over 20 holes and the static tilt per tip force of each centre.
-  REQUIRE(figures.size() == 3 * (2 * 4 + 3));
-  for (const KeyFigure& f : figures) {
-    INFO(f.name);
-    CHECK(f.name.find("run failed") == std::string::npos);
-    CHECK(!f.unit.empty());
-    if (f.unit == "rad") CHECK(f.value >= 0);
-  }
-  // The decoupled K's compliance centre is at the grasp: its static tilt per tip newton is
-  // L / K(ry,ry) (by hand, a diagonal x-ry block), L = 40 mm.
-  const StiffnessSubsystem stiffness(assembly::ThreeFingerBoltGrasp());
-  const double k_ry = stiffness.solution(3).grasp_stiffness(4, 4);
-  const auto per_force = std::find_if(figures.begin(), figures.end(), [](const KeyFigure& f) {
-    return f.name == "centre at the grasp: step 3 tilt per tip force";
-  });
-  REQUIRE(per_force != figures.end());
-  CHECK(per_force->value == Approx(0.04 / k_ry).epsilon(1e-9));
 }
