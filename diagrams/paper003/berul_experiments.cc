@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -156,6 +157,17 @@ double PredictedStaticForce(const FingerLoopOptions& o) {
     (mismatch > 0 ? lo : hi) = delta;
   }
   return ContactForce(p, 0.5 * (lo + hi), 0);
+}
+
+// The same balance solved for the gain: the G_f [m/(N*s^2), f_s in N] at which the reference
+// model rests pressing with `force` [N] > 0, K_i (R + pad - delta(F) - r_d) / F. Below it the
+// finger presses harder. The tuner lowers G_f only while f_s > F_L1 and freezes it when f_s
+// passes F_L2, so, quasi-statically, tuning can begin only from a start below
+// StaticGainAtForce(F_L1), and it ends at StaticGainAtForce(F_L2) whatever the start.
+double StaticGainAtForce(const FingerLoopOptions& o, double force) {
+  const GraspedObjectParameters& p = *o.object;
+  const double r_d = InitialRadius(o) - o.demand.depth;
+  return o.gains.K_i * (p.radius + p.pad_radius - StaticPenetration(p, force) - r_d) / force;
 }
 
 void RegisterIsmcFinger(DiagramRegistry* registry) {
@@ -559,6 +571,85 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(starts);
+
+  // Issue 19: what the tuner converges to. Quasi-statically (s = 0, the finger at rest on the
+  // object) the force at a given G_f is eq 19's balance, so tuning starts only from below
+  // G_f(F_L1) and freezes at G_f(F_L2) (StaticGainAtForce): the tuned value is set by K_i, the
+  // demand's depth in the object, the object's compliance and F_L2, not by the start. One start
+  // for every case and finger, derived from that bound and not from the tables: 0.9 of the
+  // smallest G_f(F_L1) (so that every finger's static force exceeds F_L1 by about 10 %), run for
+  // the paper's 40 s of tuning (section 5.4).
+  StudyEntry fixed_point;
+  fixed_point.name = "gf_tuner_fixed_point";
+  fixed_point.paper = "003";
+  fixed_point.description =
+      "The four tuned grasps from one start, 0.9 of the largest G_f at which every finger's "
+      "static force still reaches F_L1, for 40 s: the tuned G_f per finger against the "
+      "quasi-static fixed point K_i (d - delta(F_L2)) / F_L2 (eq 19 at rest) and the tables";
+  fixed_point.run = [] {
+    double start = kInfinity;
+    for (const GraspCase& c : kGraspCases)
+      for (const FingerLoopOptions& o : GraspLoops(c))
+        start = std::min(start, StaticGainAtForce(o, o.tuner->F_L1));
+    start *= 0.9;
+    std::vector<KeyFigure> k;
+    k.push_back({"start G_f (paper units), every case and finger", PaperUnitsGf(start), "m/(V*s^2)",
+                 "not given (\"significantly large\")",
+                 "0.9 x the smallest K_i (d - delta(F_L1)) / F_L1 over the cases and fingers"});
+    for (const GraspCase& c : kGraspCases) {
+      const std::vector<FingerLoopOptions> loops = GraspLoops(c);
+      const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
+      RunRequest request = prepared.DefaultRequest();
+      request.t_final = 40.0;
+      for (BerulDigit d : kDigits)
+        request.parameters.push_back(
+            {std::string(DigitName(d)) + ".tuner.initial_G_f", Matrix::Constant(1, 1, start)});
+      const RunResult result = prepared.Run(request);
+      if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+      // The reference model resting on the object is a mass 1 / G_f on the springs K_i / G_f and
+      // the contact's k_c = n F / delta(F) (the static law's slope), damped by K_s / G_f: it rings
+      // at sqrt(K_i + G_f k_c) with damping ratio K_s / (2 sqrt(K_i + G_f k_c)), and the finger
+      // must follow that to keep its contact closed.
+      {
+        const FingerLoopOptions& o = loops.front();
+        const double f1 = o.tuner->F_L1;
+        const double k_c = o.object->exponent * f1 / StaticPenetration(*o.object, f1);
+        const double omega = std::sqrt(o.gains.K_i + start * k_c);
+        k.push_back({std::string(c.name) + ": the reference model's contact frequency at the start",
+                     omega / (2 * std::numbers::pi), "Hz", "",
+                     "sqrt(K_i + G_f k_c) / 2 pi at F_L1 (k_c " + Fixed(k_c, 0) +
+                         " N/m), damping ratio " + Fixed(o.gains.K_s / (2 * omega), 3)});
+      }
+      int at_fixed_point = 0;
+      for (int i = 0; i < 3; ++i) {
+        const std::string p = DigitName(kDigits[i]);
+        const FingerLoopOptions& o = loops[static_cast<std::size_t>(i)];
+        const double expected = StaticGainAtForce(o, o.tuner->F_L2);
+        const double tuned = FinalValue(LoggedSignal(result.log, p + ".G_f"));
+        const std::vector<double> f = result.log.Column(p + ".f_s");
+        int losses = 0;
+        bool touched = false;
+        for (std::size_t j = 1; j < f.size(); ++j) {
+          touched = touched || f[j] > 0;
+          if (touched && f[j - 1] > 0 && f[j] == 0) ++losses;
+        }
+        if (std::abs(tuned / expected - 1) <= 0.1) ++at_fixed_point;
+        k.push_back({std::string(c.name) + ", " + p + ": tuned G_f (paper units)",
+                     PaperUnitsGf(tuned), "m/(V*s^2)", Fixed(c.paper_G_f[i]) + " (" + c.table + ")",
+                     "fixed point " + Fixed(PaperUnitsGf(expected)) + " (tuned / fixed point " +
+                         Fixed(tuned / expected) + "); " + std::to_string(losses) +
+                         " contact losses after the first touch"});
+      }
+      k.push_back({std::string(c.name) + ": fingers within 10 % of the fixed point",
+                   static_cast<double>(at_fixed_point), "1", "3", "",
+                   "Section 4.2: from a large G_f the tuner settles where the force reaches F_L2 "
+                   "(" +
+                       std::string(c.name) + ")",
+                   Verdict(at_fixed_point == 3)});
+    }
+    return k;
+  };
+  registry->AddStudy(fixed_point);
 
   // Issue 19: case 2 with the paper's values that berul_case2_posture does not use (its K_dp and
   // the thumb's phi; the comment at Case2Loops says why), one at a time and together. A run that

@@ -231,3 +231,35 @@ TEST_CASE("every paper-003 diagram builds and its figures name logged signals") 
   CHECK(count >= 9);
   CHECK(BuiltinDiagrams().studies().size() >= 2);
 }
+
+// Section 4.2's tuner from a large start on the balloon, 40 s (the paper's tuning phase): it
+// settles where eq 19's reference model, at rest on the object, presses with F_L2 -- K_i (r - r_d)
+// = G_f F with r = R + pad - delta(F) -- written out here for the balloon's linear law
+// (k = 100 N/m): delta(F) = F / k, the demand 20 mm inside the surface, K_i = 18 1/s^2:
+//   G_f* = 18 (0.020 - 0.0866 / 100) / 0.0866 = 3.977 m/(N*s^2)  (17.22 in the paper's units).
+// The start is 0.9 of the largest at which the static force still reaches F_L1 = 0.02165 N on
+// the softest object, 0.9 * 18 (0.020 - 0.02165 / 100) / 0.02165 = 14.80 (64.1 paper units):
+// the tuner must lower G_f 3.7-fold by itself.
+TEST_CASE("the tuner from a large start settles at eq 19's quasi-static fixed point (balloon)") {
+  const double k = 100, depth = 0.020, K_i = 18, F_L1 = 0.02165, F_L2 = 0.0866;
+  const double start = 0.9 * K_i * (depth - F_L1 / k) / F_L1;
+  const double fixed_point = K_i * (depth - F_L2 / k) / F_L2;
+  const PreparedDiagram prepared(BuiltinDiagrams().Find("berul_grasp_balloon"));
+  RunRequest request = prepared.DefaultRequest();
+  request.t_final = 40;
+  for (const std::string d : kGraspDigits)
+    request.parameters.push_back({d + ".tuner.initial_G_f", Matrix::Constant(1, 1, start)});
+  const GraspRun run{prepared.Run(request)};
+  REQUIRE(run.result.ok);
+  for (const std::string d : kGraspDigits) {
+    INFO(d);
+    CHECK(run.Parameter(d + ".object.stiffness") == k);
+    CHECK(run.Parameter(d + ".reference_model.K_i") == K_i);
+    CHECK(run.Parameter(d + ".tuner.F_L2") == Approx(F_L2));
+    // The demand's stroke: the 4 mm gap to the surface, then the depth inside it.
+    CHECK(run.Parameter(d + ".demand.start") - run.Parameter(d + ".demand.end") ==
+          Approx(0.004 + depth));
+    CHECK(run.Final(d + ".G_f") == Approx(fixed_point).epsilon(0.01));
+    CHECK(run.Final(d + ".f_s") == Approx(F_L2).epsilon(0.02));
+  }
+}
