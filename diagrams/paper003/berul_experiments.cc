@@ -423,6 +423,18 @@ std::vector<FingerLoopOptions> GraspLoops(const GraspCase& c) {
   return loops;
 }
 
+// How often a fingertip's sensed force fell from above 0 to 0 after its first touch: its
+// bounces, one count per loss of contact.
+int ContactLossesAfterTouch(const std::vector<double>& f_s) {
+  int losses = 0;
+  bool touched = false;
+  for (std::size_t j = 1; j < f_s.size(); ++j) {
+    touched = touched || f_s[j] > 0;
+    if (touched && f_s[j - 1] > 0 && f_s[j] == 0) ++losses;
+  }
+  return losses;
+}
+
 // The tuned G_f in the paper's units (f_s in V, r in m).
 double PaperUnitsGf(double G_f_si) { return G_f_si * kNewtonsPerVolt; }
 
@@ -544,12 +556,7 @@ void RegisterStudies(DiagramRegistry* registry) {
           const std::string p = DigitName(kDigits[i]);
           const std::vector<double> g = result.log.Column(p + ".G_f");
           const std::vector<double> f = result.log.Column(p + ".f_s");
-          int losses = 0;
-          bool touched = false;
-          for (std::size_t j = 1; j < f.size(); ++j) {
-            touched = touched || f[j] > 0;
-            if (touched && f[j - 1] > 0 && f[j] == 0) ++losses;
-          }
+          const int losses = ContactLossesAfterTouch(f);
           const bool tuned = g.back() < g.front();
           k.push_back({std::string(c.name) + ", " + p + ", start " + Fixed(start_paper, 1) +
                            ": tuned G_f (paper units)",
@@ -627,12 +634,7 @@ void RegisterStudies(DiagramRegistry* registry) {
         const double expected = StaticGainAtForce(o, o.tuner->F_L2);
         const double tuned = FinalValue(LoggedSignal(result.log, p + ".G_f"));
         const std::vector<double> f = result.log.Column(p + ".f_s");
-        int losses = 0;
-        bool touched = false;
-        for (std::size_t j = 1; j < f.size(); ++j) {
-          touched = touched || f[j] > 0;
-          if (touched && f[j - 1] > 0 && f[j] == 0) ++losses;
-        }
+        const int losses = ContactLossesAfterTouch(f);
         if (std::abs(tuned / expected - 1) <= 0.1) ++at_fixed_point;
         k.push_back({std::string(c.name) + ", " + p + ": tuned G_f (paper units)",
                      PaperUnitsGf(tuned), "m/(V*s^2)", Fixed(c.paper_G_f[i]) + " (" + c.table + ")",
