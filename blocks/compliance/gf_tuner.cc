@@ -36,6 +36,11 @@ GfTuner::GfTuner(const GfTunerSettings& s) : period_(s.period), n_(s.samples_abo
                       1,       "factor applied to G_f at each sample while tuning"};
   decay.min_exclusive = true;
   decay_ = DeclareNumericParameter(std::move(decay));
+  HANDSIM_THROW_UNLESS(s.tuning_end >= 0, *this,
+                       "tuning_end must be >= 0 s, not " + FormatNumber(s.tuning_end));
+  if (std::isfinite(s.tuning_end))
+    tuning_end_ = DeclareNumericParameter("tuning_end", s.tuning_end, "s", 0, kInfinity,
+                                          "end of the tuning phase: G_f frozen from then on");
   DeclareVectorInputPort("f_s", 1);
   DeclareDiscreteState(Eigen::Vector3d(s.initial_G_f, 0, 0));
   DeclareVectorOutputPort("G_f", 1, &GfTuner::CalcGf, DependsOn::NoInputs().Sampled());
@@ -56,6 +61,11 @@ void GfTuner::Update(const Context& context, DiscreteValues* next) const {
   VectorView n = next->get_mutable_vector();
   n = x;
   if (x[kFrozenState] != 0) return;
+  if (tuning_end_.is_valid() &&
+      context.get_time() >= context.get_numeric_parameter_scalar(tuning_end_)) {
+    n[kFrozenState] = 1;
+    return;
+  }
   const double f = EvalVectorInput(context, InputPortIndex{0})[0];
   if (f > context.get_numeric_parameter_scalar(f_l2_)) {
     n[kFrozenState] = 1;

@@ -435,6 +435,11 @@ int ContactLossesAfterTouch(const std::vector<double>& f_s) {
   return losses;
 }
 
+// One "significantly large" start for every grasp case and finger (section 4.2, step 1), from
+// the tuner's own bound and not from the tables: 0.9 of the smallest StaticGainAtForce(F_L1), so
+// that every finger's static force exceeds F_L1 by about 10 % and the tuning can begin.
+double LargeTunerStart();
+
 // The tuned G_f in the paper's units (f_s in V, r in m).
 double PaperUnitsGf(double G_f_si) { return G_f_si * kNewtonsPerVolt; }
 
@@ -594,11 +599,7 @@ void RegisterStudies(DiagramRegistry* registry) {
       "static force still reaches F_L1, for 40 s: the tuned G_f per finger against the "
       "quasi-static fixed point K_i (d - delta(F_L2)) / F_L2 (eq 19 at rest) and the tables";
   fixed_point.run = [] {
-    double start = kInfinity;
-    for (const GraspCase& c : kGraspCases)
-      for (const FingerLoopOptions& o : GraspLoops(c))
-        start = std::min(start, StaticGainAtForce(o, o.tuner->F_L1));
-    start *= 0.9;
+    const double start = LargeTunerStart();
     std::vector<KeyFigure> k;
     k.push_back({"start G_f (paper units), every case and finger", PaperUnitsGf(start), "m/(V*s^2)",
                  "not given (\"significantly large\")",
@@ -652,6 +653,80 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(fixed_point);
+
+  // Issue 19: section 5.4's whole protocol (Figs 11-12) from the large start: tuning for 40 s,
+  // the fingers open from 40 s and close again from 60 s with G_f fixed at its tuned value. With
+  // a fixed G_f the re-grasp must press with what eq 19 at rest gives for that G_f
+  // (PredictedStaticForce, solved independently of the run): "the suggested technique to capture
+  // an appropriate G_f is reliable since it can be repeated".
+  StudyEntry protocol;
+  protocol.name = "berul_tuning_protocol";
+  protocol.paper = "003";
+  protocol.description =
+      "Section 5.4's protocol (Figs 11-12) for the four grasps from the large start of "
+      "gf_tuner_fixed_point: tuning for 40 s, the fingers open at 40 s and close again at 60 s "
+      "with G_f fixed; per finger the tuned G_f and the re-grasp's force against eq 19 at rest";
+  protocol.run = [] {
+    const double start = LargeTunerStart();
+    constexpr double kTuningEnd = 40, kReclose = 60, kEnd = 80;  // [s], section 5.4
+    std::vector<KeyFigure> k;
+    for (const GraspCase& c : kGraspCases) {
+      std::vector<FingerLoopOptions> loops = GraspLoops(c);
+      for (FingerLoopOptions& o : loops) {
+        o.tuner->initial_G_f = start;
+        o.tuner->tuning_end = kTuningEnd;
+        o.demand.reopen_time = kTuningEnd;
+        o.demand.reclose_time = kReclose;
+      }
+      DiagramEntry e = LoopEntry(std::string(c.name) + "_protocol", "", kEnd,
+                                 [loops, &c] { return BuildHand(loops, c.name); });
+      e.log_period = 5e-3;
+      const PreparedDiagram prepared(e);
+      const RunResult result = prepared.Run(prepared.DefaultRequest());
+      if (!result.ok) throw SimulationError(e.name + ": " + result.error);
+      int repeated = 0;
+      for (int i = 0; i < 3; ++i) {
+        const std::string p = DigitName(kDigits[i]);
+        const double tuned = FinalValue(LoggedSignal(result.log, p + ".G_f"));
+        FingerLoopOptions fixed = loops[static_cast<std::size_t>(i)];
+        fixed.gains.G_f = tuned;
+        const double predicted = PredictedStaticForce(fixed);
+        // The re-grasp: the mean and the least force over its last 5 s, and its losses of
+        // contact after 60 s.
+        const std::vector<double> f = result.log.Column(p + ".f_s");
+        double sum = 0, least = kInfinity;
+        int rows = 0;
+        std::vector<double> after;
+        for (int r = 0; r < result.log.rows(); ++r) {
+          const double value = f[static_cast<std::size_t>(r)];
+          if (result.log.times[r] >= kEnd - 5) sum += value, least = std::min(least, value), ++rows;
+          if (result.log.times[r] >= kReclose) after.push_back(value);
+        }
+        const double regrasp = rows ? sum / rows : 0;
+        const int losses = ContactLossesAfterTouch(after);
+        // Repeated: settled in contact at eq 19's force (a bounce at the touch is allowed).
+        if (std::abs(regrasp / predicted - 1) <= 0.1 && least > 0) ++repeated;
+        k.push_back({std::string(c.name) + ", " + p + ": tuned G_f (paper units)",
+                     PaperUnitsGf(tuned), "m/(V*s^2)", Fixed(c.paper_G_f[i]) + " (" + c.table + ")",
+                     "frozen at 40 s"});
+        k.push_back({std::string(c.name) + ", " + p + ": re-grasp force with G_f fixed (75-80 s)",
+                     regrasp, "N", "",
+                     "eq 19 at rest for the tuned G_f: " + Fixed(predicted, 4) + " N; F_L2 " +
+                         Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N; " +
+                         std::to_string(losses) + " contact losses after 60 s"});
+      }
+      k.push_back({std::string(c.name) + ": fingers whose re-grasp repeats the tuned grasp",
+                   static_cast<double>(repeated), "1", "3",
+                   "mean force over 75-80 s within 10 % of eq 19's for the fixed G_f, in contact "
+                   "throughout",
+                   "Section 5.4: the tuned G_f gives the same grasp again after the fingers "
+                   "open (" +
+                       std::string(c.name) + ")",
+                   Verdict(repeated == 3)});
+    }
+    return k;
+  };
+  registry->AddStudy(protocol);
 
   // Issue 19: case 2 with the paper's values that berul_case2_posture does not use (its K_dp and
   // the thumb's phi; the comment at Case2Loops says why), one at a time and together. A run that
@@ -737,6 +812,14 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(robust);
+}
+
+double LargeTunerStart() {
+  double start = kInfinity;
+  for (const GraspCase& c : kGraspCases)
+    for (const FingerLoopOptions& o : GraspLoops(c))
+      start = std::min(start, StaticGainAtForce(o, o.tuner->F_L1));
+  return 0.9 * start;
 }
 
 }  // namespace

@@ -4,11 +4,13 @@
 #include <numbers>
 
 #include "blocks/compliance/task_space_model_evaluator.h"
+#include "blocks/math/demux.h"
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
 #include "blocks/sources/constant.h"
 #include "blocks/sources/signal_generator.h"
 #include "blocks/sources/smooth_ramp.h"
+#include "framework/check.h"
 #include "framework/diagram_builder.h"
 #include "plants/berul/pressure_sensor.h"
 #include "plants/berul/task_space_models.h"
@@ -183,7 +185,34 @@ struct DemandPorts {
 DemandPorts AddDemand(DiagramBuilder& b, const DemandProfile& demand, double r0) {
   DemandPorts out;
   out.moving = demand.close_amplitude != 0 || demand.approach_time > 0;
-  if (demand.close_amplitude == 0 && out.moving) {
+  if (demand.close_amplitude == 0 && out.moving && demand.reopen_time > 0) {
+    // Close, open and close again: three half-cosine ramps of the same stroke, summed with
+    // their derivatives.
+    if (!(demand.reclose_time > demand.reopen_time + demand.approach_time))
+      throw DiagramError("DemandProfile: reclose_time must come after the reopening ends (" +
+                         FormatNumber(demand.reopen_time + demand.approach_time) + " s)");
+    SmoothRampOptions ramp;
+    ramp.start = r0;
+    ramp.end = r0 - demand.depth;
+    ramp.duration = demand.approach_time;
+    auto* close = b.AddNamedSystem<SmoothRamp>("demand", ramp, "m");
+    ramp.start = 0;
+    ramp.end = demand.depth;
+    ramp.start_time = demand.reopen_time;
+    auto* open = b.AddNamedSystem<SmoothRamp>("demand_open", ramp, "m");
+    ramp.end = -demand.depth;
+    ramp.start_time = demand.reclose_time;
+    auto* reclose = b.AddNamedSystem<SmoothRamp>("demand_reclose", ramp, "m");
+    auto* sum = b.AddNamedSystem<Sum>("demand_sum", "+++", 3);
+    b.Connect(close->get_output_port("trajectory"), sum->get_input_port(0));
+    b.Connect(open->get_output_port("trajectory"), sum->get_input_port(1));
+    b.Connect(reclose->get_output_port("trajectory"), sum->get_input_port(2));
+    auto* split = b.AddNamedSystem<Demux>("demand_split", std::vector<int>{1, 1, 1});
+    b.Connect(sum->get_output_port(0), split->get_input_port(0));
+    out.r_d = &split->get_output_port(0);
+    out.r_d_dot = &split->get_output_port(1);
+    out.r_d_ddot = &split->get_output_port(2);
+  } else if (demand.close_amplitude == 0 && out.moving) {
     SmoothRampOptions ramp;
     ramp.start = r0;
     ramp.end = r0 - demand.depth;

@@ -36,6 +36,11 @@ struct DemandProfile {
   /// cos(2 pi f t)) / 2, a smooth close and open starting at rest. 0: none.
   double close_amplitude = 0;    ///< [m]
   double close_frequency = 0.2;  ///< f [Hz]
+  /// Section 5.4's protocol (with approach_time > 0): the finger opens back to r(0) from this
+  /// time [s] along the same half-cosine of approach_time, and closes again from reclose_time
+  /// (> reopen_time + approach_time). 0: no reopening.
+  double reopen_time = 0;
+  double reclose_time = 0;  ///< [s]
 };
 
 /// Short calibrated pushes on the fingertip (case 1): a pulse train of force along +r (out of the

@@ -301,6 +301,30 @@ TEST_CASE("on the same rising force a higher F_L2 freezes a lower G_f, decay^n o
   CHECK(high[101].second == 1.0);
 }
 
+TEST_CASE("the tuning phase ends at tuning_end: G_f frozen from that sample on, whatever f_s") {
+  GfTunerSettings s;
+  s.initial_G_f = 16;
+  s.F_L1 = 1;
+  s.F_L2 = 5;
+  s.samples_above_F_L1 = 1;
+  s.decay = 0.5;
+  s.tuning_end = 3.5e-3;  // between the samples at 3 and 4 ms
+  // Above F_L1 throughout: G_f halves at samples 0, 1, 2, 3 (16 -> 1), then the phase is over.
+  const std::vector<double> f(8, 2.0);
+  const auto out = RunTuner(s, f);
+  const std::vector<double> g{8, 4, 2, 1, 1, 1, 1, 1};
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    INFO("sample " << k);
+    CHECK(out[k].first == g[k]);
+    CHECK(out[k].second == (k >= 4 ? 1.0 : 0.0));
+  }
+  // Declared as a parameter only when finite: the default tuner has none.
+  CHECK_NOTHROW(GfTuner(s).GetParameterIndex("tuning_end"));
+  CHECK_THROWS(GfTuner().GetParameterIndex("tuning_end"));
+  s.tuning_end = -1;
+  CHECK_THROWS_WITH(GfTuner(s), Catch::Contains("tuning_end must be >= 0 s"));
+}
+
 TEST_CASE("the tuner starts from its initial_G_f parameter and refuses inconsistent settings") {
   GfTuner tuner;
   Simulator sim(tuner);

@@ -263,3 +263,54 @@ TEST_CASE("the tuner from a large start settles at eq 19's quasi-static fixed po
     CHECK(run.Final(d + ".f_s") == Approx(F_L2).epsilon(0.02));
   }
 }
+
+// Section 5.4's protocol demand (DemandProfile::reopen_time): closed by approach_time, open again
+// (back at r(0)) approach_time after reopen_time, closed again from reclose_time, with the
+// half-cosine's speed pi stroke / (2 T) at each ramp's middle.
+TEST_CASE("the protocol's demand closes, opens at reopen_time and closes again at reclose_time") {
+  FingerLoopOptions o = DefaultFingerLoopOptions(BerulDigit::kRing);
+  o.object = BalloonParameters();
+  o.demand.depth = 0.024;
+  o.demand.approach_time = 8;
+  o.demand.reopen_time = 40;
+  o.demand.reclose_time = 60;
+  const double r0 = InitialRadius(o);
+  auto loop = BuildFingerLoop(o, "ring");
+  SimulatorConfig config;  // as the registered loops run
+  config.integrator = "rk4";
+  config.fixed_step = 1e-3;
+  Simulator sim(*loop, nullptr, config);
+  auto r_d = [&](double t) {
+    sim.AdvanceTo(t);
+    return loop->get_output_port("r_d").Eval(sim.get_context())[0];
+  };
+  CHECK(r_d(20) == Approx(r0 - 0.024).margin(1e-12));
+  CHECK(r_d(44) == Approx(r0 - 0.012).margin(1e-12));  // half way open
+  CHECK(r_d(55) == Approx(r0).margin(1e-12));
+  CHECK(r_d(64) == Approx(r0 - 0.012).margin(1e-12));
+  CHECK(r_d(75) == Approx(r0 - 0.024).margin(1e-12));
+  o.demand.reclose_time = 45;  // before the opening has ended
+  CHECK_THROWS_WITH(BuildFingerLoop(o, "ring"), Catch::Contains("reclose_time must come after"));
+}
+
+// The whole protocol on the balloon (study berul_tuning_protocol): the tuner from the large start
+// reaches the fixed point where the static force is F_L2 = 0.0866 N (the test above), so the
+// re-grasp with G_f fixed must press with F_L2 again -- for each finger.
+TEST_CASE("berul_tuning_protocol: on the balloon the re-grasp with the fixed G_f presses F_L2") {
+  const std::vector<StudyEntry>& studies = BuiltinDiagrams().studies();
+  const auto study = std::find_if(studies.begin(), studies.end(), [](const StudyEntry& s) {
+    return s.name == "berul_tuning_protocol";
+  });
+  REQUIRE(study != studies.end());
+  const std::vector<KeyFigure> figures = study->run();
+  int found = 0;
+  for (const KeyFigure& f : figures) {
+    if (f.name.rfind("berul_grasp_balloon, ", 0) != 0 ||
+        f.name.find("re-grasp force") == std::string::npos)
+      continue;
+    INFO(f.name << ": " << f.value << " N");
+    CHECK(f.value == Approx(0.02 * kNewtonsPerVolt).epsilon(0.01));
+    ++found;
+  }
+  CHECK(found == 3);
+}
