@@ -76,6 +76,29 @@ std::string ClaimTable(const std::vector<ClaimRow>& claims) {
   return html.str();
 }
 
+// How many of a paper's claims hold, do not hold and cannot be reproduced.
+struct ClaimCounts {
+  int holds = 0, does_not_hold = 0, not_reproducible = 0;
+};
+
+ClaimCounts CountClaims(const std::vector<ClaimRow>& claims) {
+  ClaimCounts n;
+  for (const ClaimRow& c : claims) {
+    if (c.figure.verdict == ClaimVerdict::kHolds) ++n.holds;
+    if (c.figure.verdict == ClaimVerdict::kDoesNotHold) ++n.does_not_hold;
+    if (c.figure.verdict == ClaimVerdict::kNotReproducible) ++n.not_reproducible;
+  }
+  return n;
+}
+
+// "4 hold, 2 do not hold, 1 not reproducible".
+std::string CountsText(const ClaimCounts& n) {
+  return std::to_string(n.holds) + (n.holds == 1 ? " holds, " : " hold, ") +
+         std::to_string(n.does_not_hold) +
+         (n.does_not_hold == 1 ? " does not hold, " : " do not hold, ") +
+         std::to_string(n.not_reproducible) + " not reproducible";
+}
+
 void CollectClaims(const std::vector<KeyFigure>& figures, const std::string& source,
                    std::vector<ClaimRow>* claims) {
   for (const KeyFigure& k : figures)
@@ -200,6 +223,7 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
 
   bool all_ok = true;
   std::ostringstream body;
+  std::vector<std::pair<std::string, ClaimCounts>> summary;  // per paper with claims
   // On a terminal, which entry of how many is running (a study may take minutes).
   const std::size_t total = entries.size() + studies.size();
   std::size_t started = 0;
@@ -227,8 +251,22 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
       section << RunStudy(*s, &ok, &claims, out, err);
       all_ok = all_ok && ok;
     }
-    if (!claims.empty()) body << "<h3>Claims</h3>\n" << ClaimTable(claims);
+    if (!claims.empty()) {
+      body << "<h3>Claims</h3>\n" << ClaimTable(claims);
+      summary.emplace_back(paper, CountClaims(claims));
+    }
     body << section.str();
+  }
+  // The claims at a glance, on the page's top and on the terminal.
+  std::ostringstream glance;
+  if (!summary.empty()) {
+    glance << "<table class=\"summary\"><tr><th>paper</th><th>claims</th></tr>\n";
+    for (const auto& [paper, counts] : summary) {
+      glance << "<tr><td>" << Html(paper) << "</td><td>" << Html(CountsText(counts))
+             << "</td></tr>\n";
+      out << "paper " << paper << ": " << CountsText(counts) << '\n';
+    }
+    glance << "</table>\n";
   }
   const std::time_t now = std::time(nullptr);
   char date[64];
@@ -246,7 +284,7 @@ int ReproduceCommand(const std::string& out_dir, const std::string& only, std::o
        << "<h1>handsim reproductions</h1>\n<p>handsim " << Version() << ", generated " << date
        << ". Each diagram ran once with its registered defaults; values the papers leave out are "
           "parameters chosen for these runs (<code>handsim params DIAGRAM</code> lists them).</p>\n"
-       << body.str() << "</body></html>\n";
+       << glance.str() << body.str() << "</body></html>\n";
   WriteFileAtomically((dir / "index.html").string(), html.str());
   out << "wrote " << (dir / "index.html").string() << '\n';
   return all_ok ? kExitOk : kExitFailure;

@@ -475,6 +475,9 @@ TEST_CASE("handsim reproduce lists a paper's claims with the verdicts its runs c
   CHECK(count("outside the 2-10 Hz band leaves") == 2);
   CHECK(count("<a href=\"#teaching_fig2\">") == 4);
   CHECK(count(">holds<") == 4);  // the verdicts the run computed (teaching_fig2_test)
+  // At a glance: the paper's counts, on the page (ahead of the paper's section) and printed.
+  CHECK(html.find("<td>004</td><td>4 hold, 0 do not hold, 0 not reproducible</td>") < claims);
+  CHECK(r.output.find("paper 004: 4 hold, 0 do not hold, 0 not reproducible") != std::string::npos);
   // An example makes no claims: no claims table.
   TempDir example;
   REQUIRE(Handsim("reproduce --only mass_spring_pid --out '" + example.path().string() + "'")
