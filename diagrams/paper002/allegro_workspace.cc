@@ -111,9 +111,11 @@ bool HeldObjectKinematics::Reach(const ObjectPose& pose, Vector* q, double toler
 ObjectPose HeldObjectKinematics::VirtualFramePose(const Vector& q) const {
   RobotEvaluation e = hand_->MakeEvaluation(frames_);
   const std::array<Eigen::Vector3d, 3> p = TipPositions(*hand_, q, &e);
+  const ObjectImpedanceController::VirtualFrame frame =
+      ObjectImpedanceController::ComputeVirtualFrame(p[0], p[1], p[2]);
   ObjectPose pose;
-  pose.head<3>() = ObjectImpedanceController::ComputeVirtualFrame(p[0], p[1], p[2]).origin;
-  pose.tail<3>() = RotationVector(VirtualFrameRotation(p) * frame0_.transpose());
+  pose.head<3>() = frame.origin;
+  pose.tail<3>() = RotationVector(frame.rotation * frame0_.transpose());
   return pose;
 }
 

@@ -435,6 +435,20 @@ int ContactLossesAfterTouch(const std::vector<double>& f_s) {
   return losses;
 }
 
+// The registered grasp `c` with every finger's tuner starting at `start` [m/(N*s^2)], to t_final
+// [s] (<= 0: the entry's duration). Throws SimulationError when the run fails.
+RunResult RunGraspFrom(const PreparedDiagram& prepared, const GraspCase& c, double start,
+                       double t_final) {
+  RunRequest request = prepared.DefaultRequest();
+  request.t_final = t_final;
+  for (BerulDigit d : kDigits)
+    request.parameters.push_back(
+        {std::string(DigitName(d)) + ".tuner.initial_G_f", Matrix::Constant(1, 1, start)});
+  RunResult result = prepared.Run(request);
+  if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+  return result;
+}
+
 // One "significantly large" start for every grasp case and finger (section 4.2, step 1), from
 // the tuner's own bound and not from the tables: 0.9 of the smallest StaticGainAtForce(F_L1), so
 // that every finger's static force exceeds F_L1 by about 10 % and the tuning can begin.
@@ -532,8 +546,9 @@ void RegisterStudies(DiagramRegistry* registry) {
 
   // Issue 19 asks the tuner to start from one "significantly large" G_f (step 1 of section 4.2)
   // rather than from Table I's 10. This study measures what each start does on this model: the
-  // static force at the start must lie below F_L1 for the tuning to begin before F_L2 freezes it
-  // (G_f > K_i * depth / F_L1), while a sensitive reference model -- virtual mass 1 / G_f -- that
+  // static force at the start must exceed F_L1 for the tuning to begin (G_f below
+  // StaticGainAtForce(F_L1)) and stay below F_L2 not to be frozen at once (G_f above
+  // StaticGainAtForce(F_L2)), while a sensitive reference model -- virtual mass 1 / G_f -- that
   // touches a lively object bounces off it. Contact losses after the first touch count the
   // bounces.
   // The tuner block's default G_f, 20 m/(N*s^2), in the paper's units (f_s in V).
@@ -550,12 +565,7 @@ void RegisterStudies(DiagramRegistry* registry) {
     for (const GraspCase& c : kGraspCases) {
       const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
       for (double start_paper : {10.0, 20.0, 43.3, kBlockDefaultStart}) {
-        RunRequest request = prepared.DefaultRequest();
-        for (BerulDigit d : kDigits)
-          request.parameters.push_back({std::string(DigitName(d)) + ".tuner.initial_G_f",
-                                        Matrix::Constant(1, 1, start_paper / kNewtonsPerVolt)});
-        const RunResult result = prepared.Run(request);
-        if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+        const RunResult result = RunGraspFrom(prepared, c, start_paper / kNewtonsPerVolt, 0);
         int steady = 0;  // fingers tuned that kept their contact
         for (int i = 0; i < 3; ++i) {
           const std::string p = DigitName(kDigits[i]);
@@ -607,13 +617,7 @@ void RegisterStudies(DiagramRegistry* registry) {
     for (const GraspCase& c : kGraspCases) {
       const std::vector<FingerLoopOptions> loops = GraspLoops(c);
       const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
-      RunRequest request = prepared.DefaultRequest();
-      request.t_final = 40.0;
-      for (BerulDigit d : kDigits)
-        request.parameters.push_back(
-            {std::string(DigitName(d)) + ".tuner.initial_G_f", Matrix::Constant(1, 1, start)});
-      const RunResult result = prepared.Run(request);
-      if (!result.ok) throw SimulationError(c.name + std::string(": ") + result.error);
+      const RunResult result = RunGraspFrom(prepared, c, start, 40.0);
       // The reference model resting on the object is a mass 1 / G_f on the springs K_i / G_f and
       // the contact's k_c = n F / delta(F) (the static law's slope), damped by K_s / G_f: it rings
       // at sqrt(K_i + G_f k_c) with damping ratio K_s / (2 sqrt(K_i + G_f k_c)), and the finger

@@ -164,6 +164,31 @@ double BoltOnSurface::SurfaceForce(const Context& context) const {
          (1 - engaged);
 }
 
+BoltOnSurface::SurfaceAction BoltOnSurface::HoleSurface(const Context& context,
+                                                        const HoleContactParameters& p,
+                                                        const Eigen::Vector2d& rel,
+                                                        const Eigen::Vector2d& velocity,
+                                                        double rotation, double delta, double f_cmd,
+                                                        double engaged) const {
+  const double r = rel.norm();
+  const double normal = NormalContactForce(p, rel.x(), rel.y(), rotation);
+  const Wrench friction =
+      ContactWrench(normal * (1 - engaged), p.friction_coefficient, velocity, p.slip_velocity);
+  // The axial load that eq 20's support does not carry, F_cmd - F_N, rests on the edge, whose
+  // normal turns it into a push towards the centre: the normal's radial over axial component
+  // (EdgeSlope, eq 17's ellipse read as the edge's geometry, semi-axes a and h = edge_depth;
+  // the printed eq 17 has b = F_C, a force, as its axial semi-axis, which gives no slope).
+  // The slope grows as 1/sqrt(r) at the centre: both it and the direction are taken at
+  // max(r, centring_tolerance / 2), so the push falls linearly to 0 inside that radius.
+  const double r_edge = std::max(r, 0.5 * p.centring_tolerance);
+  const Eigen::Vector2d edge =
+      -EdgeSlope(p.hole_radius, context.get_numeric_parameter_scalar(edge_depth_), r_edge) *
+      (f_cmd - normal) * (1 - engaged) * rel / r_edge;
+  const double centred = 1 - SmoothStep(r / p.centring_tolerance);
+  const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
+  return {friction.head<2>() + edge, std::max(centred * aligned, engaged)};
+}
+
 void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdot) const {
   if (tilt_) {
     TiltDerivatives(context, xdot);
@@ -193,7 +218,6 @@ void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdo
   const HoleContactParameters p = Contact(context, f_cmd);
   const Eigen::Vector2d rel(s[kX] - hole[0], s[kY] - hole[1]);
   const Eigen::Vector2d v(s[kVx], s[kVy]);
-  const double r = rel.norm();
   const double engaged = SmoothStep(s[kDepth] / param(engagement_depth_));
   const double delta = GrooveMisalignment(s[kRotation], p.groove_angle, p.groove_count);
   // The surface's planar action on the bolt (friction and the edge's push) and the drop gate:
@@ -208,22 +232,10 @@ void BoltOnSurface::DoCalcTimeDerivatives(const Context& context, VectorView xdo
         f_cmd > 0 ? 1 - SmoothStep(normal / (param(drop_force_ratio_) * f_cmd)) : 0.0;
     gate = std::max(unsupported, engaged);
   } else {
-    const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
-    const Wrench friction =
-        ContactWrench(normal * (1 - engaged), p.friction_coefficient, v, p.slip_velocity);
-    // The axial load that eq 20's support does not carry, F_cmd - F_N, rests on the edge, whose
-    // normal turns it into a push towards the centre: the normal's radial over axial component
-    // (EdgeSlope, eq 17's ellipse read as the edge's geometry, semi-axes a and h = edge_depth;
-    // the printed eq 17 has b = F_C, a force, as its axial semi-axis, which gives no slope).
-    // The slope grows as 1/sqrt(r) at the centre: both it and the direction are taken at
-    // max(r, centring_tolerance / 2), so the push falls linearly to 0 inside that radius.
-    const double r_edge = std::max(r, 0.5 * p.centring_tolerance);
-    const Eigen::Vector2d edge = -EdgeSlope(p.hole_radius, param(edge_depth_), r_edge) *
-                                 (f_cmd - normal) * (1 - engaged) * rel / r_edge;
-    surface = friction.head<2>() + edge;
-    const double centred = 1 - SmoothStep(r / p.centring_tolerance);
-    const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
-    gate = std::max(centred * aligned, engaged);
+    const SurfaceAction action =
+        HoleSurface(context, p, rel, v, s[kRotation], delta, f_cmd, engaged);
+    surface = action.force;
+    gate = action.gate;
   }
   const Eigen::Vector2d wall = -param(wall_stiffness_) * engaged * rel;
   const Eigen::Vector2d spring(kx * (cmd[0] - s[kX]), ky * (cmd[1] - s[kY]));
@@ -274,23 +286,15 @@ void BoltOnSurface::TiltDerivatives(const Context& context, VectorView xdot) con
   Eigen::Matrix2d jacobian;
   jacobian << 0, l * cy, -l * cy * cx, l * sy * sx;
   const Eigen::Vector2d v_tip = v + jacobian * omega;
-  const double r = rel.norm();
   const double engaged = SmoothStep(s[kDepth] / param(engagement_depth_));
   const double delta = GrooveMisalignment(s[kRotation], p.groove_angle, p.groove_count);
-  const double normal = NormalContactForce(p, rel.x(), rel.y(), s[kRotation]);
-  const Wrench friction =
-      ContactWrench(normal * (1 - engaged), p.friction_coefficient, v_tip, p.slip_velocity);
-  const double r_edge = std::max(r, 0.5 * p.centring_tolerance);
-  const Eigen::Vector2d edge = -EdgeSlope(p.hole_radius, param(edge_depth_), r_edge) *
-                               (f_cmd - normal) * (1 - engaged) * rel / r_edge;
+  const SurfaceAction action =
+      HoleSurface(context, p, rel, v_tip, s[kRotation], delta, f_cmd, engaged);
   const Eigen::Vector2d wall = -param(wall_stiffness_) * engaged * rel;
-  const Eigen::Vector2d tip_force = friction.head<2>() + edge + wall;
-
-  const double centred = 1 - SmoothStep(r / p.centring_tolerance);
-  const double aligned = 1 - SmoothStep(std::abs(delta) / p.alignment_tolerance);
+  const Eigen::Vector2d tip_force = action.force + wall;
   const double tilt = std::hypot(s[kTiltX], s[kTiltY]);
   const double upright = 1 - SmoothStep(tilt / param(tilt_tolerance_));
-  const double gate = upright * std::max(centred * aligned, engaged);
+  const double gate = upright * action.gate;
 
   const auto damping = [zeta](double stiffness, double inertia_or_mass) {
     return 2 * zeta * std::sqrt(std::max(0.0, stiffness) * inertia_or_mass);

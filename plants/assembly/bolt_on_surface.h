@@ -140,6 +140,16 @@ class BoltOnSurface final : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& context, VectorView derivatives) const override;
   Eigen::Vector2d Hole(const Context& context) const;
   HoleContactParameters Contact(const Context& context, double pressing_force) const;
+  /// Eq 20's surface at the contact point `rel` from the hole (moving at `velocity`, groove
+  /// misalignment `delta`): its planar force on the bolt (friction and the edge's push) and the
+  /// drop gate max(centred aligned, engaged).
+  struct SurfaceAction {
+    Eigen::Vector2d force;
+    double gate;
+  };
+  SurfaceAction HoleSurface(const Context& context, const HoleContactParameters& p,
+                            const Eigen::Vector2d& rel, const Eigen::Vector2d& velocity,
+                            double rotation, double delta, double f_cmd, double engaged) const;
   double SurfaceForce(const Context& context) const;
   void CalcPosition(const Context& context, VectorView y) const;
   void CalcVelocity(const Context& context, VectorView y) const;

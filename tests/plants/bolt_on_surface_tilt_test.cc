@@ -30,13 +30,6 @@ SimulatorConfig Tight() {
   return c;
 }
 
-ParameterIndex Param(const BoltOnSurface& plant, const std::string& name) {
-  for (ParameterIndex i(0); i.value() < plant.num_parameters(); ++i)
-    if (plant.get_parameter_spec(i).name == name) return i;
-  FAIL("no parameter " << name);
-  return ParameterIndex();
-}
-
 Vector Rows(const Stiffness& k) { return Vector(Eigen::Map<const Vector>(k.data(), 36)); }
 
 BoltOnSurfaceOptions TiltOptions() {
@@ -232,7 +225,7 @@ TEST_CASE("the tilting bolt feels the hole at its tip and a tilted bolt does not
       CHECK(xdot[BoltOnSurface::kDepth] == Approx(k.upright * f / c_z).margin(1e-12));
     }
     // tilt_tolerance moves the threshold: at 0.2 rad, 0.1 rad is half way.
-    context->SetNumericParameter(Param(plant, "tilt_tolerance"), 0.2);
+    context->SetNumericParameter(plant.GetParameterIndex("tilt_tolerance"), 0.2);
     plant.CalcTimeDerivatives(*context, VectorView(xdot.data(), 10));  // the last case, 0.2
     CHECK(xdot[BoltOnSurface::kDepth] == Approx(0.0).margin(1e-12));
     x0[BoltOnSurface::kTiltX] = 0.06;
@@ -274,13 +267,14 @@ TEST_CASE("each tilt parameter changes the tilting bolt's run") {
     c.FixInputPort(2, Vector::Constant(1, 10.0));
     c.FixInputPort(3, Rows(AboutPointOnAxis(500, 0.1, 0)));
     if (!name.empty()) {
-      const ParameterIndex p = Param(plant, name);
+      const ParameterIndex p = plant.GetParameterIndex(name);
       c.SetNumericParameter(p, factor * c.get_numeric_parameter_scalar(p));
     }
     Vector x0 = Vector::Zero(10);
     x0[BoltOnSurface::kTiltY] = 0.07;
-    x0[BoltOnSurface::kX] = 2e-3 - c.get_numeric_parameter_scalar(Param(plant, "tip_offset")) *
-                                       std::sin(0.07);  // the tip over the hole centre
+    x0[BoltOnSurface::kX] =
+        2e-3 - c.get_numeric_parameter_scalar(plant.GetParameterIndex("tip_offset")) *
+                   std::sin(0.07);  // the tip over the hole centre
     c.SetContinuousState(x0);
     sim.AdvanceTo(0.02);
     return Vector(sim.get_context().get_continuous_state());
