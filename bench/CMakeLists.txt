@@ -40,3 +40,7 @@ target_link_libraries(allegro_grasp PRIVATE handsim_diagrams handsim_warnings)
 # construction, Build() and stepping (build_exponent).
 add_executable(diagram_scale diagram_scale.cc)
 target_link_libraries(diagram_scale PRIVATE handsim_blocks handsim_warnings)
+
+# paper 001: the whole Table I study (door_table: both methods, four door forces, every try).
+add_executable(door_table door_table.cc)
+target_link_libraries(door_table PRIVATE handsim_diagrams handsim_warnings)

@@ -1,0 +1,232 @@
+#include "diagrams/paper001/door_opening.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "blocks/math/mux.h"
+#include "blocks/sources/constant.h"
+#include "blocks/stiffness/finger_stiffness_capability.h"
+#include "blocks/stiffness/task_oriented_setting.h"
+#include "framework/diagram_builder.h"
+#include "plants/door/handle_grasp.h"
+#include "plants/door/hinged_magnetic_door.h"
+#include "plants/robots/variable_stiffness_joints.h"
+
+namespace handsim {
+
+// The joint-stiffness range of the CLASH-like hand (ClashLikeStiffnessRange). The CLASH paper
+// (Friedl et al., "CLASH - A Compliant Sensorized Hand for Handling Delicate Objects", Front.
+// Robot. AI 6:138, 2020) was found, but what could be read of it gives no joint stiffness in
+// N*m/rad, and paper 001 gives none: the range is CHOSEN, for physical reasons:
+//  - k_max = 3 N*m/rad: at the stiffest setting the joint's effort limit (1.5 N*m,
+//    clash_like_hand.urdf) is reached at 0.5 rad of passive deflection, the deflection a
+//    variable-stiffness finger keeps to survive impacts (CLASH's design goal);
+//  - k_min = k_max / 10 = 0.3 N*m/rad: a 10:1 range, what antagonistic nonlinear-spring
+//    actuators of this size reach;
+//  - the same actuator at both joints of every finger; K(s) linear in the setting s (paper 001
+//    does not give CLASH's map), tabulated at s = 0, 0.01, .., 1 (101 points: the baseline's
+//    finest step is 0.01).
+Matrix ClashLikeStiffnessTable(const ClashLikeStiffnessRange& r) {
+  const int n = static_cast<int>(DoorHandleGrasp().q.size());
+  Matrix table(n, r.settings);
+  for (int e = 0; e < r.settings; ++e) {
+    const double s = static_cast<double>(e) / (r.settings - 1);
+    table.col(e).setConstant(r.k_min + s * (r.k_max - r.k_min));
+  }
+  return table;
+}
+
+// The grasp of Fig 6. The bar's axis runs along the palm's y (through both index fingers); the
+// fingers move in the x-z plane. Each finger's distal phalanx is flexed to 0.5 rad from the
+// palm's z axis and the proximal joint set so that the index tips and the thumb's tip (the
+// mirror image) touch a 20 mm bar from its two sides: the index pads from the door's side (-x,
+// "inside the handle"), the thumb from the other (+x); the pads meet the bar 29 deg (0.5 rad)
+// above its horizontal diameter, curled over it. The pull x_ref is +x, away from the door.
+const DoorGrasp& DoorHandleGrasp() {
+  static const DoorGrasp grasp = [] {
+    DoorGrasp g;
+    g.hand = std::make_shared<const RobotModel>(
+        RobotModel::FromUrdfFile(RobotModelPath("clash_like_hand.urdf")));
+    const RobotModel& hand = *g.hand;
+    g.fingers = {"index_a", "index_b", "thumb"};
+    const double reach = g.bar_radius + g.tip_radius;
+    const double distal_angle = 0.5;  // [rad], chosen (above)
+    // clash_like_hand.urdf: proximal 0.055 m, distal 0.045 m; the thumb stands at x = 0.06 m
+    // and mirrors the index fingers, so the bar's axis is at x = 0.03 m.
+    const double tip_x = 0.03 - reach * std::cos(distal_angle);
+    const double q0 = std::asin((tip_x - 0.045 * std::sin(distal_angle)) / 0.055);
+    g.q = Vector::Zero(hand.num_joints());
+    g.group.assign(static_cast<std::size_t>(hand.num_joints()), 0);
+    for (const std::string& f : g.fingers) {
+      const int j0 = hand.JointIndex(f + "_joint_0"), j1 = hand.JointIndex(f + "_joint_1");
+      g.q[j0] = q0;
+      g.q[j1] = distal_angle - q0;
+      g.joints.push_back({j0, j1});
+      if (f == "thumb") g.group[static_cast<std::size_t>(j0)] = g.group[static_cast<std::size_t>(j1)] = 1;
+    }
+    for (std::size_t i = 0; i < g.fingers.size(); ++i) {
+      const std::string tip = g.fingers[i] + "_tip";
+      g.tips.push_back(hand.FramePose(g.q, tip).topRightCorner<3, 1>());
+      const Matrix j = hand.FrameJacobian(g.q, tip);
+      Eigen::MatrixXd jt(3, 2);
+      jt.col(0) = j.block(0, g.joints[i][0], 3, 1);
+      jt.col(1) = j.block(0, g.joints[i][1], 3, 1);
+      g.jacobians.push_back(jt);
+    }
+    const Eigen::Vector3d& index = g.tips[0];
+    const double cx = 0.5 * (index.x() + g.tips[2].x());
+    g.bar_centre = {cx, index.z() - std::sqrt(reach * reach - (cx - index.x()) * (cx - index.x()))};
+    return g;
+  }();
+  return grasp;
+}
+
+AdaptationSchedule DoorSchedule(DoorStiffnessMethod method) {
+  return method == DoorStiffnessMethod::kTaskOriented ? AdaptationSchedule::TaskOriented()
+                                                      : AdaptationSchedule::StepWise();
+}
+
+TaskOrientedSettingOptions DoorTaskSettingOptions(const Eigen::Vector3d& task_vector,
+                                                  const ClashLikeStiffnessRange& range) {
+  const DoorGrasp& g = DoorHandleGrasp();
+  TaskOrientedSettingOptions so;
+  for (std::size_t i = 0; i < g.fingers.size(); ++i)
+    so.fingers.push_back({g.jacobians[i], g.joints[i],
+                          g.group[static_cast<std::size_t>(g.joints[i][0])], g.tips[i]});
+  so.task_vector = task_vector;
+  so.coupled = std::pair<int, int>{0, 1};  // the two index fingers share one actuator
+  so.stiffness_table = ClashLikeStiffnessTable(range);
+  so.grasp_behaviour = 0;  // section IV: K_grasp% = 0
+  return so;
+}
+
+std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
+  const DoorGrasp& g = DoorHandleGrasp();
+  const int n = static_cast<int>(g.q.size());
+  const Matrix table = ClashLikeStiffnessTable(o.range);
+  const bool task = o.method == DoorStiffnessMethod::kTaskOriented;
+  DiagramBuilder b;
+
+  auto* supervisor = b.AddNamedSystem<StiffnessAdaptationSupervisor>(
+      "supervisor", DoorSchedule(o.method), o.try_duration, task ? "%" : "1");
+
+  VariableStiffnessOptions vo;
+  vo.stiffness_table = table;
+  vo.group = g.group;
+  auto* joints = b.AddNamedSystem<VariableStiffnessJoints>("joints", vo);
+  // The joints hold the grasp configuration (the fingers are modelled at their tips, HandleGrasp);
+  // their torque output is not used, their realised stiffness is.
+  auto* q = b.AddNamedSystem<Constant>("grasp_configuration", g.q, "rad");
+  auto* qd = b.AddNamedSystem<Constant>("joints_at_rest", Vector::Zero(n), "rad/s");
+  b.Connect(*q, "y", *joints, "q");
+  b.Connect(*q, "y", *joints, "theta");
+  b.Connect(*qd, "y", *joints, "qd");
+
+  if (task) {
+    auto* setting = b.AddNamedSystem<TaskOrientedStiffnessSetting>(
+        "task_oriented_setting", DoorTaskSettingOptions(o.task_vector, o.range));
+    b.Connect(*supervisor, "setting", *setting, "task_behaviour");
+    b.Connect(*setting, "setting", *joints, "s");
+    b.ExportOutput(setting->get_output_port("desired_sigma"), "desired_sigma");
+  } else {
+    auto* common = b.AddNamedSystem<Mux>("common_setting", std::vector<int>{1, 1});
+    b.Connect(supervisor->get_output_port("setting"), common->get_input_port(0));
+    b.Connect(supervisor->get_output_port("setting"), common->get_input_port(1));
+    b.Connect(*common, "y", *joints, "s");
+  }
+
+  HingedMagneticDoorOptions dopt;
+  dopt.holding_force = o.holding_force;
+  dopt.try_duration = o.try_duration;
+  auto* door = b.AddNamedSystem<HingedMagneticDoor>("door", dopt);
+
+  HandleGraspOptions ho;
+  ho.num_joints = n;
+  ho.bar_centre = g.bar_centre;
+  ho.bar_radius = g.bar_radius;
+  ho.tip_radius = g.tip_radius;
+  ho.try_duration = o.try_duration;
+  for (std::size_t i = 0; i < g.fingers.size(); ++i) {
+    HandleGraspFinger f;
+    f.name = g.fingers[i];
+    f.jacobian << g.jacobians[i](0, 0), g.jacobians[i](0, 1), g.jacobians[i](2, 0),
+        g.jacobians[i](2, 1);
+    f.joints = {g.joints[i][0], g.joints[i][1]};
+    f.tip = {g.tips[i].x(), g.tips[i].z()};
+    f.hooked = g.fingers[i] != "thumb";
+    ho.fingers.push_back(f);
+  }
+  auto* grasp = b.AddNamedSystem<HandleGrasp>("grasp", ho);
+  b.Connect(*joints, "stiffness", *grasp, "joint_stiffness");
+  b.Connect(*door, "handle", *grasp, "handle");
+  b.Connect(*grasp, "handle_force", *door, "handle_force");
+  b.Connect(*grasp, "succeeded", *supervisor, "succeeded");
+
+  std::vector<CapabilityFinger> cf;
+  for (std::size_t i = 0; i < g.fingers.size(); ++i)
+    cf.push_back({g.fingers[i], g.jacobians[i], g.joints[i]});
+  auto* capability =
+      b.AddNamedSystem<FingerStiffnessCapability>("capability", cf, n, o.task_vector);
+  b.Connect(*joints, "stiffness", *capability, "joint_stiffness");
+
+  b.ExportOutput(supervisor->get_output_port("setting"), task ? "task_behaviour" : "setting");
+  b.ExportOutput(supervisor->get_output_port("tries"), "tries");
+  b.ExportOutput(supervisor->get_output_port("done"), "done");
+  b.ExportOutput(supervisor->get_output_port("succeeded"), "succeeded");
+  b.ExportOutput(joints->get_output_port("stiffness"), "joint_stiffness");
+  b.ExportOutput(capability->get_output_port("sigma_thumb"), "sigma_thumb");
+  b.ExportOutput(capability->get_output_port("sigma_index_a"), "sigma_index");
+  b.ExportOutput(capability->get_output_port("collective_sigma"), "sigma_collective");
+  b.ExportOutput(grasp->get_output_port("handle_force"), "handle_force");
+  b.ExportOutput(grasp->get_output_port("palm"), "palm");
+  b.ExportOutput(grasp->get_output_port("hook_margin"), "hook_margin");
+  b.ExportOutput(grasp->get_output_port("outcome"), "outcome");
+  b.ExportOutput(door->get_output_port("handle"), "handle");
+  return b.Build(task ? "door_opening" : "door_opening_stepwise");
+}
+
+DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
+  const bool task = method == DoorStiffnessMethod::kTaskOriented;
+  DiagramEntry e;
+  e.name = task ? "door_opening" : "door_opening_stepwise";
+  e.paper = "001";
+  e.description =
+      std::string("paper 001's door (Fig 4, section IV): the CLASH-like hand hooked on a door "
+                  "handle pulls; after each failed 1 s try the stiffness rises, ") +
+      (task ? "task-oriented (K_task% 0, +6, +1 near 100 -> eq 6-10 per actuator group)"
+            : "step-wise baseline (one common setting 0.5, +0.05, +0.01 near 1)") +
+      "; door force F_door = door.holding_force";
+  DoorOpeningOptions o;
+  o.method = method;
+  const double tries = static_cast<double>(AdaptationSequence(DoorSchedule(method)).size());
+  e.duration = tries * o.try_duration + 0.5;
+  e.log_period = 0.01;
+  e.simulator.rtol = 1e-5;
+  e.simulator.atol = 1e-8;
+  e.build = [o] { return BuildDoorOpening(o); };
+  e.units = {{"task_behaviour", "%"},     {"setting", "1"},       {"tries", "1"},
+             {"done", "1"},               {"succeeded", "1"},     {"joint_stiffness", "N*m/rad"},
+             {"sigma_thumb", "N/m"},      {"sigma_index", "N/m"}, {"sigma_collective", "N/m"},
+             {"handle_force", "N"},       {"palm", "m"},          {"hook_margin", "m"},
+             {"outcome", "1"},            {"handle", "m"},        {"desired_sigma", "N/m"}};
+  e.stop = {"done", 0.5, "the door opened or the top setting failed"};
+  e.figures = {
+      {"fig8_sigma", "Fig 8: the stiffness capability along x_ref of the thumb, an index finger "
+                     "and the collective, try by try",
+       {"sigma_thumb", "sigma_index", "sigma_collective"}, "N/m"},
+      {"fig9_adaptation", "Fig 9: the adaptation across tries",
+       {task ? "task_behaviour" : "setting"}, task ? "%" : "1"},
+      {"handle_force", "the fingers' pull on the handle", {"handle_force"}, "N"},
+      {"hook_margin", "the hooked tips' distance before slipping off", {"hook_margin"}, "m"}};
+  return e;
+}
+
+void RegisterDoorOpening(DiagramRegistry* registry) {
+  registry->Add(DoorOpeningEntry(DoorStiffnessMethod::kTaskOriented));
+  registry->Add(DoorOpeningEntry(DoorStiffnessMethod::kStepWise));
+}
+
+}  // namespace handsim
+
+HANDSIM_REGISTER_DIAGRAMS(RegisterDoorOpening);

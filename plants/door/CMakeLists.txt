@@ -1,0 +1,3 @@
+# plants/door: paper 001's test-bed door (a leaf on a hinge held shut by a magnet) and the
+# fingertips of a hand hooked on its handle bar.
+target_sources(handsim_plants PRIVATE hinged_magnetic_door.cc handle_grasp.cc)
