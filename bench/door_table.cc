@@ -30,8 +30,7 @@ int main() {
   for (const KeyFigure& k : figures)
     std::printf("%s = %s %s (paper %s) %s%s%s\n", k.name.c_str(), FormatNumber(k.value).c_str(),
                 k.unit.c_str(), k.paper.empty() ? "-" : k.paper.c_str(), k.note.c_str(),
-                k.verdict == ClaimVerdict::kNone ? "" : " -- claim ",
-                VerdictName(k.verdict));
+                k.verdict == ClaimVerdict::kNone ? "" : " -- claim ", VerdictName(k.verdict));
   std::printf("seconds=%.3f\n", seconds);
   return 0;
 }

@@ -24,7 +24,8 @@ FingerStiffnessCapability::FingerStiffnessCapability(const std::vector<Capabilit
   }
   DeclareVectorInputPort("joint_stiffness", num_joints);
   const int n = static_cast<int>(fingers_.size());
-  const OutputPort& all = DeclareVectorOutputPort("all", n + 1, &FingerStiffnessCapability::CalcAll);
+  const OutputPort& all =
+      DeclareVectorOutputPort("all", n + 1, &FingerStiffnessCapability::CalcAll);
   DeclareVectorOutputSlice("sigma", all, 0, n);
   for (int i = 0; i < n; ++i)
     DeclareVectorOutputSlice("sigma_" + fingers_[static_cast<std::size_t>(i)].name, all, i, 1);

@@ -32,8 +32,8 @@ TaskOrientedStiffnessSetting::TaskOrientedStiffnessSetting(const TaskOrientedSet
     throw DiagramError(std::string(kWho) + "option 'stiffness_table' needs >= 2 settings");
   for (Eigen::Index j = 0; j < o.stiffness_table.rows(); ++j)
     for (int c = 0; c < k_; ++c)
-      if (!(o.stiffness_table(j, c) > 0) || (c > 0 && o.stiffness_table(j, c) <
-                                                          o.stiffness_table(j, c - 1)))
+      if (!(o.stiffness_table(j, c) > 0) ||
+          (c > 0 && o.stiffness_table(j, c) < o.stiffness_table(j, c - 1)))
         throw DiagramError(std::string(kWho) + "row " + std::to_string(j) +
                            " of option 'stiffness_table' must be > 0 and nondecreasing");
   if (!(o.grasp_behaviour >= 0 && o.grasp_behaviour <= 100))
@@ -51,9 +51,8 @@ TaskOrientedStiffnessSetting::TaskOrientedStiffnessSetting(const TaskOrientedSet
     group_.push_back(f.group);
     tips.push_back(f.tip);
   }
-  if (o.coupled &&
-      group_[static_cast<std::size_t>(o.coupled->first)] !=
-          group_[static_cast<std::size_t>(o.coupled->second)])
+  if (o.coupled && group_[static_cast<std::size_t>(o.coupled->first)] !=
+                       group_[static_cast<std::size_t>(o.coupled->second)])
     throw DiagramError(std::string(kWho) + "the coupled fingers must share one group");
   // Eq 6-7 per unit of K_task: K_i is proportional to K_task.
   const stiffness::FingerRoles roles =
@@ -67,16 +66,16 @@ TaskOrientedStiffnessSetting::TaskOrientedStiffnessSetting(const TaskOrientedSet
     for (int e = 0; e < k_; ++e) {
       const Eigen::MatrixXd k_q = JointStiffnessAt(o.stiffness_table, f.joints, e);
       task_sigma_(i, e) = stiffness::FingerTransmissionRatio(f.jacobian, k_q, o.task_vector);
-      grasp_sigma_(i, e) =
-          stiffness::FingerTransmissionRatio(f.jacobian, k_q, grasp_dirs[static_cast<std::size_t>(i)]);
+      grasp_sigma_(i, e) = stiffness::FingerTransmissionRatio(
+          f.jacobian, k_q, grasp_dirs[static_cast<std::size_t>(i)]);
     }
   }
   grasp_ = DeclareNumericParameter("grasp_behaviour", o.grasp_behaviour, "%", 0, 100,
                                    "K_grasp%: the internal stiffness, shared equally (eq 8-9)");
   DeclareVectorInputPort("task_behaviour", 1);
-  const OutputPort& all = DeclareVectorOutputPort(
-      "all", n_groups_ + 2 * n_fingers_, &TaskOrientedStiffnessSetting::CalcAll,
-      DependsOn::AllInputs().Sampled());
+  const OutputPort& all = DeclareVectorOutputPort("all", n_groups_ + 2 * n_fingers_,
+                                                  &TaskOrientedStiffnessSetting::CalcAll,
+                                                  DependsOn::AllInputs().Sampled());
   DeclareVectorOutputSlice("setting", all, 0, n_groups_);
   DeclareVectorOutputSlice("desired_sigma", all, n_groups_, n_fingers_);
   DeclareVectorOutputSlice("sigma", all, n_groups_ + n_fingers_, n_fingers_);
@@ -104,7 +103,12 @@ int TaskOrientedStiffnessSetting::BestEntry(int group, double task, double grasp
       cost += std::abs(grasp_sigma_(i, e) - stiffness::DesiredTransmissionRatio(g, per_finger)) +
               std::abs(task_sigma_(i, e) - DesiredTask(i, task));
     }
-    if (cost < best_cost) {  // ties go to the softer entry
+    // Ties go to the softer entry. They are exact, not rare: a finger whose grasp direction
+    // (eq 9) lies on the task's axis (the door's thumb) sees both of eq 10's terms grow alike
+    // with the entry, and with K_grasp% = 0 every entry up to sigma_t,des costs the same; the
+    // softest keeps the most adaptability (the paper's aim, Fig 3a). Costs equal to 1e-9 of
+    // their size count as tied, so rounding does not pick among them.
+    if (e == 0 || cost < best_cost - 1e-9 * std::abs(best_cost)) {
       best_cost = cost;
       best = e;
     }
@@ -127,7 +131,8 @@ void TaskOrientedStiffnessSetting::CalcAll(const Context& context, VectorView y)
     const int e = BestEntry(g, task, grasp);
     y[g] = static_cast<double>(e) / (k_ - 1);
     for (int i = 0; i < n_fingers_; ++i)
-      if (group_[static_cast<std::size_t>(i)] == g) y[n_groups_ + n_fingers_ + i] = task_sigma_(i, e);
+      if (group_[static_cast<std::size_t>(i)] == g)
+        y[n_groups_ + n_fingers_ + i] = task_sigma_(i, e);
   }
   for (int i = 0; i < n_fingers_; ++i) y[n_groups_ + i] = DesiredTask(i, task);
 }

@@ -7,7 +7,7 @@
 //    and eq 8-9 with K_g,i = K_grasp% / N along x_grasp,i;
 //  - eq 10: for each actuator group (the fingers that share one setting), the table entry that
 //    minimises the sum over its fingers of |sigma_grasp,i - sigma_g,des,i| +
-//    |sigma_task,i - sigma_t,des,i|.
+//    |sigma_task,i - sigma_t,des,i|; ties (to 1e-9 of the cost) go to the softer entry.
 // The look-up table is the one the joints realise (VariableStiffnessJoints' "stiffness_table":
 // row j is joint j's stiffness at the k settings s = 0, 1/(k-1), .., 1), so entry e is the
 // setting s = e / (k-1) of a group. Since the grasp is fixed, every finger's sigma at every
@@ -37,7 +37,7 @@ struct TaskOrientedSettingOptions {
   /// x_ref; the paper uses 1 x_ref).
   Eigen::Vector3d task_vector = Eigen::Vector3d::UnitX();
   std::optional<std::pair<int, int>> coupled;  ///< the coupled index pair (fingers' indices)
-  Matrix stiffness_table;  ///< n_joints x k [N*m/rad], nondecreasing along each row
+  Matrix stiffness_table;      ///< n_joints x k [N*m/rad], nondecreasing along each row
   double grasp_behaviour = 0;  ///< K_grasp% [%], in [0, 100] (paper 001, section IV: 0)
 };
 

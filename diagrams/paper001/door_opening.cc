@@ -63,7 +63,8 @@ const DoorGrasp& DoorHandleGrasp() {
       g.q[j0] = q0;
       g.q[j1] = distal_angle - q0;
       g.joints.push_back({j0, j1});
-      if (f == "thumb") g.group[static_cast<std::size_t>(j0)] = g.group[static_cast<std::size_t>(j1)] = 1;
+      if (f == "thumb")
+        g.group[static_cast<std::size_t>(j0)] = g.group[static_cast<std::size_t>(j1)] = 1;
     }
     for (std::size_t i = 0; i < g.fingers.size(); ++i) {
       const std::string tip = g.fingers[i] + "_tip";
@@ -147,6 +148,8 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   ho.bar_radius = g.bar_radius;
   ho.tip_radius = g.tip_radius;
   ho.try_duration = o.try_duration;
+  ho.stroke = o.stroke;
+  ho.pull_speed = o.pull_speed;
   for (std::size_t i = 0; i < g.fingers.size(); ++i) {
     HandleGraspFinger f;
     f.name = g.fingers[i];
@@ -191,12 +194,12 @@ DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
   DiagramEntry e;
   e.name = task ? "door_opening" : "door_opening_stepwise";
   e.paper = "001";
-  e.description =
-      std::string("paper 001's door (Fig 4, section IV): the CLASH-like hand hooked on a door "
-                  "handle pulls; after each failed 1 s try the stiffness rises, ") +
-      (task ? "task-oriented (K_task% 0, +6, +1 near 100 -> eq 6-10 per actuator group)"
-            : "step-wise baseline (one common setting 0.5, +0.05, +0.01 near 1)") +
-      "; door force F_door = door.holding_force";
+  e.description = std::string(
+                      "paper 001's door (Fig 4, section IV): the CLASH-like hand hooked on a door "
+                      "handle pulls; after each failed 2.5 s try the stiffness rises, ") +
+                  (task ? "task-oriented (K_task% 0, +6, +1 near 100 -> eq 6-10 per actuator group)"
+                        : "step-wise baseline (one common setting 0.5, +0.05, +0.01 near 1)") +
+                  "; door force F_door = door.holding_force";
   DoorOpeningOptions o;
   o.method = method;
   const double tries = static_cast<double>(AdaptationSequence(DoorSchedule(method)).size());
@@ -205,18 +208,22 @@ DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
   e.simulator.rtol = 1e-5;
   e.simulator.atol = 1e-8;
   e.build = [o] { return BuildDoorOpening(o); };
-  e.units = {{"task_behaviour", "%"},     {"setting", "1"},       {"tries", "1"},
-             {"done", "1"},               {"succeeded", "1"},     {"joint_stiffness", "N*m/rad"},
-             {"sigma_thumb", "N/m"},      {"sigma_index", "N/m"}, {"sigma_collective", "N/m"},
-             {"handle_force", "N"},       {"palm", "m"},          {"hook_margin", "m"},
-             {"outcome", "1"},            {"handle", "m"},        {"desired_sigma", "N/m"}};
+  e.units = {{"task_behaviour", "%"}, {"setting", "1"},       {"tries", "1"},
+             {"done", "1"},           {"succeeded", "1"},     {"joint_stiffness", "N*m/rad"},
+             {"sigma_thumb", "N/m"},  {"sigma_index", "N/m"}, {"sigma_collective", "N/m"},
+             {"handle_force", "N"},   {"palm", "m"},          {"hook_margin", "m"},
+             {"outcome", "1"},        {"handle", "m"},        {"desired_sigma", "N/m"}};
   e.stop = {"done", 0.5, "the door opened or the top setting failed"};
   e.figures = {
-      {"fig8_sigma", "Fig 8: the stiffness capability along x_ref of the thumb, an index finger "
-                     "and the collective, try by try",
-       {"sigma_thumb", "sigma_index", "sigma_collective"}, "N/m"},
-      {"fig9_adaptation", "Fig 9: the adaptation across tries",
-       {task ? "task_behaviour" : "setting"}, task ? "%" : "1"},
+      {"fig8_sigma",
+       "Fig 8: the stiffness capability along x_ref of the thumb, an index finger "
+       "and the collective, try by try",
+       {"sigma_thumb", "sigma_index", "sigma_collective"},
+       "N/m"},
+      {"fig9_adaptation",
+       "Fig 9: the adaptation across tries",
+       {task ? "task_behaviour" : "setting"},
+       task ? "%" : "1"},
       {"handle_force", "the fingers' pull on the handle", {"handle_force"}, "N"},
       {"hook_margin", "the hooked tips' distance before slipping off", {"hook_margin"}, "m"}};
   return e;

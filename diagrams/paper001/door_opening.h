@@ -55,7 +55,11 @@ struct DoorOpeningOptions {
   double holding_force = 13.4;  ///< F_door [N] (a parameter of the built diagram too)
   /// x_ref [m]: the pull, away from the door; its length places eq 6's goal plane.
   Eigen::Vector3d task_vector = Eigen::Vector3d::UnitX();
-  double try_duration = 1.0;  ///< [s]
+  /// [m]: the arm's pull per try, long enough that every try ends by the door opening or a
+  /// hooked finger slipping off (5 (r_b + r_t): a tip has gone round the bar well before).
+  double stroke = 0.1;
+  double pull_speed = 0.05;   ///< [m/s]: slow against the fingers' tip modes (quasi-static)
+  double try_duration = 2.5;  ///< [s]: 0.1 s settling, 2 s of pull, 0.4 s held
   ClashLikeStiffnessRange range;
 };
 

@@ -143,8 +143,8 @@ std::vector<KeyFigure> DoorTable() {
     if (t.succeeded && s.succeeded) {
       any_pair = true;
       if (!(t.sigma_collective < s.sigma_collective)) less = false;
-      less_note += FormatNumber(forces[f]) + " N: " + FormatNumber(t.sigma_collective) +
-                   " vs " + FormatNumber(s.sigma_collective) + " N/m; ";
+      less_note += FormatNumber(forces[f]) + " N: " + FormatNumber(t.sigma_collective) + " vs " +
+                   FormatNumber(s.sigma_collective) + " N/m; ";
     } else if (s.succeeded && !t.succeeded) {
       less = false;
       less_note += FormatNumber(forces[f]) + " N: only the baseline opens; ";
@@ -162,8 +162,12 @@ std::vector<KeyFigure> DoorTable() {
   bool rises = needed.size() >= 2 && needed.back() > needed.front();
   for (std::size_t i = 1; i < needed.size(); ++i)
     if (needed[i] < needed[i - 1]) rises = false;
-  k.push_back({"task-oriented: forces opened", static_cast<double>(needed.size()), "1", "3",
-               "the required collective sigma must not fall from one to the next",
+  k.push_back({"task-oriented: collective sigma, highest opened force over lowest",
+               needed.size() >= 2 ? needed.back() / needed.front() : 0, "1",
+               "1.73 / 1.353 = 1.28 (13.4 N over 9.3 N)",
+               std::to_string(needed.size()) +
+                   " forces opened; the needed sigma must not fall from one force to the next and "
+                   "must end higher",
                "Table I: the stiffness capability the door needs rises with its holding force",
                Verdict(rises)});
   bool index_most = false;
@@ -181,11 +185,11 @@ std::vector<KeyFigure> DoorTable() {
                "Section IV: the finger inside the handle (the index) is the main driver and takes "
                "the largest share of the stiffness",
                Verdict(task_successes > 0 && index_most)});
-  k.push_back({"task-oriented, 15.6 N: success", runs[3].succeeded ? 1.0 : 0.0, "1", "False",
-               std::string("the baseline at 15.6 N: ") +
-                   (runs[7].succeeded ? "opens" : "fails too"),
-               "Table I: the highest door force (15.6 N) exceeds what the hand can do",
-               Verdict(runs[3].ok && !runs[3].succeeded)});
+  k.push_back(
+      {"task-oriented, 15.6 N: success", runs[3].succeeded ? 1.0 : 0.0, "1", "False",
+       std::string("the baseline at 15.6 N: ") + (runs[7].succeeded ? "opens" : "fails too"),
+       "Table I: the highest door force (15.6 N) exceeds what the hand can do",
+       Verdict(runs[3].ok && !runs[3].succeeded)});
 
   // Fig 6 right: the ellipses for pulling and pushing along the same axis at the behaviour that
   // opened the 13.4 N door (trial 3), against the middle setting s = 0.5.
@@ -215,15 +219,17 @@ std::vector<KeyFigure> DoorTable() {
                      FormatNumber(e_push[static_cast<std::size_t>(gi)] / 100.0) + ": " +
                      EllipseText(PlanarStiffness(f, e_push[static_cast<std::size_t>(gi)]))});
   }
-  // Task compatibility: pulling gives the index (behind the bar) more than pushing does, and the
-  // thumb the other way round.
-  compatible = pull.TaskSigma(0, e_pull[0]) > pull.TaskSigma(0, e_push[0]) &&
-               pull.TaskSigma(2, e_pull[1]) < pull.TaskSigma(2, e_push[1]);
-  k.push_back({"Fig 6: opposite tasks change the fingers' ellipses oppositely",
-               compatible ? 1.0 : 0.0, "1", "True",
-               "index stiffer when pulling than pushing, the thumb softer",
-               "Fig 6 right: for opposite task directions the optimised ellipses grow or shrink "
-               "against the middle setting according to the task (task compatibility)",
+  // Task compatibility (Fig 6's caption: "task-compatible capabilities for the index fingers"):
+  // pulling gives the index fingers (behind the bar) more than pushing does.
+  compatible = pull.TaskSigma(0, e_pull[0]) > pull.TaskSigma(0, e_push[0]);
+  k.push_back({"Fig 6: index sigma pulling over pushing",
+               pull.TaskSigma(0, e_pull[0]) / pull.TaskSigma(0, e_push[0]), "1", "> 1",
+               "the thumb: " + FormatNumber(pull.TaskSigma(2, e_pull[1])) + " N/m pulling, " +
+                   FormatNumber(pull.TaskSigma(2, e_push[1])) +
+                   " N/m pushing (its grasp direction lies on the task's axis: with K_grasp% = 0 "
+                   "eq 10 ties and takes its softest entry)",
+               "Fig 6 right: for opposite task directions along one axis the optimised ellipses "
+               "of the index fingers grow or shrink according to the task (task compatibility)",
                Verdict(compatible)});
   return k;
 }

@@ -65,7 +65,8 @@ HandleGrasp::HandleGrasp(const HandleGraspOptions& o)
       throw DiagramError(who + "has a singular planar jacobian: its tip cannot move in the plane");
     const Eigen::Vector2d d = centre_ - f.tip;
     if (std::abs(d.norm() - reach_) > 1e-6)
-      throw DiagramError(who + "tip is not on the bar: its centre must be bar_radius + tip_radius "
+      throw DiagramError(who +
+                         "tip is not on the bar: its centre must be bar_radius + tip_radius "
                          "from the bar's axis");
     inward_.push_back(d.normalized());
     if (f.hooked && centre_[0] - f.tip[0] + o.tip_radius > o.handle_depth)
@@ -115,8 +116,10 @@ Eigen::Matrix2d HandleGrasp::FingerStiffness(int finger, const ConstVectorView& 
   for (int j = 0; j < 2; ++j) {
     const double k = k_q[f.joints[static_cast<std::size_t>(j)]];
     if (!(k > 0))
-      throw DiagramError("HandleGrasp '" + name() + "': input 'joint_stiffness' must be > 0 for "
-                         "finger '" + f.name + "'");
+      throw DiagramError("HandleGrasp '" + name() +
+                         "': input 'joint_stiffness' must be > 0 for "
+                         "finger '" +
+                         f.name + "'");
     compliance += f.jacobian.col(j) * f.jacobian.col(j).transpose() / k;
   }
   return compliance.inverse();
@@ -169,8 +172,7 @@ void HandleGrasp::ComputeForces(const Context& context, Forces* out) const {
     const Eigen::Vector2d pd = x.segment<2>(4 * i + 2);
     const Eigen::Matrix2d k = FingerStiffness(i, k_q);
     const double d = 2 * zeta * std::sqrt(m * LargestEigenvalue(k));
-    const Eigen::Vector2d rest =
-        fingers_[s].tip + preload * inward_[s] + Eigen::Vector2d(palm, 0);
+    const Eigen::Vector2d rest = fingers_[s].tip + preload * inward_[s] + Eigen::Vector2d(palm, 0);
     const Eigen::Vector2d rest_rate(palm_rate, 0);
     Eigen::Vector2d f = k * (rest - p) + d * (rest_rate - pd);
     const Eigen::Vector2d from_axis = p - bar;

@@ -3,12 +3,13 @@
 // ChooseFromStiffnessTable over every entry) on a small table, and the block's own output
 // through a context. FingerStiffnessCapability against FingerTransmissionRatio (eq 3, 5) and the
 // series sum of eq 7.
+#include "blocks/stiffness/task_oriented_setting.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
 #include "blocks/stiffness/finger_stiffness_capability.h"
-#include "blocks/stiffness/task_oriented_setting.h"
 #include "blocks/stiffness/task_stiffness.h"
 
 using namespace handsim;
@@ -59,8 +60,8 @@ std::vector<int> BruteForce(const TaskOrientedSettingOptions& o, double task_per
   std::vector<FingerStiffnessGoal> goals;
   for (std::size_t i = 0; i < o.fingers.size(); ++i) {
     const auto& f = o.fingers[i];
-    const TransmissionRange t = FingerTransmissionRange(f.jacobian, table.front()[i],
-                                                        table.back()[i], o.task_vector);
+    const TransmissionRange t =
+        FingerTransmissionRange(f.jacobian, table.front()[i], table.back()[i], o.task_vector);
     const TransmissionRange g =
         FingerTransmissionRange(f.jacobian, table.front()[i], table.back()[i], grasp[i]);
     goals.push_back({f.jacobian, o.task_vector, grasp[i],
@@ -98,8 +99,8 @@ TEST_CASE("the task-oriented block's outputs: settings e / (k-1) and the chosen 
   Eigen::MatrixXd kq = Eigen::MatrixXd::Zero(2, 2);
   kq(0, 0) = o.stiffness_table(4, e[1]);
   kq(1, 1) = o.stiffness_table(5, e[1]);
-  CHECK(sigma[2] == Approx(stiffness::FingerTransmissionRatio(o.fingers[2].jacobian, kq,
-                                                               o.task_vector)));
+  CHECK(sigma[2] ==
+        Approx(stiffness::FingerTransmissionRatio(o.fingers[2].jacobian, kq, o.task_vector)));
   // K_task% = 0 asks for each finger's softest capability: the softest entry.
   context->FixInputPort(0, Vector::Constant(1, 0.0));
   CHECK(block.get_output_port("setting").Eval(*context).isZero());

@@ -3,6 +3,7 @@
 // bar settles where its deflection is K_Cart^-1 F (eq 5, computed by stiffness::EndpointStiffness
 // in 3-D); a hooked finger slips off where the quasi-static energy minimum over the bar's
 // surface, tracked by a dense search, says it must.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -20,6 +21,11 @@ double DoorAfter(double force, double t, const HingedMagneticDoorOptions& o) {
   auto context = door.CreateDefaultContext();
   context->FixInputPort(0, Vector::Constant(1, force));
   Simulator sim(door, std::move(context));
+  sim.Initialize();
+  // Start at rest under the applied force (the hand's pull grows slowly in a try): pressed into
+  // the frame by what the magnet holds beyond it, or just touching.
+  sim.get_mutable_context().get_mutable_continuous_state()[0] =
+      -std::max(o.holding_force - force, 0.0) / o.frame_stiffness;
   sim.AdvanceTo(t);
   return sim.get_context().get_continuous_state()[0];
 }
@@ -54,8 +60,16 @@ HandleGraspOptions OneFinger(bool hooked, double contact_angle) {
 TEST_CASE("the magnet holds the door below F_door and lets it swing open above") {
   HingedMagneticDoorOptions o;
   o.holding_force = 11;
-  // At rest the magnet presses the leaf into the frame: x = -F_door / k_f.
-  CHECK(DoorAfter(0, 0.5, o) == Approx(-11 / o.frame_stiffness).epsilon(1e-3));
+  // At rest the magnet presses the leaf into the frame: x = -F_door / k_f (the reset's state).
+  {
+    HingedMagneticDoor door(o);
+    auto context = door.CreateDefaultContext();
+    context->FixInputPort(0, Vector::Zero(1));
+    Simulator sim(door, std::move(context));
+    sim.AdvanceTo(0.5);
+    CHECK(sim.get_context().get_continuous_state()[0] ==
+          Approx(-11 / o.frame_stiffness).epsilon(1e-3));
+  }
   // 2 % below F_door: still shut (the frame's seal gives 2.2e-6 m less compression).
   CHECK(DoorAfter(0.98 * 11, 1.0, o) < 0);
   // 2 % above: open. By hand, once off the frame the leaf (m = I / r^2 = 1.235 kg) is driven by
@@ -146,9 +160,12 @@ TEST_CASE("a hooked finger slips off the bar where its quasi-static equilibrium 
     // Descend along the circle in steps of 1e-4 rad from the last minimum.
     for (int it = 0; it < 100000; ++it) {
       const double left = energy(a - 1e-4, s), here = energy(a, s), right = energy(a + 1e-4, s);
-      if (left < here) a -= 1e-4;
-      else if (right < here) a += 1e-4;
-      else break;
+      if (left < here)
+        a -= 1e-4;
+      else if (right < here)
+        a += 1e-4;
+      else
+        break;
       if (a <= M_PI / 2) break;
     }
     if (a <= M_PI / 2) s_slip = s;

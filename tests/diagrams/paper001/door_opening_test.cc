@@ -2,11 +2,12 @@
 // the index fingers behind it), the table the joints realise is the one eq 10 searches, and the
 // supervisor's tries: a door that cannot open takes the whole schedule of footnote 3 and fails,
 // one that any setting opens takes one try.
+#include "diagrams/paper001/door_opening.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "blocks/stiffness/stiffness_adaptation.h"
-#include "diagrams/paper001/door_opening.h"
 #include "diagrams/registry.h"
 #include "diagrams/run.h"
 
