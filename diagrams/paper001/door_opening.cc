@@ -115,6 +115,7 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   VariableStiffnessOptions vo;
   vo.stiffness_table = table;
   vo.group = g.group;
+  vo.fixed_table = true;  // eq 10 (TaskOrientedStiffnessSetting) is built on the same table
   auto* joints = b.AddNamedSystem<VariableStiffnessJoints>("joints", vo);
   // The joints hold the grasp configuration (the fingers are modelled at their tips, HandleGrasp);
   // their torque output is not used, their realised stiffness is.

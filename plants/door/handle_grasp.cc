@@ -125,11 +125,13 @@ Eigen::Matrix2d HandleGrasp::FingerStiffness(int finger, const ConstVectorView& 
   return compliance.inverse();
 }
 
-double HandleGrasp::PalmTravel(const Context& context, double t) const {
+double HandleGrasp::PalmTravel(const Context& context, double t, double* rate) const {
   const double local = t - try_duration_ * std::floor(t / try_duration_ + 1e-12);
   const double moving = local - context.get_numeric_parameter_scalar(settle_);
   const double v = context.get_numeric_parameter_scalar(speed_);
-  return std::clamp(v * moving, 0.0, context.get_numeric_parameter_scalar(stroke_));
+  const double stroke = context.get_numeric_parameter_scalar(stroke_);
+  if (rate != nullptr) *rate = moving >= 0 && v * moving < stroke ? v : 0.0;
+  return std::clamp(v * moving, 0.0, stroke);
 }
 
 double HandleGrasp::NextKink(const Context& context, double t) const {
@@ -157,12 +159,8 @@ void HandleGrasp::ComputeForces(const Context& context, Forces* out) const {
   const double k_c = context.get_numeric_parameter_scalar(k_c_);
   const double c_c = 2 * context.get_numeric_parameter_scalar(zeta_c_) * std::sqrt(k_c * m);
   const double preload = context.get_numeric_parameter_scalar(preload_);
-  const double palm = PalmTravel(context, t);
-  const double local = t - try_duration_ * std::floor(t / try_duration_ + 1e-12);
-  const double moving = local - context.get_numeric_parameter_scalar(settle_);
-  const double v = context.get_numeric_parameter_scalar(speed_);
-  const double palm_rate =
-      moving >= 0 && v * moving < context.get_numeric_parameter_scalar(stroke_) ? v : 0.0;
+  double palm_rate = 0;
+  const double palm = PalmTravel(context, t, &palm_rate);
   const Eigen::Vector2d bar = centre_ + Eigen::Vector2d(handle[0], 0);
   const Eigen::Vector2d bar_rate(handle[1], 0);
   out->on_bar = 0;

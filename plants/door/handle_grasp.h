@@ -109,8 +109,8 @@ class HandleGrasp final : public LeafSystem {
 
   /// Finger i's planar Cartesian stiffness K_i [N/m] (eq 5) for the joint stiffnesses `k_q`.
   Eigen::Matrix2d FingerStiffness(int finger, const ConstVectorView& k_q) const;
-  /// The palm's travel along the pull [m] at time t.
-  double PalmTravel(const Context& context, double t) const;
+  /// The palm's travel along the pull [m] at time t, and its rate [m/s] into `rate`.
+  double PalmTravel(const Context& context, double t, double* rate = nullptr) const;
   int num_fingers() const { return static_cast<int>(fingers_.size()); }
 
  private:

@@ -27,13 +27,15 @@ VariableStiffnessJoints::VariableStiffnessJoints(const VariableStiffnessOptions&
         throw DiagramError(who + "row " + std::to_string(j) +
                            " of stiffness_table decreases: a higher setting must not be softer");
   const Vector damping = o.damping.size() == 0 ? Vector::Zero(n_) : o.damping;
-  if (damping.size() != n_)
-    throw DiagramError(who + "damping must have one entry per joint");
-  table_ = DeclareNumericParameter(MakeParameterSpec(
-      "stiffness_table", o.stiffness_table, "N*m/rad", 0, kInfinity,
-      "feasible joint stiffness at evenly spaced settings s = 0 .. 1, one row per joint"));
-  damping_ = DeclareNumericParameter(MakeParameterSpec("damping", damping, "N*m*s/rad", 0,
-                                                       kInfinity, "damping of each elastic element"));
+  if (damping.size() != n_) throw DiagramError(who + "damping must have one entry per joint");
+  if (o.fixed_table)
+    fixed_ = o.stiffness_table;
+  else
+    table_ = DeclareNumericParameter(MakeParameterSpec(
+        "stiffness_table", o.stiffness_table, "N*m/rad", 0, kInfinity,
+        "feasible joint stiffness at evenly spaced settings s = 0 .. 1, one row per joint"));
+  damping_ = DeclareNumericParameter(MakeParameterSpec(
+      "damping", damping, "N*m*s/rad", 0, kInfinity, "damping of each elastic element"));
   DeclareVectorInputPort("q", n_);
   DeclareVectorInputPort("qd", n_);
   DeclareVectorInputPort("theta", n_);
@@ -44,7 +46,9 @@ VariableStiffnessJoints::VariableStiffnessJoints(const VariableStiffnessOptions&
 }
 
 double VariableStiffnessJoints::Stiffness(const Context& context, int joint, double s) const {
-  const ConstMatrixView table = context.get_numeric_parameter_matrix(table_);
+  const ConstMatrixView table = fixed_.size() > 0
+                                    ? ConstMatrixView(fixed_.data(), fixed_.rows(), fixed_.cols())
+                                    : context.get_numeric_parameter_matrix(table_);
   const double x = std::clamp(s, 0.0, 1.0) * (k_ - 1);
   const int i = std::min(static_cast<int>(x), k_ - 2);
   const double f = x - i;

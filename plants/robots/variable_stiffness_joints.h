@@ -21,14 +21,19 @@ struct VariableStiffnessOptions {
   /// Setting that drives each joint (n entries, 0 .. m-1): joints sharing a setting are coupled.
   std::vector<int> group;
   Vector damping;  ///< [N*m*s/rad] per joint (empty: zero)
+  /// The table is fixed at construction instead of a parameter: for a diagram in which another
+  /// block was built on the same table (paper 001's eq 10 searches the table the joints
+  /// realise), so that the two cannot disagree.
+  bool fixed_table = false;
 };
 
 class VariableStiffnessJoints final : public LeafSystem {
  public:
   /// Inputs "q" (n) [rad], "qd" (n) [rad/s], "theta" (n) [rad], "s" (m) [1] (clamped to
   /// [0, 1]). Outputs "torque" (n) [N*m], "stiffness" (n) [N*m/rad] = K_j(s): the passive joint
-  /// stiffness K_q(s) that is commanded. Parameters "stiffness_table" [N*m/rad], "damping"
-  /// [N*m*s/rad]. Throws DiagramError for inconsistent sizes or a decreasing table.
+  /// stiffness K_q(s) that is commanded. Parameters "stiffness_table" [N*m/rad] (unless
+  /// fixed_table), "damping" [N*m*s/rad]. Throws DiagramError for inconsistent sizes or a
+  /// decreasing table.
   explicit VariableStiffnessJoints(const VariableStiffnessOptions& options);
 
   /// K_j(s) for the context's table.
@@ -40,6 +45,7 @@ class VariableStiffnessJoints final : public LeafSystem {
 
   int n_, m_, k_;
   std::vector<int> group_;
+  Matrix fixed_;  ///< the table when fixed at construction (else empty)
   ParameterIndex table_, damping_;
 };
 

@@ -45,6 +45,14 @@ struct LateParameter {
 
 // clang-format off
 const LateParameter kLateParameters[] = {
+    // paper 001: the door's tries last 2.5 s; the supervisor steps after the first, the palm
+    // stops at 2.1 s, and the default 13.4 N door opens in the fifth try (at 10-12.5 s).
+    {"door_opening*", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
+    {"door_opening*", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
+    {"door_opening*", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
+    {"door_opening*", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    {"door_opening", "task_oriented_setting.grasp_behaviour", 12.6,
+     "at K_task% = 0 (the first try) the softest entry wins for a small K_grasp% too"},
     // paper 003: the fingertip reaches the object after the first 0.3 s; the object's contact
     // law, the sensor's scaling of a force (0 before contact) and the tuner (which moves only
     // with a force above F_L1) act from then on.
@@ -131,6 +139,14 @@ struct UnreachedParameter {
   const char* why;
 };
 const UnreachedParameter kUnreachedParameters[] = {
+    {"door_opening*", "supervisor.fine_step", "the default door opens at K_task% 24 (0.7), "
+     "far below the fine steps near the top"},
+    {"door_opening*", "supervisor.fine_zone", "the default door opens far below the top"},
+    {"door_opening*", "supervisor.top", "the default door opens far below the top"},
+    {"door_opening*", "joints.damping", "the joints' torque is not used: HandleGrasp models "
+     "the fingers at their tips from the stiffness the joints realise"},
+    {"door_opening*", "grasp_configuration.value", "feeds only the joints' unused torque"},
+    {"door_opening*", "joints_at_rest.value", "feeds only the joints' unused torque"},
     {"mass_spring_pid*", "controller.u_min", "the force stays within +-60 N (run_test.cc)"},
     {"mass_spring_pid*", "controller.u_max", "the force stays within +-60 N (run_test.cc)"},
     {"mass_spring_pid", "controller.Kb", "anti-windup acts only while the force saturates"},
@@ -467,6 +483,8 @@ const char* const kDiagrams[] = {
     "teaching_fig2_pressure",
     "teaching_drawing",
     "grasp_demonstration",
+    "door_opening",
+    "door_opening_stepwise",
 };
 
 }  // namespace
@@ -538,6 +556,8 @@ HANDSIM_PARAMETERS_ACT("teaching_fig2")
 HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
 HANDSIM_PARAMETERS_ACT("teaching_drawing")
 HANDSIM_PARAMETERS_ACT("grasp_demonstration")
+HANDSIM_PARAMETERS_ACT("door_opening")
+HANDSIM_PARAMETERS_ACT("door_opening_stepwise")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));

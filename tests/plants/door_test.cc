@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 
 #include "blocks/stiffness/task_stiffness.h"
 #include "framework/simulator.h"
@@ -55,6 +56,20 @@ HandleGraspOptions OneFinger(bool hooked, double contact_angle) {
   return o;
 }
 
+// One finger on a fixed bar (the door shut) with joint stiffnesses k_q, simulated.
+struct OneFingerRun {
+  HandleGrasp grasp;
+  Simulator sim;
+  OneFingerRun(const HandleGraspOptions& o, const Vector& k_q)
+      : grasp(o), sim(grasp, Fixed(grasp, k_q)) {}
+  static std::unique_ptr<Context> Fixed(const HandleGrasp& grasp, const Vector& k_q) {
+    auto context = grasp.CreateDefaultContext();
+    context->FixInputPort(0, k_q);
+    context->FixInputPort(1, Vector::Zero(2));
+    return context;
+  }
+};
+
 }  // namespace
 
 TEST_CASE("the magnet holds the door below F_door and lets it swing open above") {
@@ -90,12 +105,10 @@ TEST_CASE("a finger pressed on the bar deflects by K_Cart^-1 F (eq 5)") {
   o.settle_time = 50;  // the palm stays put
   o.try_duration = 60;
   o.preload = 0.004;
-  HandleGrasp grasp(o);
-  auto context = grasp.CreateDefaultContext();
   const Vector k_q = (Vector(2) << 0.8, 0.5).finished();
-  context->FixInputPort(0, k_q);
-  context->FixInputPort(1, Vector::Zero(2));
-  Simulator sim(grasp, std::move(context));
+  OneFingerRun run(o, k_q);
+  HandleGrasp& grasp = run.grasp;
+  Simulator& sim = run.sim;
   sim.AdvanceTo(3.0);
   const ConstVectorView x = sim.get_context().get_continuous_state();
   const Eigen::Vector2d p(x[0], x[1]);
@@ -126,12 +139,10 @@ TEST_CASE("a hooked finger slips off the bar where its quasi-static equilibrium 
   o.pull_speed = 0.02;  // slow: quasi-static
   o.try_duration = 3.0;
   o.stroke = 0.04;
-  HandleGrasp grasp(o);
-  auto context = grasp.CreateDefaultContext();
   const Vector k_q = (Vector(2) << 1.0, 0.6).finished();
-  context->FixInputPort(0, k_q);
-  context->FixInputPort(1, Vector::Zero(2));
-  Simulator sim(grasp, std::move(context));
+  OneFingerRun run(o, k_q);
+  HandleGrasp& grasp = run.grasp;
+  Simulator& sim = run.sim;
   double t_slip = -1;
   for (double t = 0.005; t < 2.5; t += 0.005) {
     sim.AdvanceTo(t);
