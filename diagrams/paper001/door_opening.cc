@@ -217,8 +217,7 @@ DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
   e.stop = {"done", 0.5, "the door opened or the top setting failed"};
   e.figures = {
       {"fig8_sigma",
-       "Fig 8: the stiffness capability along x_ref of the thumb, an index finger "
-       "and the collective, try by try",
+       "Fig 8: sigma along x_ref of thumb, index and collective",
        {"sigma_thumb", "sigma_index", "sigma_collective"},
        "N/m"},
       {"fig9_adaptation",

@@ -4,8 +4,10 @@
 // one that any setting opens takes one try.
 #include "diagrams/paper001/door_opening.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <vector>
 
 #include "blocks/stiffness/stiffness_adaptation.h"
 #include "diagrams/registry.h"
@@ -70,4 +72,7 @@ TEST_CASE("a door the hand cannot open takes every setting of the schedule, then
   CHECK(Last(log, "setting") == Approx(1.0));
   CHECK(Last(log, "done") == 1);
   CHECK(Last(log, "succeeded") == 0);
+  // Each try ends with a hooked finger slipping off the bar (the stiffest setting pulls 15-16 N).
+  const std::vector<double> slipped = log.Column("outcome[1]");
+  CHECK(*std::max_element(slipped.begin(), slipped.end()) == 1);
 }
