@@ -4,13 +4,18 @@
 #include <string>
 #include <vector>
 
+#include "blocks/math/gain.h"
 #include "blocks/math/mux.h"
 #include "blocks/sources/constant.h"
 #include "blocks/stiffness/finger_stiffness_capability.h"
 #include "blocks/stiffness/task_oriented_setting.h"
 #include "framework/diagram_builder.h"
+#include "plants/door/door_try_monitor.h"
 #include "plants/door/handle_grasp.h"
+#include "plants/door/handle_in_palm_frame.h"
 #include "plants/door/hinged_magnetic_door.h"
+#include "plants/robots/fingertip_contact.h"
+#include "plants/robots/rigid_body_tree_plant.h"
 #include "plants/robots/variable_stiffness_joints.h"
 
 namespace handsim {
@@ -102,6 +107,12 @@ TaskOrientedSettingOptions DoorTaskSettingOptions(const Eigen::Vector3d& task_ve
   return so;
 }
 
+std::string DoorOpeningName(DoorStiffnessMethod method, bool full_dynamics) {
+  return std::string(method == DoorStiffnessMethod::kTaskOriented ? "door_opening"
+                                                                  : "door_opening_stepwise") +
+         (full_dynamics ? "_full_dynamics" : "");
+}
+
 std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   const DoorGrasp& g = DoorHandleGrasp();
   const int n = static_cast<int>(g.q.size());
@@ -116,14 +127,9 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   vo.stiffness_table = table;
   vo.group = g.group;
   vo.fixed_table = true;  // eq 10 (TaskOrientedStiffnessSetting) is built on the same table
+  if (o.full_dynamics)
+    vo.damping = Vector::Constant(n, 0.03);  // [N*m*s/rad], chosen: see the hand below
   auto* joints = b.AddNamedSystem<VariableStiffnessJoints>("joints", vo);
-  // The joints hold the grasp configuration (the fingers are modelled at their tips, HandleGrasp);
-  // their torque output is not used, their realised stiffness is.
-  auto* q = b.AddNamedSystem<Constant>("grasp_configuration", g.q, "rad");
-  auto* qd = b.AddNamedSystem<Constant>("joints_at_rest", Vector::Zero(n), "rad/s");
-  b.Connect(*q, "y", *joints, "q");
-  b.Connect(*q, "y", *joints, "theta");
-  b.Connect(*qd, "y", *joints, "qd");
 
   if (task) {
     auto* setting = b.AddNamedSystem<TaskOrientedStiffnessSetting>(
@@ -143,29 +149,119 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   dopt.try_duration = o.try_duration;
   auto* door = b.AddNamedSystem<HingedMagneticDoor>("door", dopt);
 
-  HandleGraspOptions ho;
-  ho.num_joints = n;
-  ho.bar_centre = g.bar_centre;
-  ho.bar_radius = g.bar_radius;
-  ho.tip_radius = g.tip_radius;
-  ho.try_duration = o.try_duration;
-  ho.stroke = o.stroke;
-  ho.pull_speed = o.pull_speed;
-  for (std::size_t i = 0; i < g.fingers.size(); ++i) {
-    HandleGraspFinger f;
-    f.name = g.fingers[i];
-    f.jacobian << g.jacobians[i](0, 0), g.jacobians[i](0, 1), g.jacobians[i](2, 0),
-        g.jacobians[i](2, 1);
-    f.joints = {g.joints[i][0], g.joints[i][1]};
-    f.tip = {g.tips[i].x(), g.tips[i].z()};
-    f.hooked = g.fingers[i] != "thumb";
-    ho.fingers.push_back(f);
+  const OutputPort* handle_force = nullptr;
+  const OutputPort* palm = nullptr;
+  const OutputPort* hook_margin = nullptr;
+  const OutputPort* outcome = nullptr;
+  if (!o.full_dynamics) {
+    // The joints hold the grasp configuration (the fingers are modelled at their tips,
+    // HandleGrasp); their torque output is not used, their realised stiffness is.
+    auto* q = b.AddNamedSystem<Constant>("grasp_configuration", g.q, "rad");
+    auto* qd = b.AddNamedSystem<Constant>("joints_at_rest", Vector::Zero(n), "rad/s");
+    b.Connect(*q, "y", *joints, "q");
+    b.Connect(*q, "y", *joints, "theta");
+    b.Connect(*qd, "y", *joints, "qd");
+    HandleGraspOptions ho;
+    ho.num_joints = n;
+    ho.bar_centre = g.bar_centre;
+    ho.bar_radius = g.bar_radius;
+    ho.tip_radius = g.tip_radius;
+    ho.try_duration = o.try_duration;
+    ho.stroke = o.stroke;
+    ho.pull_speed = o.pull_speed;
+    for (std::size_t i = 0; i < g.fingers.size(); ++i) {
+      HandleGraspFinger f;
+      f.name = g.fingers[i];
+      f.jacobian << g.jacobians[i](0, 0), g.jacobians[i](0, 1), g.jacobians[i](2, 0),
+          g.jacobians[i](2, 1);
+      f.joints = {g.joints[i][0], g.joints[i][1]};
+      f.tip = {g.tips[i].x(), g.tips[i].z()};
+      f.hooked = g.fingers[i] != "thumb";
+      ho.fingers.push_back(f);
+    }
+    auto* grasp = b.AddNamedSystem<HandleGrasp>("grasp", ho);
+    b.Connect(*joints, "stiffness", *grasp, "joint_stiffness");
+    b.Connect(*door, "handle", *grasp, "handle");
+    b.Connect(*grasp, "handle_force", *door, "handle_force");
+    b.Connect(*grasp, "succeeded", *supervisor, "succeeded");
+    handle_force = &grasp->get_output_port("handle_force");
+    palm = &grasp->get_output_port("palm");
+    hook_margin = &grasp->get_output_port("hook_margin");
+    outcome = &grasp->get_output_port("outcome");
+  } else {
+    // The hand with its full dynamics, fixed at the palm (the arm's pull is the bar's motion in
+    // the palm's frame, HandleInPalmFrame). Gravity is left out: the closing phase's motor
+    // positions hold the fingers' 0.065 kg each wherever the hand is turned, and the tip model
+    // has none either. The joints' damping, 0.03 N*m*s/rad (chosen), is about the tip model's
+    // damping ratio of 0.7 at the middle setting (2 * 0.7 * sqrt(0.03 kg * 150 N/m) * (0.1 m)^2).
+    RigidBodyTreeOptions ro;
+    std::vector<std::string> tips;
+    for (const std::string& f : g.fingers) tips.push_back(f + "_tip");
+    ro.frames = tips;
+    ro.wrench_frames = tips;
+    ro.q0 = g.q;
+    ro.gravity.setZero();
+    ro.damping = Vector::Zero(n);  // all in the joints' elastic elements
+    ro.reset_period = o.try_duration;
+    auto* hand = b.AddNamedSystem<RigidBodyTreePlant>("hand", g.hand, ro);
+    // The closing phase commands each finger's motors 3 mm past the contact, into the bar (the
+    // tip model's preload): theta = q + J^-1 (3 mm towards the bar's axis), in the finger's plane.
+    Vector theta = g.q;
+    for (std::size_t i = 0; i < g.fingers.size(); ++i) {
+      Eigen::Matrix2d j;
+      j << g.jacobians[i](0, 0), g.jacobians[i](0, 1), g.jacobians[i](2, 0), g.jacobians[i](2, 1);
+      const Eigen::Vector2d inward =
+          (g.bar_centre - Eigen::Vector2d(g.tips[i].x(), g.tips[i].z())).normalized();
+      const Eigen::Vector2d dq = j.inverse() * (0.003 * inward);
+      theta[g.joints[i][0]] += dq[0];
+      theta[g.joints[i][1]] += dq[1];
+    }
+    auto* motors = b.AddNamedSystem<Constant>("motor_positions", theta, "rad");
+    b.Connect(*hand, "q", *joints, "q");
+    b.Connect(*hand, "qd", *joints, "qd");
+    b.Connect(*motors, "y", *joints, "theta");
+    b.Connect(*joints, "torque", *hand, "torque");
+    HandleInPalmFrameOptions bo;
+    bo.bar_centre = {g.bar_centre.x(), 0, g.bar_centre.y()};
+    bo.stroke = {o.try_duration, 0.1, o.pull_speed, o.stroke};
+    auto* bar = b.AddNamedSystem<HandleInPalmFrame>("bar", bo);
+    FingertipContactOptions co;
+    co.fingertips = tips;
+    co.tip_radius = g.tip_radius;
+    co.object = Shape::Cylinder(g.bar_radius, 0.06);  // a 120 mm bar
+    co.law.stiffness = 3e4;                           // the tip model's pad
+    co.law.damping = 30;                              // its damping ratio 0.5 with 0.03 kg
+    co.law.friction = 0;                              // frictionless, as the tip model
+    auto* contact = b.AddNamedSystem<FingertipContact>("contact", co);
+    for (const std::string& t : tips) {
+      b.Connect(*hand, t + "_position", *contact, t + "_position");
+      b.Connect(*hand, t + "_velocity", *contact, t + "_velocity");
+      b.Connect(*contact, "wrench_" + t, *hand, "wrench_" + t);
+    }
+    b.Connect(*bar, "pose", *contact, "object_pose");
+    b.Connect(*bar, "velocity", *contact, "object_velocity");
+    b.Connect(*door, "handle", *bar, "handle");
+    Matrix pull = Matrix::Zero(1, 6);
+    pull(0, 0) = 1;  // the force on the bar along the pull
+    auto* along = b.AddNamedSystem<Gain>("pull_on_bar", pull);
+    b.Connect(contact->get_output_port("object_wrench"), along->get_input_port(0));
+    b.Connect(along->get_output_port(0), door->get_input_port("handle_force"));
+    DoorTryMonitorOptions mo;
+    mo.hooked = {"index_a_tip", "index_b_tip"};
+    mo.bar_x = g.bar_centre.x();
+    mo.try_duration = o.try_duration;
+    auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", mo);
+    b.Connect(*door, "handle", *monitor, "handle");
+    b.Connect(*bar, "palm", *monitor, "palm");
+    for (const std::string& t : mo.hooked)
+      b.Connect(*hand, t + "_position", *monitor, t + "_position");
+    b.Connect(*monitor, "succeeded", *supervisor, "succeeded");
+    b.ExportOutput(hand->get_output_port("q"), "q");
+    handle_force = &along->get_output_port(0);
+    palm = &bar->get_output_port("palm");
+    hook_margin = &monitor->get_output_port("hook_margin");
+    outcome = &monitor->get_output_port("outcome");
   }
-  auto* grasp = b.AddNamedSystem<HandleGrasp>("grasp", ho);
-  b.Connect(*joints, "stiffness", *grasp, "joint_stiffness");
-  b.Connect(*door, "handle", *grasp, "handle");
-  b.Connect(*grasp, "handle_force", *door, "handle_force");
-  b.Connect(*grasp, "succeeded", *supervisor, "succeeded");
 
   std::vector<CapabilityFinger> cf;
   for (std::size_t i = 0; i < g.fingers.size(); ++i)
@@ -182,27 +278,30 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   b.ExportOutput(capability->get_output_port("sigma_thumb"), "sigma_thumb");
   b.ExportOutput(capability->get_output_port("sigma_index_a"), "sigma_index");
   b.ExportOutput(capability->get_output_port("collective_sigma"), "sigma_collective");
-  b.ExportOutput(grasp->get_output_port("handle_force"), "handle_force");
-  b.ExportOutput(grasp->get_output_port("palm"), "palm");
-  b.ExportOutput(grasp->get_output_port("hook_margin"), "hook_margin");
-  b.ExportOutput(grasp->get_output_port("outcome"), "outcome");
+  b.ExportOutput(*handle_force, "handle_force");
+  b.ExportOutput(*palm, "palm");
+  b.ExportOutput(*hook_margin, "hook_margin");
+  b.ExportOutput(*outcome, "outcome");
   b.ExportOutput(door->get_output_port("handle"), "handle");
-  return b.Build(task ? "door_opening" : "door_opening_stepwise");
+  return b.Build(DoorOpeningName(o.method, o.full_dynamics));
 }
 
-DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
+DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method, bool full_dynamics) {
   const bool task = method == DoorStiffnessMethod::kTaskOriented;
   DiagramEntry e;
-  e.name = task ? "door_opening" : "door_opening_stepwise";
+  e.name = DoorOpeningName(method, full_dynamics);
   e.paper = "001";
   e.description = std::string(
                       "paper 001's door (Fig 4, section IV): the CLASH-like hand hooked on a door "
                       "handle pulls; after each failed 2.5 s try the stiffness rises, ") +
                   (task ? "task-oriented (K_task% 0, +6, +1 near 100 -> eq 6-10 per actuator group)"
                         : "step-wise baseline (one common setting 0.5, +0.05, +0.01 near 1)") +
-                  "; door force F_door = door.holding_force";
+                  "; door force F_door = door.holding_force" +
+                  (full_dynamics ? "; the hand's full dynamics (RigidBodyTreePlant, Bullet)"
+                                 : "; the fingers modelled at their tips (eq 5)");
   DoorOpeningOptions o;
   o.method = method;
+  o.full_dynamics = full_dynamics;
   const double tries = static_cast<double>(AdaptationSequence(DoorSchedule(method)).size());
   e.duration = tries * o.try_duration + 0.5;
   e.log_period = 0.01;
@@ -213,7 +312,8 @@ DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
              {"done", "1"},           {"succeeded", "1"},     {"joint_stiffness", "N*m/rad"},
              {"sigma_thumb", "N/m"},  {"sigma_index", "N/m"}, {"sigma_collective", "N/m"},
              {"handle_force", "N"},   {"palm", "m"},          {"hook_margin", "m"},
-             {"outcome", "1"},        {"handle", "m"},        {"desired_sigma", "N/m"}};
+             {"outcome", "1"},        {"q", "rad"},           {"handle", "m"},
+             {"desired_sigma", "N/m"}};
   e.stop = {"done", 0.5, "the door opened or the top setting failed"};
   e.figures = {
       {"fig8_sigma",
@@ -232,6 +332,7 @@ DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method) {
 void RegisterDoorOpening(DiagramRegistry* registry) {
   registry->Add(DoorOpeningEntry(DoorStiffnessMethod::kTaskOriented));
   registry->Add(DoorOpeningEntry(DoorStiffnessMethod::kStepWise));
+  registry->Add(DoorOpeningEntry(DoorStiffnessMethod::kTaskOriented, true));
 }
 
 }  // namespace handsim

@@ -61,18 +61,25 @@ struct DoorOpeningOptions {
   double pull_speed = 0.05;   ///< [m/s]: slow against the fingers' tip modes (quasi-static)
   double try_duration = 2.5;  ///< [s]: 0.1 s settling, 2 s of pull, 0.4 s held
   ClashLikeStiffnessRange range;
+  /// The hand simulated with its full dynamics (RigidBodyTreePlant, VariableStiffnessJoints'
+  /// torques, FingertipContact on a Bullet cylinder) instead of HandleGrasp's fingertip model.
+  bool full_dynamics = false;
 };
 
 /// The task-oriented block's options for the door grasp (the index pair coupled, K_grasp% = 0).
 TaskOrientedSettingOptions DoorTaskSettingOptions(const Eigen::Vector3d& task_vector,
                                                   const ClashLikeStiffnessRange& range = {});
 
+/// "door_opening", "door_opening_stepwise", with "_full_dynamics" when full_dynamics.
+std::string DoorOpeningName(DoorStiffnessMethod method, bool full_dynamics);
+
 std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& options);
 
 /// The schedule of each method (paper 001, footnote 3).
 AdaptationSchedule DoorSchedule(DoorStiffnessMethod method);
 
-/// The registered entry of a method ("door_opening", "door_opening_stepwise").
-DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method);
+/// The registered entry of a method ("door_opening", "door_opening_stepwise"; with
+/// full_dynamics "door_opening_full_dynamics", "door_opening_stepwise_full_dynamics").
+DiagramEntry DoorOpeningEntry(DoorStiffnessMethod method, bool full_dynamics = false);
 
 }  // namespace handsim

@@ -1,3 +1,4 @@
 # plants/door: paper 001's test-bed door (a leaf on a hinge held shut by a magnet) and the
 # fingertips of a hand hooked on its handle bar.
-target_sources(handsim_plants PRIVATE hinged_magnetic_door.cc handle_grasp.cc)
+target_sources(handsim_plants PRIVATE hinged_magnetic_door.cc handle_grasp.cc handle_in_palm_frame.cc
+                                      door_try_monitor.cc)

@@ -125,28 +125,21 @@ Eigen::Matrix2d HandleGrasp::FingerStiffness(int finger, const ConstVectorView& 
   return compliance.inverse();
 }
 
+PalmStroke HandleGrasp::Stroke(const Context& context) const {
+  PalmStroke p;
+  p.try_duration = try_duration_;
+  p.settle = context.get_numeric_parameter_scalar(settle_);
+  p.speed = context.get_numeric_parameter_scalar(speed_);
+  p.stroke = context.get_numeric_parameter_scalar(stroke_);
+  return p;
+}
+
 double HandleGrasp::PalmTravel(const Context& context, double t, double* rate) const {
-  const double local = t - try_duration_ * std::floor(t / try_duration_ + 1e-12);
-  const double moving = local - context.get_numeric_parameter_scalar(settle_);
-  const double v = context.get_numeric_parameter_scalar(speed_);
-  const double stroke = context.get_numeric_parameter_scalar(stroke_);
-  if (rate != nullptr) *rate = moving >= 0 && v * moving < stroke ? v : 0.0;
-  return std::clamp(v * moving, 0.0, stroke);
+  return Stroke(context).Travel(t, rate);
 }
 
 double HandleGrasp::NextKink(const Context& context, double t) const {
-  // The palm starts and stops moving at settle_time and settle_time + stroke / pull_speed of
-  // each try; the tries start at multiples of try_duration (periodic events stop there).
-  const double settle = context.get_numeric_parameter_scalar(settle_);
-  const double stop = settle + context.get_numeric_parameter_scalar(stroke_) /
-                                   context.get_numeric_parameter_scalar(speed_);
-  const double start = try_duration_ * std::floor(t / try_duration_);
-  for (int k = 0; k < 2; ++k) {
-    const double base = start + k * try_duration_;
-    if (base + settle > t) return base + settle;
-    if (base + stop > t) return base + stop;
-  }
-  return kInfinity;
+  return Stroke(context).NextKink(t);
 }
 
 void HandleGrasp::ComputeForces(const Context& context, Forces* out) const {

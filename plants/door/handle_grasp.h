@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "framework/leaf_system.h"
+#include "plants/door/palm_stroke.h"
 
 namespace handsim {
 
@@ -130,6 +131,7 @@ class HandleGrasp final : public LeafSystem {
   void OnOpen(const Context& context, State* state) const;
   void StartTry(const Context& context, State* state) const;
   double NextKink(const Context& context, double t) const;
+  PalmStroke Stroke(const Context& context) const;
 
   std::vector<HandleGraspFinger> fingers_;
   std::vector<Eigen::Vector2d> inward_;  ///< per finger: from the tip towards the bar's axis

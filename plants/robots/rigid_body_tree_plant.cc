@@ -97,6 +97,13 @@ RigidBodyTreePlant::RigidBodyTreePlant(std::shared_ptr<const RobotModel> model,
     throw DiagramError(who + ": base_pose0 and base_twist0 need floating_base = true");
   }
   DeclareContinuousState(x0);
+  if (!(options.reset_period >= 0) || !std::isfinite(options.reset_period))
+    throw DiagramError(who + ": reset_period must be finite and >= 0");
+  if (options.reset_period > 0) {
+    x0_ = x0;
+    DeclarePeriodicUnrestrictedUpdateEvent(options.reset_period, options.reset_period,
+                                           &RigidBodyTreePlant::ResetToStart);
+  }
   const OutputPort& state = DeclareVectorOutputPort("state", 2 * n, &RigidBodyTreePlant::CalcState,
                                                     DependsOn::NoInputs());
   DeclareVectorOutputSlice("q", state, 0, n);
@@ -325,6 +332,10 @@ void RigidBodyTreePlant::CalcFrame(const Context& context, int k, VectorView y) 
   for (int c = 0; c < 3; ++c) y.segment<3>(3 + 3 * c) = f.rotation.col(c);
   y.segment<6>(12) = f.velocity;
   std::copy(f.jacobian.data(), f.jacobian.data() + 6 * n_, y.data() + 18);
+}
+
+void RigidBodyTreePlant::ResetToStart(const Context&, State* state) const {
+  state->get_mutable_continuous_state() = x0_;
 }
 
 }  // namespace handsim

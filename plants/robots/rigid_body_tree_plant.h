@@ -47,6 +47,9 @@ struct RigidBodyTreeOptions {
   /// z (4)] (empty: at the origin, unrotated), and its start twist [v_b; w_b] (6) [m/s, rad/s]
   /// in its own axes (empty: at rest).
   Vector base_pose0, base_twist0;
+  /// [s], >= 0: every reset_period the whole state returns to its start above (repeated tries
+  /// of one task, as paper 001's door: each try starts from the grasp); 0 never.
+  double reset_period = 0;
 };
 
 /// What "rigid_body_terms" holds: the model's evaluation at the state and M's Cholesky factor
@@ -104,9 +107,11 @@ class RigidBodyTreePlant final : public LeafSystem {
   void CalcBasePose(const Context& context, VectorView y) const;
   void CalcBaseVelocity(const Context& context, VectorView y) const;
   void FloatingDerivatives(const Context& context, VectorView derivatives) const;
+  void ResetToStart(const Context& context, State* state) const;
 
   std::shared_ptr<const RobotModel> model_;
   int n_;
+  Vector x0_;                                  ///< the start state (for reset_period)
   std::vector<std::string> evaluation_links_;  ///< frames, then wrench-only frames
   std::vector<int> wrench_frame_;              ///< per wrench input: its evaluation frame
   bool saturate_effort_;

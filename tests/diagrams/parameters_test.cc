@@ -47,10 +47,18 @@ struct LateParameter {
 const LateParameter kLateParameters[] = {
     // paper 001: the door's tries last 2.5 s; the supervisor steps after the first, the palm
     // stops at 2.1 s, and the default 13.4 N door opens in the fifth try (at 10-12.5 s).
-    {"door_opening*", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
-    {"door_opening*", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
-    {"door_opening*", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
-    {"door_opening*", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    {"door_opening", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
+    {"door_opening", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
+    {"door_opening", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
+    {"door_opening", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    {"door_opening_stepwise", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
+    {"door_opening_stepwise", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
+    {"door_opening_stepwise", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
+    {"door_opening_stepwise", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    // The full-dynamics hand opens the default door in its first try (at about 2 s).
+    {"door_opening_full_dynamics", "bar.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
+    {"door_opening_full_dynamics", "door.magnet_gap_scale", 2.5, "the door lifts off in try 1"},
+    {"door_opening_full_dynamics", "monitor.open_distance", 2.5, "the door opens in try 1"},
     {"door_opening", "task_oriented_setting.grasp_behaviour", 12.6,
      "at K_task% = 0 (the first try) the softest entry wins for a small K_grasp% too"},
     // paper 003: the fingertip reaches the object after the first 0.3 s; the object's contact
@@ -139,14 +147,29 @@ struct UnreachedParameter {
   const char* why;
 };
 const UnreachedParameter kUnreachedParameters[] = {
-    {"door_opening*", "supervisor.fine_step", "the default door opens at K_task% 24 (0.7), "
+    {"door_opening*", "supervisor.fine_step",
+     "the default door opens at K_task% 24 (0.7), "
      "far below the fine steps near the top"},
     {"door_opening*", "supervisor.fine_zone", "the default door opens far below the top"},
     {"door_opening*", "supervisor.top", "the default door opens far below the top"},
-    {"door_opening*", "joints.damping", "the joints' torque is not used: HandleGrasp models "
+    {"door_opening", "joints.damping",
+     "the joints' torque is not used: HandleGrasp models "
      "the fingers at their tips from the stiffness the joints realise"},
-    {"door_opening*", "grasp_configuration.value", "feeds only the joints' unused torque"},
-    {"door_opening*", "joints_at_rest.value", "feeds only the joints' unused torque"},
+    {"door_opening", "grasp_configuration.value", "feeds only the joints' unused torque"},
+    {"door_opening", "joints_at_rest.value", "feeds only the joints' unused torque"},
+    {"door_opening_stepwise", "joints.damping",
+     "the joints' torque is not used: HandleGrasp models "
+     "the fingers at their tips from the stiffness the joints realise"},
+    {"door_opening_stepwise", "grasp_configuration.value", "feeds only the joints' unused torque"},
+    {"door_opening_stepwise", "joints_at_rest.value", "feeds only the joints' unused torque"},
+    {"door_opening_full_dynamics", "supervisor.coarse_step",
+     "the default door opens in the "
+     "first try (the index fingers' proximal joints reach their extension stop)"},
+    {"door_opening_full_dynamics", "task_oriented_setting.grasp_behaviour",
+     "the first try is at K_task% = 0, where the softest entry wins for a small K_grasp% too"},
+    {"door_opening_full_dynamics", "contact.slip_velocity", "the pads are frictionless"},
+    {"door_opening_full_dynamics", "hand.effort_limits", "the joints' torques stay below 1.5 N*m"},
+    {"door_opening_full_dynamics", "hand.upper_limits", "the fingers stay far from full flexion"},
     {"mass_spring_pid*", "controller.u_min", "the force stays within +-60 N (run_test.cc)"},
     {"mass_spring_pid*", "controller.u_max", "the force stays within +-60 N (run_test.cc)"},
     {"mass_spring_pid", "controller.Kb", "anti-windup acts only while the force saturates"},
@@ -485,6 +508,7 @@ const char* const kDiagrams[] = {
     "grasp_demonstration",
     "door_opening",
     "door_opening_stepwise",
+    "door_opening_full_dynamics",
 };
 
 }  // namespace
@@ -558,6 +582,7 @@ HANDSIM_PARAMETERS_ACT("teaching_drawing")
 HANDSIM_PARAMETERS_ACT("grasp_demonstration")
 HANDSIM_PARAMETERS_ACT("door_opening")
 HANDSIM_PARAMETERS_ACT("door_opening_stepwise")
+HANDSIM_PARAMETERS_ACT("door_opening_full_dynamics")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));

@@ -76,3 +76,18 @@ TEST_CASE("a door the hand cannot open takes every setting of the schedule, then
   const std::vector<double> slipped = log.Column("outcome[1]");
   CHECK(*std::max_element(slipped.begin(), slipped.end()) == 1);
 }
+
+TEST_CASE("with its full dynamics the hand's index fingers meet their extension stop") {
+  // The cross-check of the tip model: the same grasp, the hand as a RigidBodyTreePlant with the
+  // URDF's joint limits. The 13.4 N door opens in the first try at the softest setting, and the
+  // index fingers' proximal joints (at -0.167 rad in the grasp) reach their -0.2 rad stop: the
+  // stop, not the passive stiffness, carries the pull.
+  const PreparedDiagram prepared(DoorOpeningEntry(DoorStiffnessMethod::kTaskOriented, true));
+  RunRequest request = prepared.DefaultRequest();
+  const RunResult r = prepared.Run(request);
+  REQUIRE(r.ok);
+  CHECK(Last(r.log, "tries") == 1);
+  CHECK(Last(r.log, "succeeded") == 1);
+  const std::vector<double> q0 = r.log.Column("q[0]");
+  CHECK(*std::min_element(q0.begin(), q0.end()) < -0.199);
+}
