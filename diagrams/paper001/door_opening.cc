@@ -183,11 +183,20 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
     b.Connect(*joints, "stiffness", *grasp, "joint_stiffness");
     b.Connect(*door, "handle", *grasp, "handle");
     b.Connect(*grasp, "handle_force", *door, "handle_force");
-    b.Connect(*grasp, "succeeded", *supervisor, "succeeded");
+    DoorTryMonitorOptions mo;
+    mo.hooked = {"index_a", "index_b"};
+    mo.bar_x = g.bar_centre.x();
+    mo.try_duration = o.try_duration;
+    auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", mo);
+    b.Connect(*door, "handle", *monitor, "handle");
+    b.Connect(*grasp, "palm", *monitor, "palm");
+    for (const std::string& f : mo.hooked)
+      b.Connect(*grasp, f + "_position", *monitor, f + "_position");
+    b.Connect(*monitor, "succeeded", *supervisor, "succeeded");
     handle_force = &grasp->get_output_port("handle_force");
     palm = &grasp->get_output_port("palm");
-    hook_margin = &grasp->get_output_port("hook_margin");
-    outcome = &grasp->get_output_port("outcome");
+    hook_margin = &monitor->get_output_port("hook_margin");
+    outcome = &monitor->get_output_port("outcome");
   } else {
     // The hand with its full dynamics, fixed at the palm (the arm's pull is the bar's motion in
     // the palm's frame, HandleInPalmFrame). Gravity is left out: the closing phase's motor

@@ -8,7 +8,6 @@ namespace handsim {
 
 namespace {
 
-constexpr int kOpened = 0, kSlipped = 1, kSucceeded = 2;
 constexpr int kMaxFingers = 8;
 
 void CheckRange(double value, double lo, double hi, bool open_low, const char* name) {
@@ -53,7 +52,6 @@ HandleGrasp::HandleGrasp(const HandleGraspOptions& o)
   CheckRange(o.pull_speed, 0, 10, true, "pull_speed");
   CheckRange(o.stroke, 0, 1, true, "stroke");
   CheckRange(o.settle_time, 0, 100, false, "settle_time");
-  CheckRange(o.open_distance, 0, 1, true, "open_distance");
   CheckRange(o.try_duration, o.settle_time + o.stroke / o.pull_speed, 1e6, true, "try_duration");
   for (const HandleGraspFinger& f : fingers_) {
     const std::string who = "HandleGrasp: finger '" + f.name + "' ";
@@ -86,25 +84,19 @@ HandleGrasp::HandleGrasp(const HandleGraspOptions& o)
   stroke_ = DeclarePositiveParameter("stroke", o.stroke, "m", "the arm's pull per try");
   settle_ = DeclareNumericParameter("settle_time", o.settle_time, "s", 0, 100,
                                     "the palm's rest at the start of each try");
-  open_ = DeclarePositiveParameter("open_distance", o.open_distance, "m",
-                                   "the handle's travel that counts as open");
   DeclareVectorInputPort("joint_stiffness", o.num_joints);
   DeclareVectorInputPort("handle", 2);
   Vector x0 = Vector::Zero(4 * n);
   for (int i = 0; i < n; ++i) x0.segment<2>(4 * i) = fingers_[static_cast<std::size_t>(i)].tip;
   DeclareContinuousState(x0);
-  DeclareDiscreteState(3);
   DeclareVectorOutputPort("handle_force", 1, &HandleGrasp::CalcHandleForce);
   DeclareVectorOutputPort("palm", 1, &HandleGrasp::CalcPalm, DependsOn::NoInputs());
   DeclareVectorOutputPort("finger_force", n, &HandleGrasp::CalcFingerForce);
-  DeclareVectorOutputPort("hook_margin", 1, &HandleGrasp::CalcHookMargin);
-  DeclareVectorOutputPort("outcome", 2, &HandleGrasp::CalcOutcome, DependsOn::NoInputs());
-  DeclareVectorOutputPort("succeeded", 1, &HandleGrasp::CalcSucceeded,
-                          DependsOn::NoInputs().Sampled());
-  DeclareWitnessFunction("slip_off", WitnessDirection::kRising, &HandleGrasp::SlipGuard,
-                         &HandleGrasp::OnSlip);
-  DeclareWitnessFunction("door_open", WitnessDirection::kRising, &HandleGrasp::OpenGuard,
-                         &HandleGrasp::OnOpen);
+  for (int i = 0; i < n; ++i)
+    DeclareVectorOutputPort(
+        fingers_[static_cast<std::size_t>(i)].name + "_position", 3,
+        [this, i](const Context& c, VectorView y) { CalcTipPosition(c, i, y); },
+        DependsOn::NoInputs());
   DeclarePeriodicUnrestrictedUpdateEvent(try_duration_, try_duration_, &HandleGrasp::StartTry);
   DeclareDiscontinuityTimes(&HandleGrasp::NextKink);
 }
@@ -208,50 +200,15 @@ void HandleGrasp::CalcFingerForce(const Context& context, VectorView y) const {
   for (int i = 0; i < num_fingers(); ++i) y[i] = f.normal[static_cast<std::size_t>(i)];
 }
 
-double HandleGrasp::HookMargin(const Context& context) const {
+void HandleGrasp::CalcTipPosition(const Context& context, int finger, VectorView y) const {
+  // In the palm's frame: the tip's (u, w) less the palm's travel along u; y = 0 (the plane).
   const ConstVectorView x = context.get_continuous_state();
-  const double bar = centre_[0] + EvalVectorInput(context, InputPortIndex(1))[0];
-  double margin = kInfinity;
-  for (int i = 0; i < num_fingers(); ++i)
-    if (fingers_[static_cast<std::size_t>(i)].hooked) margin = std::min(margin, bar - x[4 * i]);
-  return margin;
+  y[0] = x[4 * finger] - PalmTravel(context, context.get_time());
+  y[1] = 0;
+  y[2] = x[4 * finger + 1];
 }
 
-void HandleGrasp::CalcHookMargin(const Context& context, VectorView y) const {
-  y[0] = HookMargin(context);
-}
-
-void HandleGrasp::CalcOutcome(const Context& context, VectorView y) const {
-  const ConstVectorView d = context.get_discrete_state();
-  y[0] = d[kOpened];
-  y[1] = d[kSlipped];
-}
-
-void HandleGrasp::CalcSucceeded(const Context& context, VectorView y) const {
-  y[0] = context.get_discrete_state()[kSucceeded];
-}
-
-double HandleGrasp::SlipGuard(const Context& context) const { return -HookMargin(context); }
-
-double HandleGrasp::OpenGuard(const Context& context) const {
-  return EvalVectorInput(context, InputPortIndex(1))[0] -
-         context.get_numeric_parameter_scalar(open_);
-}
-
-void HandleGrasp::OnSlip(const Context& context, State* state) const {
-  VectorView d = state->get_mutable_discrete_state();
-  if (context.get_discrete_state()[kOpened] == 0) d[kSlipped] = 1;
-}
-
-void HandleGrasp::OnOpen(const Context& context, State* state) const {
-  VectorView d = state->get_mutable_discrete_state();
-  if (context.get_discrete_state()[kSlipped] == 0) d[kOpened] = 1;
-}
-
-void HandleGrasp::StartTry(const Context& context, State* state) const {
-  VectorView d = state->get_mutable_discrete_state();
-  d[kSucceeded] = context.get_discrete_state()[kOpened];
-  d[kOpened] = d[kSlipped] = 0;
+void HandleGrasp::StartTry(const Context&, State* state) const {
   VectorView x = state->get_mutable_continuous_state();
   for (int i = 0; i < num_fingers(); ++i) {
     x.segment<2>(4 * i) = fingers_[static_cast<std::size_t>(i)].tip;

@@ -25,9 +25,7 @@
 // `try_duration`; at its start the tips are put back at their grasp positions.
 //
 // A hooked finger slips off when its tip's centre passes the bar's equator, the plane through the
-// bar's axis normal to the pull: from there on the bar can only push the tip forwards, out of the
-// hook. A try succeeds when the handle has moved `open_distance` (the door opened) before any
-// hooked finger slipped off.
+// bar's axis normal to the pull (DoorTryMonitor judges it from the outputs "<finger>_position").
 #pragma once
 
 #include <Eigen/Dense>
@@ -81,16 +79,13 @@ struct HandleGraspOptions {
   /// [m/s], > 0: the arm's pulling speed. Chosen: 0.05 m/s, slow enough for the fingers' ~15 Hz
   /// tip modes to follow quasi-statically.
   double pull_speed = 0.05;
-  /// [m], > 0: the arm's pull per try. Chosen: 40 mm = 2 (r_b + r_t), beyond which a hooked tip
-  /// has surely gone round the bar or the door has opened.
-  double stroke = 0.04;
+  /// [m], > 0: the arm's pull per try. Chosen: 0.1 m = 5 (r_b + r_t), long enough that every
+  /// try ends by the door opening or a hooked finger slipping off.
+  double stroke = 0.1;
   /// [s], >= 0: the palm rests this long at the start of each try. Chosen: 0.1 s.
   double settle_time = 0.1;
   /// [s], > settle_time + stroke / pull_speed: one try (the tips reset at every multiple).
-  double try_duration = 1.0;
-  /// [m], > 0: the handle's travel that counts as open. Chosen: 10 mm (the magnet's force is
-  /// then below 1 % of its holding force).
-  double open_distance = 0.01;
+  double try_duration = 2.5;
 };
 
 class HandleGrasp final : public LeafSystem {
@@ -99,13 +94,10 @@ class HandleGrasp final : public LeafSystem {
   /// "stiffness"), "handle" (2) [m, m/s]: the handle's travel along the pull from shut and its
   /// rate (HingedMagneticDoor's output). Outputs "handle_force" (1) [N] the fingers' force on the
   /// bar along the pull; "palm" (1) [m] the palm's travel; "finger_force" (n_fingers) [N] each
-  /// tip's normal contact force; "hook_margin" (1) [m] the smallest distance of a hooked tip's
-  /// centre before the bar's equator (0 at slip-off); "outcome" (2) this try's (opened,
-  /// slipped), 0 or 1; "succeeded" (1): 1 when the last finished try opened the door before a
-  /// finger slipped off (held through the next try, for the supervisor that reads it at the
-  /// try's end). Parameters "preload" [m], "tip_mass" [kg], "finger_damping_ratio" [1],
+  /// tip's normal contact force; "<finger>_position" (3) [m] each tip's centre in the palm's
+  /// frame, (u, 0, w). Parameters "preload" [m], "tip_mass" [kg], "finger_damping_ratio" [1],
   /// "contact_stiffness" [N/m], "contact_damping_ratio" [1], "pull_speed" [m/s], "stroke" [m],
-  /// "settle_time" [s], "open_distance" [m]. Throws DiagramError naming the option out of range.
+  /// "settle_time" [s]. Throws DiagramError naming the option out of range.
   explicit HandleGrasp(const HandleGraspOptions& options);
 
   /// Finger i's planar Cartesian stiffness K_i [N/m] (eq 5) for the joint stiffnesses `k_q`.
@@ -121,14 +113,7 @@ class HandleGrasp final : public LeafSystem {
   void CalcHandleForce(const Context& context, VectorView y) const;
   void CalcPalm(const Context& context, VectorView y) const;
   void CalcFingerForce(const Context& context, VectorView y) const;
-  void CalcHookMargin(const Context& context, VectorView y) const;
-  void CalcOutcome(const Context& context, VectorView y) const;
-  void CalcSucceeded(const Context& context, VectorView y) const;
-  double HookMargin(const Context& context) const;
-  double SlipGuard(const Context& context) const;
-  double OpenGuard(const Context& context) const;
-  void OnSlip(const Context& context, State* state) const;
-  void OnOpen(const Context& context, State* state) const;
+  void CalcTipPosition(const Context& context, int finger, VectorView y) const;
   void StartTry(const Context& context, State* state) const;
   double NextKink(const Context& context, double t) const;
   PalmStroke Stroke(const Context& context) const;
@@ -138,7 +123,7 @@ class HandleGrasp final : public LeafSystem {
   Eigen::Vector2d centre_;
   double reach_;  ///< r_b + r_t
   double try_duration_;
-  ParameterIndex preload_, mass_, zeta_, k_c_, zeta_c_, speed_, stroke_, settle_, open_;
+  ParameterIndex preload_, mass_, zeta_, k_c_, zeta_c_, speed_, stroke_, settle_;
 };
 
 }  // namespace handsim

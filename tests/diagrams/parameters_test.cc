@@ -50,11 +50,11 @@ const LateParameter kLateParameters[] = {
     {"door_opening", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
     {"door_opening", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
     {"door_opening", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
-    {"door_opening", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    {"door_opening", "monitor.open_distance", 12.6, "the door opens in try 5"},
     {"door_opening_stepwise", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
     {"door_opening_stepwise", "grasp.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
     {"door_opening_stepwise", "door.magnet_gap_scale", 12.6, "the door lifts off the frame in try 5"},
-    {"door_opening_stepwise", "grasp.open_distance", 12.6, "the door opens in try 5"},
+    {"door_opening_stepwise", "monitor.open_distance", 12.6, "the door opens in try 5"},
     // The full-dynamics hand opens the default door in its first try (at about 2 s).
     {"door_opening_full_dynamics", "bar.stroke", 2.5, "the palm reaches the stroke's end at 2.1 s"},
     {"door_opening_full_dynamics", "door.magnet_gap_scale", 2.5, "the door lifts off in try 1"},

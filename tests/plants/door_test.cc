@@ -144,9 +144,10 @@ TEST_CASE("a hooked finger slips off the bar where its quasi-static equilibrium 
   HandleGrasp& grasp = run.grasp;
   Simulator& sim = run.sim;
   double t_slip = -1;
-  for (double t = 0.005; t < 2.5; t += 0.005) {
+  for (double t = 0.001; t < 2.5; t += 0.001) {
     sim.AdvanceTo(t);
-    if (grasp.get_output_port("outcome").Eval(sim.get_context())[1] > 0.5) {
+    // Slip-off (DoorTryMonitor's rule): the tip's centre passes the bar's equator.
+    if (sim.get_context().get_continuous_state()[0] >= o.bar_centre[0]) {
       t_slip = t;
       break;
     }
