@@ -118,12 +118,7 @@ Eigen::Matrix2d HandleGrasp::FingerStiffness(int finger, const ConstVectorView& 
 }
 
 PalmStroke HandleGrasp::Stroke(const Context& context) const {
-  PalmStroke p;
-  p.try_duration = try_duration_;
-  p.settle = context.get_numeric_parameter_scalar(settle_);
-  p.speed = context.get_numeric_parameter_scalar(speed_);
-  p.stroke = context.get_numeric_parameter_scalar(stroke_);
-  return p;
+  return ReadPalmStroke(context, try_duration_, settle_, speed_, stroke_);
 }
 
 double HandleGrasp::PalmTravel(const Context& context, double t, double* rate) const {

@@ -25,12 +25,7 @@ HandleInPalmFrame::HandleInPalmFrame(const HandleInPalmFrameOptions& o)
 }
 
 PalmStroke HandleInPalmFrame::Stroke(const Context& context) const {
-  PalmStroke p;
-  p.try_duration = try_duration_;
-  p.settle = context.get_numeric_parameter_scalar(settle_);
-  p.speed = context.get_numeric_parameter_scalar(speed_);
-  p.stroke = context.get_numeric_parameter_scalar(stroke_);
-  return p;
+  return ReadPalmStroke(context, try_duration_, settle_, speed_, stroke_);
 }
 
 void HandleInPalmFrame::CalcPose(const Context& context, VectorView y) const {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/context.h"
 #include "framework/types.h"
 
 namespace handsim {
@@ -35,5 +36,16 @@ struct PalmStroke {
     return kInfinity;
   }
 };
+
+/// A PalmStroke from a leaf's parameters "settle_time", "pull_speed" and "stroke".
+inline PalmStroke ReadPalmStroke(const Context& context, double try_duration, ParameterIndex settle,
+                                 ParameterIndex speed, ParameterIndex stroke) {
+  PalmStroke p;
+  p.try_duration = try_duration;
+  p.settle = context.get_numeric_parameter_scalar(settle);
+  p.speed = context.get_numeric_parameter_scalar(speed);
+  p.stroke = context.get_numeric_parameter_scalar(stroke);
+  return p;
+}
 
 }  // namespace handsim
