@@ -151,8 +151,8 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
 
   const OutputPort* handle_force = nullptr;
   const OutputPort* palm = nullptr;
-  const OutputPort* hook_margin = nullptr;
-  const OutputPort* outcome = nullptr;
+  const System* tip_source = nullptr;  // the system with the outputs "<fingertip>_position"
+  std::string tip_suffix;
   if (!o.full_dynamics) {
     // The joints hold the grasp configuration (the fingers are modelled at their tips,
     // HandleGrasp); their torque output is not used, their realised stiffness is.
@@ -183,20 +183,9 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
     b.Connect(*joints, "stiffness", *grasp, "joint_stiffness");
     b.Connect(*door, "handle", *grasp, "handle");
     b.Connect(*grasp, "handle_force", *door, "handle_force");
-    DoorTryMonitorOptions mo;
-    mo.hooked = {"index_a", "index_b"};
-    mo.bar_x = g.bar_centre.x();
-    mo.try_duration = o.try_duration;
-    auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", mo);
-    b.Connect(*door, "handle", *monitor, "handle");
-    b.Connect(*grasp, "palm", *monitor, "palm");
-    for (const std::string& f : mo.hooked)
-      b.Connect(*grasp, f + "_position", *monitor, f + "_position");
-    b.Connect(*monitor, "succeeded", *supervisor, "succeeded");
+    tip_source = grasp;
     handle_force = &grasp->get_output_port("handle_force");
     palm = &grasp->get_output_port("palm");
-    hook_margin = &monitor->get_output_port("hook_margin");
-    outcome = &monitor->get_output_port("outcome");
   } else {
     // The hand with its full dynamics, fixed at the palm (the arm's pull is the bar's motion in
     // the palm's frame, HandleInPalmFrame). Gravity is left out: the closing phase's motor
@@ -255,22 +244,24 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
     auto* along = b.AddNamedSystem<Gain>("pull_on_bar", pull);
     b.Connect(contact->get_output_port("object_wrench"), along->get_input_port(0));
     b.Connect(along->get_output_port(0), door->get_input_port("handle_force"));
-    DoorTryMonitorOptions mo;
-    mo.hooked = {"index_a_tip", "index_b_tip"};
-    mo.bar_x = g.bar_centre.x();
-    mo.try_duration = o.try_duration;
-    auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", mo);
-    b.Connect(*door, "handle", *monitor, "handle");
-    b.Connect(*bar, "palm", *monitor, "palm");
-    for (const std::string& t : mo.hooked)
-      b.Connect(*hand, t + "_position", *monitor, t + "_position");
-    b.Connect(*monitor, "succeeded", *supervisor, "succeeded");
+    tip_source = hand;
+    tip_suffix = "_tip";
     b.ExportOutput(hand->get_output_port("q"), "q");
     handle_force = &along->get_output_port(0);
     palm = &bar->get_output_port("palm");
-    hook_margin = &monitor->get_output_port("hook_margin");
-    outcome = &monitor->get_output_port("outcome");
   }
+
+  // Each try's outcome, from the hooked (index) fingertips in the palm's frame.
+  DoorTryMonitorOptions mo;
+  mo.hooked = {"index_a" + tip_suffix, "index_b" + tip_suffix};
+  mo.bar_x = g.bar_centre.x();
+  mo.try_duration = o.try_duration;
+  auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", mo);
+  b.Connect(*door, "handle", *monitor, "handle");
+  b.Connect(*palm, monitor->get_input_port("palm"));
+  for (const std::string& t : mo.hooked)
+    b.Connect(*tip_source, t + "_position", *monitor, t + "_position");
+  b.Connect(*monitor, "succeeded", *supervisor, "succeeded");
 
   std::vector<CapabilityFinger> cf;
   for (std::size_t i = 0; i < g.fingers.size(); ++i)
@@ -289,8 +280,8 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   b.ExportOutput(capability->get_output_port("collective_sigma"), "sigma_collective");
   b.ExportOutput(*handle_force, "handle_force");
   b.ExportOutput(*palm, "palm");
-  b.ExportOutput(*hook_margin, "hook_margin");
-  b.ExportOutput(*outcome, "outcome");
+  b.ExportOutput(monitor->get_output_port("hook_margin"), "hook_margin");
+  b.ExportOutput(monitor->get_output_port("outcome"), "outcome");
   b.ExportOutput(door->get_output_port("handle"), "handle");
   return b.Build(DoorOpeningName(o.method, o.full_dynamics));
 }
