@@ -183,6 +183,7 @@ TEST_CASE("a hooked finger slips off the bar where its quasi-static equilibrium 
     if (a <= M_PI / 2) s_slip = s;
   }
   REQUIRE(s_slip > 0);
-  // The pad's give (about 0.2 mm at these forces) and the tip's lag at 20 mm/s shift it a little.
-  CHECK(palm_at_slip == Approx(s_slip).margin(1.5e-3));
+  // The pad's give (about 0.2 mm at these forces) and the tip's lag at 20 mm/s shift it a little
+  // (measured: 29.66 mm against 29.74 mm).
+  CHECK(palm_at_slip == Approx(s_slip).margin(5e-4));
 }
