@@ -2,14 +2,21 @@
 // exceeds F_door and the leaf then accelerates as Newton says (by hand); a finger pressed on the
 // bar settles where its deflection is K_Cart^-1 F (eq 5, computed by stiffness::EndpointStiffness
 // in 3-D); a hooked finger slips off where the quasi-static energy minimum over the bar's
-// surface, tracked by a dense search, says it must.
+// surface, tracked by a dense search, says it must; the try monitor's verdicts on hand-timed
+// crossings.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <vector>
 
+#include "blocks/continuous/integrator.h"
+#include "blocks/math/mux.h"
+#include "blocks/sources/constant.h"
 #include "blocks/stiffness/task_stiffness.h"
+#include "framework/diagram_builder.h"
 #include "framework/simulator.h"
+#include "plants/door/door_try_monitor.h"
 #include "plants/door/handle_grasp.h"
 #include "plants/door/hinged_magnetic_door.h"
 
@@ -186,4 +193,60 @@ TEST_CASE("a hooked finger slips off the bar where its quasi-static equilibrium 
   // The pad's give (about 0.2 mm at these forces) and the tip's lag at 20 mm/s shift it a little
   // (measured: 29.66 mm against 29.74 mm).
   CHECK(palm_at_slip == Approx(s_slip).margin(5e-4));
+}
+
+namespace {
+
+// DoorTryMonitor on a handle opening at 10 mm/s from t = 0 and one hooked tip that moves at
+// `tip_speed` [m/s] along the pull from 20 mm before the bar's axis; tries of 2 s.
+struct MonitorRun {
+  std::unique_ptr<Diagram> diagram;
+  explicit MonitorRun(double tip_speed) {
+    DiagramBuilder b;
+    auto* handle_rate = b.AddNamedSystem<Constant>("handle_rate", Vector::Constant(1, 0.01));
+    auto* handle = b.AddNamedSystem<Integrator>("handle", 1);
+    auto* zero = b.AddNamedSystem<Constant>("zero", Vector::Zero(1));
+    auto* both = b.AddNamedSystem<Mux>("both", std::vector<int>{1, 1});
+    Vector rate = Vector::Zero(3);
+    rate[0] = tip_speed;
+    auto* tip_velocity = b.AddNamedSystem<Constant>("tip_velocity", rate);
+    Vector start = Vector::Zero(3);
+    start[0] = -0.02;
+    auto* tip = b.AddNamedSystem<Integrator>("tip", start);
+    DoorTryMonitorOptions o;
+    o.hooked = {"index"};
+    o.bar_x = 0;
+    o.try_duration = 2;
+    auto* monitor = b.AddNamedSystem<DoorTryMonitor>("monitor", o);
+    b.Connect(*handle_rate, *handle);
+    b.Connect(handle->get_output_port(0), both->get_input_port(0));
+    b.Connect(zero->get_output_port(0), both->get_input_port(1));
+    b.Connect(*both, "y", *monitor, "handle");
+    b.Connect(*zero, "y", *monitor, "palm");
+    b.Connect(*tip_velocity, *tip);
+    b.Connect(*tip, "y", *monitor, "index_position");
+    b.ExportOutput(monitor->get_output_port("outcome"), "outcome");
+    b.ExportOutput(monitor->get_output_port("succeeded"), "succeeded");
+    diagram = b.Build("monitor_run");
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the try monitor: open before a slip succeeds, a slip first fails, both reset per try") {
+  // The handle passes open_distance = 10 mm at 1 s. A tip at 10 mm/s reaches the bar's equator
+  // at 2 s (after the opening: success); at 40 mm/s at 0.5 s (before it: failure).
+  for (const double tip_speed : {0.01, 0.04}) {
+    MonitorRun run(tip_speed);
+    Simulator sim(*run.diagram);
+    sim.AdvanceTo(1.5);
+    const Vector outcome = run.diagram->get_output_port(0).Eval(sim.get_context());
+    const bool slip_first = tip_speed > 0.02;
+    CHECK(outcome[0] == (slip_first ? 0 : 1));                               // opened
+    CHECK(outcome[1] == (slip_first ? 1 : 0));                               // slipped
+    CHECK(run.diagram->get_output_port(1).Eval(sim.get_context())[0] == 0);  // no try ended yet
+    sim.AdvanceTo(2.2);  // the first try has ended: its result is held, the flags start anew
+    CHECK(run.diagram->get_output_port(1).Eval(sim.get_context())[0] == (slip_first ? 0 : 1));
+    CHECK(run.diagram->get_output_port(0).Eval(sim.get_context()).isZero());
+  }
 }
