@@ -46,10 +46,14 @@ const ReferenceModelGains kCase3Gains{8, 18, 0.5};
 // value for F_L2 = 0.04 V). The tuner lowers G_f while the finger still closes, as in the paper's
 // runs, so the force passes F_L2 during the approach; after the freeze the depth, not F_L2, sets
 // the final force (the report says so).
-constexpr double kGraspDepth = 0.02;      // [m] below the surface
-constexpr double kApproachTime = 8.0;     // [s]
-constexpr double kInitialGfPaper = 10.0;  // the tuned values (8.3-10) all start below 10
+constexpr double kGraspDepth = 0.02;   // [m] below the surface
+constexpr double kApproachTime = 8.0;  // [s]
+// Section 5.4's protocol (Figs 11-12): tuning for 40 s, the fingers open from 40 s and close
+// again from 60 s with G_f fixed, the run ends at 80 s.
+constexpr double kTuningEnd = 40, kReclose = 60, kProtocolEnd = 80;  // [s]
 
+// One finger's grasp loop; its tuner's start is set by GraspLoops (it does not enter eq 19 at
+// rest, from which the start is derived).
 FingerLoopOptions GraspOptions(BerulDigit digit, const GraspedObjectParameters& object,
                                double F_L2_volts) {
   FingerLoopOptions o = DefaultFingerLoopOptions(digit);
@@ -58,7 +62,6 @@ FingerLoopOptions GraspOptions(BerulDigit digit, const GraspedObjectParameters& 
   o.demand.depth = o.object_gap + kGraspDepth;
   o.demand.approach_time = kApproachTime;
   GfTunerSettings tuning;
-  tuning.initial_G_f = kInitialGfPaper / kNewtonsPerVolt;
   tuning.F_L1 = 0.005 * kNewtonsPerVolt;  // chosen: well above the sensor's noise
   tuning.F_L2 = F_L2_volts * kNewtonsPerVolt;
   tuning.samples_above_F_L1 = 5;  // "4-5 sampling instances"
@@ -417,9 +420,34 @@ const GraspCase kGraspCases[] = {
      {9.689, 9.866, 9.401}},
 };
 
-std::vector<FingerLoopOptions> GraspLoops(const GraspCase& c) {
+// The three loops of grasp `c` before the tuner's start is chosen.
+std::vector<FingerLoopOptions> GraspLoopsUnstarted(const GraspCase& c) {
   std::vector<FingerLoopOptions> loops;
   for (BerulDigit d : kDigits) loops.push_back(GraspOptions(d, c.object(), c.F_L2_volts));
+  return loops;
+}
+
+// One "significantly large" start for every grasp case and finger (section 4.2, step 1), from
+// the tuner's own bound and not from the tables: 0.9 of the smallest StaticGainAtForce(F_L1), so
+// that every finger's static force exceeds F_L1 by about 10 % and the tuning can begin.
+double LargeTunerStart() {
+  double start = kInfinity;
+  for (const GraspCase& c : kGraspCases)
+    for (const FingerLoopOptions& o : GraspLoopsUnstarted(c))
+      start = std::min(start, StaticGainAtForce(o, o.tuner->F_L1));
+  return 0.9 * start;
+}
+
+// The registered grasp `c`: every finger from LargeTunerStart through section 5.4's protocol.
+std::vector<FingerLoopOptions> GraspLoops(const GraspCase& c) {
+  std::vector<FingerLoopOptions> loops = GraspLoopsUnstarted(c);
+  const double start = LargeTunerStart();
+  for (FingerLoopOptions& o : loops) {
+    o.tuner->initial_G_f = start;
+    o.tuner->tuning_end = kTuningEnd;
+    o.demand.reopen_time = kTuningEnd;
+    o.demand.reclose_time = kReclose;
+  }
   return loops;
 }
 
@@ -449,10 +477,16 @@ RunResult RunGraspFrom(const PreparedDiagram& prepared, const GraspCase& c, doub
   return result;
 }
 
-// One "significantly large" start for every grasp case and finger (section 4.2, step 1), from
-// the tuner's own bound and not from the tables: 0.9 of the smallest StaticGainAtForce(F_L1), so
-// that every finger's static force exceeds F_L1 by about 10 % and the tuning can begin.
-double LargeTunerStart();
+// The mean of `signal` over the protocol's last 5 s: the re-grasp's force with G_f fixed (a mean,
+// since a chattering fingertip's force at one instant may be 0).
+double RegraspForce(const SignalLog& log, const std::string& signal) {
+  const std::vector<double> f = log.Column(signal);
+  double sum = 0;
+  int rows = 0;
+  for (int r = 0; r < log.rows(); ++r)
+    if (log.times[r] >= kProtocolEnd - 5) sum += f[static_cast<std::size_t>(r)], ++rows;
+  return rows ? sum / rows : 0;
+}
 
 // The tuned G_f in the paper's units (f_s in V, r in m).
 double PaperUnitsGf(double G_f_si) { return G_f_si * kNewtonsPerVolt; }
@@ -463,9 +497,12 @@ void RegisterGrasps(DiagramRegistry* registry) {
         c.name,
         std::string("case ") + (c.object == RubberBallParameters ? "4" : "5") +
             ": thumb, index and ring finger close on the " + c.object_name +
-            "; the tuner (Fig 5) lowers G_f from 10 (paper units) until f_s passes F_L2 = " +
-            Fixed(c.F_L2_volts, 2) + " V (" + c.table + ")",
-        16.0, [c] { return BuildHand(GraspLoops(c), c.name); });
+            "; from one large G_f (64.1 paper units) the tuner (Fig 5) lowers it until f_s passes "
+            "F_L2 = " +
+            Fixed(c.F_L2_volts, 2) + " V (" + c.table +
+            "); section 5.4's protocol: tuning to 40 s, open at 40 s, re-grasp with G_f fixed at "
+            "60 s",
+        kProtocolEnd, [c] { return BuildHand(GraspLoops(c), c.name); });
     e.log_period = 5e-3;
     for (BerulDigit d : kDigits) {
       const std::string p = std::string(DigitName(d)) + ".";
@@ -476,14 +513,21 @@ void RegisterGrasps(DiagramRegistry* registry) {
     e.figures.push_back(
         {"radius", "ring finger: r, r_r and r_d", {"ring.r", "ring.r_r", "ring.r_d"}, "m"});
     e.key_figures = [c](const SignalLog& log) {
+      const std::vector<FingerLoopOptions> loops = GraspLoops(c);
       std::vector<KeyFigure> k;
       for (int i = 0; i < 3; ++i) {
         const std::string p = DigitName(kDigits[i]);
-        k.push_back({p + ": tuned G_f (paper units, f_s in V)",
-                     PaperUnitsGf(FinalValue(LoggedSignal(log, p + ".G_f"))), "m/(V*s^2)",
-                     Fixed(c.paper_G_f[i]), c.table});
-        k.push_back({p + ": final f_s", FinalValue(LoggedSignal(log, p + ".f_s")), "N", "",
-                     "F_L2 = " + Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N"});
+        FingerLoopOptions fixed = loops[static_cast<std::size_t>(i)];
+        const double tuned = FinalValue(LoggedSignal(log, p + ".G_f"));
+        k.push_back({p + ": tuned G_f (paper units, f_s in V)", PaperUnitsGf(tuned), "m/(V*s^2)",
+                     Fixed(c.paper_G_f[i]),
+                     std::string(c.table) + "; eq 19's fixed point " +
+                         Fixed(PaperUnitsGf(StaticGainAtForce(fixed, fixed.tuner->F_L2)))});
+        fixed.gains.G_f = tuned;
+        k.push_back({p + ": re-grasp force with G_f fixed (mean f_s over 75-80 s)",
+                     RegraspForce(log, p + ".f_s"), "N", "",
+                     "eq 19 at rest for the tuned G_f: " + Fixed(PredictedStaticForce(fixed), 4) +
+                         " N; F_L2 = " + Fixed(c.F_L2_volts * kNewtonsPerVolt, 4) + " N"});
       }
       return k;
     };
@@ -525,14 +569,18 @@ void RegisterStudies(DiagramRegistry* registry) {
                    // Untuned at 0.01 V, the difference compares a tuned value with the start.
                    low_tuned ? Verdict(high < low) : ClaimVerdict::kNotReproducible});
       const std::string f = std::string(DigitName(d)) + ".f_s";
-      const double force_low = FinalValue(LoggedSignal(logs["berul_grasp"], f));
-      const double force_high = FinalValue(LoggedSignal(logs["berul_grasp_rubber_40mV"], f));
-      k.push_back({std::string(DigitName(d)) + ": final f_s(0.04 V) - f_s(0.01 V), rubber",
-                   force_high - force_low, "N", "> 0",
-                   force_high > force_low ? "holds" : "does NOT hold",
+      const double force_low = RegraspForce(logs["berul_grasp"], f);
+      const double force_high = RegraspForce(logs["berul_grasp_rubber_40mV"], f);
+      // A rise counts when it exceeds 5 % of the lower force: two untuned fingers with the same
+      // G_f press alike by eq 19, and their means then differ only by the chatter's scatter.
+      const bool rises = force_high > 1.05 * force_low;
+      k.push_back({std::string(DigitName(d)) + ": re-grasp f_s(0.04 V) - f_s(0.01 V), rubber",
+                   force_high - force_low, "N", "> 5 % of f_s(0.01 V)",
+                   std::string(rises ? "holds" : "does NOT hold") + " (f_s(0.01 V) " +
+                       Fixed(force_low, 4) + " N)",
                    "Section 5.4: a higher F_L2 grasps with a higher force (" +
                        std::string(DigitName(d)) + ")",
-                   Verdict(force_high > force_low)});
+                   Verdict(rises)});
       k.push_back({std::string(DigitName(d)) + ": G_f(balloon) - G_f(spongy), 0.02 V",
                    balloon - spongy, "m/(V*s^2)", "< 0",
                    balloon < spongy ? "holds" : "does NOT hold",
@@ -557,15 +605,16 @@ void RegisterStudies(DiagramRegistry* registry) {
   starts.name = "gf_tuner_start";
   starts.paper = "003";
   starts.description =
-      "The four tuned grasps from initial G_f 10 (the diagrams' start), 20, 43.3 and 86.6 (the "
-      "block's default, 20 in SI) in the paper's units: per finger the tuned G_f, whether tuning "
-      "began, and how often the fingertip lost contact after its first touch.";
+      "The four tuned grasps' 40 s of tuning from initial G_f 10 (Table I's value), 20, 43.3 and "
+      "86.6 (the block's default, 20 in SI) in the paper's units: per finger the tuned G_f, "
+      "whether tuning began, and how often the fingertip lost contact after its first touch.";
   starts.run = [] {
     std::vector<KeyFigure> k;
     for (const GraspCase& c : kGraspCases) {
       const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
       for (double start_paper : {10.0, 20.0, 43.3, kBlockDefaultStart}) {
-        const RunResult result = RunGraspFrom(prepared, c, start_paper / kNewtonsPerVolt, 0);
+        const RunResult result =
+            RunGraspFrom(prepared, c, start_paper / kNewtonsPerVolt, kTuningEnd);
         int steady = 0;  // fingers tuned that kept their contact
         for (int i = 0; i < 3; ++i) {
           const std::string p = DigitName(kDigits[i]);
@@ -617,7 +666,7 @@ void RegisterStudies(DiagramRegistry* registry) {
     for (const GraspCase& c : kGraspCases) {
       const std::vector<FingerLoopOptions> loops = GraspLoops(c);
       const PreparedDiagram prepared(BuiltinDiagrams().Find(c.name));
-      const RunResult result = RunGraspFrom(prepared, c, start, 40.0);
+      const RunResult result = RunGraspFrom(prepared, c, start, kTuningEnd);
       // The reference model resting on the object is a mass 1 / G_f on the springs K_i / G_f and
       // the contact's k_c = n F / delta(F) (the static law's slope), damped by K_s / G_f: it rings
       // at sqrt(K_i + G_f k_c) with damping ratio K_s / (2 sqrt(K_i + G_f k_c)), and the finger
@@ -671,23 +720,12 @@ void RegisterStudies(DiagramRegistry* registry) {
       "gf_tuner_fixed_point: tuning for 40 s, the fingers open at 40 s and close again at 60 s "
       "with G_f fixed; per finger the tuned G_f and the re-grasp's force against eq 19 at rest";
   protocol.run = [] {
-    const double start = LargeTunerStart();
-    constexpr double kTuningEnd = 40, kReclose = 60, kEnd = 80;  // [s], section 5.4
+    constexpr double kEnd = kProtocolEnd;
     std::vector<KeyFigure> k;
     for (const GraspCase& c : kGraspCases) {
-      std::vector<FingerLoopOptions> loops = GraspLoops(c);
-      for (FingerLoopOptions& o : loops) {
-        o.tuner->initial_G_f = start;
-        o.tuner->tuning_end = kTuningEnd;
-        o.demand.reopen_time = kTuningEnd;
-        o.demand.reclose_time = kReclose;
-      }
-      DiagramEntry e = LoopEntry(std::string(c.name) + "_protocol", "", kEnd,
-                                 [loops, &c] { return BuildHand(loops, c.name); });
-      e.log_period = 5e-3;
-      const PreparedDiagram prepared(e);
-      const RunResult result = prepared.Run(prepared.DefaultRequest());
-      if (!result.ok) throw SimulationError(e.name + ": " + result.error);
+      // The registered grasps run the protocol from the large start.
+      const std::vector<FingerLoopOptions> loops = GraspLoops(c);
+      const RunResult result = RunDefault(BuiltinDiagrams(), c.name);
       int repeated = 0;
       for (int i = 0; i < 3; ++i) {
         const std::string p = DigitName(kDigits[i]);
@@ -698,15 +736,14 @@ void RegisterStudies(DiagramRegistry* registry) {
         // The re-grasp: the mean and the least force over its last 5 s, and its losses of
         // contact after 60 s.
         const std::vector<double> f = result.log.Column(p + ".f_s");
-        double sum = 0, least = kInfinity;
-        int rows = 0;
+        double least = kInfinity;
         std::vector<double> after;
         for (int r = 0; r < result.log.rows(); ++r) {
           const double value = f[static_cast<std::size_t>(r)];
-          if (result.log.times[r] >= kEnd - 5) sum += value, least = std::min(least, value), ++rows;
+          if (result.log.times[r] >= kEnd - 5) least = std::min(least, value);
           if (result.log.times[r] >= kReclose) after.push_back(value);
         }
-        const double regrasp = rows ? sum / rows : 0;
+        const double regrasp = RegraspForce(result.log, p + ".f_s");
         const int losses = ContactLossesAfterTouch(after);
         // Repeated: settled in contact at eq 19's force (a bounce at the touch is allowed).
         if (std::abs(regrasp / predicted - 1) <= 0.1 && least > 0) ++repeated;
@@ -816,14 +853,6 @@ void RegisterStudies(DiagramRegistry* registry) {
     return k;
   };
   registry->AddStudy(robust);
-}
-
-double LargeTunerStart() {
-  double start = kInfinity;
-  for (const GraspCase& c : kGraspCases)
-    for (const FingerLoopOptions& o : GraspLoops(c))
-      start = std::min(start, StaticGainAtForce(o, o.tuner->F_L1));
-  return 0.9 * start;
 }
 
 }  // namespace

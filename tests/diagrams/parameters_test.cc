@@ -65,10 +65,19 @@ const LateParameter kLateParameters[] = {
     {"berul_grasp*", "object.damping", 3.0, "the fingers reach the object after 0.3 s"},
     {"berul_grasp*", "sensor.gain", 3.0, "f_s is 0 before contact"},
     {"berul_grasp*", "volts_to_newtons.K", 3.0, "f_s is 0 before contact"},
-    {"berul_grasp_*", "tuner.F_L1", 16.0, "the tuner starts with the contact force"},
-    {"berul_grasp_*", "tuner.F_L2", 16.0, "the tuner starts with the contact force"},
-    {"berul_grasp_*", "tuner.decay", 16.0, "the tuner starts with the contact force"},
-    {"berul_grasp", "ring.tuner.F_L2", 16.0, "the tuner starts with the contact force"},
+    // From the large start the tuner runs for most of its 40 s (section 5.4's protocol).
+    {"berul_grasp*", "tuner.F_L1", 40.0, "the tuner runs from the contact to 40 s"},
+    {"berul_grasp*", "tuner.F_L2", 40.0, "the tuner runs from the contact to 40 s"},
+    {"berul_grasp*", "tuner.decay", 40.0, "the tuner runs from the contact to 40 s"},
+    // The protocol's opening (from 40 s) and re-grasp (from 60 s), checked in the one grasp whose
+    // ring finger still tunes at 40 s (kCostlyParameters for the others).
+    {"berul_grasp_rubber_40mV", "tuner.tuning_end", 45.0, "G_f is frozen from 40 s"},
+    {"berul_grasp_rubber_40mV", "demand_open.end", 45.0, "the fingers open from 40 s"},
+    {"berul_grasp_rubber_40mV", "demand_open.start_time", 45.0, "the fingers open from 40 s"},
+    {"berul_grasp_rubber_40mV", "demand_open.duration", 45.0, "the fingers open from 40 s"},
+    {"berul_grasp_rubber_40mV", "demand_reclose.end", 65.0, "the fingers close from 60 s"},
+    {"berul_grasp_rubber_40mV", "demand_reclose.start_time", 65.0, "the fingers close from 60 s"},
+    {"berul_grasp_rubber_40mV", "demand_reclose.duration", 65.0, "the fingers close from 60 s"},
     {"berul_grasp_spongy", "object.radius", 3.0, "the fingers reach the ball after 0.3 s"},
     {"berul_grasp_balloon", "object.radius", 3.0, "the fingers reach the balloon after 0.3 s"},
     // paper 000: the strategy's later phases (edge found, centring, rotation, insertion).
@@ -173,13 +182,19 @@ const UnreachedParameter kUnreachedParameters[] = {
      "no effect at +10 % in the default run (the "
      "500 Hz supervisor's decisions are unchanged; not analysed further)"},
     // Found by this test: on the hard rubber ball at F_L2 = 0.01 V the force passes F_L1 and
-    // F_L2 within fewer than samples_above_F_L1 samples, so the tuner freezes G_f at its
-    // initial value at once (the tuned 10.0 of the report is the initial 10) and only the ring's
-    // F_L2 changes anything.
+    // F_L2 within about samples_above_F_L1 samples, so the tuner freezes G_f at or next to its
+    // start (the ring finger's 50 ppm below it) and only the ring's decay and F_L2 and the thumb's
+    // F_L2 change anything. At 0.04 V the thumb and the index finger chatter (contact lost and
+    // regained, study gf_tuner_fixed_point), so their tuners are not tuning at 40 s, and the ring
+    // finger, still tuning at 40 s, never reaches F_L2.
     {"berul_grasp", "tuner.F_L1", "the tuner freezes before it lowers G_f (see above)"},
-    {"berul_grasp", "tuner.decay", "the tuner freezes before it lowers G_f (see above)"},
+    {"berul_grasp", "thumb.tuner.decay", "the tuner freezes before it lowers G_f (see above)"},
+    {"berul_grasp", "index.tuner.decay", "the tuner freezes before it lowers G_f (see above)"},
     {"berul_grasp", "index.tuner.F_L2", "the tuner freezes before it lowers G_f (see above)"},
-    {"berul_grasp", "thumb.tuner.F_L2", "the tuner freezes before it lowers G_f (see above)"},
+    {"berul_grasp_rubber_40mV", "thumb.tuner.tuning_end", "the thumb chatters (see above)"},
+    {"berul_grasp_rubber_40mV", "index.tuner.tuning_end", "the index finger chatters (see above)"},
+    {"berul_grasp_rubber_40mV", "index.tuner.F_L1", "the index finger chatters (see above)"},
+    {"berul_grasp_rubber_40mV", "ring.tuner.F_L2", "the ring finger is still tuning (see above)"},
     {"bolt_insertion", "bolt.hole_depth",
      "the task is done at the strategy's required_depth (5 mm), short of the 20 mm bottom"},
     {"bolt_insertion", "bolt.groove_count",
@@ -225,7 +240,20 @@ struct CostlyParameter {
 };
 #define HANDSIM_BULLET_STRATEGY(name) \
   { "bolt_insertion_bullet", "strategy." name, "bolt_insertion" }
+#define HANDSIM_GRASP_PROTOCOL(name)                             \
+  {"berul_grasp", name, "berul_grasp_rubber_40mV"},              \
+      {"berul_grasp_spongy", name, "berul_grasp_rubber_40mV"}, { \
+    "berul_grasp_balloon", name, "berul_grasp_rubber_40mV"       \
+  }
 const CostlyParameter kCostlyParameters[] = {
+    // Paper 003's grasps: 40-80 s per parameter; each acts the same way in every grasp.
+    HANDSIM_GRASP_PROTOCOL("tuner.tuning_end"),
+    HANDSIM_GRASP_PROTOCOL("demand_open.end"),
+    HANDSIM_GRASP_PROTOCOL("demand_open.start_time"),
+    HANDSIM_GRASP_PROTOCOL("demand_open.duration"),
+    HANDSIM_GRASP_PROTOCOL("demand_reclose.end"),
+    HANDSIM_GRASP_PROTOCOL("demand_reclose.start_time"),
+    HANDSIM_GRASP_PROTOCOL("demand_reclose.duration"),
     HANDSIM_BULLET_STRATEGY("e_max"),
     HANDSIM_BULLET_STRATEGY("centring_speed"),
     HANDSIM_BULLET_STRATEGY("centring_range"),

@@ -145,43 +145,115 @@ const char* const kGraspDigits[] = {"thumb", "index", "ring"};
 
 }  // namespace
 
-// Section 5.4 (Tables I and II, hard rubber ball): at F_L2 = 0.04 V (0.1733 N) the tuner ends
-// with a lower G_f than at 0.01 V (0.0433 N), and the fingers press harder. The registered runs,
-// whole (16 s each, ~0.2 s of wall time), at the paper's levels.
-TEST_CASE("the registered rubber-ball grasps: a higher F_L2 gives a lower G_f and more force") {
-  const GraspRun low = RunGrasp("berul_grasp"), high = RunGrasp("berul_grasp_rubber_40mV");
-  for (const std::string d : kGraspDigits) {
-    INFO(d);
-    CHECK(low.Parameter(d + ".tuner.F_L2") == Approx(0.01 * kNewtonsPerVolt));   // 0.0433 N
-    CHECK(high.Parameter(d + ".tuner.F_L2") == Approx(0.04 * kNewtonsPerVolt));  // 0.1733 N
-    const double g_low = low.Final(d + ".G_f"), g_high = high.Final(d + ".G_f");
-    CHECK(g_high < g_low);
-    // The 0.1733 N run really tuned (below its start); the 0.0433 N run keeps its start value
-    // (README: the touch passes F_L2 before the tuner may begin), so the trend rests on it.
-    CHECK(g_high < high.Parameter(d + ".tuner.initial_G_f"));
-    // "the pressures exerted on the object must be higher for 0.04 V".
-    CHECK(high.Final(d + ".f_s") > low.Final(d + ".f_s"));
-    // Frozen: G_f no longer changes over the last second (200 rows of 5 ms).
-    for (const GraspRun* run : {&low, &high}) {
-      const std::vector<double> g = run->result.log.Column(d + ".G_f");
-      CHECK(g[g.size() - 1] == g[g.size() - 200]);
+// Hand computations shared by the grasp tests: the reference model's K_i 18 N/m, the demand 20 mm
+// inside the surface, F_L1 = 0.005 V, and the static law F = k (1 mm) (delta / 1 mm)^n of each
+// object (rubber k 1e4 N/m n 1.5, foam 1e3 n 1.5, balloon 1e2 n 1).
+constexpr double kK_i = 18, kDepth = 0.020, kF_L1 = 0.005 * kNewtonsPerVolt;
+double Penetration(double k, double n, double force) {
+  return 1e-3 * std::pow(force / (k * 1e-3), 1 / n);
+}
+// Eq 19 at rest: the G_f at which the static grasp force is `force`.
+double GainAtForce(double k, double n, double force) {
+  return kK_i * (kDepth - Penetration(k, n, force)) / force;
+}
+
+// Issue 19: the registered grasps start from one large G_f derived from the tuner's bound and not
+// from the tables -- 0.9 of the smallest G_f at which the static force still reaches F_L1, which
+// is the balloon's (bounds 16.61 rubber, 16.56 foam, 16.45 balloon) -- and run section 5.4's
+// protocol: tuning to 40 s, open at 40 s, re-grasp at 60 s.
+TEST_CASE("the registered grasps start every finger from one large G_f and run the protocol") {
+  CHECK(GainAtForce(1e4, 1.5, kF_L1) > GainAtForce(1e2, 1, kF_L1));
+  CHECK(GainAtForce(1e3, 1.5, kF_L1) > GainAtForce(1e2, 1, kF_L1));
+  const double start = 0.9 * GainAtForce(1e2, 1, kF_L1);  // 14.80 (64.1 in paper units)
+  for (const char* name :
+       {"berul_grasp", "berul_grasp_rubber_40mV", "berul_grasp_spongy", "berul_grasp_balloon"}) {
+    const DiagramEntry& entry = BuiltinDiagrams().Find(name);
+    CHECK(entry.duration == 80);
+    const PreparedDiagram prepared(entry);
+    RunRequest request = prepared.DefaultRequest();
+    request.t_final = 1e-3;  // the parameters as used, without the whole run
+    const GraspRun run{prepared.Run(request)};
+    REQUIRE(run.result.ok);
+    for (const std::string d : kGraspDigits) {
+      INFO(name << ", " << d);
+      CHECK(run.Parameter(d + ".tuner.initial_G_f") == Approx(start));
+      CHECK(run.Parameter(d + ".tuner.F_L1") == Approx(kF_L1));
+      CHECK(run.Parameter(d + ".tuner.tuning_end") == 40);
+      CHECK(run.Parameter(d + ".demand_open.start_time") == 40);
+      CHECK(run.Parameter(d + ".demand_reclose.start_time") == 60);
     }
   }
 }
 
-// Section 5.5 (Tables III and IV, F_L2 = 0.02 V = 0.0866 N): the soft balloon ends with a lower
-// G_f than the hard spongy ball, for each finger.
-TEST_CASE("the registered spongy-ball and balloon grasps: the softer object gives the lower G_f") {
-  const GraspRun spongy = RunGrasp("berul_grasp_spongy");
-  const GraspRun balloon = RunGrasp("berul_grasp_balloon");
+// The balloon (linear, k 100 N/m): from the large start each finger's tuner settles at eq 19's
+// fixed point, where the static force is F_L2 = 0.0866 N, and the re-grasp with G_f fixed (60 to
+// 80 s) presses F_L2 again -- "the suggested technique ... can be repeated" (section 5.4).
+TEST_CASE("the registered balloon grasp settles at eq 19's fixed point and repeats it") {
+  const double F_L2 = 0.02 * kNewtonsPerVolt;
+  const GraspRun run = RunGrasp("berul_grasp_balloon");
   for (const std::string d : kGraspDigits) {
     INFO(d);
-    CHECK(spongy.Parameter(d + ".tuner.F_L2") == Approx(0.02 * kNewtonsPerVolt));
-    CHECK(balloon.Parameter(d + ".tuner.F_L2") == Approx(0.02 * kNewtonsPerVolt));
-    const double g_spongy = spongy.Final(d + ".G_f"), g_balloon = balloon.Final(d + ".G_f");
-    CHECK(g_spongy < spongy.Parameter(d + ".tuner.initial_G_f"));  // both really tuned
-    CHECK(g_balloon < g_spongy);
+    CHECK(run.Parameter(d + ".object.stiffness") == 100);
+    CHECK(run.Parameter(d + ".reference_model.K_i") == kK_i);
+    CHECK(run.Parameter(d + ".tuner.F_L2") == Approx(F_L2));
+    // The demand's stroke: the 4 mm gap to the surface, then the depth inside it.
+    CHECK(run.Parameter(d + ".demand.start") - run.Parameter(d + ".demand.end") ==
+          Approx(0.004 + kDepth));
+    CHECK(run.Final(d + ".G_f") == Approx(GainAtForce(1e2, 1, F_L2)).epsilon(0.01));  // 3.977
+    CHECK(run.Final(d + ".f_s") == Approx(F_L2).epsilon(0.02));
   }
+}
+
+// Section 5.5 (Tables III and IV, F_L2 = 0.02 V = 0.0866 N, the registered runs): the softer
+// object tunes the lower G_f. Eq 19 at rest gives why: the balloon's larger penetration at F_L2
+// (0.87 mm against the foam's 0.20 mm) leaves less of the depth to the reference model's spring.
+// The foam's thumb and ring finger settle at its fixed point; its index finger chatters (contact
+// lost and regained, study gf_tuner_fixed_point) and stays near its start, above either.
+TEST_CASE("the registered spongy-ball and balloon grasps: the softer object gives the lower G_f") {
+  const double F_L2 = 0.02 * kNewtonsPerVolt;
+  const GraspRun spongy = RunGrasp("berul_grasp_spongy");
+  const GraspRun balloon = RunGrasp("berul_grasp_balloon");
+  const double foam_fixed_point = GainAtForce(1e3, 1.5, F_L2);  // 4.116
+  REQUIRE(GainAtForce(1e2, 1, F_L2) < foam_fixed_point);
+  for (const std::string d : {"thumb", "ring"}) {
+    INFO(d);
+    CHECK(spongy.Final(d + ".G_f") == Approx(foam_fixed_point).epsilon(0.01));
+  }
+  for (const std::string d : kGraspDigits) {
+    INFO(d);
+    CHECK(spongy.Parameter(d + ".tuner.F_L2") == Approx(F_L2));
+    CHECK(balloon.Final(d + ".G_f") < spongy.Final(d + ".G_f"));
+  }
+}
+
+// Section 5.4 (Tables I and II, hard rubber ball, the registered runs at the paper's levels
+// 0.0433 and 0.1733 N). The ring finger keeps its contact: at 0.1733 N it tunes down towards eq
+// 19's fixed point, but the "very slow" decay (0.99995 per 1 ms sample) cannot reach it within
+// the 40 s of tuning, and at 0.0433 N the force passes F_L1 and F_L2 within the 5 samples the
+// tuner waits, so G_f keeps its start: higher F_L2, lower G_f and more force. The thumb and index
+// finger chatter on the rubber (study gf_tuner_fixed_point): there the trend is not reproduced.
+// In every run G_f is frozen from 40 s on.
+TEST_CASE("the registered rubber-ball grasps: the ring finger tunes lower and presses harder") {
+  const GraspRun low = RunGrasp("berul_grasp"), high = RunGrasp("berul_grasp_rubber_40mV");
+  const double F_L2 = 0.04 * kNewtonsPerVolt;
+  CHECK(low.Parameter("ring.tuner.F_L2") == Approx(0.01 * kNewtonsPerVolt));  // 0.0433 N
+  CHECK(high.Parameter("ring.tuner.F_L2") == Approx(F_L2));                   // 0.1733 N
+  const double start = high.Parameter("ring.tuner.initial_G_f");
+  const double g_high = high.Final("ring.G_f");
+  // Below the start, above both the fixed point (2.070) and the fastest decay's 40 s (2.003).
+  CHECK(g_high < 0.9 * start);
+  CHECK(g_high > GainAtForce(1e4, 1.5, F_L2));
+  CHECK(g_high > start * std::pow(0.99995, 40000));
+  CHECK(g_high < low.Final("ring.G_f"));
+  CHECK(high.Final("ring.f_s") > low.Final("ring.f_s"));
+  for (const GraspRun* run : {&low, &high})
+    for (const std::string d : kGraspDigits) {
+      const std::vector<double> g = run->result.log.Column(d + ".G_f");
+      const std::vector<double>& t = run->result.log.times;
+      const auto frozen = std::lower_bound(t.begin(), t.end(), 40.0 + 1e-9) - t.begin();
+      INFO(d << " from row " << frozen);
+      CHECK(g.back() == g[static_cast<std::size_t>(frozen)]);
+    }
 }
 
 // Case 2 (section 5.2): the registered diagram runs the paper's K_SL, K_v, weights and index
@@ -232,38 +304,6 @@ TEST_CASE("every paper-003 diagram builds and its figures name logged signals") 
   CHECK(BuiltinDiagrams().studies().size() >= 2);
 }
 
-// Section 4.2's tuner from a large start on the balloon, 40 s (the paper's tuning phase): it
-// settles where eq 19's reference model, at rest on the object, presses with F_L2 -- K_i (r - r_d)
-// = G_f F with r = R + pad - delta(F) -- written out here for the balloon's linear law
-// (k = 100 N/m): delta(F) = F / k, the demand 20 mm inside the surface, K_i = 18 1/s^2:
-//   G_f* = 18 (0.020 - 0.0866 / 100) / 0.0866 = 3.977 m/(N*s^2)  (17.22 in the paper's units).
-// The start is 0.9 of the largest at which the static force still reaches F_L1 = 0.02165 N on
-// the softest object, 0.9 * 18 (0.020 - 0.02165 / 100) / 0.02165 = 14.80 (64.1 paper units):
-// the tuner must lower G_f 3.7-fold by itself.
-TEST_CASE("the tuner from a large start settles at eq 19's quasi-static fixed point (balloon)") {
-  const double k = 100, depth = 0.020, K_i = 18, F_L1 = 0.02165, F_L2 = 0.0866;
-  const double start = 0.9 * K_i * (depth - F_L1 / k) / F_L1;
-  const double fixed_point = K_i * (depth - F_L2 / k) / F_L2;
-  const PreparedDiagram prepared(BuiltinDiagrams().Find("berul_grasp_balloon"));
-  RunRequest request = prepared.DefaultRequest();
-  request.t_final = 40;
-  for (const std::string d : kGraspDigits)
-    request.parameters.push_back({d + ".tuner.initial_G_f", Matrix::Constant(1, 1, start)});
-  const GraspRun run{prepared.Run(request)};
-  REQUIRE(run.result.ok);
-  for (const std::string d : kGraspDigits) {
-    INFO(d);
-    CHECK(run.Parameter(d + ".object.stiffness") == k);
-    CHECK(run.Parameter(d + ".reference_model.K_i") == K_i);
-    CHECK(run.Parameter(d + ".tuner.F_L2") == Approx(F_L2));
-    // The demand's stroke: the 4 mm gap to the surface, then the depth inside it.
-    CHECK(run.Parameter(d + ".demand.start") - run.Parameter(d + ".demand.end") ==
-          Approx(0.004 + depth));
-    CHECK(run.Final(d + ".G_f") == Approx(fixed_point).epsilon(0.01));
-    CHECK(run.Final(d + ".f_s") == Approx(F_L2).epsilon(0.02));
-  }
-}
-
 // Section 5.4's protocol demand (DemandProfile::reopen_time): closed by approach_time, open again
 // (back at r(0)) approach_time after reopen_time, closed again from reclose_time, with the
 // half-cosine's speed pi stroke / (2 T) at each ramp's middle.
@@ -291,26 +331,4 @@ TEST_CASE("the protocol's demand closes, opens at reopen_time and closes again a
   CHECK(r_d(75) == Approx(r0 - 0.024).margin(1e-12));
   o.demand.reclose_time = 45;  // before the opening has ended
   CHECK_THROWS_WITH(BuildFingerLoop(o, "ring"), Catch::Contains("reclose_time must come after"));
-}
-
-// The whole protocol on the balloon (study berul_tuning_protocol): the tuner from the large start
-// reaches the fixed point where the static force is F_L2 = 0.0866 N (the test above), so the
-// re-grasp with G_f fixed must press with F_L2 again -- for each finger.
-TEST_CASE("berul_tuning_protocol: on the balloon the re-grasp with the fixed G_f presses F_L2") {
-  const std::vector<StudyEntry>& studies = BuiltinDiagrams().studies();
-  const auto study = std::find_if(studies.begin(), studies.end(), [](const StudyEntry& s) {
-    return s.name == "berul_tuning_protocol";
-  });
-  REQUIRE(study != studies.end());
-  const std::vector<KeyFigure> figures = study->run();
-  int found = 0;
-  for (const KeyFigure& f : figures) {
-    if (f.name.rfind("berul_grasp_balloon, ", 0) != 0 ||
-        f.name.find("re-grasp force") == std::string::npos)
-      continue;
-    INFO(f.name << ": " << f.value << " N");
-    CHECK(f.value == Approx(0.02 * kNewtonsPerVolt).epsilon(0.01));
-    ++found;
-  }
-  CHECK(found == 3);
 }
