@@ -2,7 +2,8 @@
 # spatial algebra, and the RigidBodyTreePlant that simulates them.
 target_sources(handsim_plants PRIVATE robot_model.cc rigid_body_tree_plant.cc
                                       gravity_compensation.cc variable_stiffness_joints.cc
-                                      free_body.cc fingertip_contact.cc bulb_in_socket.cc)
+                                      free_body.cc fingertip_contact.cc bulb_in_socket.cc
+                                      match_strike.cc)
 target_include_directories(handsim_plants SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(handsim_plants PRIVATE ${HANDSIM_OROCOS_KDL_LIBRARY}
