@@ -97,6 +97,18 @@ void GaussianProcess::Predict(double t, Eigen::Ref<Eigen::VectorXd> mean) const 
   }
 }
 
+void GaussianProcess::PredictDerivative(double t, Eigen::Ref<Eigen::VectorXd> rate) const {
+  if (rate.size() != weights_.cols()) {
+    ThrowInvalidInput(kLearner, "prediction", "output needs " + std::to_string(weights_.cols()) + " elements");
+  }
+  rate.setZero();
+  const double l2 = hyperparameters_.length_scale * hyperparameters_.length_scale;
+  for (Eigen::Index i = 0; i < times_.size(); ++i) {
+    const double dc = -2 * (t - times_[i]) / l2 * SquaredExponential(t, times_[i], hyperparameters_);
+    for (Eigen::Index k = 0; k < weights_.cols(); ++k) rate[k] += dc * weights_(i, k);
+  }
+}
+
 double GaussianProcess::PredictVariance(double t) const {
   Eigen::VectorXd c(times_.size());
   for (Eigen::Index i = 0; i < times_.size(); ++i) c[i] = SquaredExponential(t, times_[i], hyperparameters_);

@@ -38,6 +38,9 @@ class GaussianProcess {
   /// Posterior mean of eq 17a at t, all outputs (mean.size() == num_outputs()). No allocation:
   /// O(N m) per query.
   void Predict(double t, Eigen::Ref<Eigen::VectorXd> mean) const;
+  /// Time derivative of the posterior mean at t, all outputs: d/dt of eq 17a, with
+  /// dc(t, t_i)/dt = -2 (t - t_i) / l^2 c(t, t_i). No allocation.
+  void PredictDerivative(double t, Eigen::Ref<Eigen::VectorXd> rate) const;
   /// Posterior variance of any output at t (without the noise): c(t,t) - c_t^T (C + s I)^-1 c_t.
   double PredictVariance(double t) const;
   /// Log marginal likelihood of the training outputs, summed over the outputs.

@@ -17,9 +17,12 @@ class JointPdController final : public LeafSystem {
  public:
   /// Inputs "q", "qd", "q_d", "qd_d" (n) [rad, rad/s], "kp" (n) [N*m/rad], "kd" (n)
   /// [N*m*s/rad] (kInput only), "feedforward" (n) [N*m]. Output "torque" (n) [N*m].
-  /// kFromStiffness has the parameter "nu" [kg^(1/2)*m], (0, inf), default 2 (paper 004; critical
-  /// damping of a 1 kg*m^2 joint inertia); a negative kp is then an error naming the block.
-  explicit JointPdController(int num_joints, JointDamping damping = JointDamping::kInput);
+  /// kFromStiffness has the parameter "nu" (n) [kg^(1/2)*m], (0, inf), default 2 per joint (paper
+  /// 004; critical damping of a 1 kg*m^2 joint inertia; 2 zeta sqrt(M_ii) damps joint i of
+  /// inertia M_ii with ratio zeta); a negative kp is then an error naming the block.
+  /// `nu`: the default of "nu" (n elements, each > 0; empty: 2 per joint).
+  explicit JointPdController(int num_joints, JointDamping damping = JointDamping::kInput,
+                             const Vector& nu = Vector());
 
  private:
   void CalcTorque(const Context& context, VectorView torque) const;

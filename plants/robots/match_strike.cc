@@ -33,6 +33,8 @@ MatchStrike::MatchStrike(const MatchStrikeOptions& o) : period_(o.period) {
   normal_ = o.surface_normal.normalized();
   point_ = DeclareNumericParameter({"surface_point", Matrix(o.surface_point), "m", -kInfinity,
                                     kInfinity, "a point of the striking surface (world)"});
+  offset_ = DeclareNumericParameter("surface_offset", o.surface_offset, "m", -0.02, 0.02,
+                                    "the surface moved along its normal (a box misplaced)");
   stiffness_ = DeclarePositiveParameter("stiffness", o.stiffness, "N/m",
                                         "k: the match's compliance against the surface", 1e6);
   damping_ = DeclareNumericParameter("damping", o.damping, "N*s/m", 0, 1e4,
@@ -64,7 +66,7 @@ double MatchStrike::Penetration(const Context& context, double* rate) const {
   const ConstVectorView p = context.get_numeric_parameter(point_);
   const Eigen::Vector3d head(x[0], x[1], x[2]), point(p[0], p[1], p[2]);
   *rate = -Eigen::Vector3d(v[0], v[1], v[2]).dot(normal_);
-  return (point - head).dot(normal_);
+  return (point - head).dot(normal_) + context.get_numeric_parameter_scalar(offset_);
 }
 
 double MatchStrike::NormalForce(const Context& context) const {

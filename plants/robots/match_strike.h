@@ -30,14 +30,15 @@ namespace handsim {
 struct MatchStrikeOptions {
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();    ///< [m], world
   Eigen::Vector3d surface_normal = Eigen::Vector3d::UnitZ();  ///< out of the box (normalised)
-  double stiffness = 600;                                     ///< k [N/m], (0, 1e6]
-  double damping = 0.5;                                       ///< c [N*s/m], [0, 1e4]
-  double friction = 0.5;                                      ///< mu [1], [0, 2]
-  double slip_speed = 1e-3;                                   ///< v_s [m/s], (0, 1]
-  double break_force = 2.7;                                   ///< [N], (0, inf)
-  double light_force = 1.0;                                   ///< [N], [0, inf)
-  double ignition_distance = 0.015;                           ///< [m], (0, inf)
-  double period = 1e-3;  ///< [s] of the condition's samples, structural
+  double surface_offset = 0;         ///< [m], [-0.02, 0.02]: the surface moved along its normal
+  double stiffness = 600;            ///< k [N/m], (0, 1e6]
+  double damping = 0.5;              ///< c [N*s/m], [0, 1e4]
+  double friction = 0.5;             ///< mu [1], [0, 2]
+  double slip_speed = 1e-3;          ///< v_s [m/s], (0, 1]
+  double break_force = 2.7;          ///< [N], (0, inf)
+  double light_force = 1.0;          ///< [N], [0, inf)
+  double ignition_distance = 0.015;  ///< [m], (0, inf)
+  double period = 1e-3;              ///< [s] of the condition's samples, structural
 };
 
 /// Table 1's classes.
@@ -53,7 +54,8 @@ class MatchStrike final : public LeafSystem {
   /// [N], the surface's force on the head (direct feedthrough of both inputs); "normal_force"
   /// (1) [N]; "condition" (3) = [distance struck [m], lit (0/1), broken (0/1)], held between
   /// samples. Parameters as the options' fields of the same names, with their units and ranges;
-  /// "surface_point" (3) [m]. Throws DiagramError for options outside their ranges.
+  /// "surface_point" (3) [m], "surface_offset" [m] (out of the box: towards the head). Throws
+  /// DiagramError for options outside their ranges.
   explicit MatchStrike(const MatchStrikeOptions& options = {});
 
   static constexpr int kStruck = 0, kLit = 1, kBroken = 2;
@@ -68,8 +70,8 @@ class MatchStrike final : public LeafSystem {
 
   Eigen::Vector3d normal_;
   double period_;
-  ParameterIndex point_, stiffness_, damping_, friction_, slip_speed_, break_force_, light_force_,
-      ignition_distance_;
+  ParameterIndex point_, offset_, stiffness_, damping_, friction_, slip_speed_, break_force_,
+      light_force_, ignition_distance_;
 };
 
 }  // namespace handsim

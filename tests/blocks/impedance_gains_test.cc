@@ -217,10 +217,16 @@ TEST_CASE("eq 5-6 joint PD: tau = K dq + nu K^1/2 dqd + tau_F per joint") {
   Vector tau = pd.get_output_port("torque").Eval(*context);
   CHECK(tau[0] == Approx(400 * 0.1 + 40 * 0.5 + 0.7));
   CHECK(tau[1] == Approx(900 * -0.05 + 60 * 1.0 - 0.3));
-  context->SetNumericParameter(pd.GetParameterIndex("nu"), 1.0);  // kd = (20, 30)
+  context->SetNumericParameter(pd.GetParameterIndex("nu"), Vector::Constant(2, 1.0));  // (20, 30)
   tau = pd.get_output_port("torque").Eval(*context);
   CHECK(tau[0] == Approx(400 * 0.1 + 20 * 0.5 + 0.7));
   CHECK(tau[1] == Approx(900 * -0.05 + 30 * 1.0 - 0.3));
+  Vector nu(2);
+  nu << 0.5, 3.0;  // per joint: kd = (10, 90)
+  context->SetNumericParameter(pd.GetParameterIndex("nu"), nu);
+  tau = pd.get_output_port("torque").Eval(*context);
+  CHECK(tau[0] == Approx(400 * 0.1 + 10 * 0.5 + 0.7));
+  CHECK(tau[1] == Approx(900 * -0.05 + 90 * 1.0 - 0.3));
   kp[1] = -1;
   context->FixInputPort(4, kp);
   CHECK_THROWS_WITH(pd.get_output_port("torque").Eval(*context), Contains("'kp'"));

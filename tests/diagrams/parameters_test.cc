@@ -78,6 +78,10 @@ const LateParameter kLateParameters[] = {
     {"berul_grasp_rubber_40mV", "demand_reclose.end", 65.0, "the fingers close from 60 s"},
     {"berul_grasp_rubber_40mV", "demand_reclose.start_time", 65.0, "the fingers close from 60 s"},
     {"berul_grasp_rubber_40mV", "demand_reclose.duration", 65.0, "the fingers close from 60 s"},
+    // paper 004's match: it touches the strip from about 1.5 s; the teacher wiggles from 2 s.
+    {"match_lighting_*", "match.*", 5.0, "the match touches the strip from about 1.5 s"},
+    {"match_lighting_*", "head_velocity.K", 5.0, "the head's velocity acts through friction"},
+    {"match_teaching", "teacher.*", 5.0, "the teacher wiggles from 2 s"},
     {"berul_grasp_spongy", "object.radius", 3.0, "the fingers reach the ball after 0.3 s"},
     {"berul_grasp_balloon", "object.radius", 3.0, "the fingers reach the balloon after 0.3 s"},
     // paper 000: the strategy's later phases (edge found, centring, rotation, insertion).
@@ -157,6 +161,18 @@ const UnreachedParameter kUnreachedParameters[] = {
     {"teaching_fig2*", "lwr.effort_limits", "the wiggle's torques stay below the efforts"},
     {"teaching_fig2*", "lwr.lower_limits", "the arm stays far from its joint limits"},
     {"teaching_fig2*", "lwr.upper_limits", "the arm stays far from its joint limits"},
+    {"match_*", "lwr.upper_limits", "the arm stays far from its joint limits"},
+    {"match_*", "lwr.lower_limits", "the arm stays far from its joint limits"},
+    {"match_*", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
+    {"match_*", "lwr.limit_damping", "the arm stays far from its joint limits"},
+    {"match_*", "lwr.effort_limits", "the torques stay below the LWR's effort limits"},
+    {"match_teaching", "teacher.grip_forces", "the teacher only wiggles: nothing reads a grip"},
+    {"match_lighting_*", "match.break_force",
+     "at the demonstrated strip the force stays well below 2.7 N (the Monte Carlo moves it)"},
+    {"match_lighting_low", "match.light_force",
+     "the soft elbow presses with 0.38 N at most, below the 1 N (match_lighting_test.cc)"},
+    {"match_lighting_low", "match.ignition_distance",
+     "the soft elbow presses with 0.38 N at most, below the 1 N (match_lighting_test.cc)"},
     {"teaching_fig2*", "lwr.limit_stiffness", "the arm stays far from its joint limits"},
     {"teaching_fig2*", "lwr.limit_damping", "the arm stays far from its joint limits"},
     {"teaching_fig2_pressure", "skin.full_scale",
@@ -495,6 +511,10 @@ const char* const kDiagrams[] = {
     "teaching_fig2_pressure",
     "teaching_drawing",
     "grasp_demonstration",
+    "match_lighting_high",
+    "match_lighting_low",
+    "match_lighting_learned",
+    "match_teaching",
 };
 
 }  // namespace
@@ -566,6 +586,10 @@ HANDSIM_PARAMETERS_ACT("teaching_fig2")
 HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
 HANDSIM_PARAMETERS_ACT("teaching_drawing")
 HANDSIM_PARAMETERS_ACT("grasp_demonstration")
+HANDSIM_PARAMETERS_ACT("match_lighting_high")
+HANDSIM_PARAMETERS_ACT("match_lighting_low")
+HANDSIM_PARAMETERS_ACT("match_lighting_learned")
+HANDSIM_PARAMETERS_ACT("match_teaching")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));

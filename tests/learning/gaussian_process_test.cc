@@ -16,8 +16,8 @@
 #include "sampling.h"
 
 using namespace handsim::learning;
-using handsim_test::Vec;
 using Catch::Contains;
+using handsim_test::Vec;
 
 TEST_CASE("GP on noise-free samples of sin(t) interpolates them and matches sin(t) between") {
   const int n = 21;
@@ -61,6 +61,39 @@ TEST_CASE("the GP posterior mean for two training points equals the closed form"
     CHECK(mean[0] == Approx(c1 * w1 + c2 * w2).epsilon(1e-13).margin(1e-15));
   }
   CHECK(SquaredExponential(0.0, 0.8, {2.0, 0.8, 0.1}) == Approx(2.0 * std::exp(-1.0)));
+}
+
+// The time derivative of the posterior mean, for the two points above, by hand: d/dt of
+// c_i(t) = 2 exp(-(t - t_i)^2 / 0.64) is -2 (t - t_i) / 0.64 c_i(t); and on sin(t) the derivative
+// matches cos(t) between the samples.
+TEST_CASE("the GP mean's time derivative equals the closed form and cos(t) for sin(t)") {
+  const GaussianProcess gp(Vec({0.0, 1.0}), Eigen::MatrixXd(Vec({1.0, -0.5})), {2.0, 0.8, 0.1});
+  const double e = std::exp(-1.0 / 0.64);
+  const double det = 2.1 * 2.1 - 4.0 * e * e;
+  const double w1 = (2.1 * 1.0 - 2.0 * e * -0.5) / det;
+  const double w2 = (-2.0 * e * 1.0 + 2.1 * -0.5) / det;
+  for (double time : {-0.5, 0.0, 0.3, 0.5, 1.0, 2.0}) {
+    const double c1 = 2.0 * std::exp(-(time - 0.0) * (time - 0.0) / 0.64);
+    const double c2 = 2.0 * std::exp(-(time - 1.0) * (time - 1.0) / 0.64);
+    const double rate = -2 * time / 0.64 * c1 * w1 - 2 * (time - 1.0) / 0.64 * c2 * w2;
+    Eigen::VectorXd d(1);
+    gp.PredictDerivative(time, d);
+    CHECK(d[0] == Approx(rate).epsilon(1e-12).margin(1e-14));
+  }
+  const int n = 21;
+  Eigen::VectorXd t(n);
+  Eigen::MatrixXd q(n, 1);
+  for (int i = 0; i < n; ++i) t[i] = 0.5 * i, q(i, 0) = std::sin(t[i]);
+  const GaussianProcess sine(t, q, {1.0, 1.5, 0.0});
+  double worst = 0.0;
+  Eigen::VectorXd d(1);
+  for (double time = 1.0; time <= 9.0; time += 0.01) {
+    sine.PredictDerivative(time, d);
+    worst = std::max(worst, std::abs(d[0] - std::cos(time)));
+  }
+  CHECK(worst < 1e-2);
+  Eigen::VectorXd wrong(2);
+  CHECK_THROWS_WITH(sine.PredictDerivative(1.0, wrong), Contains("1 elements"));
 }
 
 TEST_CASE("the GP log marginal likelihood equals the closed form for one and two training points") {

@@ -63,6 +63,10 @@ TEST_CASE("the match is pushed back by k delta along the normal, and rubs by mu 
   context->FixInputPort(0, Vector(o.surface_point - depth * n));
   context->FixInputPort(1, Vector(-0.01 * n));
   CHECK(match.get_output_port("normal_force").Eval(*context)[0] == Approx(600 * depth + 0.005));
+  // The box 1 mm nearer (surface_offset, along the normal): 1 mm more penetration.
+  context->FixInputPort(1, Vector(Eigen::Vector3d::Zero()));
+  context->SetNumericParameter(match.GetParameterIndex("surface_offset"), 1e-3);
+  CHECK(match.get_output_port("normal_force").Eval(*context)[0] == Approx(600 * (depth + 1e-3)));
 }
 
 TEST_CASE("a stroke at 1.2 N lights the match after ignition_distance / v, to the sample") {
