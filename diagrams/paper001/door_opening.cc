@@ -127,6 +127,8 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   vo.stiffness_table = table;
   vo.group = g.group;
   vo.fixed_table = true;  // eq 10 (TaskOrientedStiffnessSetting) is built on the same table
+  // The tip model (HandleGrasp) takes the joints' realised stiffness and does their mechanics.
+  vo.stiffness_only = !o.full_dynamics;
   if (o.full_dynamics)
     vo.damping = Vector::Constant(n, 0.03);  // [N*m*s/rad], chosen: see the hand below
   auto* joints = b.AddNamedSystem<VariableStiffnessJoints>("joints", vo);
@@ -154,13 +156,7 @@ std::unique_ptr<Diagram> BuildDoorOpening(const DoorOpeningOptions& o) {
   const System* tip_source = nullptr;  // the system with the outputs "<fingertip>_position"
   std::string tip_suffix;
   if (!o.full_dynamics) {
-    // The joints hold the grasp configuration (the fingers are modelled at their tips,
-    // HandleGrasp); their torque output is not used, their realised stiffness is.
-    auto* q = b.AddNamedSystem<Constant>("grasp_configuration", g.q, "rad");
-    auto* qd = b.AddNamedSystem<Constant>("joints_at_rest", Vector::Zero(n), "rad/s");
-    b.Connect(*q, "y", *joints, "q");
-    b.Connect(*q, "y", *joints, "theta");
-    b.Connect(*qd, "y", *joints, "qd");
+    // The fingers are modelled at their tips (HandleGrasp), on the joints' realised stiffness.
     HandleGraspOptions ho;
     ho.num_joints = n;
     ho.bar_centre = g.bar_centre;

@@ -34,13 +34,18 @@ VariableStiffnessJoints::VariableStiffnessJoints(const VariableStiffnessOptions&
     table_ = DeclareNumericParameter(MakeParameterSpec(
         "stiffness_table", o.stiffness_table, "N*m/rad", 0, kInfinity,
         "feasible joint stiffness at evenly spaced settings s = 0 .. 1, one row per joint"));
-  damping_ = DeclareNumericParameter(MakeParameterSpec(
-      "damping", damping, "N*m*s/rad", 0, kInfinity, "damping of each elastic element"));
-  DeclareVectorInputPort("q", n_);
-  DeclareVectorInputPort("qd", n_);
-  DeclareVectorInputPort("theta", n_);
-  DeclareVectorInputPort("s", m_);
-  DeclareVectorOutputPort("torque", n_, &VariableStiffnessJoints::CalcTorque);
+  if (o.stiffness_only) {
+    if (o.damping.size() != 0) throw DiagramError(who + "stiffness_only has no damping");
+    s_ = DeclareVectorInputPort("s", m_).index();
+  } else {
+    damping_ = DeclareNumericParameter(MakeParameterSpec(
+        "damping", damping, "N*m*s/rad", 0, kInfinity, "damping of each elastic element"));
+    DeclareVectorInputPort("q", n_);
+    DeclareVectorInputPort("qd", n_);
+    DeclareVectorInputPort("theta", n_);
+    s_ = DeclareVectorInputPort("s", m_).index();
+    DeclareVectorOutputPort("torque", n_, &VariableStiffnessJoints::CalcTorque);
+  }
   DeclareVectorOutputPort("stiffness", n_, &VariableStiffnessJoints::CalcStiffness,
                           DependsOn::Inputs({"s"}));
 }
@@ -59,14 +64,14 @@ void VariableStiffnessJoints::CalcTorque(const Context& context, VectorView torq
   const ConstVectorView q = EvalVectorInput(context, InputPortIndex(0));
   const ConstVectorView qd = EvalVectorInput(context, InputPortIndex(1));
   const ConstVectorView theta = EvalVectorInput(context, InputPortIndex(2));
-  const ConstVectorView s = EvalVectorInput(context, InputPortIndex(3));
+  const ConstVectorView s = EvalVectorInput(context, s_);
   const ConstVectorView d = context.get_numeric_parameter(damping_);
   for (int j = 0; j < n_; ++j)
     torque[j] = Stiffness(context, j, s[group_[j]]) * (theta[j] - q[j]) - d[j] * qd[j];
 }
 
 void VariableStiffnessJoints::CalcStiffness(const Context& context, VectorView stiffness) const {
-  const ConstVectorView s = EvalVectorInput(context, InputPortIndex(3));
+  const ConstVectorView s = EvalVectorInput(context, s_);
   for (int j = 0; j < n_; ++j) stiffness[j] = Stiffness(context, j, s[group_[j]]);
 }
 

@@ -25,6 +25,10 @@ struct VariableStiffnessOptions {
   /// block was built on the same table (paper 001's eq 10 searches the table the joints
   /// realise), so that the two cannot disagree.
   bool fixed_table = false;
+  /// Only the stiffness the setting realises ("s" -> "stiffness"), without the elastic elements'
+  /// torque: for a model that handles the joints' mechanics elsewhere (paper 001's fingertip
+  /// model of the door). No inputs "q", "qd", "theta", no output "torque", no "damping".
+  bool stiffness_only = false;
 };
 
 class VariableStiffnessJoints final : public LeafSystem {
@@ -32,8 +36,8 @@ class VariableStiffnessJoints final : public LeafSystem {
   /// Inputs "q" (n) [rad], "qd" (n) [rad/s], "theta" (n) [rad], "s" (m) [1] (clamped to
   /// [0, 1]). Outputs "torque" (n) [N*m], "stiffness" (n) [N*m/rad] = K_j(s): the passive joint
   /// stiffness K_q(s) that is commanded. Parameters "stiffness_table" [N*m/rad] (unless
-  /// fixed_table), "damping" [N*m*s/rad]. Throws DiagramError for inconsistent sizes or a
-  /// decreasing table.
+  /// fixed_table), "damping" [N*m*s/rad] (unless stiffness_only). Throws DiagramError for
+  /// inconsistent sizes or a decreasing table.
   explicit VariableStiffnessJoints(const VariableStiffnessOptions& options);
 
   /// K_j(s) for the context's table.
@@ -47,6 +51,7 @@ class VariableStiffnessJoints final : public LeafSystem {
   std::vector<int> group_;
   Matrix fixed_;  ///< the table when fixed at construction (else empty)
   ParameterIndex table_, damping_;
+  InputPortIndex s_;
 };
 
 }  // namespace handsim

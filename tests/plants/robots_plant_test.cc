@@ -62,6 +62,30 @@ TEST_CASE("a URDF pendulum swings with its small-angle period") {
   CHECK(period == Approx(expected).epsilon(1e-4));
 }
 
+// reset_period (repeated tries): every 0.3 s the pendulum starts again from q0 at rest, so its
+// state at t and at t + 0.3 s agree (between resets it swings freely: not constant).
+TEST_CASE("a plant with reset_period returns to its start state at each period") {
+  auto model = std::make_shared<const RobotModel>(
+      RobotModel::FromUrdfString(handsim_test::PendulumUrdf(0.8, 0.35, 2e-4), "pendulum"));
+  RigidBodyTreeOptions o;
+  o.gravity = Eigen::Vector3d(0, -9.81, 0);
+  o.q0 = Vector::Constant(1, -M_PI / 2 + 0.3);
+  o.reset_period = 0.3;
+  RigidBodyTreePlant plant(model, o);
+  auto context = plant.CreateDefaultContext();
+  context->FixInputPort(0, Vector::Zero(1));
+  Simulator sim(plant, std::move(context), Accurate());
+  sim.AdvanceTo(0.2);
+  const Vector first = sim.get_context().get_continuous_state();
+  sim.AdvanceTo(0.5);
+  const Vector second = sim.get_context().get_continuous_state();
+  CHECK(std::abs(first[0] - o.q0[0]) > 0.05);  // it swung
+  CHECK(second[0] == Approx(first[0]).margin(1e-6));
+  CHECK(second[1] == Approx(first[1]).margin(1e-5));
+  o.reset_period = -1;
+  CHECK_THROWS_WITH(RigidBodyTreePlant(model, o), Catch::Contains("reset_period"));
+}
+
 TEST_CASE("without damping the two-link arm conserves its energy") {
   const TwoLinkArm arm;
   auto model = std::make_shared<const RobotModel>(RobotModel::FromUrdfString(arm.Urdf(), "arm"));
@@ -276,6 +300,16 @@ TEST_CASE("a variable-stiffness joint deflects by tau / K(s), K interpolated fro
     CHECK(c.get_continuous_state()[0] == Approx(0.3 / k).epsilon(1e-6));
     CHECK(joints->get_output_port("stiffness")
               .Eval(sim.get_context().GetSubsystemContext(*joints))[0] == Approx(k));
+    // The stiffness alone (stiffness_only): the same K(s), and no torque path to set.
+    vo.damping = Vector();
+    vo.stiffness_only = true;
+    const VariableStiffnessJoints only(vo);
+    CHECK(only.num_input_ports() == 1);
+    CHECK_FALSE(only.has_output_port("torque"));
+    CHECK(only.num_parameters() == 1);  // the table
+    auto context = only.CreateDefaultContext();
+    context->FixInputPort(0, Vector::Constant(1, s));
+    CHECK(only.get_output_port("stiffness").Eval(*context)[0] == Approx(k));
   }
 }
 
@@ -311,8 +345,8 @@ TEST_CASE("a URDF joint under PD control with gains as inputs follows the second
     for (const double t : {0.1, 0.4, 1.0}) {
       sim.AdvanceTo(t);
       const double expected =
-          q_d * (1 - std::exp(-zeta * wn * t) *
-                         (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t)));
+          q_d *
+          (1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t)));
       CHECK(sim.get_context().GetSubsystemContext(*plant).get_continuous_state()[0] ==
             Approx(expected).margin(1e-7));
     }
