@@ -89,6 +89,24 @@ Vector SolvePosition(const RobotModel& model, const std::string& link,
   return q;
 }
 
+// Eq 17 over `times` [s], its hyperparameters of maximum likelihood, the search started at the
+// data's mean square, a 0.3 s length scale and `noise_variance` [output unit^2].
+std::shared_ptr<const learning::GaussianProcess> EncodeByGaussianProcess(
+    const Eigen::VectorXd& times, const Eigen::MatrixXd& values, double noise_variance) {
+  learning::GaussianProcessFitOptions fit;
+  fit.initial.signal_variance = values.array().square().mean();
+  fit.initial.length_scale = 0.3;
+  fit.initial.noise_variance = noise_variance;
+  const auto h = learning::FitGaussianProcessHyperparameters(times, values, fit);
+  return std::make_shared<const learning::GaussianProcess>(times, values, h);
+}
+
+// Table 1's class of a logged run, from MatchStrike's flags at the end.
+MatchOutcome LoggedMatchOutcome(const SignalLog& log) {
+  return ClassifyMatch(FinalValue(LoggedSignal(log, "condition[1]")) > 0.5,
+                       FinalValue(LoggedSignal(log, "condition[2]")) > 0.5);
+}
+
 MatchTask MakeMatchTask() {
   MatchTask task;
   const std::shared_ptr<const RobotModel> lwr = LwrModel();
@@ -132,13 +150,7 @@ MatchTask MakeMatchTask() {
     times[k] = t;
     q_demo.row(k) = q.transpose();
   }
-  // Eq 17 with its hyperparameters fitted to the demonstration (the maximum likelihood).
-  learning::GaussianProcessFitOptions fit;
-  fit.initial.signal_variance = q_demo.array().square().mean();
-  fit.initial.length_scale = 0.3;
-  fit.initial.noise_variance = 1e-8;
-  const auto h = learning::FitGaussianProcessHyperparameters(times, q_demo, fit);
-  task.reference = std::make_shared<const learning::GaussianProcess>(times, q_demo, h);
+  task.reference = EncodeByGaussianProcess(times, q_demo, 1e-8);
 
   const Matrix M = model.MassMatrix(task.q0);
   task.damping_factor.resize(model.num_joints());
@@ -240,12 +252,7 @@ std::shared_ptr<const learning::GaussianProcess> TaughtElbowStiffness() {
       simulator.AdvanceTo(times[k]);
       elbow(k, 0) = stiffness.Eval(simulator.get_context())[kElbow];
     }
-    learning::GaussianProcessFitOptions fit;
-    fit.initial.signal_variance = elbow.array().square().mean();
-    fit.initial.length_scale = 0.3;
-    fit.initial.noise_variance = 1.0;
-    const auto h = learning::FitGaussianProcessHyperparameters(times, elbow, fit);
-    return std::make_shared<const learning::GaussianProcess>(times, elbow, h);
+    return EncodeByGaussianProcess(times, elbow, 1.0);
   }();
   return gp;
 }
@@ -356,14 +363,11 @@ DiagramEntry MatchEntry(const std::string& name, MatchStiffness regime) {
   e.figures = {{"normal_force", "the strip's normal force on the match", {"normal_force"}, "N"},
                {"elbow_stiffness", "the elbow's stiffness (Fig 8)", {"stiffness[3]"}, "N*m/rad"}};
   e.key_figures = [](const SignalLog& log) {
-    const bool lit = FinalValue(LoggedSignal(log, "condition[1]")) > 0.5;
-    const bool broken = FinalValue(LoggedSignal(log, "condition[2]")) > 0.5;
-    double peak = 0;
-    for (double f : log.Column("normal_force")) peak = std::max(peak, f);
+    const MatchOutcome outcome = LoggedMatchOutcome(log);
+    const double peak = MaxValue(LoggedSignal(log, "normal_force"));
     return std::vector<KeyFigure>{
-        {"outcome (" + std::string(MatchOutcomeName(ClassifyMatch(lit, broken))) + ")",
-         static_cast<double>(ClassifyMatch(lit, broken)), "1", "",
-         "0 not lit, 1 lit, 2 broke, 3 broke and was lit"},
+        {"outcome (" + std::string(MatchOutcomeName(outcome)) + ")", static_cast<double>(outcome),
+         "1", "", "0 not lit, 1 lit, 2 broke, 3 broke and was lit"},
         {"peak normal force", peak, "N", "", "breaks above 2.7 N, lights from 1 N over 15 mm"},
         {"distance struck at >= 1 N", FinalValue(LoggedSignal(log, "condition[0]")), "m", "",
          "lit from 0.015 m"}};
@@ -426,9 +430,7 @@ void RegisterMatchLighting(DiagramRegistry* registry) {
         const RunResult result = prepared.Run(request);
         if (!result.ok)
           throw SimulationError(std::string(regimes[r].diagram) + ": " + result.error);
-        const bool lit = FinalValue(LoggedSignal(result.log, "condition[1]")) > 0.5;
-        const bool broken = FinalValue(LoggedSignal(result.log, "condition[2]")) > 0.5;
-        ++count[static_cast<int>(ClassifyMatch(lit, broken))];
+        ++count[static_cast<int>(LoggedMatchOutcome(result.log))];
       }
       const std::string label = MatchStiffnessName(regimes[r].regime);
       const int broke = count[static_cast<int>(MatchOutcome::kBroke)];
