@@ -44,3 +44,7 @@ target_link_libraries(diagram_scale PRIVATE handsim_blocks handsim_warnings)
 # paper 001: the whole Table I study (door_table: both methods, four door forces, every try).
 add_executable(door_table door_table.cc)
 target_link_libraries(door_table PRIVATE handsim_diagrams handsim_warnings)
+
+# paper 004: the pouring task's autonomous run (WAM, impedance at 500 Hz, GMR each sample).
+add_executable(teaching teaching.cc)
+target_link_libraries(teaching PRIVATE handsim_diagrams handsim_warnings)

@@ -13,6 +13,7 @@
 #include "blocks/learning/perturbation_interface.h"
 #include "blocks/sensors/artificial_skin.h"
 #include "blocks/sources/constant.h"
+#include "blocks/sources/proximity_grip.h"
 #include "blocks/sources/simulated_teacher.h"
 #include "framework/diagram_builder.h"
 #include "framework/simulator.h"
@@ -243,4 +244,29 @@ TEST_CASE("the simulated teacher's wiggle and grip follow its schedule's closed 
   CHECK(at(1.8).isZero());  // the schedule is over
   o.durations[1] = 0;
   CHECK_THROWS_WITH(SimulatedTeacher(o), Contains("'durations'[1]"));
+}
+
+TEST_CASE("the proximity grip is F_max near the target, 0 far from it, half-way at the middle") {
+  ProximityGripOptions o;
+  o.max_force = 40;
+  o.start_distance = 0.15;
+  o.full_distance = 0.05;
+  ProximityGrip grip(o);
+  auto context = grip.CreateDefaultContext();
+  const Eigen::Vector3d target(0.6, 0.1, -0.2);
+  context->FixInputPort(1, Vector(target));
+  const auto at = [&](const Eigen::Vector3d& offset) {
+    context->FixInputPort(0, Vector(target + offset));
+    return grip.get_output_port("grip_force").Eval(*context)[0];
+  };
+  // The distance is the Euclidean norm: (0.03, 0.04, 0) is 0.05 m away, (0.06, 0.08, 0) 0.1 m.
+  CHECK(at(Eigen::Vector3d::Zero()) == 40);
+  CHECK(at(Eigen::Vector3d(0.03, 0.04, 0)) == Approx(40));
+  CHECK(at(Eigen::Vector3d(0.06, 0.08, 0)) == Approx(20));  // (1 + cos(pi / 2)) / 2 = 1/2
+  // A quarter of the way from full to start: (1 + cos(pi / 4)) / 2 = 0.8536.
+  CHECK(at(Eigen::Vector3d(0, 0, -0.075)) == Approx(40 * (1 + std::sqrt(0.5)) / 2));
+  CHECK(at(Eigen::Vector3d(0.09, 0.12, 0)) == 0);  // 0.15 m
+  CHECK(at(Eigen::Vector3d(1, 0, 0)) == 0);
+  o.full_distance = 0.2;
+  CHECK_THROWS_WITH(ProximityGrip(o), Contains("full_distance < start_distance"));
 }

@@ -132,6 +132,41 @@ const LateParameter kLateParameters[] = {
     {"teaching_fig2_pressure", "perturbation_interface.psi_low", 12.0, "the squeeze starts at 9 s"},
     {"teaching_fig2_pressure", "perturbation_interface.psi_high", 12.0, "the squeeze starts at 9 s"},
     {"teaching_fig2_pressure", "skin.contact_area", 12.0, "the skin reads 0 Pa until the squeeze at 9 s"},
+    // paper 004's pouring: the bottle comes within the teaching data (15 cm of the glass) after
+    // about 2 s; the glass moves from 1.5 s; the pushes start at 1 s and 7 s; the wiggle of the
+    // default teaching ends at 4 s; the teacher's grip closes from 15 cm, reached at about 2.2 s.
+    {"pouring", "stiffness_model.c", 6.0, "the regression leaves its default only near the data"},
+    {"pouring_glass_moved", "stiffness_model.c", 6.0, "the regression leaves its default only near the data"},
+    {"pouring_push_*", "stiffness_model.c", 6.0, "the regression leaves its default only near the data"},
+    {"pouring_glass_moved", "glass_shift.end", 4.0, "the glass moves from 1.5 s to 3.5 s"},
+    {"pouring_glass_moved", "glass_shift.start_time", 4.0, "the glass moves from 1.5 s to 3.5 s"},
+    {"pouring_glass_moved", "glass_shift.duration", 4.0, "the glass moves from 1.5 s to 3.5 s"},
+    {"pouring_glass_moved", "glass_direction.K", 4.0, "the glass moves from 1.5 s to 3.5 s"},
+    {"pouring_push_reaching", "push_on.end", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push_on.start_time", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push_on.duration", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push_off.end", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push_off.start_time", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push_off.duration", 2.5, "the push starts at 1 s"},
+    {"pouring_push_reaching", "push.K", 2.5, "the push starts at 1 s"},
+    {"pouring_push_pouring", "push_on.end", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push_on.start_time", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push_on.duration", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push_off.end", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push_off.start_time", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push_off.duration", 8.5, "the push starts at 7 s"},
+    {"pouring_push_pouring", "push.K", 8.5, "the push starts at 7 s"},
+    {"pouring_default_stiffness", "teacher_x.durations", 5.0, "the wiggle ends at 4 s"},
+    {"pouring_default_stiffness", "teacher_y.durations", 5.0, "the wiggle ends at 4 s"},
+    {"pouring_default_stiffness", "teacher_z.durations", 5.0, "the wiggle ends at 4 s"},
+    {"pouring_teaching", "teacher_grip.*", 6.0, "the grip closes from 15 cm of the glass, after 2 s"},
+    {"pouring_teaching", "perturbation_interface.k_max", 6.0, "eq 12 reaches k_max under the full grip"},
+    {"pouring_teaching", "perturbation_interface.psi_low", 6.0, "the skin reads 0 Pa until the grip"},
+    {"pouring_teaching", "perturbation_interface.psi_high", 6.0, "the skin reads 0 Pa until the grip"},
+    {"pouring_teaching", "skin.contact_area", 6.0, "the skin reads 0 Pa until the grip"},
+    {"pouring_glass_moved", "wam.upper_limits", 14.0, "the wrist's roll (joint 7) meets its 3 rad limit as the bottle turns over the moved glass"},
+    {"pouring_glass_moved", "wam.limit_stiffness", 14.0, "the wrist's roll (joint 7) meets its 3 rad limit as the bottle turns over the moved glass"},
+    {"pouring_glass_moved", "wam.limit_damping", 14.0, "the wrist's roll (joint 7) meets its 3 rad limit as the bottle turns over the moved glass"},
 };
 // clang-format on
 
@@ -196,6 +231,31 @@ const UnreachedParameter kUnreachedParameters[] = {
     {"match_*", "lwr.limit_damping", "the arm stays far from its joint limits"},
     {"match_*", "lwr.effort_limits", "the torques stay below the LWR's effort limits"},
     {"match_teaching", "teacher.grip_forces", "the teacher only wiggles: nothing reads a grip"},
+    {"pouring*", "wam.effort_limits", "the torques stay below the WAM's efforts"},
+    {"pouring*", "wam.lower_limits", "the arm stays within its joint limits"},
+    {"pouring", "wam.upper_limits", "the arm stays within its joint limits"},
+    {"pouring", "wam.limit_stiffness", "the arm stays within its joint limits"},
+    {"pouring", "wam.limit_damping", "the arm stays within its joint limits"},
+    {"pouring_push_*", "wam.upper_limits", "the arm stays within its joint limits"},
+    {"pouring_push_*", "wam.limit_stiffness", "the arm stays within its joint limits"},
+    {"pouring_push_*", "wam.limit_damping", "the arm stays within its joint limits"},
+    {"pouring_default_stiffness", "wam.upper_limits", "the arm stays within its joint limits"},
+    {"pouring_default_stiffness", "wam.limit_stiffness", "the arm stays within its joint limits"},
+    {"pouring_default_stiffness", "wam.limit_damping", "the arm stays within its joint limits"},
+    {"pouring_teaching", "wam.upper_limits", "the arm stays within its joint limits"},
+    {"pouring_teaching", "wam.limit_stiffness", "the arm stays within its joint limits"},
+    {"pouring_teaching", "wam.limit_damping", "the arm stays within its joint limits"},
+    {"pouring_default_stiffness", "teacher_x.grip_forces", "the teachers only wiggle: nothing reads a grip"},
+    {"pouring_default_stiffness", "teacher_y.grip_forces", "the teachers only wiggle: nothing reads a grip"},
+    {"pouring_default_stiffness", "teacher_z.grip_forces", "the teachers only wiggle: nothing reads a grip"},
+    {"pouring_teaching", "perturbation_interface.k_min",
+     "the teacher does not wiggle: eq 12 never goes below k_d"},
+    {"pouring_teaching", "perturbation_interface.lambda_low",
+     "the teacher does not wiggle: the window's variance stays 0"},
+    {"pouring_teaching", "perturbation_interface.lambda_high",
+     "the teacher does not wiggle: the window's variance stays 0"},
+    {"pouring_teaching", "skin.epsilon", "the grip presses both sides alike: no mismatch"},
+    {"pouring_teaching", "skin.full_scale", "the 50 N grip is 12500 Pa, below the 1e5 Pa scale"},
     {"match_lighting_*", "match.break_force",
      "at the demonstrated strip the force stays well below 2.7 N (the Monte Carlo moves it)"},
     {"match_lighting_low", "match.light_force",
@@ -547,6 +607,12 @@ const char* const kDiagrams[] = {
     "match_lighting_low",
     "match_lighting_learned",
     "match_teaching",
+    "pouring",
+    "pouring_glass_moved",
+    "pouring_push_pouring",
+    "pouring_push_reaching",
+    "pouring_default_stiffness",
+    "pouring_teaching",
 };
 
 }  // namespace
@@ -625,6 +691,12 @@ HANDSIM_PARAMETERS_ACT("match_lighting_high")
 HANDSIM_PARAMETERS_ACT("match_lighting_low")
 HANDSIM_PARAMETERS_ACT("match_lighting_learned")
 HANDSIM_PARAMETERS_ACT("match_teaching")
+HANDSIM_PARAMETERS_ACT("pouring")
+HANDSIM_PARAMETERS_ACT("pouring_glass_moved")
+HANDSIM_PARAMETERS_ACT("pouring_push_pouring")
+HANDSIM_PARAMETERS_ACT("pouring_push_reaching")
+HANDSIM_PARAMETERS_ACT("pouring_default_stiffness")
+HANDSIM_PARAMETERS_ACT("pouring_teaching")
 
 TEST_CASE("a gain the ISMC loop takes from an input is not a parameter, and says which one acts") {
   const PreparedDiagram prepared(BuiltinDiagrams().Find("ismc_finger"));
