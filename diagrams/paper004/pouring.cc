@@ -62,11 +62,11 @@ constexpr double kRecordPeriod = 0.02;                  // [s]
 constexpr double kCovarianceFloor = 1e-4;               // [unit^2], (1 cm)^2
 constexpr double kGeneralisationZ = 0.5;                // eq 25
 // Step 4: pushes and the moving glass.
-constexpr double kPushForce = 10.0;                                  // [N] along base y
-constexpr double kPushRise = 0.2, kPushHold = 0.6;                   // [s]
-constexpr double kPushReachingStart = 1.0, kPushPouringStart = 7.0;  // [s]
-constexpr double kGlassShift = 0.1;                                  // [m] along base x
-constexpr double kGlassMoveStart = 1.5, kGlassMoveDuration = 2.0;    // [s]
+constexpr double kPushForce = 10.0;                                   // [N] along base y
+constexpr double kPushRise = 0.2, kPushHold = 0.6;                    // [s]
+constexpr double kPushReachingStart = 1.0, kPushPouringStart = 10.0;  // [s]
+constexpr double kGlassShift = 0.1;                                   // [m] along base x
+constexpr double kGlassMoveStart = 1.5, kGlassMoveDuration = 2.0;     // [s]
 
 // The bottle: a 0.6 kg cylinder (radius 0.035 m, length 0.25 m) gripped at its middle, 0.04 m
 // beyond the flange along the flange's z, its axis along the flange's x; the mouth at its top.
@@ -640,6 +640,14 @@ std::vector<KeyFigure> PouringFigures(const SignalLog& log, PouringVariant varia
            FormatNumber(
                TaughtDefaultStiffness().selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff()) +
            " N/m"});
+  {
+    const int end = log.rows() - 1;
+    const double R[3] = {log.Column("mouth_rotation[0]")[static_cast<std::size_t>(end)],
+                         log.Column("mouth_rotation[1]")[static_cast<std::size_t>(end)],
+                         log.Column("mouth_rotation[2]")[static_cast<std::size_t>(end)]};
+    k.push_back({"bottle's tilt at the end", BottleTilt(R) * 180 / kPi, "deg", "",
+                 "r^b is 90 deg; the rotation lags by about D_R / K_R = 2 s"});
+  }
   k.push_back({"largest eigenvalue of K_P at the end (pouring)", near, "N/m", "",
                "taught up to k_max = 1000 N/m at the glass"});
   if (variant == PouringVariant::kPushPouring || variant == PouringVariant::kPushReaching) {

@@ -23,17 +23,24 @@
 //    beyond the flange with its axis across the flange; the controlled frame is its mouth, 0.125 m
 //    from the grip, so that tilting it to pour turns it about the mouth, which stays over the
 //    glass. The gravity compensation knows the bottle (the load is identified).
-//  - The glass: the pouring point x* (the mouth while pouring) at (0.55, 0, -0.2) m in the WAM's
-//    base frame (its shoulder), a reach of 0.33-0.39 m from the starts; the glass's radius 0.035 m
-//    (a tumbler) is the success measure's tolerance.
+//  - The glass: the pouring point x* (the mouth while pouring) at (0.65, 0, 0) m in the WAM's base
+//    frame (its shoulder); the glass's radius 0.035 m (a tumbler) is the success measure's
+//    tolerance.
 //  - Orientations: r^a the bottle upright at the start (the paper recorded it from the robot, as
-//    here); r^b the bottle turned 90 degrees about base x, its neck horizontal: a full bottle
-//    pours.
-//  - The demonstrations: four starts 0.33-0.39 m from x*, above it (a bottle is carried above
-//    the table), each a minimum-jerk reach of 3 s with a 5 cm rise on the way (over the table's
-//    clutter), sampled at 50 Hz; SEDS with K = 2.
+//    here), the hand (the flange's z) pointing forward along base x; r^b the bottle turned by -90
+//    degrees about base x (the wrist's roll), its neck horizontal towards +y: a full bottle pours.
+//    (+90 degrees, towards -y, is out of the WAM's reach within its wrist's limits.)
+//  - The demonstrations: four starts 0.27-0.44 m from x*, 0.15-0.3 m above it (a bottle is
+//    carried above the table), each a minimum-jerk reach of 3 s with a 5 cm rise on the way (over
+//    the table's clutter) and 1 s at rest at x*, sampled at 50 Hz; SEDS with K = 2. The starts
+//    are where the WAM holds the bottle upright with the hand forward: nearer the shoulder the
+//    wrist's pitch (joint 6) runs out of range. The first is the autonomous runs' start, the first
+//    three the teaching runs'.
 //  - K_R = 1 N*m/rad about each of the mouth's axes: D_R = nu K_R^1/2 = 2 N*m*s/rad keeps the
-//    sampled damping D_R T / I below 2 for the bottle's 3.3e-3 kg*m^2 at 500 Hz (1.2).
+//    sampled damping D T / I below 2 for the bottle's 3.3e-3 kg*m^2 on the wrist's roll at 500 Hz
+//    (1.2, plus 0.6 from the translational damping at k_max through the mouth's 0.125 m lever).
+//    Eq 4c's nu = 2 (critical damping of 1 kg*m^2) overdamps this light wrist: the bottle follows
+//    the slerped orientation with a lag of about D_R / K_R = 2 s, so the runs last 14 s.
 //  - The default teaching: wiggles of 8 N along x, y and z at 2, 3 and 5 Hz (inside the paper's
 //    0.5-10 Hz band, each a whole number of cycles in the 1 s window, so the window's covariance
 //    is isotropic: 32 N^2 on each axis), for 4 s; lambda_low = 5 N^2, lambda_high = 40 N^2 as in
@@ -42,18 +49,21 @@
 //  - The teaching grip: 50 N from 5 cm of x* on, closing from 15 cm (ProximityGrip): with the skin
 //    (4e-3 m^2 palm) 12500 Pa = psi_high, so eq 12 reaches k_max = 1000 N/m at the glass;
 //    psi_low = 2500 Pa (teaching_fig2's). Samples are recorded every 20 ms where psi > psi_low
-//    (the "interaction detected" of section 5.1.3) for 8 s per run.
+//    (the "interaction detected" of section 5.1.3) for 8 s per run. The teaching runs' k_d is the
+//    mean of the default's eigenvalues (the interface's k_d is one number; the default is
+//    isotropic to 1 %, tested, so the rotation onto Q_def changes nothing).
 //  - The GMM's covariance floor (1 cm)^2 = 1e-4 on every variable: the teaching runs track the
-//    set point within millimetres, so without a floor the component at the glass would be a few
-//    millimetres wide, and eq 24 would give the stiffness up under a push of a centimetre; 1 cm is
-//    the size of the hand's placement and of the glass's tracking the stiffness must not depend on.
+//    set point within millimetres, and the stiffness taught at the glass should hold over the
+//    centimetre that a push or the glass's tracking moves the bottle, not only on the
+//    millimetre-wide path the runs took (the floor's effect on l, ~17-32 sqrt(N/m), is nil).
 //  - z = 0.5 in eq 25 (c = 1.72): the middle of the map's range.
 //  - The push (Fig 6d-e): 10 N along base y at the mouth, 0.2 s up, 0.6 s held, 0.2 s down (a
 //    firm nudge; at k_max it moves the mouth by 1 cm, at the default by 3.5 cm): while reaching
-//    from 1 s, while pouring from 7 s.
+//    from 1 s (0.3 m from the glass), while pouring from 10 s (tilted by about 70 degrees).
 //  - The glass moved (Fig 6c): 0.1 m along base x from 1.5 s to 3.5 s, while the bottle reaches.
+//    Pouring there, the wrist's roll (joint 7) meets its 3 rad limit.
 //  - rk4 with a 2 ms step, one per control sample (the controller holds its torque between
-//  samples).
+//    samples).
 #pragma once
 
 #include <Eigen/Geometry>
