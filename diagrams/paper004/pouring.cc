@@ -700,10 +700,10 @@ DiagramEntry PouringEntry(PouringVariant variant) {
 }
 
 // Fig 7: the largest eigenvalue of the regressed K_P at distance r from the glass in the
-// xy-plane (at the glass's height, averaged over 16 directions).
+// xy-plane (at the glass's height, averaged over 16 directions; `largest`: their largest).
 double LargestEigenvalueAt(const learning::GaussianMixtureRegression& gmr,
-                           const learning::RegressionSpec& spec, double r, double* spread) {
-  double sum = 0, low = kInfinity, high = 0;
+                           const learning::RegressionSpec& spec, double r, double* largest) {
+  double sum = 0, high = 0;
   for (int a = 0; a < 16; ++a) {
     const double angle = 2 * kPi * a / 16;
     const Eigen::Vector3d x(r * std::cos(angle), r * std::sin(angle), 0);
@@ -713,10 +713,9 @@ double LargestEigenvalueAt(const learning::GaussianMixtureRegression& gmr,
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(learning::StiffnessFromCholeskyVector(l))
             .eigenvalues()[2];
     sum += top;
-    low = std::min(low, top);
     high = std::max(high, top);
   }
-  *spread = high - low;
+  *largest = high;
   return sum / 16;
 }
 
@@ -827,13 +826,13 @@ void RegisterPouring(DiagramRegistry* registry) {
     std::vector<KeyFigure> k;
     double at_glass = 0, far = 0;
     for (double r : {0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4}) {
-      double spread = 0;
-      const double value = LargestEigenvalueAt(gmr, spec, r, &spread);
+      double largest = 0;
+      const double value = LargestEigenvalueAt(gmr, spec, r, &largest);
       if (r == 0) at_glass = value;
       // Back to the default beyond twice the distance at which the teacher began to grip.
       if (r >= 2 * kGripStart) far = std::max(far, std::abs(value - k_default));
       k.push_back({"largest eigenvalue of K_P at " + FormatNumber(100 * r) + " cm", value, "N/m",
-                   "", "spread over the directions " + FormatNumber(spread) + " N/m"});
+                   "", "largest over the directions " + FormatNumber(largest) + " N/m"});
     }
     const bool local = at_glass > 2 * k_default && far < 0.05 * k_default;
     k.push_back({"largest distance from the default beyond 30 cm", far, "N/m", "",
