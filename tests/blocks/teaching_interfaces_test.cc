@@ -5,7 +5,8 @@
 // at the pre-warped frequency (the bilinear transform maps it exactly), computed here from its
 // formula, not from the filter. Out of band the stiffness stays k_max; in joint space only the
 // wiggled joint softens; with grasp pressure eq 12 is checked at and between its thresholds. The
-// skin (eq 11) and the simulated teacher against their formulas by hand.
+// skin (eq 11), the simulated teacher and its proximity grip (the pouring task's teaching runs)
+// against their formulas by hand.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
