@@ -319,14 +319,43 @@ ImpedanceWindow FitWindowUnflagged(const Eigen::Ref<const Eigen::MatrixXd>& posi
     // The nearest SPD matrix to the symmetrised linear K (eigenvalues clipped to >= 1e-3 of the
     // largest), scaled to meet k_lim: its Cholesky factor.
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (k + k.transpose()));
+    // A start near K = 0 sits on the stationary point of K = L L^T (dJ/dL = 0 at L = 0), where
+    // SLSQP stops: when the linear K is (nearly) zero or indefinite -- forces that do not change
+    // with the position -- start no lower than the stiffness that gives the mean force with x_r
+    // at the distance bound, |mean f| / dx_lim.
     const double top = std::max(eigen.eigenvalues().cwiseAbs().maxCoeff(), 1e-12);
+    double floor = 1e-3 * top;
+    if (std::isfinite(options.reference_distance_limit))
+      floor = std::max(floor, f_mean.norm() / options.reference_distance_limit);
     Eigen::MatrixXd start = eigen.eigenvectors() *
-                            eigen.eigenvalues().cwiseMax(1e-3 * top).asDiagonal() *
+                            eigen.eigenvalues().cwiseMax(floor).asDiagonal() *
                             eigen.eigenvectors().transpose();
     if (std::isfinite(options.stiffness_limit) && start.maxCoeff() > options.stiffness_limit) {
       start *= options.stiffness_limit / start.maxCoeff();
     }
     Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = Eigen::MatrixXd((start / problem.k_scale).llt().matrixL());
+    // x_r towards where the start's K puts it, mean x + K^-1 mean f, as far as the distance bound
+    // allows (s in [0, 1] by bisection; s = 0, the mean, is feasible): from the mean, forces that
+    // rise with x (an indefinite linear K) would draw SLSQP down to K = 0 instead of forward.
+    if (std::isfinite(options.reference_distance_limit)) {
+      const Eigen::VectorXd towards = start.llt().solve(f_mean);
+      const auto feasible = [&](double s) {
+        const Eigen::VectorXd x_r = x_mean + s * towards;
+        return (x.rowwise() - x_r.transpose()).rowwise().norm().maxCoeff() <=
+               options.reference_distance_limit;
+      };
+      double lo = 0.0, hi = 1.0;
+      if (feasible(hi)) {
+        lo = hi;
+      } else {
+        for (int i = 0; i < 60; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          (feasible(mid) ? lo : hi) = mid;
+        }
+      }
+      Eigen::Map<Eigen::VectorXd>(z.data() + problem.reference_offset(), d) =
+          lo * towards / problem.x_scale;
+    }
   } else {
     Eigen::Map<Eigen::MatrixXd>(z.data(), d, d) = k.cwiseMin(options.stiffness_limit) / problem.k_scale;
   }

@@ -45,6 +45,12 @@ struct LateParameter {
 
 // clang-format off
 const LateParameter kLateParameters[] = {
+    // paper 002's bulb demonstration: phi passes the break point 0.8 at 6.4 s (the moved 0.72
+    // at 5.8 s), the bulb seats at 8.0 s and the reference stops at 8.1 s (the moved goal later).
+    {"bulb_demonstration_trial", "bulb.seat_torque", 7.0, "the resistance rises after phi = 0.8 (6.4 s)"},
+    {"bulb_demonstration_trial", "bulb.break_point", 7.0, "phi reaches 0.8 at 6.4 s"},
+    {"bulb_demonstration_trial", "bulb.stop_stiffness", 9.1, "the bulb seats at 8.0 s"},
+    {"bulb_demonstration_trial", "demonstrator.goal", 9.1, "the reference reaches the goal at 8.1 s"},
     // paper 001: the door's tries last 2.5 s; the supervisor steps after the first, the palm
     // stops at 2.1 s, and the default 13.4 N door opens in the fifth try (at 10-12.5 s).
     {"door_opening", "supervisor.coarse_step", 5.1, "the first rise comes after the first try"},
@@ -540,6 +546,7 @@ const char* const kDiagrams[] = {
     "teaching_fig2_pressure",
     "teaching_drawing",
     "grasp_demonstration",
+    "bulb_demonstration_trial",
     "door_opening",
     "door_opening_stepwise",
     "door_opening_full_dynamics",
@@ -618,6 +625,7 @@ HANDSIM_PARAMETERS_ACT("teaching_fig2")
 HANDSIM_PARAMETERS_ACT("teaching_fig2_pressure")
 HANDSIM_PARAMETERS_ACT("teaching_drawing")
 HANDSIM_PARAMETERS_ACT("grasp_demonstration")
+HANDSIM_PARAMETERS_ACT("bulb_demonstration_trial")
 HANDSIM_PARAMETERS_ACT("door_opening")
 HANDSIM_PARAMETERS_ACT("door_opening_stepwise")
 HANDSIM_PARAMETERS_ACT("door_opening_full_dynamics")

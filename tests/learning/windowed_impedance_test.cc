@@ -202,3 +202,32 @@ TEST_CASE("forces that imply an indefinite K give the best PSD K, or a flag if P
   CHECK(free.stiffness(1, 1) == Approx(-50.0).epsilon(1e-9));
   CHECK_FALSE(free.positive_semidefinite);
 }
+
+TEST_CASE("a constant force on a moving x puts x_r at dx_lim and K = sum(f u) / sum(u^2)") {
+  // f does not change with x (a steady turn against a constant resistance): the unbounded fit
+  // is K = 0 with x_r at infinity. Under |x_r - x(i)| <= dx_lim the residual
+  // sum f^2 - (sum f u)^2 / sum u^2 (u_i = x_r - x(i), K optimal for x_r) falls as x_r moves
+  // away, so x_r sits at the nearest sample + dx_lim, and K is that closed form. The linear K
+  // is ~0 here, the stationary point of K = L L^T that SLSQP must not start from.
+  const int n = 20;
+  const double dx_lim = 1.0, force = 0.005;
+  Eigen::MatrixXd x(n, 1), f(n, 1);
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = 2.0 + 0.015 * i;
+    f(i, 0) = force * (1 + 1e-6 * ((i * 7) % 5 - 2));  // constant but for 1e-6 of ripple
+  }
+  WindowedImpedanceOptions options;
+  options.window_samples = n;
+  options.stiffness_limit = 5.0;
+  options.reference_distance_limit = dx_lim;
+  const ImpedanceWindow w = FitImpedanceWindow(x, f, options);
+  CHECK(w.constrained);
+  CHECK(w.reference[0] == Approx(x(0, 0) + dx_lim).epsilon(1e-6));
+  double fu = 0, uu = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = x(0, 0) + dx_lim - x(i, 0);
+    fu += f(i, 0) * u;
+    uu += u * u;
+  }
+  CHECK(w.stiffness(0, 0) == Approx(fu / uu).epsilon(1e-6));
+}
