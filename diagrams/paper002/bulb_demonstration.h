@@ -17,8 +17,12 @@
 //  - Damping ratio 0.7 with the bulb's inertia (a finger grip is well damped): 2 0.7 sqrt(k I).
 //  - Pace pi/2 rad/s (a quarter turn a second: an unhurried twist; the two turns in 8 s).
 //  - Goal: the seat plus 10 deg (the person twists until the bulb feels tight), then holds.
-//  - Recording at 100 Hz (SynTouch BioTac's rate; OptiTrack is resampled to it).
+//  - Recording at 100 Hz (SynTouch BioTac's electrode rate; the angle logged at the same instants).
 //  - Windows of 20 samples (0.2 s, 18 deg of turn), not overlapping: short against the 8 s task.
+//
+// What the study finds (README): in a steady turn the torque does not change with the angle, so
+// eq 14's dx_lim places x_r (60 deg past each window's first angle) and K is about the torque over
+// 60 deg: it rises past phi = 0.8 with the resistance, not with the grip.
 #pragma once
 
 #include <Eigen/Core>
