@@ -203,18 +203,22 @@ TEST_CASE("forces that imply an indefinite K give the best PSD K, or a flag if P
   CHECK_FALSE(free.positive_semidefinite);
 }
 
-TEST_CASE("a constant force on a moving x puts x_r at dx_lim and K = sum(f u) / sum(u^2)") {
-  // f does not change with x (a steady turn against a constant resistance): the unbounded fit
-  // is K = 0 with x_r at infinity. Under |x_r - x(i)| <= dx_lim the residual
-  // sum f^2 - (sum f u)^2 / sum u^2 (u_i = x_r - x(i), K optimal for x_r) falls as x_r moves
-  // away, so x_r sits at the nearest sample + dx_lim, and K is that closed form. The linear K
-  // is ~0 here, the stationary point of K = L L^T that SLSQP must not start from.
+TEST_CASE("a constant or rising force on a moving x puts x_r at dx_lim, K = sum(f u) / sum(u^2)") {
+  // f does not change with x (a steady turn against a constant resistance), or rises with it:
+  // the unbounded fit is K = 0 with x_r at infinity, or a negative K (not PSD). Under |x_r - x(i)|
+  // <= dx_lim the residual sum f^2 - (sum f u)^2 / sum u^2 (u_i = x_r - x(i), K optimal for x_r)
+  // falls as x_r moves away, so x_r sits at the nearest sample + dx_lim, and K is that closed form.
+  // The linear K is ~0 or negative, near the stationary point of K = L L^T (L = 0).
   const int n = 20;
   const double dx_lim = 1.0, force = 0.005;
   Eigen::MatrixXd x(n, 1), f(n, 1);
+  // Constant but for 1e-6 of ripple; or rising with x by 30 % over the window (an indefinite
+  // linear K: from x_r at the mean, SLSQP was drawn down to K = 0).
+  const double rise = GENERATE(0.0, 0.3);
+  INFO("rise " << rise);
   for (int i = 0; i < n; ++i) {
     x(i, 0) = 2.0 + 0.015 * i;
-    f(i, 0) = force * (1 + 1e-6 * ((i * 7) % 5 - 2));  // constant but for 1e-6 of ripple
+    f(i, 0) = force * (1 + 1e-6 * ((i * 7) % 5 - 2) + rise * i / (n - 1));
   }
   WindowedImpedanceOptions options;
   options.window_samples = n;

@@ -142,3 +142,37 @@ TEST_CASE("turning steadily, eq 14 puts x_r 60 deg ahead and K = sum(f u) / sum(
     CHECK(w.completion == Approx(w.angle / bulb.max_angle).epsilon(1e-12));
   }
 }
+
+TEST_CASE("past phi = 0.8 the torque rises with the angle and eq 14 still holds x_r 60 deg ahead") {
+  // The resistance rises with phi: within a window the torque grows as the angle does, the
+  // linear K is negative (refused: K must be PSD), and the bounded optimum again has x_r at the
+  // window's first angle + 60 deg and K = sum(f u) / sum(u^2), now above the first phase's K as
+  // the torque is. Windows reaching the seat (phi = 1) are left out.
+  const RunResult r = RunTrial({});
+  const BulbInSocketOptions bulb;
+  const std::vector<BulbWindow> windows =
+      EstimateBulbImpedance(r.log, bulb.max_angle, BulbEstimationOptions());
+  const int angle = r.log.ColumnIndex("angle"), torque = r.log.ColumnIndex("torque");
+  int seat_row = 0;
+  while (r.log.value(seat_row, angle) < bulb.max_angle) ++seat_row;
+  CHECK(static_cast<int>(windows.size()) == seat_row / 20);  // the windows wholly before the seat
+  int last_phase = 0;
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    const BulbWindow& w = windows[k];
+    if (w.completion <= bulb.break_point + 0.02) continue;
+    ++last_phase;
+    INFO("window " << k << " at phi = " << w.completion);
+    const int first = 20 * static_cast<int>(k);
+    REQUIRE(r.log.value(first + 19, torque) > 1.05 * r.log.value(first, torque));
+    CHECK(w.reference == Approx(r.log.value(first, angle) + 60 * kDegree).epsilon(1e-5));
+    double fu = 0, uu = 0;
+    for (int i = first; i < first + 20; ++i) {
+      const double u = w.reference - r.log.value(i, angle);
+      fu += r.log.value(i, torque) * u;
+      uu += u * u;
+    }
+    CHECK(w.stiffness == Approx(fu / uu).epsilon(1e-4));
+    CHECK(w.stiffness > 1.2 * bulb.run_torque / (60 * kDegree));
+  }
+  CHECK(last_phase >= 5);
+}
