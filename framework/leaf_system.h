@@ -187,7 +187,10 @@ class LeafSystem : public System {
     AddEvent(EventTrigger::kPerStep, 0, 0, WrapPublish(handler));
   }
   /// A witness: `guard` is a scalar function of the Context whose zero crossing in `direction`
-  /// is located by the integrator's root finder; then `reset` may change any state.
+  /// is located by the integrator's root finder; then `reset` may change any state. Only
+  /// crossings inside an integration step count (as in Drake): a guard that jumps across zero
+  /// at an event or a declared jump is not one, and a diagram with no continuous state cannot
+  /// have witnesses (the Simulator refuses it).
   template <class S>
   void DeclareWitnessFunction(std::string name, WitnessDirection direction,
                               double (S::*guard)(const Context&) const,

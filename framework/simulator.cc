@@ -76,7 +76,18 @@ class Simulator::Impl {
     if (any_discrete) CommitDiscrete();
     for (const EventEntry& e : plan_.initialization_events)
       if (e.spec.kind == EventKind::kPublish) RunPublish(e);
-    if (plan_.num_xc > 0) CreateIntegrator();
+    if (plan_.num_xc > 0) {
+      CreateIntegrator();
+    } else if (!plan_.witnesses.empty()) {
+      // The integrator's root finder locates witnesses: without one they would never fire.
+      const WitnessEntry& w = plan_.witnesses.front();
+      throw DiagramError(
+          "system '" + plan_.entries[w.entry].leaf->name() + "' declares the witness '" +
+          LeafSystemAttorney::witnesses(*plan_.entries[w.entry].leaf)[w.witness].name +
+          "', but the diagram has no continuous state, so nothing would locate its crossings: "
+          "add a continuous state (an Integrator of a constant is a clock) or use a periodic "
+          "event");
+    }
     seen_changes_ = s_.external_changes;
     next_jump_ = NextJumpAfter(s_.time);
     // Periodic publishes due at the start time, before that time's updates, as at any event time.

@@ -12,7 +12,8 @@ namespace {
 constexpr int kXr = 6, kXdr = 7, kK = 8, kD = 9, kKg = 10, kL = 11, kFeedforward = 12;
 }  // namespace
 
-ObjectImpedanceController::ObjectImpedanceController(int num_joints) : n_(num_joints) {
+ObjectImpedanceController::ObjectImpedanceController(int num_joints, ImpedanceAxes axes)
+    : n_(num_joints), axes_(axes) {
   if (num_joints < 1)
     throw DiagramError("ObjectImpedanceController: num_joints must be >= 1, got " +
                        std::to_string(num_joints));
@@ -83,10 +84,24 @@ void ObjectImpedanceController::CalcTorque(const Context& context, VectorView ta
                         D = EvalVectorInput(context, InputPortIndex{kD});
   const Eigen::Vector3d eR =
       OrientationError(vf.rotation, Eigen::Map<const Eigen::Matrix3d>(xr.data() + 3));
+  Eigen::Vector3d e_p = Eigen::Map<const Eigen::Vector3d>(xr.data()) - vf.origin,
+                  e_v = Eigen::Map<const Eigen::Vector3d>(xdr.data()) - vo, e_R = eR,
+                  e_w = Eigen::Map<const Eigen::Vector3d>(xdr.data() + 3) - wo;
+  const bool in_frame = axes_ == ImpedanceAxes::kVirtualFrame;
+  if (in_frame) {  // the errors in the VF's axes, where K and D are diagonal
+    e_p = vf.rotation.transpose() * e_p;
+    e_v = vf.rotation.transpose() * e_v;
+    e_R = vf.rotation.transpose() * e_R;
+    e_w = vf.rotation.transpose() * e_w;
+  }
   Eigen::Vector3d force, moment;
   for (int k = 0; k < 3; ++k) {
-    force[k] = D[k] * (xdr[k] - vo[k]) + K[k] * (xr[k] - vf.origin[k]);
-    moment[k] = D[3 + k] * (xdr[3 + k] - wo[k]) + K[3 + k] * eR[k];
+    force[k] = D[k] * e_v[k] + K[k] * e_p[k];
+    moment[k] = D[3 + k] * e_w[k] + K[3 + k] * e_R[k];
+  }
+  if (in_frame) {
+    force = vf.rotation * force;
+    moment = vf.rotation * moment;
   }
   // Least-norm sharing: f_i = force / 3 + a x r_i with A a = moment (sum r_i = 0, so the
   // moments of force / 3 and the forces of a x r_i vanish).

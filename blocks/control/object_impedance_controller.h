@@ -7,12 +7,19 @@
 // (eq 5); tau = sum_i J_i^T (f_o,i + f_g,i) + tau_F (eq 6). The VF's angular velocity is the
 // least-squares rigid motion of the three points; its rotation error is OrientationError(R, R_r)
 // (the quaternion of R_r R^T, blocks/control/orientation_error.h). Continuous; the gains are
-// inputs.
+// inputs, diagonal in the base's axes or, with ImpedanceAxes::kVirtualFrame, in the VF's own
+// (K = R_o diag(k) R_o^T, as Algorithm 1's k_ry turns about the VF's y axis).
 #pragma once
 
 #include "framework/leaf_system.h"
 
 namespace handsim {
+
+/// The axes in which the diagonal stiffness and damping act.
+enum class ImpedanceAxes {
+  kBase,          ///< the base's (world) axes
+  kVirtualFrame,  ///< the virtual frame's axes r_x, r_y, r_z of eq 8, as they move
+};
 
 class ObjectImpedanceController final : public LeafSystem {
  public:
@@ -22,8 +29,9 @@ class ObjectImpedanceController final : public LeafSystem {
   /// column-major)], "xd_r" (6) [m/s, rad/s], "stiffness" (6) = diagonal of K [N/m x3,
   /// N*m/rad x3], "damping" (6) = diagonal of D, "grasp_stiffness" (3) K_g,i [N/m],
   /// "grasp_distance" (3) L_i [m], "feedforward" (n) [N*m]. Outputs "torque" (n) [N*m] and
-  /// "virtual_frame" (12) = [p_o; R_o column-major].
-  explicit ObjectImpedanceController(int num_joints);
+  /// "virtual_frame" (12) = [p_o; R_o column-major]. `axes` says in which axes the diagonals
+  /// of "stiffness" and "damping" act.
+  explicit ObjectImpedanceController(int num_joints, ImpedanceAxes axes = ImpedanceAxes::kBase);
 
   struct VirtualFrame {
     Eigen::Vector3d origin;
@@ -37,6 +45,7 @@ class ObjectImpedanceController final : public LeafSystem {
   void CalcTorque(const Context& context, VectorView torque) const;
   void CalcFrame(const Context& context, VectorView frame) const;
   int n_;
+  ImpedanceAxes axes_;
 };
 
 }  // namespace handsim

@@ -13,6 +13,7 @@
 #include "diagrams/registry.h"
 #include "framework/check.h"
 #include "learning/gaussian_mixture.h"
+#include "plants/robots/fingertip_reach.h"
 
 namespace handsim {
 
@@ -75,37 +76,17 @@ std::array<Eigen::Vector3d, 3> HeldObjectKinematics::TipTargets(const ObjectPose
 }
 
 bool HeldObjectKinematics::Reach(const ObjectPose& pose, Vector* q, double tolerance) const {
-  constexpr int kIterations = 100;
-  constexpr double kDampingSquared = 1e-6;  // [m^2]: (1 mm)^2, well-behaved near the limits
   const std::array<Eigen::Vector3d, 3> targets = TipTargets(pose);
   RobotEvaluation e = hand_->MakeEvaluation(frames_);
-  const Vector& lower = hand_->lower_limits();
-  const Vector& upper = hand_->upper_limits();
-  for (int it = 0; it <= kIterations; ++it) {
-    const std::array<Eigen::Vector3d, 3> p = TipPositions(*hand_, *q, &e);
-    double worst = 0;
-    for (std::size_t i = 0; i < 3; ++i) worst = std::max(worst, (targets[i] - p[i]).norm());
-    if (worst <= tolerance) {
-      // Reached; held if each pad still faces the object's normal within the cone.
-      const Eigen::Matrix3d r = RotationOf(pose);
-      for (std::size_t i = 0; i < 3; ++i)
-        if ((r * -local_[i].normalized()).dot(e.frames[i].rotation * pad_normal_[i]) < cos_cone_)
-          return false;
-      return true;
-    }
-    if (it == kIterations) break;
-    // Each fingertip moves only with its own finger's joints, so the three 3 x n Jacobians
-    // stacked give a block-structured step; damped least squares, dq = J^T (J J^T + l^2 I)^-1 e.
-    Vector dq = Vector::Zero(hand_->num_joints());
-    for (std::size_t i = 0; i < 3; ++i) {
-      const Matrix jv = e.frames[i].jacobian.topRows(3);
-      const Eigen::Matrix3d jjt =
-          jv * jv.transpose() + kDampingSquared * Eigen::Matrix3d::Identity();
-      dq += jv.transpose() * jjt.inverse() * (targets[i] - p[i]);
-    }
-    *q = (*q + dq).cwiseMax(lower).cwiseMin(upper);
-  }
-  return false;
+  FingertipReachOptions options;
+  options.tolerance = tolerance;
+  if (!ReachFingertips(*hand_, {targets.begin(), targets.end()}, q, &e, options)) return false;
+  // Reached; held if each pad still faces the object's normal within the cone.
+  const Eigen::Matrix3d r = RotationOf(pose);
+  for (std::size_t i = 0; i < 3; ++i)
+    if ((r * -local_[i].normalized()).dot(e.frames[i].rotation * pad_normal_[i]) < cos_cone_)
+      return false;
+  return true;
 }
 
 ObjectPose HeldObjectKinematics::VirtualFramePose(const Vector& q) const {

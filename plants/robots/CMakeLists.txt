@@ -3,7 +3,7 @@
 target_sources(handsim_plants PRIVATE robot_model.cc rigid_body_tree_plant.cc
                                       gravity_compensation.cc variable_stiffness_joints.cc
                                       free_body.cc fingertip_contact.cc bulb_in_socket.cc
-                                      match_strike.cc)
+                                      match_strike.cc fingertip_reach.cc)
 target_include_directories(handsim_plants SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(handsim_plants PRIVATE ${HANDSIM_OROCOS_KDL_LIBRARY}

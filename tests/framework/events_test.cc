@@ -161,6 +161,49 @@ TEST_CASE("a diagram with no continuous state simulates without an integrator") 
   CHECK(sim.statistics().discrete_updates == 10);
 }
 
+namespace {
+// A witness of time alone, with no continuous state of its own.
+class Alarm final : public LeafSystem {
+ public:
+  Alarm() {
+    DeclareDiscreteState(1);
+    DeclareWitnessFunction("alarm", WitnessDirection::kRising, &Alarm::Guard, &Alarm::Ring);
+  }
+
+ private:
+  double Guard(const Context& c) const { return c.get_time() - 0.5; }
+  void Ring(const Context& /*c*/, State* state) const {
+    state->get_mutable_discrete_state()[0] = 1;
+  }
+};
+}  // namespace
+
+TEST_CASE("a witness in a diagram with no continuous state is refused, naming it") {
+  // Only the integrator's root finder locates witnesses: without continuous state the alarm
+  // would never ring, so the simulator says so instead of running.
+  DiagramBuilder b;
+  b.AddNamedSystem<Alarm>("alarm_clock");
+  auto d = b.Build();
+  auto run = [&] {
+    Simulator sim(*d);
+    sim.AdvanceTo(1.0);
+  };
+  CHECK_THROWS_WITH(run(), Catch::Contains("'alarm_clock'") && Catch::Contains("'alarm'") &&
+                               Catch::Contains("no continuous state"));
+  // With a clock the integrator finds the crossing.
+  DiagramBuilder with_clock;
+  auto* alarm = with_clock.AddNamedSystem<Alarm>("alarm_clock");
+  auto* one = with_clock.AddNamedSystem<Constant>("one", 1.0);
+  auto* clock = with_clock.AddNamedSystem<Integrator>("clock", 1);
+  with_clock.Connect(*one, *clock);
+  auto d2 = with_clock.Build();
+  Simulator sim(*d2);
+  sim.AdvanceTo(0.4);
+  CHECK(sim.get_context().GetSubsystemContext(*alarm).get_discrete_state()[0] == 0);
+  sim.AdvanceTo(0.6);
+  CHECK(sim.get_context().GetSubsystemContext(*alarm).get_discrete_state()[0] == 1);
+}
+
 TEST_CASE("a diagram with no state at all simulates") {
   DiagramBuilder b;
   auto* c = b.AddNamedSystem<Constant>("c", 2.0);

@@ -1,8 +1,9 @@
 // Paper 002's object-level impedance (blocks/control ObjectImpedanceController), used with the
 // URDF hands, against statics and hand computations: the virtual frame of eq 7-8 for three
 // given points; the fingertip forces add up to K times the VF's offset, their moments to K_rot
-// 2 sin(angle / 2) about the rotation's axis (the quaternion error), also past 90 degrees, to -D_rot w for a rigid spin; each stable-grasp spring
-// pulls its fingertip towards the VF's origin with K_g (|dp| - L) (eq 5).
+// 2 sin(angle / 2) about the rotation's axis (the quaternion error), also past 90 degrees, to
+// -D_rot w for a rigid spin; each stable-grasp spring pulls its fingertip towards the VF's origin
+// with K_g (|dp| - L) (eq 5).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -15,11 +16,12 @@ namespace {
 // Nine joints, three per fingertip: finger i's Jacobian maps its joints' rates to its tip's
 // linear velocity one to one, so that the torques of finger i are its fingertip force.
 struct Rig {
-  ObjectImpedanceController controller{9};
+  explicit Rig(ImpedanceAxes axes = ImpedanceAxes::kBase) : controller(9, axes) {}
+  ObjectImpedanceController controller;
   std::unique_ptr<Context> context = controller.CreateDefaultContext();
   Eigen::Vector3d p[3], v[3];
-  Vector x_r = Vector::Zero(12), xd_r = Vector::Zero(6), K = Vector::Zero(6),
-         D = Vector::Zero(6), Kg = Vector::Zero(3), L = Vector::Zero(3);
+  Vector x_r = Vector::Zero(12), xd_r = Vector::Zero(6), K = Vector::Zero(6), D = Vector::Zero(6),
+         Kg = Vector::Zero(3), L = Vector::Zero(3);
 
   std::array<Eigen::Vector3d, 3> Forces() {
     for (int i = 0; i < 3; ++i) {
@@ -116,4 +118,45 @@ TEST_CASE("the object impedance's fingertip forces realise K and D on the virtua
       CHECK((f[i] - rig.Kg[i] * 0.005 * dp.normalized()).norm() < 1e-12);
     }
   }
+}
+
+TEST_CASE("in the virtual frame's axes, the object impedance's K and D act along r_x, r_y, r_z") {
+  // Algorithm 1 (paper 002) sets only k_ry: a turn of the reference about the VF's r_y is
+  // resisted by k_ry 2 sin(angle / 2) about r_y; a turn about r_x or r_z, or an offset, by
+  // nothing; a spin about r_y by -d_ry w.
+  Rig rig{ImpedanceAxes::kVirtualFrame};
+  rig.p[0] = Eigen::Vector3d(0.03, 0.01, 0.1);
+  rig.p[1] = Eigen::Vector3d(-0.02, 0.03, 0.11);
+  rig.p[2] = Eigen::Vector3d(-0.01, -0.03, 0.09);
+  for (auto& vi : rig.v) vi.setZero();
+  const auto vf = ObjectImpedanceController::ComputeVirtualFrame(rig.p[0], rig.p[1], rig.p[2]);
+  auto moment = [&]() {
+    const auto f = rig.Forces();
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      F += f[i];
+      M += (rig.p[i] - vf.origin).cross(f[i]);
+    }
+    CHECK(F.norm() < 1e-12);
+    return M;
+  };
+  rig.K << 0, 0, 0, 0, 0.06, 0;
+  rig.D << 0, 0, 0, 0, 0.003, 0;
+  const double angle = 60 * M_PI / 180;
+  auto turn_reference = [&](const Eigen::Vector3d& axis) {
+    const Eigen::Matrix3d Rr = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * vf.rotation;
+    rig.x_r.head<3>() = vf.origin + Eigen::Vector3d(0.01, 0.02, -0.01);  // no k_t: no force
+    for (int c = 0; c < 3; ++c) rig.x_r.segment<3>(3 + 3 * c) = Rr.col(c);
+  };
+  turn_reference(vf.rotation.col(1));
+  CHECK((moment() - 0.06 * 2 * std::sin(angle / 2) * vf.rotation.col(1)).norm() < 1e-12);
+  turn_reference(vf.rotation.col(0));
+  CHECK(moment().norm() < 1e-12);
+  turn_reference(vf.rotation.col(2));
+  CHECK(moment().norm() < 1e-12);
+  // A spin about r_x + 2 r_y: only its r_y part is damped.
+  rig.HoldAtVirtualFrame();
+  const Eigen::Vector3d w = 0.5 * vf.rotation.col(0) + 2.0 * vf.rotation.col(1);
+  for (int i = 0; i < 3; ++i) rig.v[i] = w.cross(rig.p[i] - vf.origin);
+  CHECK((moment() + 0.003 * 2.0 * vf.rotation.col(1)).norm() < 1e-12);
 }
