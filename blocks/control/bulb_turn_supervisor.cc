@@ -53,6 +53,9 @@ BulbTurnSupervisor::BulbTurnSupervisor(const BulbTurnSupervisorOptions& o)
                                         "the turn phase (the paper's 1000 slerp steps)", 1e3);
   open_time_ = DeclarePositiveParameter("open_duration", o.open_duration, "s",
                                         "the fingers opening off the bulb", 1e3);
+  return_time_ =
+      DeclarePositiveParameter("return_duration", o.return_duration, "s",
+                               "the fingers going to the open pose, clear of the bulb", 1e3);
   reach_time_ = DeclarePositiveParameter("reach_duration", o.reach_duration, "s",
                                          "the fingers going back to the grasp pose", 1e3);
   for (int i = 1; i <= 3; ++i) DeclareVectorInputPort("point_" + std::to_string(i), 3);
@@ -98,6 +101,8 @@ double BulbTurnSupervisor::PhaseDuration(const Context& context, int phase) cons
       return context.get_numeric_parameter_scalar(turn_time_);
     case kOpen:
       return context.get_numeric_parameter_scalar(open_time_);
+    case kReturn:
+      return context.get_numeric_parameter_scalar(return_time_);
     default:
       return kInfinity;
   }
@@ -166,6 +171,9 @@ void BulbTurnSupervisor::OnPhaseEnd(const Context& context, State* state) const 
       break;
     }
     case kOpen:
+      d[kPhase] = kReturn;
+      break;
+    case kReturn:
       d[kPhase] = kReach;
       break;
     default:
@@ -190,6 +198,8 @@ void BulbTurnSupervisor::CalcJointReference(const Context& context, VectorView y
   const int phase = static_cast<int>(context.get_discrete_state()[kPhase]);
   if (phase == kOpen || phase == kDone)
     y = context.get_discrete_state().segment(kOpenPose, n_);
+  else if (phase == kReturn)
+    y = open_pose_;
   else
     y = grasp_pose_;
 }

@@ -7,7 +7,9 @@
 //          s rising linearly from 0 to 1 over the phase (the paper's 1000 slerp steps, here
 //          continuous), k_ry and K_gi its only gains;
 //   open   the fingers straighten from where the turn left them by the open pose's offset from
-//          the grasp pose, leaving the bulb, and go back to reach.
+//          the grasp pose, leaving the bulb;
+//   return they go to the open pose, clear of the bulb, so that reach closes on it from there
+//          instead of dragging it back on the way.
 // Stage one repeats the turn with k_ry = k_1 and K_gi = K_g1 until a fingertip slips during a
 // turn (the paper's DetectSlip, sampled as the SlipDetector's any_slip crossing 1/2); stage two
 // then makes `extra_turns` more with k_ry = k_1 + i dk and K_gi = K_g1 + i dK_g, i = 1..4 (the
@@ -33,11 +35,12 @@ struct BulbTurnSupervisorOptions {
   double grasp_stiffness_step = 2.5;               ///< dK_g [N/m]
   double grasp_distance_ratio = 0.5;               ///< L_i / |dp_i| at the turn's start [1]
   double turn_angle = 3.14159265358979323846 / 3;  ///< x_r [rad]: 60 deg
-  double turn_duration = 3;     ///< [s]: 1000 slerp steps at the Allegro's 333 Hz (chosen)
-  double open_duration = 0.4;   ///< [s] (chosen)
-  double reach_duration = 0.6;  ///< [s] (chosen)
-  int extra_turns = 4;          ///< stage two's turns
-  int max_turns = 20;           ///< stage one ends without a slip after this many turns
+  double turn_duration = 3;      ///< [s]: 1000 slerp steps at the Allegro's 333 Hz (chosen)
+  double open_duration = 0.4;    ///< [s] (chosen)
+  double return_duration = 0.4;  ///< [s] (chosen)
+  double reach_duration = 0.6;   ///< [s] (chosen)
+  int extra_turns = 4;           ///< stage two's turns
+  int max_turns = 20;            ///< stage one ends without a slip after this many turns
 };
 
 class BulbTurnSupervisor final : public LeafSystem {
@@ -49,13 +52,13 @@ class BulbTurnSupervisor final : public LeafSystem {
   /// Outputs: "torque" (n) [N*m], the one of the current phase; "joint_reference" (n) [rad],
   /// the grasp pose or the opening; for ObjectImpedanceController (in the VF's axes) "x_r" (12),
   /// "xd_r" (6), "stiffness" (6), "damping" (6), "grasp_stiffness" (3), "grasp_distance" (3);
-  /// and "progress" (5) = [phase (0 reach, 1 turn, 2 open, 3 done), turns made, stage-two index
-  /// i, turns made before the first slip (-1: none yet), 1 once the current turn has slipped];
-  /// "finished" (1), 1 after the last turn.
-  /// Parameters: the options' gains, ratio, angle and durations by their names.
+  /// and "progress" (5) = [phase (0 reach, 1 turn, 2 open, 3 done, 4 return), turns made, stage-two
+  /// index i, turns made before the first slip (-1: none yet), 1 once the current turn has
+  /// slipped]; "finished" (1), 1 after the last turn. Parameters: the options' gains, ratio, angle
+  /// and durations by their names.
   explicit BulbTurnSupervisor(const BulbTurnSupervisorOptions& options);
 
-  enum Phase { kReach = 0, kTurn = 1, kOpen = 2, kDone = 3 };
+  enum Phase { kReach = 0, kTurn = 1, kOpen = 2, kDone = 3, kReturn = 4 };
 
  private:
   double PhaseEndGuard(const Context& context) const;
@@ -76,7 +79,8 @@ class BulbTurnSupervisor final : public LeafSystem {
 
   int n_, extra_turns_, max_turns_;
   Vector grasp_pose_, open_pose_;
-  ParameterIndex k1_, dk_, d_, kg1_, dkg_, ratio_, angle_, turn_time_, open_time_, reach_time_;
+  ParameterIndex k1_, dk_, d_, kg1_, dkg_, ratio_, angle_, turn_time_, open_time_, return_time_,
+      reach_time_;
 };
 
 }  // namespace handsim

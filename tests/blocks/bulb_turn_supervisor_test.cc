@@ -1,6 +1,7 @@
 // BulbTurnSupervisor (paper 002's Algorithm 1) against a hand-worked schedule: with fixed contact
 // points (0, 0, 0), (0, 1, 0), (2, 0, 0) the virtual frame is diag(1, -1, -1) at (2/3, 1/3, 0)
-// (eq 7-8), so r_y = -y; each turn lasts 3 s after a 0.6 s reach, and 0.4 s of opening follow.
+// (eq 7-8), so r_y = -y; each turn lasts 3 s after a 0.6 s reach, and 0.4 s of opening and
+// 0.4 s of return follow: turn k runs from 0.6 + 4.4 k to 3.6 + 4.4 k s.
 #include "blocks/control/bulb_turn_supervisor.h"
 
 #include <catch2/catch.hpp>
@@ -99,9 +100,12 @@ TEST_CASE("the bulb supervisor reaches, turns about the virtual frame's y axis a
   CHECK(run.Out(sim, "progress")[0] == 2);
   CHECK(run.Out(sim, "progress")[1] == 1);
   CHECK(run.Out(sim, "joint_reference").isApprox(Vector::Constant(2, 0.3)));
-  sim.AdvanceTo(4.3);  // reaching again from 4.0 s
+  sim.AdvanceTo(4.2);  // returning to the open pose from 4.0 s
+  CHECK(run.Out(sim, "progress")[0] == 4);
+  CHECK(run.Out(sim, "joint_reference").isApprox(Vector::Constant(2, 0.1)));
+  sim.AdvanceTo(4.7);  // reaching again from 4.4 s
   CHECK(run.Out(sim, "progress")[0] == 0);
-  sim.AdvanceTo(4.7);  // the second turn from 4.6 s, its reference starting from R_0 again
+  sim.AdvanceTo(5.1);  // the second turn from 5.0 s, its reference starting from R_0 again
   CHECK(run.Out(sim, "progress")[0] == 1);
   CHECK((run.Out(sim, "x_r").segment<3>(3) -
          Eigen::Vector3d(std::cos(2 * kDeg), 0, std::sin(2 * kDeg)))
@@ -109,23 +113,23 @@ TEST_CASE("the bulb supervisor reaches, turns about the virtual frame's y axis a
 }
 
 TEST_CASE("the bulb supervisor's slip ends stage one and four stiffer turns follow") {
-  // The slip at 9 s falls in the third turn (8.6-11.6 s): two turns before it. Then turns 4-7
-  // with i = 1..4: k_ry = (1 + 0.75 i) 1e-3 N*m/deg, K_gi = 12 + 2.5 i N/m; done at 27.6 s.
-  SupervisorRun run(9.0, 20);
+  // The slip at 10 s falls in the third turn (9.4-12.4 s): two turns before it. Then turns 4-7
+  // with i = 1..4: k_ry = (1 + 0.75 i) 1e-3 N*m/deg, K_gi = 12 + 2.5 i N/m; done at 30 s.
+  SupervisorRun run(10.0, 20);
   Simulator sim(*run.diagram);
-  sim.AdvanceTo(10);
+  sim.AdvanceTo(11);
   CHECK(run.Out(sim, "progress")[3] == 2);
   CHECK(run.Out(sim, "progress")[4] == 1);
   CHECK(run.Out(sim, "progress")[2] == 0);
   for (int i = 1; i <= 4; ++i) {
-    sim.AdvanceTo(12.6 + 4 * (i - 1) + 1.5);
+    sim.AdvanceTo(13.8 + 4.4 * (i - 1) + 1.5);
     INFO("stage-two turn " << i);
     CHECK(run.Out(sim, "progress")[0] == 1);
     CHECK(run.Out(sim, "progress")[2] == i);
     CHECK(run.Out(sim, "stiffness")[4] == Approx((1 + 0.75 * i) * 1e-3 / kDeg).epsilon(1e-12));
     CHECK(run.Out(sim, "grasp_stiffness")[0] == Approx(12 + 2.5 * i).epsilon(1e-12));
   }
-  sim.AdvanceTo(27.7);
+  sim.AdvanceTo(30.1);
   const Vector progress = run.Out(sim, "progress");
   CHECK(progress[0] == 3);
   CHECK(progress[1] == 7);
@@ -136,9 +140,9 @@ TEST_CASE("the bulb supervisor's slip ends stage one and four stiffer turns foll
 TEST_CASE("without a slip the bulb supervisor stops after max_turns") {
   SupervisorRun run(kInfinity, 3);
   Simulator sim(*run.diagram);
-  sim.AdvanceTo(11.5);
+  sim.AdvanceTo(12.3);
   CHECK(run.Out(sim, "progress")[0] == 1);
-  sim.AdvanceTo(11.7);  // the third turn ended at 11.6 s
+  sim.AdvanceTo(12.5);  // the third turn ended at 12.4 s
   const Vector progress = run.Out(sim, "progress");
   CHECK(progress[0] == 3);
   CHECK(progress[1] == 3);
